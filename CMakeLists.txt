@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.22)
+project(AquaVis VERSION 0.1.0 LANGUAGES CXX)
+
+# ---- options -----------------------------------------------------------------------------------
+option(AQUAVIS_BUILD_TESTS "Build the test suite" ON)
+option(AQUAVIS_BUILD_BENCH "Build benchmarks" ON)
+set(AQUAVIS_SANITIZE "" CACHE STRING
+    "Comma-separated sanitizers for every target, e.g. address,undefined (empty: none)")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# Warnings for our own targets only (third-party headers come in as SYSTEM includes).
+add_library(aquavis_warnings INTERFACE)
+target_compile_options(aquavis_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-deprecated-copy)
+
+if(AQUAVIS_SANITIZE)
+  message(STATUS "AquaVis: sanitizers ${AQUAVIS_SANITIZE}")
+  add_compile_options(-fsanitize=${AQUAVIS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${AQUAVIS_SANITIZE})
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# ---- dependencies (all from Debian packages; deploy/install-deps.sh installs them) --------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fcl REQUIRED)
+find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree filters)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+
+add_subdirectory(planner)
+add_subdirectory(sim)
+
+if(AQUAVIS_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+if(AQUAVIS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+# ---- package config: find_package(AquaVis CONFIG REQUIRED COMPONENTS planner) ------------------
+configure_package_config_file(cmake/AquaVisConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/AquaVisConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AquaVis)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/AquaVisConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/AquaVisConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/AquaVisConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AquaVis)

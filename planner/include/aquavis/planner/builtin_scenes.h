@@ -1,0 +1,37 @@
+// Built-in scenes, deterministic, for the demo, tests and benchmarks.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "aquavis/planner/pose.h"
+#include "aquavis/planner/scene.h"
+
+namespace aquavis {
+
+struct BuiltinScene {
+  std::string name;
+  std::string description;
+  Scene scene;
+  Pose start;
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+};
+
+/// "pillars": the paper's Pillars environment. A 12 m straight line from (0,0,0) to (12,0,0) along
+/// world x at depth z = 0; three pillars (cylinders, radius 0.4 m) at x = 3, 6, 9, y = 2.2; a
+/// feature-rich patch on each pillar's face towards the path, 1.2 m above the path, where the
+/// 40-degree down-tilted camera of a level Aqua2 cannot see it but a rolled one can; a sea floor at
+/// z = -1.6 given as an obstacle point cloud (voxelized at 0.2 m).
+BuiltinScene PillarsScene();
+
+/// Scene by name; nullopt when unknown.
+std::optional<BuiltinScene> MakeBuiltinScene(std::string_view name);
+std::vector<std::string> BuiltinSceneNames();
+
+/// Straight line of `n` states from start to goal, every state facing the goal with zero roll.
+Trajectory StraightLine(const Pose& start, const Eigen::Vector3d& goal, int n);
+
+}  // namespace aquavis

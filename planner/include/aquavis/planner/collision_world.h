@@ -1,0 +1,109 @@
+// Collision index of a Scene (FCL underneath): signed distances from the robot body at a pose, and
+// from the convex hull of the body at two consecutive poses (the swept volume L of Eq. HH_s), to
+// the scene's obstacles, with witness points and normal for gradients.
+//
+// Broadphase: obstacles sit in an FCL dynamic AABB tree. A query with reach r examines only the
+// obstacles whose bounding boxes come within r of the query volume's bounding box, so cost grows
+// with the obstacles near the query, not with the scene. Voxels from clouds are boxes in the same
+// tree (chosen over fcl::OcTree, which gives no signed distance and no per-obstacle identity; see
+// docs/benchmarks.md).
+//
+// Sign convention: distance > 0 separated, < 0 penetrating (minus the penetration depth).
+// `normal` is the unit vector, world frame, along which translating the robot increases the
+// distance: d(distance)/d(robot translation) = normal.
+#pragma once
+
+#include <Eigen/Core>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "aquavis/planner/pose.h"
+#include "aquavis/planner/robot_model.h"
+#include "aquavis/planner/scene.h"
+#include "aquavis/planner/status.h"
+
+namespace aquavis {
+
+/// Signed distance between the robot volume and one obstacle.
+struct ObstacleDistance {
+  std::size_t obstacle = 0;  ///< index into CollisionWorld::obstacles()
+  double distance = std::numeric_limits<double>::infinity();  ///< signed, metres
+  Eigen::Vector3d point_on_robot = Eigen::Vector3d::Zero();     ///< witness, world frame
+  Eigen::Vector3d point_on_obstacle = Eigen::Vector3d::Zero();  ///< witness, world frame
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();            ///< see file comment
+  /// Swept queries: the robot witness is alpha * (support point of the first pose) +
+  /// (1 - alpha) * (support point of the second), so a gradient splits between the two states in
+  /// these proportions (TrajOpt's continuous collision). 1 for single-pose queries.
+  double alpha = 1.0;
+};
+
+/// Options of one distance query (FCL CollisionRequest style: documented defaults).
+struct DistanceQuery {
+  /// Only obstacles within `reach` metres of the robot volume are reported. Infinity means "the
+  /// nearest obstacle wherever it is" (found by growing the reach from `initial_reach`).
+  double reach = std::numeric_limits<double>::infinity();
+  /// Report every obstacle within reach (sorted by distance), not only the nearest.
+  bool all_within_reach = false;
+  double initial_reach = 1.0;  ///< metres; first search radius when reach is infinite
+};
+
+struct DistanceResult {
+  /// Sorted by increasing distance, ties by obstacle index. Empty when no obstacle is within reach.
+  std::vector<ObstacleDistance> contacts;
+  /// Number of obstacles whose exact distance was computed (the broadphase's survivors).
+  std::size_t narrowphase_tests = 0;
+
+  bool empty() const { return contacts.empty(); }
+  /// Smallest signed distance, +infinity when nothing is within reach.
+  double min_distance() const {
+    return contacts.empty() ? std::numeric_limits<double>::infinity() : contacts.front().distance;
+  }
+};
+
+struct CollisionWorldOptions {
+  /// Distances closer than this to zero are computed with the penetration solver as well, so the
+  /// sign is right at touching contact. Metres.
+  double contact_tolerance = 1e-9;
+};
+
+class CollisionWorld {
+ public:
+  /// Validates the scene (errors name fields under "scene.") and builds the index: primitives as
+  /// FCL shapes, meshes as FCL BVH models, each occupied voxel of the obstacle cloud as a cube.
+  static StatusOr<CollisionWorld> Create(const Scene& scene,
+                                         const CollisionWorldOptions& options = {});
+
+  CollisionWorld(CollisionWorld&&) noexcept;
+  CollisionWorld& operator=(CollisionWorld&&) noexcept;
+  CollisionWorld(const CollisionWorld&) = delete;
+  CollisionWorld& operator=(const CollisionWorld&) = delete;
+  ~CollisionWorld();
+
+  /// Obstacles in index order: the scene's primitives first, then the voxels.
+  const std::vector<Obstacle>& obstacles() const;
+  std::size_t num_voxels() const;
+
+  /// Signed distance from the body box (extents `body_size`) at `pose` to the scene.
+  DistanceResult BodyDistance(const Eigen::Vector3d& body_size, const Pose& pose,
+                              const DistanceQuery& query = {}) const;
+  /// Signed distance from the convex hull of the body at `a` and at `b` (Eq. HH_s's L) to the scene.
+  DistanceResult SweptDistance(const Eigen::Vector3d& body_size, const Pose& a, const Pose& b,
+                               const DistanceQuery& query = {}) const;
+  /// True when the open segment from `from` to `to` touches no obstacle (line of sight).
+  bool SegmentFree(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
+
+  /// Reference implementations without the broadphase: every obstacle is tested. For tests and
+  /// benchmarks; the results equal the indexed ones.
+  DistanceResult BodyDistanceBruteForce(const Eigen::Vector3d& body_size, const Pose& pose,
+                                        const DistanceQuery& query = {}) const;
+  DistanceResult SweptDistanceBruteForce(const Eigen::Vector3d& body_size, const Pose& a,
+                                         const Pose& b, const DistanceQuery& query = {}) const;
+
+ private:
+  struct Impl;
+  explicit CollisionWorld(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace aquavis

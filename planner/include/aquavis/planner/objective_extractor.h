@@ -1,0 +1,48 @@
+// Visual objectives from a feature cloud: DBSCAN, then the centroid (mean of core and border
+// points) of each cluster, then the bounded memory update; user-defined objectives (e.g. coral
+// positions from a detector) are kept beside the memory and never evicted.
+#pragma once
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "aquavis/planner/dbscan.h"
+#include "aquavis/planner/objective_memory.h"
+#include "aquavis/planner/point_cloud.h"
+#include "aquavis/planner/status.h"
+
+namespace aquavis {
+
+struct ExtractionOptions {
+  DbscanParams dbscan;
+  NeighborIndex index = NeighborIndex::kGrid;
+  /// Voxel-filter edge applied to the feature cloud before DBSCAN (PCL VoxelGrid), metres;
+  /// 0 disables it (default: exact DBSCAN on the raw points).
+  double prefilter_voxel = 0.0;
+};
+
+struct ExtractionResult {
+  std::vector<Eigen::Vector3d> centroids;  ///< this frame's clusters, in cluster-id order
+  std::vector<int> cluster_sizes;
+  MemoryUpdateReport memory_report;
+  std::size_t points_used = 0;  ///< after the optional prefilter
+};
+
+/// Runs DBSCAN on `features`, returns the centroids and applies them to `memory`.
+StatusOr<ExtractionResult> ExtractObjectives(const PointCloud& features,
+                                             const ExtractionOptions& options,
+                                             ObjectiveMemory* memory);
+
+/// Cluster centroids of a labelled cloud (labels from Dbscan), in cluster-id order.
+std::vector<Eigen::Vector3d> ClusterCentroids(const PointCloud& points, const DbscanResult& result,
+                                              std::vector<int>* sizes = nullptr);
+
+/// The objectives the planner uses: memory positions followed by the user-defined ones.
+/// User objectives must be finite (error names "user_objectives[i]").
+StatusOr<std::vector<Eigen::Vector3d>> CombineObjectives(
+    const ObjectiveMemory& memory, const std::vector<Eigen::Vector3d>& user_objectives);
+
+/// PCL VoxelGrid filter (centroid per occupied voxel). Points must be finite.
+PointCloud VoxelFilter(const PointCloud& points, double voxel);
+
+}  // namespace aquavis

@@ -1,0 +1,42 @@
+// Obstacle primitives. All dimensions in metres; poses are shape -> world.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "aquavis/planner/status.h"
+
+namespace aquavis {
+
+enum class ShapeType {
+  kBox,       ///< `size` = full extents along the shape's x, y, z
+  kSphere,    ///< `radius`
+  kCylinder,  ///< `radius`, `length` along the shape's z axis, centred on the origin
+  kMesh,      ///< triangle mesh `vertices` (shape frame) and `triangles` (vertex indices)
+  kVoxel,     ///< axis-aligned cube from an obstacle cloud, edge `size.x()`
+};
+
+const char* ToString(ShapeType type);
+
+struct Obstacle {
+  ShapeType type = ShapeType::kBox;
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();
+  double radius = 0.5;
+  double length = 1.0;
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;
+
+  static Obstacle Box(const Eigen::Isometry3d& pose, const Eigen::Vector3d& size);
+  static Obstacle Sphere(const Eigen::Vector3d& centre, double radius);
+  static Obstacle Cylinder(const Eigen::Isometry3d& pose, double radius, double length);
+  static Obstacle Mesh(const Eigen::Isometry3d& pose, std::vector<Eigen::Vector3d> vertices,
+                       std::vector<Eigen::Vector3i> triangles);
+
+  /// Checks dimensions, finiteness, rotation orthonormality and triangle indices; the error names
+  /// the field under `prefix` (e.g. "scene.obstacles[3].radius: must be > 0, got -1").
+  Status Validate(const std::string& prefix) const;
+};
+
+}  // namespace aquavis

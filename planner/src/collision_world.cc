@@ -1,0 +1,357 @@
+#include "aquavis/planner/collision_world.h"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/bvh/BVH_model.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/math/bv/OBBRSS.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+
+namespace aquavis {
+namespace {
+
+using fcl::CollisionObjectd;
+using GeometryPtr = std::shared_ptr<fcl::CollisionGeometryd>;
+
+fcl::Transform3d ToFcl(const Eigen::Isometry3d& iso) {
+  fcl::Transform3d t = fcl::Transform3d::Identity();
+  t.linear() = iso.linear();
+  t.translation() = iso.translation();
+  return t;
+}
+
+GeometryPtr MakeGeometry(const Obstacle& o) {
+  switch (o.type) {
+    case ShapeType::kBox:
+    case ShapeType::kVoxel:
+      return std::make_shared<fcl::Boxd>(o.size.x(), o.size.y(), o.size.z());
+    case ShapeType::kSphere:
+      return std::make_shared<fcl::Sphered>(o.radius);
+    case ShapeType::kCylinder:
+      return std::make_shared<fcl::Cylinderd>(o.radius, o.length);
+    case ShapeType::kMesh: {
+      auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+      std::vector<fcl::Triangle> tris;
+      tris.reserve(o.triangles.size());
+      for (const auto& t : o.triangles) tris.emplace_back(t[0], t[1], t[2]);
+      model->beginModel();
+      model->addSubModel(o.vertices, tris);
+      model->endModel();
+      model->computeLocalAABB();
+      return model;
+    }
+  }
+  return nullptr;
+}
+
+// The eight corners of a centred box of full extents `size`.
+std::array<Eigen::Vector3d, 8> BoxCorners(const Eigen::Vector3d& size) {
+  std::array<Eigen::Vector3d, 8> c;
+  const Eigen::Vector3d h = 0.5 * size;
+  for (int i = 0; i < 8; ++i) {
+    c[i] = Eigen::Vector3d((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(),
+                           (i & 4) ? h.z() : -h.z());
+  }
+  return c;
+}
+
+// Support point (farthest corner along `dir`) of the box at `pose`, world frame.
+Eigen::Vector3d BoxSupport(const Eigen::Vector3d& size, const Pose& pose,
+                           const Eigen::Vector3d& dir) {
+  const Eigen::Vector3d d_body = pose.orientation.conjugate() * dir;
+  const Eigen::Vector3d h = 0.5 * size;
+  const Eigen::Vector3d corner(d_body.x() >= 0 ? h.x() : -h.x(), d_body.y() >= 0 ? h.y() : -h.y(),
+                               d_body.z() >= 0 ? h.z() : -h.z());
+  return pose.ToWorld(corner);
+}
+
+std::size_t IndexOf(const CollisionObjectd* o) {
+  return static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(o->getUserData()));
+}
+
+// A query volume: the FCL object plus what is needed to split witness gradients.
+struct QueryVolume {
+  std::unique_ptr<CollisionObjectd> object;
+  bool swept = false;
+  Eigen::Vector3d body_size;
+  Pose a, b;
+};
+
+}  // namespace
+
+struct CollisionWorld::Impl {
+  CollisionWorldOptions options;
+  std::vector<Obstacle> obstacles;
+  std::vector<std::unique_ptr<CollisionObjectd>> objects;
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+  std::size_t num_voxels = 0;
+  Eigen::Vector3d scene_min = Eigen::Vector3d::Zero(), scene_max = Eigen::Vector3d::Zero();
+
+  QueryVolume BodyVolume(const Eigen::Vector3d& size, const Pose& pose) const {
+    QueryVolume q;
+    q.body_size = size;
+    q.a = q.b = pose;
+    q.object = std::make_unique<CollisionObjectd>(
+        std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z()), ToFcl(pose.ToIsometry()));
+    return q;
+  }
+
+  QueryVolume SweptVolume(const Eigen::Vector3d& size, const Pose& a, const Pose& b) const {
+    QueryVolume q;
+    q.swept = true;
+    q.body_size = size;
+    q.a = a;
+    q.b = b;
+    // The hull of the 16 corners; FCL's GJK needs only the support mapping (a linear scan over
+    // the vertices below its edge-walking threshold of 32), so no face list is built.
+    auto verts = std::make_shared<std::vector<Eigen::Vector3d>>();
+    verts->reserve(16);
+    for (const auto& c : BoxCorners(size)) {
+      verts->push_back(a.ToWorld(c));
+      verts->push_back(b.ToWorld(c));
+    }
+    auto faces = std::make_shared<std::vector<int>>();
+    q.object = std::make_unique<CollisionObjectd>(
+        std::make_shared<fcl::Convexd>(verts, 0, faces, false), fcl::Transform3d::Identity());
+    return q;
+  }
+
+  ObstacleDistance Narrow(const QueryVolume& q, std::size_t index) const {
+    fcl::DistanceRequestd request;
+    request.enable_nearest_points = true;
+    request.enable_signed_distance = true;
+    request.gjk_solver_type = fcl::GST_LIBCCD;
+    fcl::DistanceResultd result;
+    fcl::distance(q.object.get(), objects[index].get(), request, result);
+
+    ObstacleDistance d;
+    d.obstacle = index;
+    d.distance = result.min_distance;
+    d.point_on_robot = result.nearest_points[0];
+    d.point_on_obstacle = result.nearest_points[1];
+    Eigen::Vector3d n = d.point_on_robot - d.point_on_obstacle;
+    if (d.distance < 0) n = -n;  // penetrating: push the robot witness out to the obstacle's
+    if (n.norm() > 1e-12 && std::abs(d.distance) > options.contact_tolerance) {
+      d.normal = n.normalized();
+    } else {
+      // Touching: no witness direction; use centre-to-centre, which is the right side for convex
+      // shapes in contact.
+      const Eigen::Vector3d c_robot = 0.5 * (q.a.position + q.b.position);
+      const Eigen::Vector3d c_obs = objects[index]->getTranslation();
+      Eigen::Vector3d cc = c_robot - c_obs;
+      d.normal = cc.norm() > 1e-12 ? cc.normalized() : Eigen::Vector3d::UnitZ();
+    }
+    if (q.swept) {
+      const Eigen::Vector3d sa = BoxSupport(q.body_size, q.a, -d.normal);
+      const Eigen::Vector3d sb = BoxSupport(q.body_size, q.b, -d.normal);
+      const double da = d.normal.dot(sa), db = d.normal.dot(sb), dw = d.normal.dot(d.point_on_robot);
+      d.alpha = std::abs(da - db) > 1e-9 ? std::clamp((dw - db) / (da - db), 0.0, 1.0) : 0.5;
+    }
+    return d;
+  }
+
+  // Indices of obstacles whose AABB overlaps the query's AABB inflated by `reach`.
+  std::vector<std::size_t> Candidates(const QueryVolume& q, double reach) const {
+    const fcl::AABBd& box = q.object->getAABB();
+    const Eigen::Vector3d lo = box.min_ - Eigen::Vector3d::Constant(reach);
+    const Eigen::Vector3d hi = box.max_ + Eigen::Vector3d::Constant(reach);
+    const Eigen::Vector3d ext = hi - lo;
+    fcl::Transform3d t = fcl::Transform3d::Identity();
+    t.translation() = 0.5 * (lo + hi);
+    CollisionObjectd probe(std::make_shared<fcl::Boxd>(ext.x(), ext.y(), ext.z()), t);
+    std::vector<std::size_t> out;
+    auto cb = [](CollisionObjectd* o1, CollisionObjectd* o2, void* data) {
+      auto* v = static_cast<std::pair<std::vector<std::size_t>*, CollisionObjectd*>*>(data);
+      v->first->push_back(IndexOf(o1 == v->second ? o2 : o1));
+      return false;
+    };
+    std::pair<std::vector<std::size_t>*, CollisionObjectd*> data{&out, &probe};
+    manager.collide(&probe, &data, cb);
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  // Farthest any obstacle AABB can be from the query's AABB: beyond this reach all are candidates.
+  double MaxUsefulReach(const QueryVolume& q) const {
+    const fcl::AABBd& box = q.object->getAABB();
+    const Eigen::Vector3d far = (scene_max - box.min_).cwiseMax(box.max_ - scene_min);
+    return far.cwiseMax(Eigen::Vector3d::Zero()).norm() + 1.0;
+  }
+
+  static void Finish(const DistanceQuery& query, double reach, DistanceResult* r) {
+    auto& c = r->contacts;
+    c.erase(std::remove_if(c.begin(), c.end(),
+                           [reach](const ObstacleDistance& d) { return !(d.distance <= reach); }),
+            c.end());
+    std::sort(c.begin(), c.end(), [](const ObstacleDistance& x, const ObstacleDistance& y) {
+      return x.distance != y.distance ? x.distance < y.distance : x.obstacle < y.obstacle;
+    });
+    if (!query.all_within_reach && c.size() > 1) c.resize(1);
+  }
+
+  DistanceResult Query(const QueryVolume& q, const DistanceQuery& query) const {
+    DistanceResult r;
+    if (objects.empty()) return r;
+    if (std::isfinite(query.reach)) {
+      for (std::size_t i : Candidates(q, std::max(0.0, query.reach))) r.contacts.push_back(Narrow(q, i));
+      r.narrowphase_tests = r.contacts.size();
+      Finish(query, query.reach, &r);
+      return r;
+    }
+    // Unbounded: grow the reach until something lies within it. Every obstacle within distance
+    // `reach` is a candidate, so the nearest candidate within reach is the nearest overall.
+    std::unordered_map<std::size_t, ObstacleDistance> seen;
+    const double limit = MaxUsefulReach(q);
+    for (double reach = std::max(1e-3, query.initial_reach);; reach *= 4.0) {
+      const bool last = reach >= limit;
+      const double use = last ? std::numeric_limits<double>::infinity() : reach;
+      for (std::size_t i : Candidates(q, last ? limit : reach)) {
+        if (!seen.count(i)) seen.emplace(i, Narrow(q, i));
+      }
+      bool found = false;
+      for (const auto& kv : seen) found = found || kv.second.distance <= use;
+      if (found || last) {
+        for (const auto& kv : seen) r.contacts.push_back(kv.second);
+        r.narrowphase_tests = seen.size();
+        Finish(query, use, &r);
+        return r;
+      }
+    }
+  }
+
+  DistanceResult BruteForce(const QueryVolume& q, const DistanceQuery& query) const {
+    DistanceResult r;
+    for (std::size_t i = 0; i < objects.size(); ++i) r.contacts.push_back(Narrow(q, i));
+    r.narrowphase_tests = objects.size();
+    Finish(query, query.reach, &r);
+    return r;
+  }
+};
+
+CollisionWorld::CollisionWorld(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
+CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
+CollisionWorld::~CollisionWorld() = default;
+
+StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
+                                                const CollisionWorldOptions& options) {
+  if (Status s = scene.Validate("scene."); !s.ok()) return s;
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  impl->obstacles = scene.obstacles;
+
+  if (!scene.obstacle_cloud.empty()) {
+    // Occupied voxels, in sorted key order so that obstacle indices are deterministic.
+    const double v = scene.voxel_size;
+    std::vector<std::array<std::int64_t, 3>> keys;
+    keys.reserve(scene.obstacle_cloud.size());
+    for (std::size_t i = 0; i < scene.obstacle_cloud.size(); ++i) {
+      const Eigen::Vector3d p = scene.obstacle_cloud[i].cast<double>() / v;
+      if (p.cwiseAbs().maxCoeff() > 4e18) {
+        return Status::InvalidArgument("scene.voxel_size",
+                                       "too small for the extent of obstacle_cloud (point " +
+                                           std::to_string(i) + " overflows the voxel grid)");
+      }
+      keys.push_back({static_cast<std::int64_t>(std::floor(p.x())),
+                      static_cast<std::int64_t>(std::floor(p.y())),
+                      static_cast<std::int64_t>(std::floor(p.z()))});
+    }
+    std::sort(keys.begin(), keys.end());
+    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+    impl->num_voxels = keys.size();
+    for (const auto& k : keys) {
+      Obstacle o;
+      o.type = ShapeType::kVoxel;
+      o.size = Eigen::Vector3d::Constant(v);
+      o.pose.translation() =
+          Eigen::Vector3d((k[0] + 0.5) * v, (k[1] + 0.5) * v, (k[2] + 0.5) * v);
+      impl->obstacles.push_back(o);
+    }
+  }
+
+  std::vector<CollisionObjectd*> raw;
+  raw.reserve(impl->obstacles.size());
+  bool first = true;
+  for (std::size_t i = 0; i < impl->obstacles.size(); ++i) {
+    const Obstacle& o = impl->obstacles[i];
+    auto obj = std::make_unique<CollisionObjectd>(MakeGeometry(o), ToFcl(o.pose));
+    obj->setUserData(reinterpret_cast<void*>(static_cast<std::uintptr_t>(i)));
+    obj->computeAABB();
+    const fcl::AABBd& box = obj->getAABB();
+    impl->scene_min = first ? box.min_ : impl->scene_min.cwiseMin(box.min_);
+    impl->scene_max = first ? box.max_ : impl->scene_max.cwiseMax(box.max_);
+    first = false;
+    raw.push_back(obj.get());
+    impl->objects.push_back(std::move(obj));
+  }
+  impl->manager.registerObjects(raw);
+  impl->manager.setup();
+  return CollisionWorld(std::move(impl));
+}
+
+const std::vector<Obstacle>& CollisionWorld::obstacles() const { return impl_->obstacles; }
+std::size_t CollisionWorld::num_voxels() const { return impl_->num_voxels; }
+
+DistanceResult CollisionWorld::BodyDistance(const Eigen::Vector3d& body_size, const Pose& pose,
+                                            const DistanceQuery& query) const {
+  return impl_->Query(impl_->BodyVolume(body_size, pose), query);
+}
+
+DistanceResult CollisionWorld::SweptDistance(const Eigen::Vector3d& body_size, const Pose& a,
+                                             const Pose& b, const DistanceQuery& query) const {
+  return impl_->Query(impl_->SweptVolume(body_size, a, b), query);
+}
+
+DistanceResult CollisionWorld::BodyDistanceBruteForce(const Eigen::Vector3d& body_size,
+                                                      const Pose& pose,
+                                                      const DistanceQuery& query) const {
+  return impl_->BruteForce(impl_->BodyVolume(body_size, pose), query);
+}
+
+DistanceResult CollisionWorld::SweptDistanceBruteForce(const Eigen::Vector3d& body_size,
+                                                       const Pose& a, const Pose& b,
+                                                       const DistanceQuery& query) const {
+  return impl_->BruteForce(impl_->SweptVolume(body_size, a, b), query);
+}
+
+bool CollisionWorld::SegmentFree(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const {
+  const Eigen::Vector3d axis = to - from;
+  const double len = axis.norm();
+  if (len < 1e-9 || impl_->objects.empty()) return true;
+  fcl::Transform3d t = fcl::Transform3d::Identity();
+  t.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis / len)
+                   .toRotationMatrix();
+  t.translation() = 0.5 * (from + to);
+  // A capsule of negligible radius stands in for the segment.
+  CollisionObjectd seg(std::make_shared<fcl::Capsuled>(1e-4, len), t);
+  struct Data {
+    const Impl* impl;
+    CollisionObjectd* seg;
+    bool hit = false;
+  } data{impl_.get(), &seg};
+  auto cb = [](CollisionObjectd* o1, CollisionObjectd* o2, void* p) {
+    auto* d = static_cast<Data*>(p);
+    CollisionObjectd* other = o1 == d->seg ? o2 : o1;
+    fcl::CollisionRequestd req;
+    req.gjk_solver_type = fcl::GST_LIBCCD;
+    fcl::CollisionResultd res;
+    fcl::collide(d->seg, other, req, res);
+    d->hit = res.isCollision();
+    return d->hit;  // stop at the first hit
+  };
+  impl_->manager.collide(&seg, &data, cb);
+  return !data.hit;
+}
+
+}  // namespace aquavis

@@ -1,0 +1,64 @@
+#include "aquavis/planner/objective_extractor.h"
+
+#include "validation.h"
+
+namespace aquavis {
+
+std::vector<Eigen::Vector3d> ClusterCentroids(const PointCloud& points, const DbscanResult& result,
+                                              std::vector<int>* sizes) {
+  std::vector<Eigen::Vector3d> sum(result.num_clusters, Eigen::Vector3d::Zero());
+  std::vector<int> count(result.num_clusters, 0);
+  for (std::size_t i = 0; i < points.size() && i < result.labels.size(); ++i) {
+    const int l = result.labels[i];
+    if (l < 0) continue;
+    sum[l] += points[i].cast<double>();
+    ++count[l];
+  }
+  for (int l = 0; l < result.num_clusters; ++l) {
+    if (count[l] > 0) sum[l] /= count[l];
+  }
+  if (sizes) *sizes = count;
+  return sum;
+}
+
+StatusOr<ExtractionResult> ExtractObjectives(const PointCloud& features,
+                                             const ExtractionOptions& options,
+                                             ObjectiveMemory* memory) {
+  if (!(options.prefilter_voxel >= 0 && std::isfinite(options.prefilter_voxel))) {
+    return Status::InvalidArgument("prefilter_voxel", "must be finite and >= 0, got " +
+                                                          internal::Num(options.prefilter_voxel));
+  }
+  if (const long bad = FirstNonFinitePoint(features); bad >= 0) {
+    return Status::InvalidArgument("feature_cloud[" + std::to_string(bad) + "]",
+                                   "coordinates must be finite");
+  }
+  const PointCloud filtered =
+      options.prefilter_voxel > 0 ? VoxelFilter(features, options.prefilter_voxel) : PointCloud{};
+  const PointCloud& pts = options.prefilter_voxel > 0 ? filtered : features;
+  StatusOr<DbscanResult> labels = Dbscan(pts, options.dbscan, options.index);
+  if (!labels.ok()) return labels.status();
+  ExtractionResult r;
+  r.points_used = pts.size();
+  r.centroids = ClusterCentroids(pts, *labels, &r.cluster_sizes);
+  if (memory) {
+    StatusOr<MemoryUpdateReport> rep = memory->Update(r.centroids);
+    if (!rep.ok()) return rep.status();
+    r.memory_report = *rep;
+  }
+  return r;
+}
+
+StatusOr<std::vector<Eigen::Vector3d>> CombineObjectives(
+    const ObjectiveMemory& memory, const std::vector<Eigen::Vector3d>& user_objectives) {
+  std::vector<Eigen::Vector3d> out = memory.Positions();
+  for (std::size_t i = 0; i < user_objectives.size(); ++i) {
+    if (!user_objectives[i].allFinite()) {
+      return Status::InvalidArgument("user_objectives[" + std::to_string(i) + "]",
+                                     "coordinates must be finite");
+    }
+    out.push_back(user_objectives[i]);
+  }
+  return out;
+}
+
+}  // namespace aquavis

@@ -1,0 +1,73 @@
+// The only translation unit of the planner that includes PCL headers (they parse slowly).
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+
+#include "aquavis/planner/objective_extractor.h"
+#include "dbscan_core.h"
+
+namespace aquavis {
+namespace {
+
+pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const PointCloud& points) {
+  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  cloud->resize(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    (*cloud)[i].x = points[i].x();
+    (*cloud)[i].y = points[i].y();
+    (*cloud)[i].z = points[i].z();
+  }
+  cloud->width = static_cast<std::uint32_t>(points.size());
+  cloud->height = 1;
+  cloud->is_dense = true;  // validated finite before we get here
+  return cloud;
+}
+
+}  // namespace
+
+namespace internal {
+
+DbscanResult DbscanPclKdTree(const PointCloud& points, const DbscanParams& params) {
+  const auto cloud = ToPcl(points);
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setSortedResults(false);
+  tree.setInputCloud(cloud);
+  const double eps2 = params.eps * params.eps;
+  // FLANN compares float distances: search a hair wider, then apply the exact double test so the
+  // neighbourhoods equal the other backends'.
+  const double radius = params.eps * (1.0 + 1e-5);
+  std::vector<int> idx;
+  std::vector<float> d2;
+  auto each = [&](std::size_t i, auto&& f) {
+    tree.radiusSearch((*cloud)[i], radius, idx, d2);
+    const Eigen::Vector3d pi = points[i].cast<double>();
+    for (int j : idx) {
+      if ((points[j].cast<double>() - pi).squaredNorm() <= eps2 && f(static_cast<std::size_t>(j))) {
+        return;
+      }
+    }
+  };
+  return RunDbscan(points.size(), params.min_points, nullptr, each);
+}
+
+}  // namespace internal
+
+PointCloud VoxelFilter(const PointCloud& points, double voxel) {
+  if (points.empty() || !(voxel > 0)) return points;
+  const auto cloud = ToPcl(points);
+  pcl::VoxelGrid<pcl::PointXYZ> filter;
+  filter.setInputCloud(cloud);
+  const float leaf = static_cast<float>(voxel);
+  filter.setLeafSize(leaf, leaf, leaf);
+  pcl::PointCloud<pcl::PointXYZ> out;
+  filter.filter(out);
+  PointCloud result;
+  result.reserve(out.size());
+  for (const auto& p : out) result.emplace_back(p.x, p.y, p.z);
+  return result;
+}
+
+}  // namespace aquavis

@@ -1,0 +1,12 @@
+#include "aquavis/planner/point_cloud.h"
+
+namespace aquavis {
+
+long FirstNonFinitePoint(const PointCloud& cloud) {
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!cloud[i].allFinite()) return static_cast<long>(i);
+  }
+  return -1;
+}
+
+}  // namespace aquavis

@@ -1,0 +1,30 @@
+#include "aquavis/planner/scene.h"
+
+#include "validation.h"
+
+namespace aquavis {
+
+Status Scene::Validate(const std::string& prefix) const {
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    if (obstacles[i].type == ShapeType::kVoxel) {
+      return Status::InvalidArgument(prefix + "obstacles[" + std::to_string(i) + "].type",
+                                     "voxels come from obstacle_cloud, not as primitives");
+    }
+    AQUAVIS_RETURN_IF_ERROR(
+        obstacles[i].Validate(prefix + "obstacles[" + std::to_string(i) + "]."));
+  }
+  if (const long bad = FirstNonFinitePoint(obstacle_cloud); bad >= 0) {
+    return Status::InvalidArgument(prefix + "obstacle_cloud[" + std::to_string(bad) + "]",
+                                   "coordinates must be finite");
+  }
+  if (const long bad = FirstNonFinitePoint(feature_cloud); bad >= 0) {
+    return Status::InvalidArgument(prefix + "feature_cloud[" + std::to_string(bad) + "]",
+                                   "coordinates must be finite");
+  }
+  if (!obstacle_cloud.empty()) {
+    AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "voxel_size", voxel_size));
+  }
+  return Status::Ok();
+}
+
+}  // namespace aquavis

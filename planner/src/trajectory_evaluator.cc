@@ -1,0 +1,114 @@
+#include "aquavis/planner/trajectory_evaluator.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace aquavis {
+
+TrajectoryEvaluator::TrajectoryEvaluator(const RobotModel& robot, const CollisionWorld& world,
+                                         const EvaluatorOptions& options)
+    : robot_(robot), world_(&world), options_(options) {}
+
+std::vector<int> TrajectoryEvaluator::VisibleObjectives(
+    const Pose& state, const std::vector<Eigen::Vector3d>& objectives) const {
+  std::vector<int> out;
+  const Eigen::Isometry3d world_body = state.ToIsometry();
+  for (std::size_t v = 0; v < objectives.size(); ++v) {
+    for (const Camera& cam : robot_.cameras) {
+      const Eigen::Isometry3d world_cam = world_body * cam.extrinsic;
+      if (!cam.SeesPointInCameraFrame(world_cam.inverse() * objectives[v])) continue;
+      if (options_.check_occlusion) {
+        const Eigen::Vector3d origin = world_cam.translation();
+        const Eigen::Vector3d ray = objectives[v] - origin;
+        const double len = ray.norm();
+        // Objectives sit on obstacle surfaces: the last `margin` metres of the sight line are not
+        // tested, or every objective would occlude itself.
+        if (len > options_.occlusion_end_margin &&
+            !world_->SegmentFree(origin, origin + ray * ((len - options_.occlusion_end_margin) / len))) {
+          continue;
+        }
+      }
+      out.push_back(static_cast<int>(v));
+      break;
+    }
+  }
+  return out;
+}
+
+StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
+    const Trajectory& traj, const std::vector<Eigen::Vector3d>& objectives) const {
+  const std::size_t n = traj.size();
+  if (n < 2) {
+    return Status::InvalidArgument("trajectory",
+                                   "needs at least 2 states, got " + std::to_string(n));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string f = "trajectory[" + std::to_string(i) + "]";
+    if (!traj[i].position.allFinite()) {
+      return Status::InvalidArgument(f + ".position", "coordinates must be finite");
+    }
+    const double qn = traj[i].orientation.coeffs().norm();
+    if (!std::isfinite(qn) || std::abs(qn - 1.0) > 1e-6) {
+      return Status::InvalidArgument(f + ".orientation",
+                                     "must be a unit quaternion, got norm " + std::to_string(qn));
+    }
+  }
+  for (std::size_t v = 0; v < objectives.size(); ++v) {
+    if (!objectives[v].allFinite()) {
+      return Status::InvalidArgument("objectives[" + std::to_string(v) + "]",
+                                     "coordinates must be finite");
+    }
+  }
+
+  TrajectoryMetrics m;
+  m.states.resize(n);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    m.path_length += (traj[i + 1].position - traj[i].position).norm();
+  }
+  const double av = m.path_length / double(n - 1);  // Eq. ave_length
+
+  double sum_obj = 0, sum_align = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    StateMetrics& s = m.states[i];
+    s.clearance = world_->BodyDistance(robot_.body_size, traj[i]).min_distance();
+    m.min_state_clearance = std::min(m.min_state_clearance, s.clearance);
+    s.visible_objectives = VisibleObjectives(traj[i], objectives);
+    if (!s.visible_objectives.empty()) ++m.states_seeing;
+
+    // Eq. gen_vis with the single projected point per camera of Eq. spec_vis.
+    if (!objectives.empty() && !robot_.cameras.empty()) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const Camera& cam : robot_.cameras) {
+        const Eigen::Vector3d f =
+            traj[i].ToIsometry() * (cam.extrinsic * Eigen::Vector3d(robot_.d_vis, 0, 0));
+        for (const auto& v : objectives) best = std::min(best, (f - v).norm());
+      }
+      s.d_obj = best;
+      sum_obj += best;
+    }
+    // Eq. spec_align.
+    if (i + 1 < n) {
+      const Eigen::Vector3d ahead =
+          traj[i].ToWorld(Eigen::Vector3d(av - options_.align_epsilon, 0, 0));
+      s.d_align = (ahead - traj[i + 1].position).norm();
+      sum_align += s.d_align;
+    }
+  }
+  m.m = double(m.states_seeing) / double(n);
+  if (!objectives.empty() && !robot_.cameras.empty()) m.mean_d_obj = sum_obj / double(n);
+  m.mean_d_align = sum_align / double(n - 1);
+
+  m.segment_clearance.resize(n - 1);
+  const double required = robot_.clearance - options_.clearance_tolerance;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const double d = world_->SweptDistance(robot_.body_size, traj[i], traj[i + 1]).min_distance();
+    m.segment_clearance[i] = d;
+    m.min_segment_clearance = std::min(m.min_segment_clearance, d);
+    if (!(d >= required) && m.first_unsafe_segment < 0) m.first_unsafe_segment = static_cast<int>(i);
+  }
+  // The hull of a segment contains the body at both ends, so the segment check covers states.
+  m.collision_free = m.first_unsafe_segment < 0 && m.min_state_clearance >= required;
+  return m;
+}
+
+}  // namespace aquavis

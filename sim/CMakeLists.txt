@@ -1,0 +1,4 @@
+# The main job for now: objectives and trajectory metrics on a built-in scene.
+add_executable(aquavis-demo aquavis_demo.cc)
+target_link_libraries(aquavis-demo PRIVATE aquavis::planner aquavis_warnings)
+install(TARGETS aquavis-demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,132 @@
+// aquavis-demo: the main job on a built-in scene, before the optimizer exists. Extracts the
+// visual objectives of the scene's feature cloud (DBSCAN + bounded memory) and evaluates two
+// hand-made trajectories through it: the straight line AquaNav flies, and a detour that moves
+// closer to the pillars and rolls 90 degrees so the down-tilted camera sees their feature patches.
+//
+//   aquavis-demo [--scene pillars] [--robot aqua2|aqua2_dual] [--states N]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/planner/collision_world.h"
+#include "aquavis/planner/objective_extractor.h"
+#include "aquavis/planner/robot_model.h"
+#include "aquavis/planner/trajectory_evaluator.h"
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double SmoothStep(double t) {
+  t = t < 0 ? 0 : (t > 1 ? 1 : t);
+  return t * t * (3 - 2 * t);
+}
+
+// Detour: up to 0.75 m towards the pillars and 0.5 m up, rolled +90 deg (camera towards +y).
+aquavis::Trajectory Detour(const aquavis::BuiltinScene& s, int n) {
+  aquavis::Trajectory t;
+  const double len = (s.goal - s.start.position).norm();
+  std::vector<Eigen::Vector3d> p(n);
+  std::vector<double> roll(n);
+  for (int i = 0; i < n; ++i) {
+    const double x = len * i / double(n - 1);
+    const double w = SmoothStep(x / 2.0) * (1.0 - SmoothStep((x - 9.5) / 2.0));
+    p[i] = s.start.position + Eigen::Vector3d(x, 0.75 * w, 0.5 * w);
+    roll[i] = 0.5 * kPi * w;
+  }
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d d = (i + 1 < n) ? (p[i + 1] - p[i]) : (p[i] - p[i - 1]);
+    const double yaw = std::atan2(d.y(), d.x());
+    const double pitch = -std::atan2(d.z(), std::hypot(d.x(), d.y()));
+    t.push_back(aquavis::Pose::FromXyzRpy(p[i].x(), p[i].y(), p[i].z(), roll[i], pitch, yaw));
+  }
+  return t;
+}
+
+int Fail(const std::string& msg) {
+  std::fprintf(stderr, "aquavis-demo: %s\n", msg.c_str());
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scene_name = "pillars", robot_name = "aqua2";
+  int states = 30;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
+    if (a == "--scene" || a == "--robot" || a == "--states") {
+      const char* v = next();
+      if (!v) return Fail("flag " + a + " needs a value");
+      if (a == "--scene") scene_name = v;
+      if (a == "--robot") robot_name = v;
+      if (a == "--states") {
+        char* end = nullptr;
+        const long k = std::strtol(v, &end, 10);
+        if (*end != '\0' || k < 2 || k > 10000) {
+          return Fail("--states: must be an integer in [2, 10000], got '" + std::string(v) + "'");
+        }
+        states = int(k);
+      }
+    } else if (a == "-h" || a == "--help") {
+      std::printf("usage: aquavis-demo [--scene pillars] [--robot aqua2|aqua2_dual] [--states N]\n");
+      return 0;
+    } else {
+      return Fail("unknown flag '" + a + "' (see --help)");
+    }
+  }
+  const auto scene = aquavis::MakeBuiltinScene(scene_name);
+  if (!scene) return Fail("--scene: unknown scene '" + scene_name + "'");
+  const auto robot = aquavis::RobotPreset(robot_name);
+  if (!robot) return Fail("--robot: unknown preset '" + robot_name + "'");
+
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  auto world = aquavis::CollisionWorld::Create(scene->scene);
+  if (!world.ok()) return Fail(world.status().ToString());
+  const auto t1 = Clock::now();
+
+  aquavis::ObjectiveMemory memory;
+  aquavis::ExtractionOptions ext;
+  auto extracted = aquavis::ExtractObjectives(scene->scene.feature_cloud, ext, &memory);
+  if (!extracted.ok()) return Fail(extracted.status().ToString());
+  const auto t2 = Clock::now();
+  const auto objectives = memory.Positions();
+
+  std::printf("scene %s: %s\n", scene->name.c_str(), scene->description.c_str());
+  std::printf("  %zu primitives, %zu voxels (%.2f m) built in %.1f ms\n",
+              scene->scene.obstacles.size(), world->num_voxels(), scene->scene.voxel_size,
+              std::chrono::duration<double, std::milli>(t1 - t0).count());
+  std::printf("  DBSCAN eps %.2f m, min_points %d on %zu features: %zu objectives in %.2f ms\n",
+              ext.dbscan.eps, ext.dbscan.min_points, scene->scene.feature_cloud.size(),
+              objectives.size(), std::chrono::duration<double, std::milli>(t2 - t1).count());
+  for (std::size_t k = 0; k < objectives.size(); ++k) {
+    std::printf("    objective %zu: (%.2f, %.2f, %.2f), %d points\n", k, objectives[k].x(),
+                objectives[k].y(), objectives[k].z(), extracted->cluster_sizes[k]);
+  }
+  std::printf("robot %s: %zu camera(s), clearance %.2f m, d_vis %.2f m\n\n", robot->name.c_str(),
+              robot->cameras.size(), robot->clearance, robot->d_vis);
+
+  aquavis::TrajectoryEvaluator evaluator(*robot, *world);
+  struct Row {
+    const char* name;
+    aquavis::Trajectory traj;
+  };
+  const Row rows[] = {{"straight", aquavis::StraightLine(scene->start, scene->goal, states)},
+                      {"detour", Detour(*scene, states)}};
+  std::printf("%-10s %6s %10s %14s %14s %6s %10s %12s\n", "trajectory", "M", "length_m",
+              "min_state_m", "min_swept_m", "safe", "d_obj_m", "d_align_m");
+  for (const Row& r : rows) {
+    auto m = evaluator.Evaluate(r.traj, objectives);
+    if (!m.ok()) return Fail(m.status().ToString());
+    std::printf("%-10s %6.3f %10.3f %14.3f %14.3f %6s %10.3f %12.4f\n", r.name, m->m,
+                m->path_length, m->min_state_clearance, m->min_segment_clearance,
+                m->collision_free ? "yes" : "NO", m->mean_d_obj, m->mean_d_align);
+  }
+  return 0;
+}
