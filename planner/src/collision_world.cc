@@ -128,10 +128,17 @@ struct CollisionWorld::Impl {
   }
 
   ObstacleDistance Narrow(const QueryVolume& q, std::size_t index) const {
+    // Separated: FCL's GJK distance (libccd). FCL's EPA, which its signed-distance mode uses for
+    // penetration, asserts and can loop forever on near-degenerate polytopes (FCL issues #322,
+    // #578), so it is never called: overlapping pairs go through FCL's collision query instead,
+    // whose penetration depth is exact for box-box and sphere-box and from MPR otherwise.
     fcl::DistanceRequestd request;
     request.enable_nearest_points = true;
-    request.enable_signed_distance = true;
+    request.enable_signed_distance = false;
     request.gjk_solver_type = fcl::GST_LIBCCD;
+    // libccd stops GJK on the distance; the witness points converge only like its square root,
+    // and gradients need them: ask for far more than the default 1e-6.
+    request.distance_tolerance = 1e-12;
     fcl::DistanceResultd result;
     fcl::distance(q.object.get(), objects[index].get(), request, result);
 
@@ -140,23 +147,54 @@ struct CollisionWorld::Impl {
     d.distance = result.min_distance;
     d.point_on_robot = result.nearest_points[0];
     d.point_on_obstacle = result.nearest_points[1];
-    Eigen::Vector3d n = d.point_on_robot - d.point_on_obstacle;
-    if (d.distance < 0) n = -n;  // penetrating: push the robot witness out to the obstacle's
-    if (n.norm() > 1e-12 && std::abs(d.distance) > options.contact_tolerance) {
-      d.normal = n.normalized();
-    } else {
-      // Touching: no witness direction; use centre-to-centre, which is the right side for convex
-      // shapes in contact.
-      const Eigen::Vector3d c_robot = 0.5 * (q.a.position + q.b.position);
-      const Eigen::Vector3d c_obs = objects[index]->getTranslation();
-      Eigen::Vector3d cc = c_robot - c_obs;
-      d.normal = cc.norm() > 1e-12 ? cc.normalized() : Eigen::Vector3d::UnitZ();
+    bool have_normal = false;
+    if (!(d.distance > options.contact_tolerance)) {
+      fcl::CollisionRequestd creq;
+      creq.enable_contact = true;
+      creq.num_max_contacts = 64;
+      creq.gjk_solver_type = fcl::GST_LIBCCD;
+      fcl::CollisionResultd cres;
+      fcl::collide(q.object.get(), objects[index].get(), creq, cres);
+      if (cres.isCollision()) {
+        const fcl::Contactd* deepest = nullptr;
+        for (std::size_t k = 0; k < cres.numContacts(); ++k) {
+          const fcl::Contactd& c = cres.getContact(k);
+          if (!deepest || c.penetration_depth > deepest->penetration_depth) deepest = &c;
+        }
+        double depth = deepest ? std::max(0.0, deepest->penetration_depth) : 0.0;
+        d.distance = -depth;
+        if (deepest && deepest->normal.allFinite() && deepest->normal.norm() > 1e-12) {
+          // FCL's contact normal points from the first object (robot) into the second.
+          d.normal = -deepest->normal.normalized();
+          d.point_on_robot = deepest->pos - 0.5 * depth * d.normal;
+          d.point_on_obstacle = deepest->pos + 0.5 * depth * d.normal;
+          have_normal = true;
+        }
+      } else {
+        d.distance = std::max(0.0, d.distance);
+      }
+    }
+    if (!have_normal) {
+      const Eigen::Vector3d n = d.point_on_robot - d.point_on_obstacle;
+      if (d.distance > options.contact_tolerance && n.norm() > 1e-12) {
+        d.normal = n.normalized();
+      } else {
+        // Touching with no usable witness direction: centre-to-centre, the right side for convex
+        // shapes in contact.
+        const Eigen::Vector3d c_robot = 0.5 * (q.a.position + q.b.position);
+        const Eigen::Vector3d cc = c_robot - objects[index]->getTranslation();
+        d.normal = cc.norm() > 1e-12 ? cc.normalized() : Eigen::Vector3d::UnitZ();
+      }
     }
     if (q.swept) {
+      // The witness on the hull lies between the two poses' support points towards the obstacle;
+      // its position along that segment is the share of the gradient each pose gets.
       const Eigen::Vector3d sa = BoxSupport(q.body_size, q.a, -d.normal);
       const Eigen::Vector3d sb = BoxSupport(q.body_size, q.b, -d.normal);
-      const double da = d.normal.dot(sa), db = d.normal.dot(sb), dw = d.normal.dot(d.point_on_robot);
-      d.alpha = std::abs(da - db) > 1e-9 ? std::clamp((dw - db) / (da - db), 0.0, 1.0) : 0.5;
+      const Eigen::Vector3d ab = sa - sb;
+      d.alpha = ab.squaredNorm() > 1e-18
+                    ? std::clamp((d.point_on_robot - sb).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
+                    : 0.5;
     }
     return d;
   }
@@ -213,7 +251,7 @@ struct CollisionWorld::Impl {
     // `reach` is a candidate, so the nearest candidate within reach is the nearest overall.
     std::unordered_map<std::size_t, ObstacleDistance> seen;
     const double limit = MaxUsefulReach(q);
-    for (double reach = std::max(1e-3, query.initial_reach);; reach *= 4.0) {
+    for (double reach = std::max(1e-3, query.initial_reach);; reach *= 2.0) {
       const bool last = reach >= limit;
       const double use = last ? std::numeric_limits<double>::infinity() : reach;
       for (std::size_t i : Candidates(q, last ? limit : reach)) {

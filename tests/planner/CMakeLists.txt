@@ -1,1 +1,8 @@
-
+# One test binary per planner source module; ctest sees every gtest case.
+include(GoogleTest)
+foreach(name collision_world dbscan objective_memory objective_extractor trajectory_evaluator
+             robot_model pose builtin_scenes)
+  add_executable(${name}_test ${name}_test.cc)
+  target_link_libraries(${name}_test PRIVATE aquavis::planner GTest::gtest_main aquavis_warnings)
+  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS planner)
+endforeach()

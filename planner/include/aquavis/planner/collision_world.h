@@ -45,7 +45,7 @@ struct DistanceQuery {
   double reach = std::numeric_limits<double>::infinity();
   /// Report every obstacle within reach (sorted by distance), not only the nearest.
   bool all_within_reach = false;
-  double initial_reach = 1.0;  ///< metres; first search radius when reach is infinite
+  double initial_reach = 0.5;  ///< metres; first search radius when reach is infinite (doubles)
 };
 
 struct DistanceResult {

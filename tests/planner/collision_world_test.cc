@@ -1,0 +1,314 @@
+#include "aquavis/planner/collision_world.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "test_scenes.h"
+
+namespace aquavis {
+namespace {
+
+const Eigen::Vector3d kBody(0.65, 0.45, 0.13);
+
+CollisionWorld MakeWorld(const Scene& s) {
+  auto w = CollisionWorld::Create(s);
+  EXPECT_TRUE(w.ok()) << w.status().ToString();
+  return std::move(w).value();
+}
+
+Scene OneObstacle(const Obstacle& o) {
+  Scene s;
+  s.obstacles.push_back(o);
+  return s;
+}
+
+// Same nearest distance (1e-6 m) and the same witness obstacle, unless two obstacles tie.
+void ExpectSameNearest(const DistanceResult& fast, const DistanceResult& brute, const char* what) {
+  ASSERT_EQ(fast.empty(), brute.empty()) << what;
+  if (brute.empty()) return;
+  EXPECT_NEAR(fast.min_distance(), brute.min_distance(), 1e-6) << what;
+  if (fast.contacts[0].obstacle != brute.contacts[0].obstacle) {
+    // Only a genuine tie may pick another obstacle.
+    ASSERT_GE(brute.contacts.size(), 1u);
+    EXPECT_NEAR(fast.contacts[0].distance, brute.contacts[0].distance, 1e-9) << what << ": witness "
+        << fast.contacts[0].obstacle << " vs " << brute.contacts[0].obstacle;
+  }
+}
+
+class RandomSceneTest : public ::testing::TestWithParam<unsigned> {};
+
+TEST_P(RandomSceneTest, BodyDistanceMatchesBruteForce) {
+  const Scene s = testing::RandomScene(GetParam(), 40, 300, 4.0);
+  const CollisionWorld w = MakeWorld(s);
+  std::mt19937 rng(GetParam() * 7 + 1);
+  for (int k = 0; k < 60; ++k) {
+    const Pose p = testing::RandomRobotPose(rng, 5.0);
+    ExpectSameNearest(w.BodyDistance(kBody, p), w.BodyDistanceBruteForce(kBody, p), "nearest");
+    // Every obstacle within a finite reach, with the same distances.
+    DistanceQuery q;
+    q.reach = 0.8;
+    q.all_within_reach = true;
+    const DistanceResult a = w.BodyDistance(kBody, p, q), b = w.BodyDistanceBruteForce(kBody, p, q);
+    ASSERT_EQ(a.contacts.size(), b.contacts.size());
+    for (std::size_t i = 0; i < a.contacts.size(); ++i) {
+      EXPECT_EQ(a.contacts[i].obstacle, b.contacts[i].obstacle);
+      EXPECT_NEAR(a.contacts[i].distance, b.contacts[i].distance, 1e-6);
+    }
+    EXPECT_LE(a.narrowphase_tests, b.narrowphase_tests);
+  }
+}
+
+TEST_P(RandomSceneTest, SweptDistanceMatchesBruteForce) {
+  const Scene s = testing::RandomScene(GetParam() + 100, 40, 300, 4.0);
+  const CollisionWorld w = MakeWorld(s);
+  std::mt19937 rng(GetParam() * 13 + 5);
+  std::uniform_real_distribution<double> step(-0.6, 0.6);
+  for (int k = 0; k < 60; ++k) {
+    const Pose a = testing::RandomRobotPose(rng, 5.0);
+    Pose b = testing::RandomRobotPose(rng, 5.0);
+    b.position = a.position + Eigen::Vector3d(step(rng), step(rng), step(rng));
+    const DistanceResult fast = w.SweptDistance(kBody, a, b);
+    const DistanceResult brute = w.SweptDistanceBruteForce(kBody, a, b);
+    ExpectSameNearest(fast, brute, "swept");
+    // The hull contains both end bodies, so it can only be closer.
+    EXPECT_LE(fast.min_distance(), w.BodyDistance(kBody, a).min_distance() + 1e-6);
+    EXPECT_LE(fast.min_distance(), w.BodyDistance(kBody, b).min_distance() + 1e-6);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, RandomSceneTest, ::testing::Values(1u, 2u, 3u, 4u, 5u));
+
+TEST(CollisionWorldTest, SeparatedSphereHasExactDistanceWitnessesAndNormal) {
+  const CollisionWorld w = MakeWorld(OneObstacle(Obstacle::Sphere({0, 0, -2}, 1.0)));
+  const DistanceResult r = w.BodyDistance(kBody, Pose());
+  ASSERT_EQ(r.contacts.size(), 1u);
+  const ObstacleDistance& c = r.contacts[0];
+  EXPECT_NEAR(c.distance, 2.0 - 1.0 - 0.065, 1e-6);
+  EXPECT_NEAR(c.point_on_robot.z(), -0.065, 1e-6);
+  EXPECT_NEAR((c.point_on_obstacle - Eigen::Vector3d(0, 0, -1)).norm(), 0.0, 1e-4);
+  EXPECT_NEAR((c.normal - Eigen::Vector3d::UnitZ()).norm(), 0.0, 1e-4);
+}
+
+TEST(CollisionWorldTest, PenetrationGivesNegativeDistance) {
+  // Sphere top at z = 0 cuts 0.065 m into the body's bottom face.
+  const CollisionWorld w = MakeWorld(OneObstacle(Obstacle::Sphere({0, 0, -1}, 1.0)));
+  const DistanceResult r = w.BodyDistance(kBody, Pose());
+  ASSERT_FALSE(r.empty());
+  EXPECT_NEAR(r.min_distance(), -0.065, 1e-3);
+  EXPECT_GT(r.contacts[0].normal.z(), 0.99);  // pushing the robot up separates it
+
+  Eigen::Isometry3d big = Eigen::Isometry3d::Identity();
+  const CollisionWorld inside = MakeWorld(OneObstacle(Obstacle::Box(big, {4, 4, 4})));
+  const double d = inside.BodyDistance(kBody, Pose()).min_distance();
+  EXPECT_NEAR(d, -(2.0 + 0.065), 1e-3);  // shallowest way out is through the thin side
+}
+
+// d(distance)/d(translation of the robot) = normal, separated and penetrating.
+TEST(CollisionWorldTest, NormalIsTheTranslationGradient) {
+  Eigen::Isometry3d box_pose = Eigen::Isometry3d::Identity();
+  box_pose.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  box_pose.translation() = Eigen::Vector3d(0.9, 0.3, -0.2);
+  for (const Obstacle& o : {Obstacle::Box(box_pose, {0.5, 0.7, 0.4}), Obstacle::Sphere({0.2, 0.9, 0.1}, 0.5),
+                            Obstacle::Cylinder(box_pose, 0.3, 1.0)}) {
+    const CollisionWorld w = MakeWorld(OneObstacle(o));
+    for (double shift : {0.0, 0.15, 0.6}) {
+      const Pose p = Pose::FromXyzRpy(-shift, -shift, 0.1, 0.2, -0.1, 0.3);
+      const ObstacleDistance c = w.BodyDistance(kBody, p).contacts.at(0);
+      const double h = 1e-5;
+      for (int k = 0; k < 3; ++k) {
+        Pose plus = p, minus = p;
+        plus.position[k] += h;
+        minus.position[k] -= h;
+        const double g = (w.BodyDistance(kBody, plus).min_distance() -
+                          w.BodyDistance(kBody, minus).min_distance()) / (2 * h);
+        EXPECT_NEAR(g, c.normal[k], 2e-3) << ToString(o.type) << " shift " << shift << " axis " << k
+                                          << " distance " << c.distance;
+      }
+    }
+  }
+}
+
+// Penetration depth is exact for box and sphere obstacles (FCL's box-box and sphere-box
+// routines), so its gradient is the normal there too.
+TEST(CollisionWorldTest, PenetrationNormalIsTheTranslationGradientForBoxAndSphere) {
+  Eigen::Isometry3d box_pose = Eigen::Isometry3d::Identity();
+  box_pose.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  box_pose.translation() = Eigen::Vector3d(0.5, 0.2, -0.1);
+  for (const Obstacle& o : {Obstacle::Box(box_pose, {0.5, 0.7, 0.4}), Obstacle::Sphere({0.2, 0.5, 0.1}, 0.5)}) {
+    const CollisionWorld w = MakeWorld(OneObstacle(o));
+    const Pose p = Pose::FromXyzRpy(0.05, 0.0, 0.1, 0.2, -0.1, 0.3);
+    const ObstacleDistance c = w.BodyDistance(kBody, p).contacts.at(0);
+    ASSERT_LT(c.distance, -0.01) << ToString(o.type);
+    const double h = 1e-6;
+    for (int k = 0; k < 3; ++k) {
+      Pose plus = p, minus = p;
+      plus.position[k] += h;
+      minus.position[k] -= h;
+      const double g = (w.BodyDistance(kBody, plus).min_distance() -
+                        w.BodyDistance(kBody, minus).min_distance()) / (2 * h);
+      EXPECT_NEAR(g, c.normal[k], 1e-3) << ToString(o.type) << " axis " << k;
+    }
+  }
+}
+
+// Thousands of random overlapping and near-touching configurations against every shape type:
+// never a crash or a hang (FCL's EPA is not used), always a finite distance and a unit normal,
+// negative exactly when FCL's collision query reports contact.
+TEST(CollisionWorldTest, RandomOverlapsAreRobust) {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<double> u(-0.6, 0.6);
+  Eigen::Isometry3d pose = testing::RandomPose(rng, 0.1);
+  const Obstacle shapes[] = {Obstacle::Box(pose, {0.4, 0.3, 0.5}), Obstacle::Sphere({0.1, 0, 0}, 0.3),
+                             Obstacle::Cylinder(pose, 0.2, 0.6), testing::Tetra(pose, 0.5)};
+  for (const Obstacle& o : shapes) {
+    const CollisionWorld w = MakeWorld(OneObstacle(o));
+    int negative = 0;
+    for (int k = 0; k < 500; ++k) {
+      Pose a = testing::RandomRobotPose(rng, 0.6);
+      Pose b = k % 5 == 0 ? a : testing::RandomRobotPose(rng, 0.6);  // degenerate hulls too
+      b.position = a.position + Eigen::Vector3d(u(rng), u(rng), u(rng)) * (k % 3);
+      for (const DistanceResult& r : {w.BodyDistance(kBody, a), w.SweptDistance(kBody, a, b)}) {
+        ASSERT_EQ(r.contacts.size(), 1u);
+        const ObstacleDistance& c = r.contacts[0];
+        ASSERT_TRUE(std::isfinite(c.distance));
+        ASSERT_NEAR(c.normal.norm(), 1.0, 1e-9);
+        ASSERT_TRUE(c.point_on_robot.allFinite() && c.point_on_obstacle.allFinite());
+        ASSERT_GE(c.alpha, 0.0);
+        ASSERT_LE(c.alpha, 1.0);
+        negative += c.distance < 0;
+      }
+      // Whatever the body at a overlaps, the hull containing it overlaps too.
+      if (w.BodyDistance(kBody, a).min_distance() < 0) {
+        ASSERT_LT(w.SweptDistance(kBody, a, b).min_distance(), 0.0) << ToString(o.type) << " " << k;
+      }
+    }
+    EXPECT_GT(negative, 100) << ToString(o.type);  // the sample really exercises penetration
+  }
+}
+
+TEST(CollisionWorldTest, SweptQueryCatchesThinWallBetweenFreePoses) {
+  Eigen::Isometry3d wall = Eigen::Isometry3d::Identity();
+  wall.translation() = Eigen::Vector3d(5, 0, 0);
+  const CollisionWorld w = MakeWorld(OneObstacle(Obstacle::Box(wall, {0.05, 6, 6})));
+  const Pose a = Pose::FromXyzRpy(3, 0, 0, 0, 0, 0), b = Pose::FromXyzRpy(7, 0, 0, 0.3, 0, 0);
+  EXPECT_GT(w.BodyDistance(kBody, a).min_distance(), 0.6);
+  EXPECT_GT(w.BodyDistance(kBody, b).min_distance(), 0.6);
+  EXPECT_LT(w.SweptDistance(kBody, a, b).min_distance(), 0.0);
+  EXPECT_FALSE(w.SegmentFree(a.position, b.position));
+  EXPECT_TRUE(w.SegmentFree(a.position, Eigen::Vector3d(4.9, 0, 0)));
+}
+
+TEST(CollisionWorldTest, SweptHullDistanceIsExactForATranslation) {
+  // Body translated along x past a sphere 1 m to its side: hull half-width 0.225.
+  const CollisionWorld w = MakeWorld(OneObstacle(Obstacle::Sphere({0, 1, 0}, 0.5)));
+  const DistanceResult r = w.SweptDistance(kBody, Pose::FromXyzRpy(-2, 0, 0, 0, 0, 0),
+                                           Pose::FromXyzRpy(2, 0, 0, 0, 0, 0));
+  EXPECT_NEAR(r.min_distance(), 1.0 - 0.225 - 0.5, 1e-6);
+  EXPECT_NEAR(r.contacts[0].alpha, 0.5, 0.1);  // witness face spans both poses
+}
+
+TEST(CollisionWorldTest, SweptAlphaSplitsTowardsTheCloserPose) {
+  const CollisionWorld w = MakeWorld(OneObstacle(Obstacle::Sphere({0, 0, -1.5}, 1.0)));
+  // The second pose dips towards the sphere, the first is higher: the witness belongs to b.
+  const Pose a = Pose::FromXyzRpy(-0.5, 0, 0.8, 0, 0, 0), b = Pose::FromXyzRpy(0.5, 0, 0, 0, 0, 0);
+  const ObstacleDistance c = w.SweptDistance(kBody, a, b).contacts.at(0);
+  EXPECT_LT(c.alpha, 0.2);
+  const ObstacleDistance c2 = w.SweptDistance(kBody, b, a).contacts.at(0);
+  EXPECT_GT(c2.alpha, 0.8);
+  EXPECT_NEAR(c.distance, c2.distance, 1e-6);
+}
+
+TEST(CollisionWorldTest, MeshObstacleDistanceAndPenetration) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(1.0, 0, 0);
+  const CollisionWorld w = MakeWorld(OneObstacle(testing::Tetra(pose, 0.5)));
+  // Nearest vertex of the tetrahedron is its origin corner at x = 1; body front face at 0.325.
+  EXPECT_NEAR(w.BodyDistance(kBody, Pose()).min_distance(), 1.0 - 0.325, 1e-6);
+  EXPECT_LT(w.BodyDistance(kBody, Pose::FromXyzRpy(0.8, 0.05, 0.02, 0, 0, 0)).min_distance(), 0.0);
+}
+
+TEST(CollisionWorldTest, VoxelizesCloudsIntoOccupiedCells) {
+  Scene s;
+  s.voxel_size = 0.5;
+  s.obstacle_cloud = {{0.1f, 0.1f, 0.1f}, {0.2f, 0.3f, 0.4f}, {0.6f, 0.1f, 0.1f}, {-0.1f, 0.1f, 0.1f}};
+  const CollisionWorld w = MakeWorld(s);
+  ASSERT_EQ(w.num_voxels(), 3u);  // the first two share a cell
+  ASSERT_EQ(w.obstacles().size(), 3u);
+  EXPECT_EQ(w.obstacles()[0].type, ShapeType::kVoxel);
+  // Cell [-0.5, 0) x [0, 0.5) x [0, 0.5): the body at x = -3 faces its -x side at distance
+  // 3 - 0.325 - 0.5 = 2.175.
+  EXPECT_NEAR(w.BodyDistance(kBody, Pose::FromXyzRpy(-3, 0.25, 0.25, 0, 0, 0)).min_distance(),
+              2.175, 1e-6);
+}
+
+Scene Floor(int cells) {
+  Scene s;
+  s.voxel_size = 0.1;
+  for (int i = 0; i < cells; ++i)
+    for (int j = 0; j < cells; ++j) s.obstacle_cloud.emplace_back(i * 0.1f + 0.05f, j * 0.1f + 0.05f, 0.05f);
+  return s;
+}
+
+TEST(CollisionWorldTest, BroadphaseExaminesOnlyNearbyObstacles) {
+  // Floors of 50x50 and 200x200 voxels (16x more): a query 0.7 m above the middle examines the
+  // same handful of voxels under it in both, bounded or not.
+  const CollisionWorld small = MakeWorld(Floor(50)), large = MakeWorld(Floor(200));
+  ASSERT_EQ(large.num_voxels(), 40000u);
+  DistanceQuery q;
+  q.reach = 0.6;
+  const Pose above_small = Pose::FromXyzRpy(2.5, 2.5, 0.7, 0, 0, 0);
+  const Pose above_large = Pose::FromXyzRpy(10, 10, 0.7, 0, 0, 0);
+  const DistanceResult rs = small.BodyDistance(kBody, above_small, q);
+  const DistanceResult rl = large.BodyDistance(kBody, above_large, q);
+  EXPECT_EQ(rs.narrowphase_tests, rl.narrowphase_tests);
+  EXPECT_LT(rl.narrowphase_tests, 400u);
+  EXPECT_NEAR(rl.min_distance(), 0.7 - 0.065 - 0.1, 1e-6);
+  EXPECT_EQ(small.BodyDistance(kBody, above_small).narrowphase_tests,
+            large.BodyDistance(kBody, above_large).narrowphase_tests);
+  EXPECT_EQ(small.SweptDistance(kBody, above_small, Pose::FromXyzRpy(3, 2.5, 0.8, 0, 0, 0)).narrowphase_tests,
+            large.SweptDistance(kBody, above_large, Pose::FromXyzRpy(10.5, 10, 0.8, 0, 0, 0)).narrowphase_tests);
+  EXPECT_EQ(large.BodyDistanceBruteForce(kBody, above_large).narrowphase_tests, 40000u);
+}
+
+TEST(CollisionWorldTest, EmptySceneIsInfinitelyFar) {
+  const CollisionWorld w = MakeWorld(Scene{});
+  EXPECT_TRUE(w.BodyDistance(kBody, Pose()).empty());
+  EXPECT_EQ(w.SweptDistance(kBody, Pose(), Pose::FromXyzRpy(1, 0, 0, 0, 0, 0)).min_distance(),
+            std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(w.SegmentFree({0, 0, 0}, {1, 1, 1}));
+}
+
+TEST(CollisionWorldTest, InvalidScenesNameTheField) {
+  Scene s;
+  s.obstacles.push_back(Obstacle::Sphere({0, 0, 0}, -1.0));
+  auto r = CollisionWorld::Create(s);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(r.status().message(), "scene.obstacles[0].radius: must be finite and > 0, got -1");
+
+  Scene c;
+  c.obstacle_cloud = {{0, 0, 0}, {std::nanf(""), 0, 0}};
+  EXPECT_EQ(CollisionWorld::Create(c).status().message(),
+            "scene.obstacle_cloud[1]: coordinates must be finite");
+  c.obstacle_cloud = {{0, 0, 0}};
+  c.voxel_size = 0;
+  EXPECT_EQ(CollisionWorld::Create(c).status().message(),
+            "scene.voxel_size: must be finite and > 0, got 0");
+
+  Scene m;
+  m.obstacles.push_back(testing::Tetra(Eigen::Isometry3d::Identity(), 1.0));
+  m.obstacles[0].triangles[2] = Eigen::Vector3i(0, 1, 9);
+  EXPECT_EQ(CollisionWorld::Create(m).status().message(),
+            "scene.obstacles[0].triangles[2]: vertex index 9 out of range [0, 4)");
+
+  Scene b;
+  Eigen::Isometry3d skew = Eigen::Isometry3d::Identity();
+  skew.linear()(0, 1) = 0.5;
+  b.obstacles.push_back(Obstacle::Box(skew, {1, 1, 1}));
+  EXPECT_EQ(CollisionWorld::Create(b).status().message(),
+            "scene.obstacles[0].pose: rotation must be orthonormal with determinant +1");
+}
+
+}  // namespace
+}  // namespace aquavis
