@@ -14,57 +14,6 @@ inline double Dist2(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
   return dx * dx + dy * dy + dz * dz;
 }
 
-// Open-addressing hash map from a packed cell key to a dense cell id. Faster than
-// std::unordered_map for the millions of inserts and lookups a large cloud needs.
-class CellTable {
- public:
-  explicit CellTable(std::size_t expected) {
-    std::size_t cap = 16;
-    while (cap < 2 * expected) cap <<= 1;
-    keys_.assign(cap, kEmpty);
-    ids_.assign(cap, 0);
-    mask_ = cap - 1;
-  }
-  // Returns the id for `key`, inserting `next_id` if absent (and reporting it via `inserted`).
-  std::uint32_t Insert(std::uint64_t key, std::uint32_t next_id, bool* inserted) {
-    std::size_t h = Hash(key) & mask_;
-    while (true) {
-      if (keys_[h] == key) {
-        *inserted = false;
-        return ids_[h];
-      }
-      if (keys_[h] == kEmpty) {
-        keys_[h] = key;
-        ids_[h] = next_id;
-        *inserted = true;
-        return next_id;
-      }
-      h = (h + 1) & mask_;
-    }
-  }
-  // Dense id of `key`, or -1.
-  long Find(std::uint64_t key) const {
-    std::size_t h = Hash(key) & mask_;
-    while (true) {
-      if (keys_[h] == key) return ids_[h];
-      if (keys_[h] == kEmpty) return -1;
-      h = (h + 1) & mask_;
-    }
-  }
-
- private:
-  static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-  static std::size_t Hash(std::uint64_t k) {
-    k ^= k >> 33;
-    k *= 0xff51afd7ed558ccdULL;
-    k ^= k >> 33;
-    return static_cast<std::size_t>(k);
-  }
-  std::vector<std::uint64_t> keys_;
-  std::vector<std::uint32_t> ids_;
-  std::size_t mask_ = 0;
-};
-
 constexpr int kBits = 21;  // per axis, so that three coordinates pack into 63 bits
 constexpr std::int64_t kMaxCell = (std::int64_t{1} << kBits) - 2;
 
@@ -72,6 +21,30 @@ std::uint64_t Pack(std::int64_t x, std::int64_t y, std::int64_t z) {
   return (std::uint64_t(x) << (2 * kBits)) | (std::uint64_t(y) << kBits) | std::uint64_t(z);
 }
 
+// LSD radix sort of (key, index) pairs by key, 11 bits a pass: linear time, stable.
+void RadixSort(std::vector<std::uint64_t>* keys, std::vector<std::uint32_t>* idx) {
+  const std::size_t n = keys->size();
+  std::vector<std::uint64_t> k2(n);
+  std::vector<std::uint32_t> i2(n);
+  std::uint64_t all = 0;
+  for (std::uint64_t k : *keys) all |= k;
+  for (int shift = 0; shift < 63 && (all >> shift) != 0; shift += 11) {
+    std::size_t count[2049] = {0};
+    for (std::uint64_t k : *keys) ++count[((k >> shift) & 2047) + 1];
+    for (int b = 0; b < 2048; ++b) count[b + 1] += count[b];
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t dst = count[((*keys)[i] >> shift) & 2047]++;
+      k2[dst] = (*keys)[i];
+      i2[dst] = (*idx)[i];
+    }
+    keys->swap(k2);
+    idx->swap(i2);
+  }
+}
+
+// Points sorted by cell key (cell edge just over eps). The cells within one step along x and y
+// and z of a cell form nine runs of consecutive keys ("columns" along z), hence nine contiguous
+// ranges of the sorted points: a query scans memory in order and never touches a hash table.
 StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& params) {
   const std::size_t n = pts.size();
   // Cell edge a hair above eps so that rounding can never put two points within eps more than
@@ -79,9 +52,11 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
   const double cell = params.eps * (1.0 + 1e-9);
   Eigen::Vector3d lo = pts[0].cast<double>();
   for (const auto& p : pts) lo = lo.cwiseMin(p.cast<double>());
-  lo -= Eigen::Vector3d::Constant(cell);  // keep every neighbour cell coordinate >= 0
+  // Two cells of margin: every coordinate is >= 1 despite rounding, so neighbour keys never wrap.
+  lo -= Eigen::Vector3d::Constant(2.0 * cell);
 
   std::vector<std::uint64_t> key(n);
+  std::vector<std::uint32_t> orig(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d c = (pts[i].cast<double>() - lo) / cell;
     if (c.maxCoeff() >= double(kMaxCell)) {
@@ -89,62 +64,55 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
           "eps", "too small for the cloud's extent (more than 2^21 grid cells along an axis)");
     }
     key[i] = Pack(std::int64_t(c.x()), std::int64_t(c.y()), std::int64_t(c.z()));
+    orig[i] = static_cast<std::uint32_t>(i);
   }
+  RadixSort(&key, &orig);
 
-  // Counting sort of the points by cell: dense cell ids, then contiguous ranges.
-  CellTable table(std::min<std::size_t>(n, 1u << 24));
-  std::vector<std::uint32_t> cell_of(n);
-  std::vector<std::uint32_t> count;
-  for (std::size_t i = 0; i < n; ++i) {
-    bool inserted = false;
-    const std::uint32_t id = table.Insert(key[i], static_cast<std::uint32_t>(count.size()), &inserted);
-    if (inserted) {
-      count.push_back(0);
-    }
-    cell_of[i] = id;
-    ++count[id];
-  }
-  const std::size_t cells = count.size();
-  std::vector<std::uint32_t> start(cells + 1, 0);
-  for (std::size_t c = 0; c < cells; ++c) start[c + 1] = start[c] + count[c];
-  std::vector<std::uint32_t> orig(n), fill(start.begin(), start.end() - 1);
-  std::vector<std::uint64_t> key_of_cell(cells);
-  for (std::size_t i = 0; i < n; ++i) {
-    orig[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
-    key_of_cell[cell_of[i]] = key[i];
-  }
   PointCloud sorted(n);
-  std::vector<std::uint32_t> cell_at(n);
+  for (std::size_t p = 0; p < n; ++p) sorted[p] = pts[orig[p]];
+  // Cells: runs of equal keys.
+  std::vector<std::uint64_t> cell_key;
+  std::vector<std::uint32_t> cell_start, cell_at(n);
   for (std::size_t p = 0; p < n; ++p) {
-    sorted[p] = pts[orig[p]];
-    cell_at[p] = cell_of[orig[p]];
+    if (p == 0 || key[p] != key[p - 1]) {
+      cell_key.push_back(key[p]);
+      cell_start.push_back(static_cast<std::uint32_t>(p));
+    }
+    cell_at[p] = static_cast<std::uint32_t>(cell_key.size() - 1);
   }
+  const std::size_t cells = cell_key.size();
+  cell_start.push_back(static_cast<std::uint32_t>(n));
 
-  // The occupied cells among the 27 around each cell.
-  std::vector<std::uint32_t> nbr_start(cells + 1, 0), nbr;
-  nbr.reserve(cells * 8);
+  // Nine point ranges per cell. For a fixed (dx, dy) the column's first key grows with the cell
+  // key, so one forward-moving pointer per column finds them all in linear time.
+  std::vector<std::uint32_t> range(cells * 18);
   const std::uint64_t mask = (std::uint64_t{1} << kBits) - 1;
+  std::size_t ptr[9] = {0};
   for (std::size_t c = 0; c < cells; ++c) {
-    const std::uint64_t k = key_of_cell[c];
+    const std::uint64_t k = cell_key[c];
     const std::int64_t x = std::int64_t(k >> (2 * kBits)), y = std::int64_t((k >> kBits) & mask),
                        z = std::int64_t(k & mask);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          const long id = table.Find(Pack(x + dx, y + dy, z + dz));
-          if (id >= 0) nbr.push_back(static_cast<std::uint32_t>(id));
-        }
-    nbr_start[c + 1] = static_cast<std::uint32_t>(nbr.size());
+    int col = 0;
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy, ++col) {
+        const std::uint64_t first = Pack(x + dx, y + dy, z - 1), last = Pack(x + dx, y + dy, z + 1);
+        std::size_t& q = ptr[col];
+        while (q < cells && cell_key[q] < first) ++q;
+        std::size_t e = q;
+        while (e < cells && cell_key[e] <= last) ++e;
+        range[c * 18 + 2 * col] = cell_start[q];
+        range[c * 18 + 2 * col + 1] = cell_start[e];
+      }
+    }
   }
 
   const double eps2 = params.eps * params.eps;
-  auto each = [&](std::size_t i, auto&& f) {
+  auto each = [&](std::size_t i, auto&& pre, auto&& f) {
     const Eigen::Vector3f& pi = sorted[i];
-    const std::uint32_t c = cell_at[i];
-    for (std::uint32_t k = nbr_start[c]; k < nbr_start[c + 1]; ++k) {
-      const std::uint32_t nc = nbr[k];
-      for (std::uint32_t j = start[nc]; j < start[nc + 1]; ++j) {
-        if (Dist2(pi, sorted[j]) <= eps2 && f(j)) return;
+    const std::uint32_t* r = &range[std::size_t(cell_at[i]) * 18];
+    for (int col = 0; col < 9; ++col) {
+      for (std::uint32_t j = r[2 * col]; j < r[2 * col + 1]; ++j) {
+        if (pre(j) && Dist2(pi, sorted[j]) <= eps2 && f(j)) return;
       }
     }
   };
@@ -153,9 +121,9 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
 
 DbscanResult BruteDbscan(const PointCloud& pts, const DbscanParams& params) {
   const double eps2 = params.eps * params.eps;
-  auto each = [&](std::size_t i, auto&& f) {
+  auto each = [&](std::size_t i, auto&& pre, auto&& f) {
     for (std::size_t j = 0; j < pts.size(); ++j) {
-      if (Dist2(pts[i], pts[j]) <= eps2 && f(j)) return;
+      if (pre(j) && Dist2(pts[i], pts[j]) <= eps2 && f(j)) return;
     }
   };
   return internal::RunDbscan(pts.size(), params.min_points, nullptr, each);

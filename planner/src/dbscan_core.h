@@ -11,8 +11,9 @@
 
 namespace aquavis::internal {
 
-/// `each(i, f)` calls f(j) for every point j with |p_i - p_j| <= eps (i itself included) and
-/// stops early when f returns true. Points are addressed by "position" 0..n-1; `orig[pos]` is the
+/// `each(i, pre, f)` calls f(j) for every point j with pre(j) true and |p_i - p_j| <= eps (i itself
+/// included) and stops early when f returns true. `pre` is a cheap filter applied before the
+/// distance test, which is where the time goes. Points are addressed by "position" 0..n-1; `orig[pos]` is the
 /// caller's index of that point (nullptr: identity). Results are in original index order.
 template <typename ForEachNeighbor>
 DbscanResult RunDbscan(std::size_t n, int min_points, const std::vector<std::uint32_t>* orig,
@@ -21,7 +22,7 @@ DbscanResult RunDbscan(std::size_t n, int min_points, const std::vector<std::uin
   std::vector<std::uint8_t> core(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     int count = 0;
-    each(i, [&](std::size_t) { return ++count >= min_points; });
+    each(i, [](std::size_t) { return true; }, [&](std::size_t) { return ++count >= min_points; });
     core[i] = count >= min_points;
   }
 
@@ -34,14 +35,19 @@ DbscanResult RunDbscan(std::size_t n, int min_points, const std::vector<std::uin
   };
   for (std::size_t i = 0; i < n; ++i) {
     if (!core[i]) continue;
-    each(i, [&](std::size_t j) {
-      if (j != i && core[j]) {
-        const std::uint32_t a = find(static_cast<std::uint32_t>(i));
-        const std::uint32_t b = find(static_cast<std::uint32_t>(j));
-        if (a != b) parent[a < b ? b : a] = a < b ? a : b;
-      }
-      return false;
-    });
+    // Each pair once (j > i), and only pairs not yet connected need the distance test: inside a
+    // dense cluster almost every candidate is skipped by the union-find check.
+    const auto ui = static_cast<std::uint32_t>(i);
+    each(
+        i,
+        [&](std::size_t j) {
+          return j > i && core[j] && find(ui) != find(static_cast<std::uint32_t>(j));
+        },
+        [&](std::size_t j) {
+          const std::uint32_t a = find(ui), b = find(static_cast<std::uint32_t>(j));
+          if (a != b) parent[a < b ? b : a] = a < b ? a : b;
+          return false;
+        });
   }
 
   // Border points join the cluster of their lowest-original-index core neighbour.
@@ -53,10 +59,12 @@ DbscanResult RunDbscan(std::size_t n, int min_points, const std::vector<std::uin
       continue;
     }
     std::size_t best = kNone;
-    each(i, [&](std::size_t j) {
-      if (core[j] && (best == kNone || original(j) < original(best))) best = j;
-      return false;
-    });
+    each(
+        i, [&](std::size_t j) { return core[j] && (best == kNone || original(j) < original(best)); },
+        [&](std::size_t j) {
+          best = j;
+          return false;
+        });
     anchor[i] = static_cast<std::uint32_t>(best);
   }
 

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Quick start 2: install dependencies, build everything with warnings and ASan/UBSan, run the whole
+# test suite with ctest (including the find_package consumer project against an installed tree).
+# Usage: deploy/run-tests.sh            AQUAVIS_SANITIZE= deploy/run-tests.sh  (no sanitizers)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+"$root/deploy/install-deps.sh"
+sanitize=${AQUAVIS_SANITIZE-address,undefined}
+build="$root/build/test${sanitize:+-sanitized}"
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DAQUAVIS_SANITIZE="$sanitize" >/dev/null
+cmake --build "$build" -j "$(nproc)"
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)"
