@@ -14,6 +14,9 @@ inline double Dist2(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
   return dx * dx + dy * dy + dz * dz;
 }
 
+// Column visiting order: the point's own column first, where counting queries mostly stop.
+constexpr int kOrder[9] = {4, 1, 3, 5, 7, 0, 2, 6, 8};
+
 constexpr int kBits = 21;  // per axis, so that three coordinates pack into 63 bits
 constexpr std::int64_t kMaxCell = (std::int64_t{1} << kBits) - 2;
 
@@ -83,9 +86,10 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
   const std::size_t cells = cell_key.size();
   cell_start.push_back(static_cast<std::uint32_t>(n));
 
-  // Nine point ranges per cell. For a fixed (dx, dy) the column's first key grows with the cell
-  // key, so one forward-moving pointer per column finds them all in linear time.
-  std::vector<std::uint32_t> range(cells * 18);
+  // The nine columns of every cell as runs of cells [first, end). For a fixed (dx, dy) the
+  // column's first key grows with the cell key, so one forward-moving pointer per column finds
+  // them all in linear time.
+  std::vector<std::uint32_t> column(cells * 18);
   const std::uint64_t mask = (std::uint64_t{1} << kBits) - 1;
   std::size_t ptr[9] = {0};
   for (std::size_t c = 0; c < cells; ++c) {
@@ -100,29 +104,87 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
         while (q < cells && cell_key[q] < first) ++q;
         std::size_t e = q;
         while (e < cells && cell_key[e] <= last) ++e;
-        range[c * 18 + 2 * col] = cell_start[q];
-        range[c * 18 + 2 * col + 1] = cell_start[e];
+        column[c * 18 + 2 * col] = static_cast<std::uint32_t>(q);
+        column[c * 18 + 2 * col + 1] = static_cast<std::uint32_t>(e);
       }
     }
   }
 
   const double eps2 = params.eps * params.eps;
-  auto each = [&](std::size_t i, auto&& pre, auto&& f) {
-    const Eigen::Vector3f& pi = sorted[i];
-    const std::uint32_t* r = &range[std::size_t(cell_at[i]) * 18];
-    for (int col = 0; col < 9; ++col) {
-      for (std::uint32_t j = r[2 * col]; j < r[2 * col + 1]; ++j) {
-        if (pre(j) && Dist2(pi, sorted[j]) <= eps2 && f(j)) return;
+  // Float first (no conversions), the exact double test only near the boundary, so the
+  // neighbourhoods are the same as all-double. The band covers float rounding of coordinate
+  // differences at the cloud's largest magnitude.
+  double big = 0;
+  for (const auto& p : pts) big = std::max(big, double(p.cwiseAbs().maxCoeff()));
+  const double band = 8.0 * params.eps * big * 1.2e-7 + eps2 * 1e-5;
+  const float accept = float(eps2 - band), reject = float(eps2 + band);
+  auto within = [&](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+    const float d2 = (a - b).squaredNorm();
+    if (d2 < accept) return true;
+    if (d2 > reject) return false;
+    return Dist2(a, b) <= eps2;
+  };
+  auto each = [&](std::size_t i, std::size_t first, auto&& pre, auto&& f) {
+    const Eigen::Vector3f pi = sorted[i];
+    const std::uint32_t* r = &column[std::size_t(cell_at[i]) * 18];
+    const auto lo_j = static_cast<std::uint32_t>(first);
+    for (int col : kOrder) {
+      const std::uint32_t a = std::max(cell_start[r[2 * col]], lo_j), b = cell_start[r[2 * col + 1]];
+      for (std::uint32_t j = a; j < b; ++j) {
+        if (within(pi, sorted[j]) && pre(j) && f(j)) return;
       }
     }
   };
-  return internal::RunDbscan(n, params.min_points, &orig, each);
+
+  // Connectivity, cell-aware: once every core point of a cell is known to be in one component
+  // ("settled"), a query whose component already contains that cell skips the cell entirely.
+  // Inside clusters nearly every neighbour cell is skipped this way.
+  auto grid_union = [&](std::size_t, const std::vector<std::uint8_t>& core, internal::UnionFind& uf,
+                        auto&) {
+    std::vector<std::uint32_t> rep(cells, ~0u);  // first core position of each cell
+    for (std::size_t c = 0; c < cells; ++c) {
+      for (std::uint32_t j = cell_start[c]; j < cell_start[c + 1]; ++j) {
+        if (core[j]) {
+          rep[c] = j;
+          break;
+        }
+      }
+    }
+    std::vector<std::uint8_t> settled(cells, 0);
+    for (std::size_t c = 0; c < cells; ++c) {
+      if (rep[c] == ~0u) continue;
+      const std::uint32_t* r = &column[c * 18];
+      for (std::uint32_t i = rep[c]; i < cell_start[c + 1]; ++i) {
+        if (!core[i]) continue;
+        std::uint32_t ri = uf.Find(i);
+        const Eigen::Vector3f pi = sorted[i];
+        for (int col : kOrder) {
+          for (std::uint32_t d = std::max<std::uint32_t>(r[2 * col], std::uint32_t(c));
+               d < r[2 * col + 1]; ++d) {
+            if (rep[d] == ~0u) continue;
+            if (settled[d] && uf.Find(rep[d]) == ri) continue;
+            // Scan the cell's later core points; it is settled if all of them end up in ri's
+            // component and no earlier core point of it was left out.
+            bool all = rep[d] > i || (d == c && rep[d] == i);
+            for (std::uint32_t j = std::max(cell_start[d], i + 1); j < cell_start[d + 1]; ++j) {
+              if (!core[j]) continue;
+              std::uint32_t rj = uf.Find(j);
+              if (rj != ri && within(pi, sorted[j])) rj = ri = uf.JoinRoots(ri, rj);
+              all = all && rj == ri;
+            }
+            if (all) settled[d] = 1;
+          }
+        }
+      }
+    }
+  };
+  return internal::RunDbscan(n, params.min_points, &orig, each, grid_union);
 }
 
 DbscanResult BruteDbscan(const PointCloud& pts, const DbscanParams& params) {
   const double eps2 = params.eps * params.eps;
-  auto each = [&](std::size_t i, auto&& pre, auto&& f) {
-    for (std::size_t j = 0; j < pts.size(); ++j) {
+  auto each = [&](std::size_t i, std::size_t first, auto&& pre, auto&& f) {
+    for (std::size_t j = first; j < pts.size(); ++j) {
       if (pre(j) && Dist2(pts[i], pts[j]) <= eps2 && f(j)) return;
     }
   };

@@ -11,44 +11,69 @@
 
 namespace aquavis::internal {
 
-/// `each(i, pre, f)` calls f(j) for every point j with pre(j) true and |p_i - p_j| <= eps (i itself
-/// included) and stops early when f returns true. `pre` is a cheap filter applied before the
-/// distance test, which is where the time goes. Points are addressed by "position" 0..n-1; `orig[pos]` is the
-/// caller's index of that point (nullptr: identity). Results are in original index order.
-template <typename ForEachNeighbor>
+/// Union-find over point positions with path halving; the root is the smallest position.
+class UnionFind {
+ public:
+  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0u); }
+  std::uint32_t Find(std::uint32_t x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  }
+  /// Joins the sets of roots `a` and `b`; returns the new root.
+  std::uint32_t JoinRoots(std::uint32_t a, std::uint32_t b) {
+    if (a == b) return a;
+    if (a < b) {
+      parent_[b] = a;
+      return a;
+    }
+    parent_[a] = b;
+    return b;
+  }
+
+ private:
+  std::vector<std::uint32_t> parent_;
+};
+
+/// The generic connectivity pass: every pair (i < j) of core points within eps is joined, the
+/// distance test skipped for pairs already connected.
+struct GenericUnionPass {
+  template <typename ForEachNeighbor>
+  void operator()(std::size_t n, const std::vector<std::uint8_t>& core, UnionFind& uf,
+                  ForEachNeighbor& each) const {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!core[i]) continue;
+      std::uint32_t ri = uf.Find(static_cast<std::uint32_t>(i));
+      each(
+          i, i + 1,
+          [&](std::size_t j) { return core[j] && uf.Find(static_cast<std::uint32_t>(j)) != ri; },
+          [&](std::size_t j) {
+            ri = uf.JoinRoots(ri, uf.Find(static_cast<std::uint32_t>(j)));
+            return false;
+          });
+    }
+  }
+};
+
+/// `each(i, first, pre, f)` calls f(j) for every point j >= first with pre(j) true and
+/// |p_i - p_j| <= eps (i itself included), in any order, and stops early when f returns true.
+/// Within a pass `each` is called with increasing i. Points are addressed by "position" 0..n-1;
+/// `orig[pos]` is the caller's index of that point (nullptr: identity). `union_pass` joins the
+/// core points into clusters (GenericUnionPass, or a faster index-specific one). Results are in
+/// original index order.
+template <typename ForEachNeighbor, typename UnionPass = GenericUnionPass>
 DbscanResult RunDbscan(std::size_t n, int min_points, const std::vector<std::uint32_t>* orig,
-                       ForEachNeighbor&& each) {
+                       ForEachNeighbor&& each, UnionPass&& union_pass = {}) {
   auto original = [orig](std::size_t pos) -> std::size_t { return orig ? (*orig)[pos] : pos; };
   std::vector<std::uint8_t> core(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     int count = 0;
-    each(i, [](std::size_t) { return true; }, [&](std::size_t) { return ++count >= min_points; });
+    each(i, 0, [](std::size_t) { return true; }, [&](std::size_t) { return ++count >= min_points; });
     core[i] = count >= min_points;
   }
 
-  // Clusters = connected components of core points (union-find with path halving).
-  std::vector<std::uint32_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&parent](std::uint32_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!core[i]) continue;
-    // Each pair once (j > i), and only pairs not yet connected need the distance test: inside a
-    // dense cluster almost every candidate is skipped by the union-find check.
-    const auto ui = static_cast<std::uint32_t>(i);
-    each(
-        i,
-        [&](std::size_t j) {
-          return j > i && core[j] && find(ui) != find(static_cast<std::uint32_t>(j));
-        },
-        [&](std::size_t j) {
-          const std::uint32_t a = find(ui), b = find(static_cast<std::uint32_t>(j));
-          if (a != b) parent[a < b ? b : a] = a < b ? a : b;
-          return false;
-        });
-  }
+  // Clusters = connected components of core points.
+  UnionFind uf(n);
+  union_pass(n, core, uf, each);
 
   // Border points join the cluster of their lowest-original-index core neighbour.
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
@@ -60,7 +85,7 @@ DbscanResult RunDbscan(std::size_t n, int min_points, const std::vector<std::uin
     }
     std::size_t best = kNone;
     each(
-        i, [&](std::size_t j) { return core[j] && (best == kNone || original(j) < original(best)); },
+        i, 0, [&](std::size_t j) { return core[j] && (best == kNone || original(j) < original(best)); },
         [&](std::size_t j) {
           best = j;
           return false;
@@ -79,7 +104,7 @@ DbscanResult RunDbscan(std::size_t n, int min_points, const std::vector<std::uin
     const std::size_t p = pos_of[o];
     r.core[o] = core[p];
     if (anchor[p] == kNone) continue;
-    const std::uint32_t root = find(anchor[p]);
+    const std::uint32_t root = uf.Find(anchor[p]);
     if (label_of_root[root] < 0) label_of_root[root] = r.num_clusters++;
     r.labels[o] = label_of_root[root];
   }

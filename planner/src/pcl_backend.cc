@@ -41,12 +41,12 @@ DbscanResult DbscanPclKdTree(const PointCloud& points, const DbscanParams& param
   const double radius = params.eps * (1.0 + 1e-5);
   std::vector<int> idx;
   std::vector<float> d2;
-  auto each = [&](std::size_t i, auto&& pre, auto&& f) {
+  auto each = [&](std::size_t i, std::size_t first, auto&& pre, auto&& f) {
     tree.radiusSearch((*cloud)[i], radius, idx, d2);
     const Eigen::Vector3d pi = points[i].cast<double>();
     for (int j : idx) {
       const auto uj = static_cast<std::size_t>(j);
-      if (pre(uj) && (points[j].cast<double>() - pi).squaredNorm() <= eps2 && f(uj)) return;
+      if (uj >= first && pre(uj) && (points[j].cast<double>() - pi).squaredNorm() <= eps2 && f(uj)) return;
     }
   };
   return RunDbscan(points.size(), params.min_points, nullptr, each);
