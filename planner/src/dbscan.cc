@@ -17,13 +17,6 @@ inline double Dist2(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
 // Column visiting order: the point's own column first, where counting queries mostly stop.
 constexpr int kOrder[9] = {4, 1, 3, 5, 7, 0, 2, 6, 8};
 
-constexpr int kBits = 21;  // per axis, so that three coordinates pack into 63 bits
-constexpr std::int64_t kMaxCell = (std::int64_t{1} << kBits) - 2;
-
-std::uint64_t Pack(std::int64_t x, std::int64_t y, std::int64_t z) {
-  return (std::uint64_t(x) << (2 * kBits)) | (std::uint64_t(y) << kBits) | std::uint64_t(z);
-}
-
 // LSD radix sort of (key, index) pairs by key, 11 bits a pass: linear time, stable.
 void RadixSort(std::vector<std::uint64_t>* keys, std::vector<std::uint32_t>* idx) {
   const std::size_t n = keys->size();
@@ -53,20 +46,28 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
   // Cell edge a hair above eps so that rounding can never put two points within eps more than
   // one cell apart.
   const double cell = params.eps * (1.0 + 1e-9);
-  Eigen::Vector3d lo = pts[0].cast<double>();
-  for (const auto& p : pts) lo = lo.cwiseMin(p.cast<double>());
-  // Two cells of margin: every coordinate is >= 1 despite rounding, so neighbour keys never wrap.
+  Eigen::Vector3d lo = pts[0].cast<double>(), hi = lo;
+  for (const auto& p : pts) {
+    lo = lo.cwiseMin(p.cast<double>());
+    hi = hi.cwiseMax(p.cast<double>());
+  }
+  // Two cells of margin on each side: every cell coordinate is in [1, extent - 2] despite
+  // rounding, so neighbour keys never leave the grid.
   lo -= Eigen::Vector3d::Constant(2.0 * cell);
+  // Compact keys: key = (x * ny + y) * nz + z, so the neighbour at (dx, dy, dz) is a fixed offset
+  // and the radix sort needs only as many passes as the key has bits.
+  const Eigen::Vector3d ext = ((hi - lo) / cell).array().floor() + 3.0;
+  if (!(ext.prod() < 9.0e18)) {
+    return Status::InvalidArgument("eps", "too small for the cloud's extent (more than 9e18 grid cells)");
+  }
+  const std::uint64_t ny = std::uint64_t(ext.y()), nz = std::uint64_t(ext.z());
+  const std::uint64_t sx = ny * nz, sy = nz;
 
   std::vector<std::uint64_t> key(n);
   std::vector<std::uint32_t> orig(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d c = (pts[i].cast<double>() - lo) / cell;
-    if (c.maxCoeff() >= double(kMaxCell)) {
-      return Status::InvalidArgument(
-          "eps", "too small for the cloud's extent (more than 2^21 grid cells along an axis)");
-    }
-    key[i] = Pack(std::int64_t(c.x()), std::int64_t(c.y()), std::int64_t(c.z()));
+    key[i] = std::uint64_t(c.x()) * sx + std::uint64_t(c.y()) * sy + std::uint64_t(c.z());
     orig[i] = static_cast<std::uint32_t>(i);
   }
   RadixSort(&key, &orig);
@@ -90,16 +91,14 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
   // column's first key grows with the cell key, so one forward-moving pointer per column finds
   // them all in linear time.
   std::vector<std::uint32_t> column(cells * 18);
-  const std::uint64_t mask = (std::uint64_t{1} << kBits) - 1;
   std::size_t ptr[9] = {0};
   for (std::size_t c = 0; c < cells; ++c) {
     const std::uint64_t k = cell_key[c];
-    const std::int64_t x = std::int64_t(k >> (2 * kBits)), y = std::int64_t((k >> kBits) & mask),
-                       z = std::int64_t(k & mask);
     int col = 0;
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy, ++col) {
-        const std::uint64_t first = Pack(x + dx, y + dy, z - 1), last = Pack(x + dx, y + dy, z + 1);
+        const std::uint64_t centre = k + std::uint64_t(std::int64_t(sx) * dx + std::int64_t(sy) * dy);
+        const std::uint64_t first = centre - 1, last = centre + 1;
         std::size_t& q = ptr[col];
         while (q < cells && cell_key[q] < first) ++q;
         std::size_t e = q;

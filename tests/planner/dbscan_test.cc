@@ -166,9 +166,13 @@ TEST(DbscanTest, BadInputNamesTheProblem) {
   for (NeighborIndex idx : {NeighborIndex::kGrid, NeighborIndex::kPclKdTree, NeighborIndex::kBruteForce}) {
     EXPECT_EQ(Dbscan(bad, {0.2, 5}, idx).status().message(), "points[2]: coordinates must be finite");
   }
-  // Grid overflow is an error, not a wrong answer.
-  PointCloud wide = {{0, 0, 0}, {1e6f, 0, 0}};
-  EXPECT_EQ(Dbscan(wide, {1e-3, 2}).status().code(), StatusCode::kInvalidArgument);
+  // A grid too fine for the extent is an error, not a wrong answer...
+  PointCloud huge = {{0, 0, 0}, {1e6f, 1e6f, 1e6f}};
+  EXPECT_EQ(Dbscan(huge, {1e-3, 2}).status().message(),
+            "eps: too small for the cloud's extent (more than 9e18 grid cells)");
+  // ...while a long thin one is fine.
+  PointCloud wide = {{0, 0, 0}, {1e6f, 0, 0}, {1e-4f, 0, 0}};
+  EXPECT_EQ(Dbscan(wide, {1e-3, 2})->labels, (std::vector<int>{0, -1, 0}));
 }
 
 TEST(DbscanTest, DeterministicAcrossRuns) {
