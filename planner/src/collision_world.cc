@@ -16,7 +16,8 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
+#include <optional>
+#include <unordered_set>
 
 namespace aquavis {
 namespace {
@@ -199,8 +200,13 @@ struct CollisionWorld::Impl {
     return d;
   }
 
-  // Indices of obstacles whose AABB overlaps the query's AABB inflated by `reach`.
-  std::vector<std::size_t> Candidates(const QueryVolume& q, double reach) const {
+  struct Candidate {
+    double gap;  // distance between the bounding boxes: a lower bound on the true distance
+    std::size_t index;
+  };
+
+  // Obstacles whose bounding box comes within `reach` of the query's, by increasing gap.
+  std::vector<Candidate> Candidates(const QueryVolume& q, double reach) const {
     const fcl::AABBd& box = q.object->getAABB();
     const Eigen::Vector3d lo = box.min_ - Eigen::Vector3d::Constant(reach);
     const Eigen::Vector3d hi = box.max_ + Eigen::Vector3d::Constant(reach);
@@ -208,15 +214,29 @@ struct CollisionWorld::Impl {
     fcl::Transform3d t = fcl::Transform3d::Identity();
     t.translation() = 0.5 * (lo + hi);
     CollisionObjectd probe(std::make_shared<fcl::Boxd>(ext.x(), ext.y(), ext.z()), t);
-    std::vector<std::size_t> out;
-    auto cb = [](CollisionObjectd* o1, CollisionObjectd* o2, void* data) {
-      auto* v = static_cast<std::pair<std::vector<std::size_t>*, CollisionObjectd*>*>(data);
-      v->first->push_back(IndexOf(o1 == v->second ? o2 : o1));
+    // The tree reports box overlaps with the reach-inflated box; the Euclidean gap between the
+    // two bounding boxes then drops the corners of that box.
+    struct Data {
+      std::vector<Candidate>* out;
+      CollisionObjectd* probe;
+      const fcl::AABBd* query;
+      double reach;
+    };
+    std::vector<Candidate> out;
+    auto cb = [](CollisionObjectd* o1, CollisionObjectd* o2, void* p) {
+      auto* d = static_cast<Data*>(p);
+      CollisionObjectd* other = o1 == d->probe ? o2 : o1;
+      const fcl::AABBd& b = other->getAABB();
+      const double gap =
+          (b.min_ - d->query->max_).cwiseMax(d->query->min_ - b.max_).cwiseMax(0.0).norm();
+      if (gap <= d->reach) d->out->push_back({gap, IndexOf(other)});
       return false;
     };
-    std::pair<std::vector<std::size_t>*, CollisionObjectd*> data{&out, &probe};
+    Data data{&out, &probe, &box, reach};
     manager.collide(&probe, &data, cb);
-    std::sort(out.begin(), out.end());
+    std::sort(out.begin(), out.end(), [](const Candidate& x, const Candidate& y) {
+      return x.gap != y.gap ? x.gap < y.gap : x.index < y.index;
+    });
     return out;
   }
 
@@ -241,31 +261,39 @@ struct CollisionWorld::Impl {
   DistanceResult Query(const QueryVolume& q, const DistanceQuery& query) const {
     DistanceResult r;
     if (objects.empty()) return r;
-    if (std::isfinite(query.reach)) {
-      for (std::size_t i : Candidates(q, std::max(0.0, query.reach))) r.contacts.push_back(Narrow(q, i));
+    const double limit = MaxUsefulReach(q);
+    if (query.all_within_reach) {
+      const double reach = std::isfinite(query.reach) ? std::max(0.0, query.reach) : limit;
+      for (const Candidate& c : Candidates(q, reach)) r.contacts.push_back(Narrow(q, c.index));
       r.narrowphase_tests = r.contacts.size();
       Finish(query, query.reach, &r);
       return r;
     }
-    // Unbounded: grow the reach until something lies within it. Every obstacle within distance
-    // `reach` is a candidate, so the nearest candidate within reach is the nearest overall.
-    std::unordered_map<std::size_t, ObstacleDistance> seen;
-    const double limit = MaxUsefulReach(q);
-    for (double reach = std::max(1e-3, query.initial_reach);; reach *= 2.0) {
-      const bool last = reach >= limit;
-      const double use = last ? std::numeric_limits<double>::infinity() : reach;
-      for (std::size_t i : Candidates(q, last ? limit : reach)) {
-        if (!seen.count(i)) seen.emplace(i, Narrow(q, i));
+    // Nearest: branch and bound over candidates by increasing box gap, which bounds the true
+    // distance from below. Unbounded queries grow the reach until something lies within it:
+    // every obstacle within distance `reach` is a candidate, so the best one then is the nearest.
+    std::optional<ObstacleDistance> best;
+    std::unordered_set<std::size_t> tested;
+    const bool bounded = std::isfinite(query.reach);
+    double reach = bounded ? std::max(0.0, query.reach) : std::max(1e-3, query.initial_reach);
+    while (true) {
+      const bool last = bounded || reach >= limit;
+      for (const Candidate& c : Candidates(q, bounded ? reach : std::min(reach, limit))) {
+        // Penetrating obstacles all have gap 0, and any of them may be the deepest.
+        if (best && c.gap > std::max(0.0, best->distance)) break;
+        if (!tested.insert(c.index).second) continue;
+        ObstacleDistance d = Narrow(q, c.index);
+        if (!best || d.distance < best->distance ||
+            (d.distance == best->distance && d.obstacle < best->obstacle)) {
+          best = d;
+        }
       }
-      bool found = false;
-      for (const auto& kv : seen) found = found || kv.second.distance <= use;
-      if (found || last) {
-        for (const auto& kv : seen) r.contacts.push_back(kv.second);
-        r.narrowphase_tests = seen.size();
-        Finish(query, use, &r);
-        return r;
-      }
+      if (last || (best && best->distance <= reach)) break;
+      reach *= 2.0;
     }
+    r.narrowphase_tests = tested.size();
+    if (best && (!bounded || best->distance <= query.reach)) r.contacts.push_back(*best);
+    return r;
   }
 
   DistanceResult BruteForce(const QueryVolume& q, const DistanceQuery& query) const {
