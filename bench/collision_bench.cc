@@ -43,16 +43,19 @@ aquavis::Scene FloorScene(int voxels) {
 }
 
 struct Fixture {
-  explicit Fixture(int voxels) : scene(FloorScene(voxels)), world(std::move(CollisionWorld::Create(scene)).value()) {
+  explicit Fixture(int voxels)
+      : scene(FloorScene(voxels)), world(std::move(CollisionWorld::Create(scene)).value()) {
     const double mid = 0.5 * std::sqrt(double(voxels)) * kVoxel;
     a = Pose::FromXyzRpy(mid - 0.2, mid, 0.8, 0.0, 0.0, 0.0);
     b = Pose::FromXyzRpy(mid + 0.2, mid + 0.05, 0.75, 0.3, 0.05, 0.1);
     auto tree = std::make_shared<octomap::OcTree>(kVoxel);
-    for (const auto& p : scene.obstacle_cloud) tree->updateNode(octomap::point3d(p.x(), p.y(), p.z()), true);
+    for (const auto& p : scene.obstacle_cloud)
+      tree->updateNode(octomap::point3d(p.x(), p.y(), p.z()), true);
     octree = std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::OcTreed>(tree));
     auto verts = std::make_shared<std::vector<Eigen::Vector3d>>();
     for (int k = 0; k < 8; ++k) {
-      const Eigen::Vector3d c(k & 1 ? 0.325 : -0.325, k & 2 ? 0.225 : -0.225, k & 4 ? 0.065 : -0.065);
+      const Eigen::Vector3d c(k & 1 ? 0.325 : -0.325, k & 2 ? 0.225 : -0.225,
+                              k & 4 ? 0.065 : -0.065);
       verts->push_back(a.ToWorld(c));
       verts->push_back(b.ToWorld(c));
     }

@@ -2,7 +2,8 @@
 // with a check that the clusterings agree (core points identically partitioned, identical noise,
 // border points each within eps of a core point of the cluster they were given).
 //
-//   dbscan_bench [--sizes 7500,100000,1000000] [--sklearn bench/sklearn_dbscan.py] [--no-pcl-above N]
+//   dbscan_bench [--sizes 7500,100000,1000000] [--sklearn bench/sklearn_dbscan.py] [--no-pcl-above
+//   N]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -84,8 +85,8 @@ std::vector<T> ReadFile(const std::string& path) {
 
 // Returns the number of disagreements; prints what they are.
 std::size_t Compare(const PointCloud& p, double eps, const aquavis::DbscanResult& ours,
-                    const std::vector<int>& their_labels, const std::vector<std::uint8_t>& their_core,
-                    std::size_t* border_differences) {
+                    const std::vector<int>& their_labels,
+                    const std::vector<std::uint8_t>& their_core, std::size_t* border_differences) {
   std::size_t bad = 0;
   std::map<int, int> map_to, map_from;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -169,7 +170,8 @@ int main(int argc, char** argv) {
     }
     const std::string cmd = "/usr/bin/python3 " + sklearn + " " + tmp + ".bin " +
                             std::to_string(params.eps) + " " + std::to_string(params.min_points) +
-                            " " + std::to_string(n <= 10000 ? 15 : (n <= 100000 ? 3 : 1)) + " " + tmp;
+                            " " + std::to_string(n <= 10000 ? 15 : (n <= 100000 ? 3 : 1)) + " " +
+                            tmp;
     FILE* pipe = popen(cmd.c_str(), "r");
     double sk = NAN;
     if (!pipe || std::fscanf(pipe, "%lf", &sk) != 1) sk = NAN;

@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
         states = int(k);
       }
     } else if (a == "-h" || a == "--help") {
-      std::printf("usage: aquavis-demo [--scene pillars] [--robot aqua2|aqua2_dual] [--states N]\n");
+      std::printf(
+          "usage: aquavis-demo [--scene pillars] [--robot aqua2|aqua2_dual] [--states N]\n");
       return 0;
     } else {
       return Fail("unknown flag '" + a + "' (see --help)");

@@ -340,8 +340,7 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
       Obstacle o;
       o.type = ShapeType::kVoxel;
       o.size = Eigen::Vector3d::Constant(v);
-      o.pose.translation() =
-          Eigen::Vector3d((k[0] + 0.5) * v, (k[1] + 0.5) * v, (k[2] + 0.5) * v);
+      o.pose.translation() = Eigen::Vector3d((k[0] + 0.5) * v, (k[1] + 0.5) * v, (k[2] + 0.5) * v);
       impl->obstacles.push_back(o);
     }
   }
@@ -396,8 +395,8 @@ bool CollisionWorld::SegmentFree(const Eigen::Vector3d& from, const Eigen::Vecto
   const double len = axis.norm();
   if (len < 1e-9 || impl_->objects.empty()) return true;
   fcl::Transform3d t = fcl::Transform3d::Identity();
-  t.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis / len)
-                   .toRotationMatrix();
+  t.linear() =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis / len).toRotationMatrix();
   t.translation() = 0.5 * (from + to);
   // A capsule of negligible radius stands in for the segment.
   CollisionObjectd seg(std::make_shared<fcl::Capsuled>(1e-4, len), t);

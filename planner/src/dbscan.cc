@@ -58,7 +58,8 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
   // and the radix sort needs only as many passes as the key has bits.
   const Eigen::Vector3d ext = ((hi - lo) / cell).array().floor() + 3.0;
   if (!(ext.prod() < 9.0e18)) {
-    return Status::InvalidArgument("eps", "too small for the cloud's extent (more than 9e18 grid cells)");
+    return Status::InvalidArgument("eps",
+                                   "too small for the cloud's extent (more than 9e18 grid cells)");
   }
   const std::uint64_t ny = std::uint64_t(ext.y()), nz = std::uint64_t(ext.z());
   const std::uint64_t sx = ny * nz, sy = nz;
@@ -97,7 +98,8 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
     int col = 0;
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy, ++col) {
-        const std::uint64_t centre = k + std::uint64_t(std::int64_t(sx) * dx + std::int64_t(sy) * dy);
+        const std::uint64_t centre =
+            k + std::uint64_t(std::int64_t(sx) * dx + std::int64_t(sy) * dy);
         const std::uint64_t first = centre - 1, last = centre + 1;
         std::size_t& q = ptr[col];
         while (q < cells && cell_key[q] < first) ++q;
@@ -128,7 +130,8 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
     const std::uint32_t* r = &column[std::size_t(cell_at[i]) * 18];
     const auto lo_j = static_cast<std::uint32_t>(first);
     for (int col : kOrder) {
-      const std::uint32_t a = std::max(cell_start[r[2 * col]], lo_j), b = cell_start[r[2 * col + 1]];
+      const std::uint32_t a = std::max(cell_start[r[2 * col]], lo_j),
+                          b = cell_start[r[2 * col + 1]];
       for (std::uint32_t j = a; j < b; ++j) {
         if (within(pi, sorted[j]) && pre(j) && f(j)) return;
       }
@@ -194,9 +197,12 @@ DbscanResult BruteDbscan(const PointCloud& pts, const DbscanParams& params) {
 
 const char* ToString(NeighborIndex index) {
   switch (index) {
-    case NeighborIndex::kGrid: return "grid";
-    case NeighborIndex::kPclKdTree: return "pcl_kdtree";
-    case NeighborIndex::kBruteForce: return "brute_force";
+    case NeighborIndex::kGrid:
+      return "grid";
+    case NeighborIndex::kPclKdTree:
+      return "pcl_kdtree";
+    case NeighborIndex::kBruteForce:
+      return "brute_force";
   }
   return "unknown";
 }
@@ -204,7 +210,8 @@ const char* ToString(NeighborIndex index) {
 StatusOr<DbscanResult> Dbscan(const PointCloud& points, const DbscanParams& params,
                               NeighborIndex index) {
   if (!(std::isfinite(params.eps) && params.eps > 0)) {
-    return Status::InvalidArgument("eps", "must be finite and > 0, got " + internal::Num(params.eps));
+    return Status::InvalidArgument("eps",
+                                   "must be finite and > 0, got " + internal::Num(params.eps));
   }
   if (params.min_points < 1) {
     return Status::InvalidArgument("min_points",
@@ -219,9 +226,12 @@ StatusOr<DbscanResult> Dbscan(const PointCloud& points, const DbscanParams& para
   }
   if (points.empty()) return DbscanResult{};
   switch (index) {
-    case NeighborIndex::kGrid: return GridDbscan(points, params);
-    case NeighborIndex::kPclKdTree: return internal::DbscanPclKdTree(points, params);
-    case NeighborIndex::kBruteForce: return BruteDbscan(points, params);
+    case NeighborIndex::kGrid:
+      return GridDbscan(points, params);
+    case NeighborIndex::kPclKdTree:
+      return internal::DbscanPclKdTree(points, params);
+    case NeighborIndex::kBruteForce:
+      return BruteDbscan(points, params);
   }
   return Status::InvalidArgument("index", "unknown neighbour index");
 }

@@ -67,7 +67,8 @@ DbscanResult RunDbscan(std::size_t n, int min_points, const std::vector<std::uin
   std::vector<std::uint8_t> core(n, 0);
   for (std::size_t i = 0; i < n; ++i) {
     int count = 0;
-    each(i, 0, [](std::size_t) { return true; }, [&](std::size_t) { return ++count >= min_points; });
+    each(
+        i, 0, [](std::size_t) { return true; }, [&](std::size_t) { return ++count >= min_points; });
     core[i] = count >= min_points;
   }
 
@@ -85,7 +86,8 @@ DbscanResult RunDbscan(std::size_t n, int min_points, const std::vector<std::uin
     }
     std::size_t best = kNone;
     each(
-        i, 0, [&](std::size_t j) { return core[j] && (best == kNone || original(j) < original(best)); },
+        i, 0,
+        [&](std::size_t j) { return core[j] && (best == kNone || original(j) < original(best)); },
         [&](std::size_t j) {
           best = j;
           return false;

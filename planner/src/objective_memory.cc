@@ -18,10 +18,9 @@ StatusOr<ObjectiveMemory> ObjectiveMemory::FromStored(std::vector<StoredObjectiv
                                                       const ObjectiveMemoryOptions& options) {
   AQUAVIS_RETURN_IF_ERROR(options.Validate("memory_options."));
   if (stored.size() > options.capacity) {
-    return Status::InvalidArgument("objective_memory",
-                                   "holds " + std::to_string(stored.size()) +
-                                       " objectives, more than capacity " +
-                                       std::to_string(options.capacity));
+    return Status::InvalidArgument("objective_memory", "holds " + std::to_string(stored.size()) +
+                                                           " objectives, more than capacity " +
+                                                           std::to_string(options.capacity));
   }
   std::set<std::uint64_t> stamps;
   ObjectiveMemory m(options);
@@ -40,7 +39,8 @@ StatusOr<ObjectiveMemory> ObjectiveMemory::FromStored(std::vector<StoredObjectiv
   return m;
 }
 
-StatusOr<MemoryUpdateReport> ObjectiveMemory::Update(const std::vector<Eigen::Vector3d>& centroids) {
+StatusOr<MemoryUpdateReport> ObjectiveMemory::Update(
+    const std::vector<Eigen::Vector3d>& centroids) {
   for (std::size_t i = 0; i < centroids.size(); ++i) {
     if (!centroids[i].allFinite()) {
       return Status::InvalidArgument("centroids[" + std::to_string(i) + "]",

@@ -6,11 +6,16 @@ namespace aquavis {
 
 const char* ToString(ShapeType type) {
   switch (type) {
-    case ShapeType::kBox: return "box";
-    case ShapeType::kSphere: return "sphere";
-    case ShapeType::kCylinder: return "cylinder";
-    case ShapeType::kMesh: return "mesh";
-    case ShapeType::kVoxel: return "voxel";
+    case ShapeType::kBox:
+      return "box";
+    case ShapeType::kSphere:
+      return "sphere";
+    case ShapeType::kCylinder:
+      return "cylinder";
+    case ShapeType::kMesh:
+      return "mesh";
+    case ShapeType::kVoxel:
+      return "voxel";
   }
   return "unknown";
 }
@@ -69,7 +74,8 @@ Status Obstacle::Validate(const std::string& prefix) const {
       AQUAVIS_RETURN_IF_ERROR(CheckPositive(prefix + "length", length));
       break;
     case ShapeType::kMesh: {
-      if (triangles.empty()) return Status::InvalidArgument(prefix + "triangles", "must not be empty");
+      if (triangles.empty())
+        return Status::InvalidArgument(prefix + "triangles", "must not be empty");
       for (std::size_t i = 0; i < vertices.size(); ++i) {
         if (!vertices[i].allFinite()) {
           return Status::InvalidArgument(prefix + "vertices[" + std::to_string(i) + "]",
@@ -81,9 +87,9 @@ Status Obstacle::Validate(const std::string& prefix) const {
         const Eigen::Vector3i& t = triangles[i];
         for (int k = 0; k < 3; ++k) {
           if (t[k] < 0 || t[k] >= n) {
-            return Status::InvalidArgument(
-                prefix + "triangles[" + std::to_string(i) + "]",
-                "vertex index " + std::to_string(t[k]) + " out of range [0, " + std::to_string(n) + ")");
+            return Status::InvalidArgument(prefix + "triangles[" + std::to_string(i) + "]",
+                                           "vertex index " + std::to_string(t[k]) +
+                                               " out of range [0, " + std::to_string(n) + ")");
           }
         }
         if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {

@@ -46,7 +46,8 @@ DbscanResult DbscanPclKdTree(const PointCloud& points, const DbscanParams& param
     const Eigen::Vector3d pi = points[i].cast<double>();
     for (int j : idx) {
       const auto uj = static_cast<std::size_t>(j);
-      if (uj >= first && pre(uj) && (points[j].cast<double>() - pi).squaredNorm() <= eps2 && f(uj)) return;
+      if (uj >= first && pre(uj) && (points[j].cast<double>() - pi).squaredNorm() <= eps2 && f(uj))
+        return;
     }
   };
   return RunDbscan(points.size(), params.min_points, nullptr, each);

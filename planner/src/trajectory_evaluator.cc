@@ -24,7 +24,8 @@ std::vector<int> TrajectoryEvaluator::VisibleObjectives(
         // Objectives sit on obstacle surfaces: the last `margin` metres of the sight line are not
         // tested, or every objective would occlude itself.
         if (len > options_.occlusion_end_margin &&
-            !world_->SegmentFree(origin, origin + ray * ((len - options_.occlusion_end_margin) / len))) {
+            !world_->SegmentFree(origin,
+                                 origin + ray * ((len - options_.occlusion_end_margin) / len))) {
           continue;
         }
       }
@@ -104,7 +105,8 @@ StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
     const double d = world_->SweptDistance(robot_.body_size, traj[i], traj[i + 1]).min_distance();
     m.segment_clearance[i] = d;
     m.min_segment_clearance = std::min(m.min_segment_clearance, d);
-    if (!(d >= required) && m.first_unsafe_segment < 0) m.first_unsafe_segment = static_cast<int>(i);
+    if (!(d >= required) && m.first_unsafe_segment < 0)
+      m.first_unsafe_segment = static_cast<int>(i);
   }
   // The hull of a segment contains the body at both ends, so the segment check covers states.
   m.collision_free = m.first_unsafe_segment < 0 && m.min_state_clearance >= required;

@@ -42,7 +42,8 @@ TEST(BuiltinScenesTest, StraightLineFacesTheGoal) {
   const Trajectory t = StraightLine(Pose(), Eigen::Vector3d(3, 4, 0), 6);
   ASSERT_EQ(t.size(), 6u);
   EXPECT_NEAR((t.back().position - Eigen::Vector3d(3, 4, 0)).norm(), 0, 1e-12);
-  EXPECT_NEAR((t[2].ToWorld({1, 0, 0}) - t[2].position - Eigen::Vector3d(0.6, 0.8, 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR((t[2].ToWorld({1, 0, 0}) - t[2].position - Eigen::Vector3d(0.6, 0.8, 0)).norm(), 0,
+              1e-12);
 }
 
 }  // namespace

@@ -31,8 +31,9 @@ void ExpectSameNearest(const DistanceResult& fast, const DistanceResult& brute, 
   if (fast.contacts[0].obstacle != brute.contacts[0].obstacle) {
     // Only a genuine tie may pick another obstacle.
     ASSERT_GE(brute.contacts.size(), 1u);
-    EXPECT_NEAR(fast.contacts[0].distance, brute.contacts[0].distance, 1e-9) << what << ": witness "
-        << fast.contacts[0].obstacle << " vs " << brute.contacts[0].obstacle;
+    EXPECT_NEAR(fast.contacts[0].distance, brute.contacts[0].distance, 1e-9)
+        << what << ": witness " << fast.contacts[0].obstacle << " vs "
+        << brute.contacts[0].obstacle;
   }
 }
 
@@ -107,10 +108,12 @@ TEST(CollisionWorldTest, PenetrationGivesNegativeDistance) {
 // d(distance)/d(translation of the robot) = normal, separated and penetrating.
 TEST(CollisionWorldTest, NormalIsTheTranslationGradient) {
   Eigen::Isometry3d box_pose = Eigen::Isometry3d::Identity();
-  box_pose.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  box_pose.linear() =
+      Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   box_pose.translation() = Eigen::Vector3d(0.9, 0.3, -0.2);
-  for (const Obstacle& o : {Obstacle::Box(box_pose, {0.5, 0.7, 0.4}), Obstacle::Sphere({0.2, 0.9, 0.1}, 0.5),
-                            Obstacle::Cylinder(box_pose, 0.3, 1.0)}) {
+  for (const Obstacle& o :
+       {Obstacle::Box(box_pose, {0.5, 0.7, 0.4}), Obstacle::Sphere({0.2, 0.9, 0.1}, 0.5),
+        Obstacle::Cylinder(box_pose, 0.3, 1.0)}) {
     const CollisionWorld w = MakeWorld(OneObstacle(o));
     for (double shift : {0.0, 0.15, 0.6}) {
       const Pose p = Pose::FromXyzRpy(-shift, -shift, 0.1, 0.2, -0.1, 0.3);
@@ -121,7 +124,8 @@ TEST(CollisionWorldTest, NormalIsTheTranslationGradient) {
         plus.position[k] += h;
         minus.position[k] -= h;
         const double g = (w.BodyDistance(kBody, plus).min_distance() -
-                          w.BodyDistance(kBody, minus).min_distance()) / (2 * h);
+                          w.BodyDistance(kBody, minus).min_distance()) /
+                         (2 * h);
         EXPECT_NEAR(g, c.normal[k], 2e-3) << ToString(o.type) << " shift " << shift << " axis " << k
                                           << " distance " << c.distance;
       }
@@ -133,9 +137,11 @@ TEST(CollisionWorldTest, NormalIsTheTranslationGradient) {
 // routines), so its gradient is the normal there too.
 TEST(CollisionWorldTest, PenetrationNormalIsTheTranslationGradientForBoxAndSphere) {
   Eigen::Isometry3d box_pose = Eigen::Isometry3d::Identity();
-  box_pose.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  box_pose.linear() =
+      Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
   box_pose.translation() = Eigen::Vector3d(0.5, 0.2, -0.1);
-  for (const Obstacle& o : {Obstacle::Box(box_pose, {0.5, 0.7, 0.4}), Obstacle::Sphere({0.2, 0.5, 0.1}, 0.5)}) {
+  for (const Obstacle& o :
+       {Obstacle::Box(box_pose, {0.5, 0.7, 0.4}), Obstacle::Sphere({0.2, 0.5, 0.1}, 0.5)}) {
     const CollisionWorld w = MakeWorld(OneObstacle(o));
     const Pose p = Pose::FromXyzRpy(0.05, 0.0, 0.1, 0.2, -0.1, 0.3);
     const ObstacleDistance c = w.BodyDistance(kBody, p).contacts.at(0);
@@ -146,7 +152,8 @@ TEST(CollisionWorldTest, PenetrationNormalIsTheTranslationGradientForBoxAndSpher
       plus.position[k] += h;
       minus.position[k] -= h;
       const double g = (w.BodyDistance(kBody, plus).min_distance() -
-                        w.BodyDistance(kBody, minus).min_distance()) / (2 * h);
+                        w.BodyDistance(kBody, minus).min_distance()) /
+                       (2 * h);
       EXPECT_NEAR(g, c.normal[k], 1e-3) << ToString(o.type) << " axis " << k;
     }
   }
@@ -159,8 +166,9 @@ TEST(CollisionWorldTest, RandomOverlapsAreRobust) {
   std::mt19937 rng(99);
   std::uniform_real_distribution<double> u(-0.6, 0.6);
   Eigen::Isometry3d pose = testing::RandomPose(rng, 0.1);
-  const Obstacle shapes[] = {Obstacle::Box(pose, {0.4, 0.3, 0.5}), Obstacle::Sphere({0.1, 0, 0}, 0.3),
-                             Obstacle::Cylinder(pose, 0.2, 0.6), testing::Tetra(pose, 0.5)};
+  const Obstacle shapes[] = {Obstacle::Box(pose, {0.4, 0.3, 0.5}),
+                             Obstacle::Sphere({0.1, 0, 0}, 0.3), Obstacle::Cylinder(pose, 0.2, 0.6),
+                             testing::Tetra(pose, 0.5)};
   for (const Obstacle& o : shapes) {
     const CollisionWorld w = MakeWorld(OneObstacle(o));
     int negative = 0;
@@ -231,7 +239,8 @@ TEST(CollisionWorldTest, MeshObstacleDistanceAndPenetration) {
 TEST(CollisionWorldTest, VoxelizesCloudsIntoOccupiedCells) {
   Scene s;
   s.voxel_size = 0.5;
-  s.obstacle_cloud = {{0.1f, 0.1f, 0.1f}, {0.2f, 0.3f, 0.4f}, {0.6f, 0.1f, 0.1f}, {-0.1f, 0.1f, 0.1f}};
+  s.obstacle_cloud = {
+      {0.1f, 0.1f, 0.1f}, {0.2f, 0.3f, 0.4f}, {0.6f, 0.1f, 0.1f}, {-0.1f, 0.1f, 0.1f}};
   const CollisionWorld w = MakeWorld(s);
   ASSERT_EQ(w.num_voxels(), 3u);  // the first two share a cell
   ASSERT_EQ(w.obstacles().size(), 3u);
@@ -246,7 +255,8 @@ Scene Floor(int cells) {
   Scene s;
   s.voxel_size = 0.1;
   for (int i = 0; i < cells; ++i)
-    for (int j = 0; j < cells; ++j) s.obstacle_cloud.emplace_back(i * 0.1f + 0.05f, j * 0.1f + 0.05f, 0.05f);
+    for (int j = 0; j < cells; ++j)
+      s.obstacle_cloud.emplace_back(i * 0.1f + 0.05f, j * 0.1f + 0.05f, 0.05f);
   return s;
 }
 
@@ -266,8 +276,10 @@ TEST(CollisionWorldTest, BroadphaseExaminesOnlyNearbyObstacles) {
   EXPECT_NEAR(rl.min_distance(), 0.7 - 0.065 - 0.1, 1e-6);
   EXPECT_EQ(small.BodyDistance(kBody, above_small).narrowphase_tests,
             large.BodyDistance(kBody, above_large).narrowphase_tests);
-  EXPECT_EQ(small.SweptDistance(kBody, above_small, Pose::FromXyzRpy(3, 2.5, 0.8, 0, 0, 0)).narrowphase_tests,
-            large.SweptDistance(kBody, above_large, Pose::FromXyzRpy(10.5, 10, 0.8, 0, 0, 0)).narrowphase_tests);
+  EXPECT_EQ(small.SweptDistance(kBody, above_small, Pose::FromXyzRpy(3, 2.5, 0.8, 0, 0, 0))
+                .narrowphase_tests,
+            large.SweptDistance(kBody, above_large, Pose::FromXyzRpy(10.5, 10, 0.8, 0, 0, 0))
+                .narrowphase_tests);
   EXPECT_EQ(large.BodyDistanceBruteForce(kBody, above_large).narrowphase_tests, 40000u);
 }
 

@@ -53,7 +53,8 @@ PointCloud RandomCloud(unsigned seed, int clusters, int per_cluster, int noise) 
   PointCloud c;
   for (int k = 0; k < clusters; ++k) {
     const Eigen::Vector3f centre(u(rng), u(rng), u(rng));
-    for (int i = 0; i < per_cluster; ++i) c.push_back(centre + Eigen::Vector3f(g(rng), g(rng), g(rng)));
+    for (int i = 0; i < per_cluster; ++i)
+      c.push_back(centre + Eigen::Vector3f(g(rng), g(rng), g(rng)));
   }
   for (int i = 0; i < noise; ++i) c.emplace_back(u(rng), u(rng), u(rng));
   std::shuffle(c.begin(), c.end(), rng);
@@ -92,8 +93,7 @@ struct Case {
   int min_points;
 };
 
-class DbscanConformance
-    : public ::testing::TestWithParam<std::tuple<NeighborIndex, Case>> {};
+class DbscanConformance : public ::testing::TestWithParam<std::tuple<NeighborIndex, Case>> {};
 
 TEST_P(DbscanConformance, AgreesWithTextbookDbscan) {
   const auto [index, c] = GetParam();
@@ -118,7 +118,8 @@ INSTANTIATE_TEST_SUITE_P(
                                          NeighborIndex::kBruteForce),
                        ::testing::Values(Case{1, 5, 80, 100, 0.2, 5}, Case{2, 8, 40, 300, 0.25, 4},
                                          Case{3, 3, 150, 50, 0.1, 10}, Case{4, 1, 10, 400, 0.8, 3},
-                                         Case{5, 10, 30, 30, 0.3, 1}, Case{6, 6, 60, 200, 0.5, 20})),
+                                         Case{5, 10, 30, 30, 0.3, 1},
+                                         Case{6, 6, 60, 200, 0.5, 20})),
     [](const auto& info) {
       return std::string(ToString(std::get<0>(info.param))) + "_seed" +
              std::to_string(std::get<1>(info.param).seed);
@@ -127,7 +128,8 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(DbscanTest, HandComputedLineOfPoints) {
   // x = 0, 0.1, 0.2, 0.3 | 1.0, 1.1 | 3.0 with eps 0.15, min_points 3:
   // 0.1 and 0.2 have 3 neighbours (core); 0 and 0.3 are border; 1.0, 1.1 and 3.0 are noise.
-  PointCloud p = {{0, 0, 0}, {0.1f, 0, 0}, {0.2f, 0, 0}, {0.3f, 0, 0}, {1, 0, 0}, {1.1f, 0, 0}, {3, 0, 0}};
+  PointCloud p = {{0, 0, 0}, {0.1f, 0, 0}, {0.2f, 0, 0}, {0.3f, 0, 0},
+                  {1, 0, 0}, {1.1f, 0, 0}, {3, 0, 0}};
   auto r = Dbscan(p, {0.15, 3});
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->labels, (std::vector<int>{0, 0, 0, 0, -1, -1, -1}));
@@ -163,8 +165,10 @@ TEST(DbscanTest, BadInputNamesTheProblem) {
   PointCloud bad = {{0, 0, 0}, {1, 1, 1}, {0, std::numeric_limits<float>::infinity(), 0}};
   EXPECT_EQ(Dbscan(bad, {0.2, 5}).status().message(), "points[2]: coordinates must be finite");
   bad[2] = {std::nanf(""), 0, 0};
-  for (NeighborIndex idx : {NeighborIndex::kGrid, NeighborIndex::kPclKdTree, NeighborIndex::kBruteForce}) {
-    EXPECT_EQ(Dbscan(bad, {0.2, 5}, idx).status().message(), "points[2]: coordinates must be finite");
+  for (NeighborIndex idx :
+       {NeighborIndex::kGrid, NeighborIndex::kPclKdTree, NeighborIndex::kBruteForce}) {
+    EXPECT_EQ(Dbscan(bad, {0.2, 5}, idx).status().message(),
+              "points[2]: coordinates must be finite");
   }
   // A grid too fine for the extent is an error, not a wrong answer...
   PointCloud huge = {{0, 0, 0}, {1e6f, 1e6f, 1e6f}};

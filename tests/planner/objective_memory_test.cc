@@ -86,7 +86,8 @@ TEST(ObjectiveMemoryTest, RoundTripsThroughPlainDataAndStaysDeterministic) {
 TEST(ObjectiveMemoryTest, BadStoredDataIsRejectedWithTheField) {
   const ObjectiveMemoryOptions opt{2, 0.5};
   EXPECT_EQ(ObjectiveMemory::FromStored({{V(0, 0, 0), 1}, {V(1, 0, 0), 2}, {V(2, 0, 0), 3}}, opt)
-                .status().message(),
+                .status()
+                .message(),
             "objective_memory: holds 3 objectives, more than capacity 2");
   EXPECT_EQ(ObjectiveMemory::FromStored({{V(0, 0, 0), 4}, {V(1, 0, 0), 4}}, opt).status().message(),
             "objective_memory[1].stamp: duplicate stamp 4");

@@ -9,7 +9,10 @@ constexpr double kPi = 3.14159265358979323846;
 
 TEST(PoseTest, FrameConventions) {
   // Yaw +90 deg: body x (forward) points along world +y.
-  EXPECT_NEAR((Pose::FromXyzRpy(0, 0, 0, 0, 0, kPi / 2).ToWorld({1, 0, 0}) - Eigen::Vector3d(0, 1, 0)).norm(), 0, 1e-12);
+  EXPECT_NEAR(
+      (Pose::FromXyzRpy(0, 0, 0, 0, 0, kPi / 2).ToWorld({1, 0, 0}) - Eigen::Vector3d(0, 1, 0))
+          .norm(),
+      0, 1e-12);
   // Positive pitch points the nose down.
   EXPECT_LT(Pose::FromXyzRpy(0, 0, 0, 0, 0.3, 0).ToWorld({1, 0, 0}).z(), 0);
   // Roll +90 deg: body z (up) points along world -y, body y (left) up.

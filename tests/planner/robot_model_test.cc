@@ -53,7 +53,8 @@ TEST(RobotModelTest, ValidationNamesFieldAndReason) {
   EXPECT_EQ(r.Validate().message(), "body_size.y: must be finite and > 0, got -0.1");
   r = RobotModel::Aqua2();
   r.cameras[0].max_range = 0.0;
-  EXPECT_EQ(r.Validate().message(), "cameras[0].max_range: must be finite and > min_range (0), got 0");
+  EXPECT_EQ(r.Validate().message(),
+            "cameras[0].max_range: must be finite and > min_range (0), got 0");
   r = RobotModel::Aqua2();
   r.d_vis = std::nan("");
   EXPECT_EQ(r.Validate().message(), "d_vis: must be finite and > 0, got nan");

@@ -26,10 +26,10 @@ inline Pose RandomRobotPose(std::mt19937& rng, double extent) {
 /// A tetrahedron mesh of edge ~`s`.
 inline Obstacle Tetra(const Eigen::Isometry3d& pose, double s) {
   return Obstacle::Mesh(pose,
-                        {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(s, 0, 0), Eigen::Vector3d(0, s, 0),
-                         Eigen::Vector3d(0, 0, s)},
-                        {Eigen::Vector3i(0, 2, 1), Eigen::Vector3i(0, 1, 3), Eigen::Vector3i(0, 3, 2),
-                         Eigen::Vector3i(1, 2, 3)});
+                        {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(s, 0, 0),
+                         Eigen::Vector3d(0, s, 0), Eigen::Vector3d(0, 0, s)},
+                        {Eigen::Vector3i(0, 2, 1), Eigen::Vector3i(0, 1, 3),
+                         Eigen::Vector3i(0, 3, 2), Eigen::Vector3i(1, 2, 3)});
 }
 
 /// Mixed primitives plus an obstacle cloud, within a cube of half-size `extent`.
@@ -40,10 +40,19 @@ inline Scene RandomScene(unsigned seed, int primitives, int cloud_points, double
   for (int i = 0; i < primitives; ++i) {
     const Eigen::Isometry3d pose = RandomPose(rng, extent);
     switch (i % 4) {
-      case 0: s.obstacles.push_back(Obstacle::Box(pose, Eigen::Vector3d(size(rng), size(rng), size(rng)))); break;
-      case 1: s.obstacles.push_back(Obstacle::Sphere(pose.translation(), size(rng) / 2)); break;
-      case 2: s.obstacles.push_back(Obstacle::Cylinder(pose, size(rng) / 2, size(rng))); break;
-      default: s.obstacles.push_back(Tetra(pose, size(rng))); break;
+      case 0:
+        s.obstacles.push_back(
+            Obstacle::Box(pose, Eigen::Vector3d(size(rng), size(rng), size(rng))));
+        break;
+      case 1:
+        s.obstacles.push_back(Obstacle::Sphere(pose.translation(), size(rng) / 2));
+        break;
+      case 2:
+        s.obstacles.push_back(Obstacle::Cylinder(pose, size(rng) / 2, size(rng)));
+        break;
+      default:
+        s.obstacles.push_back(Tetra(pose, size(rng)));
+        break;
     }
   }
   s.voxel_size = 0.2;

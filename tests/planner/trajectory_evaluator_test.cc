@@ -39,14 +39,14 @@ TEST(TrajectoryEvaluatorTest, VisibilityFollowsFrustumAndRange) {
   opt.check_occlusion = false;
   TrajectoryEvaluator e(SimpleRobot(), w, opt);
   const Pose p;
-  const std::vector<V> obj = {V(2, 0, 0),     // ahead: visible
-                              V(2, 1.9, 0),   // azimuth 43.5 deg < 45: visible
-                              V(2, 2.1, 0),   // azimuth 46.4 deg: outside
-                              V(2, 0, 1.1),   // elevation 28.8 deg < 30: visible
-                              V(2, 0, 1.2),   // elevation 31.0 deg: outside
-                              V(5.5, 0, 0),   // beyond max range
-                              V(0.4, 0, 0),   // closer than min range
-                              V(-2, 0, 0)};   // behind
+  const std::vector<V> obj = {V(2, 0, 0),    // ahead: visible
+                              V(2, 1.9, 0),  // azimuth 43.5 deg < 45: visible
+                              V(2, 2.1, 0),  // azimuth 46.4 deg: outside
+                              V(2, 0, 1.1),  // elevation 28.8 deg < 30: visible
+                              V(2, 0, 1.2),  // elevation 31.0 deg: outside
+                              V(5.5, 0, 0),  // beyond max range
+                              V(0.4, 0, 0),  // closer than min range
+                              V(-2, 0, 0)};  // behind
   EXPECT_EQ(e.VisibleObjectives(p, obj), (std::vector<int>{0, 1, 3}));
   // Yawing 90 degrees left brings (0,2,0) into view and (2,0,0) out of it.
   EXPECT_EQ(e.VisibleObjectives(Pose::FromXyzRpy(0, 0, 0, 0, 0, kPi / 2), {V(2, 0, 0), V(0, 2, 0)}),
@@ -96,7 +96,8 @@ TEST(TrajectoryEvaluatorTest, OccludedObjectivesAreNotVisibleByDefault) {
   EvaluatorOptions off;
   off.check_occlusion = false;
   TrajectoryEvaluator no_occl(SimpleRobot(), w, off);
-  EXPECT_EQ(no_occl.VisibleObjectives(Pose(), {V(4, 0, 0), V(3, 2.5, 0)}), (std::vector<int>{0, 1}));
+  EXPECT_EQ(no_occl.VisibleObjectives(Pose(), {V(4, 0, 0), V(3, 2.5, 0)}),
+            (std::vector<int>{0, 1}));
   // An objective on the wall's near face is not occluded by the wall itself.
   EXPECT_EQ(occl.VisibleObjectives(Pose(), {V(1.95, 0.3, 0)}), (std::vector<int>{0}));
   (void)obj;
@@ -131,7 +132,8 @@ TEST(TrajectoryEvaluatorTest, StateAndSweptClearanceAndSafetyFlag) {
   // A clearance tolerance accepts a near miss.
   EvaluatorOptions tol;
   tol.clearance_tolerance = 0.35;
-  EXPECT_TRUE(TrajectoryEvaluator(SimpleRobot(), w, tol).Evaluate(Line({V(-2, 0, 0), V(2, 0, 0)}), {})
+  EXPECT_TRUE(TrajectoryEvaluator(SimpleRobot(), w, tol)
+                  .Evaluate(Line({V(-2, 0, 0), V(2, 0, 0)}), {})
                   ->collision_free);
 }
 

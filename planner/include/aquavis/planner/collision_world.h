@@ -28,7 +28,7 @@ namespace aquavis {
 /// Signed distance between the robot volume and one obstacle.
 struct ObstacleDistance {
   std::size_t obstacle = 0;  ///< index into CollisionWorld::obstacles()
-  double distance = std::numeric_limits<double>::infinity();  ///< signed, metres
+  double distance = std::numeric_limits<double>::infinity();    ///< signed, metres
   Eigen::Vector3d point_on_robot = Eigen::Vector3d::Zero();     ///< witness, world frame
   Eigen::Vector3d point_on_obstacle = Eigen::Vector3d::Zero();  ///< witness, world frame
   Eigen::Vector3d normal = Eigen::Vector3d::UnitX();            ///< see file comment
@@ -87,7 +87,8 @@ class CollisionWorld {
   /// Signed distance from the body box (extents `body_size`) at `pose` to the scene.
   DistanceResult BodyDistance(const Eigen::Vector3d& body_size, const Pose& pose,
                               const DistanceQuery& query = {}) const;
-  /// Signed distance from the convex hull of the body at `a` and at `b` (Eq. HH_s's L) to the scene.
+  /// Signed distance from the convex hull of the body at `a` and at `b` (Eq. HH_s's L) to the
+  /// scene.
   DistanceResult SweptDistance(const Eigen::Vector3d& body_size, const Pose& a, const Pose& b,
                                const DistanceQuery& query = {}) const;
   /// True when the open segment from `from` to `to` touches no obstacle (line of sight).

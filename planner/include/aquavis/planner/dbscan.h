@@ -32,7 +32,7 @@ enum class NeighborIndex {
 const char* ToString(NeighborIndex index);
 
 struct DbscanResult {
-  std::vector<int> labels;       ///< per point: cluster id >= 0, or -1 for noise
+  std::vector<int> labels;         ///< per point: cluster id >= 0, or -1 for noise
   std::vector<std::uint8_t> core;  ///< per point: 1 when core
   int num_clusters = 0;
 };

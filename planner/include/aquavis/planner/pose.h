@@ -16,14 +16,15 @@
 namespace aquavis {
 
 struct Pose {
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();            ///< metres, world frame
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               ///< metres, world frame
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< body -> world, unit norm
 
   Pose() = default;
   Pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) : position(p), orientation(q) {}
 
-  /// Intrinsic Z-Y-X (yaw, then pitch, then roll) angles in radians: R = Rz(yaw) Ry(pitch) Rx(roll).
-  /// Positive pitch points the nose down (right-hand rule about body y, which points left).
+  /// Intrinsic Z-Y-X (yaw, then pitch, then roll) angles in radians: R = Rz(yaw) Ry(pitch)
+  /// Rx(roll). Positive pitch points the nose down (right-hand rule about body y, which points
+  /// left).
   static Pose FromXyzRpy(double x, double y, double z, double roll, double pitch, double yaw);
 
   Eigen::Isometry3d ToIsometry() const;

@@ -26,17 +26,17 @@
 namespace aquavis {
 
 struct EvaluatorOptions {
-  bool check_occlusion = true;       ///< line of sight must be free (default on)
-  double occlusion_end_margin = 0.3; ///< metres of the sight line, at the objective, not checked
-  double align_epsilon = 0.05;       ///< the paper's small positive epsilon, metres
-  double clearance_tolerance = 0.0;  ///< collision_free accepts d_safe - tolerance, metres, >= 0
+  bool check_occlusion = true;        ///< line of sight must be free (default on)
+  double occlusion_end_margin = 0.3;  ///< metres of the sight line, at the objective, not checked
+  double align_epsilon = 0.05;        ///< the paper's small positive epsilon, metres
+  double clearance_tolerance = 0.0;   ///< collision_free accepts d_safe - tolerance, metres, >= 0
 };
 
 struct StateMetrics {
   std::vector<int> visible_objectives;  ///< indices into the objective list, ascending
   double clearance = std::numeric_limits<double>::infinity();  ///< body at this state, metres
-  double d_obj = std::numeric_limits<double>::quiet_NaN();   ///< NaN without objectives/cameras
-  double d_align = std::numeric_limits<double>::quiet_NaN();  ///< NaN for the last state
+  double d_obj = std::numeric_limits<double>::quiet_NaN();     ///< NaN without objectives/cameras
+  double d_align = std::numeric_limits<double>::quiet_NaN();   ///< NaN for the last state
 };
 
 struct TrajectoryMetrics {
