@@ -81,7 +81,7 @@ void BM_IndexedReach1m(benchmark::State& st) {
   q.reach = 1.0;
   q.all_within_reach = true;
   std::size_t tests = 0;
-  for (auto _ : st) {
+  for (auto _ : st) {  // NOLINT(clang-analyzer-deadcode.DeadStores)
     auto r = f.world.SweptDistance(kBody, f.a, f.b, q);
     tests = r.narrowphase_tests;
     benchmark::DoNotOptimize(r);
@@ -92,7 +92,7 @@ void BM_IndexedReach1m(benchmark::State& st) {
 void BM_IndexedNearest(benchmark::State& st) {
   Fixture& f = Get(int(st.range(0)));
   double d = 0;
-  for (auto _ : st) {
+  for (auto _ : st) {  // NOLINT(clang-analyzer-deadcode.DeadStores)
     auto r = f.world.SweptDistance(kBody, f.a, f.b);
     d = r.min_distance();
     benchmark::DoNotOptimize(r);
@@ -103,7 +103,7 @@ void BM_IndexedNearest(benchmark::State& st) {
 void BM_BruteForce(benchmark::State& st) {
   Fixture& f = Get(int(st.range(0)));
   double d = 0;
-  for (auto _ : st) {
+  for (auto _ : st) {  // NOLINT(clang-analyzer-deadcode.DeadStores)
     auto r = f.world.SweptDistanceBruteForce(kBody, f.a, f.b);
     d = r.min_distance();
     benchmark::DoNotOptimize(r);
@@ -114,7 +114,7 @@ void BM_BruteForce(benchmark::State& st) {
 void BM_OcTree(benchmark::State& st) {
   Fixture& f = Get(int(st.range(0)));
   double d = 0;
-  for (auto _ : st) {
+  for (auto _ : st) {  // NOLINT(clang-analyzer-deadcode.DeadStores)
     fcl::DistanceRequestd req;
     req.enable_nearest_points = true;
     req.gjk_solver_type = fcl::GST_LIBCCD;

@@ -168,11 +168,10 @@ int main(int argc, char** argv) {
       std::ofstream out(tmp + ".bin", std::ios::binary);
       out.write(reinterpret_cast<const char*>(p.data()), std::streamsize(p.size() * 12));
     }
-    const std::string cmd = "/usr/bin/python3 " + sklearn + " " + tmp + ".bin " +
-                            std::to_string(params.eps) + " " + std::to_string(params.min_points) +
-                            " " + std::to_string(n <= 10000 ? 15 : (n <= 100000 ? 3 : 1)) + " " +
-                            tmp;
-    FILE* pipe = popen(cmd.c_str(), "r");
+    std::ostringstream cmd;
+    cmd << "/usr/bin/python3 " << sklearn << ' ' << tmp << ".bin " << params.eps << ' '
+        << params.min_points << ' ' << (n <= 10000 ? 15 : (n <= 100000 ? 3 : 1)) << ' ' << tmp;
+    FILE* pipe = popen(cmd.str().c_str(), "r");
     double sk = NAN;
     if (!pipe || std::fscanf(pipe, "%lf", &sk) != 1) sk = NAN;
     if (pipe) pclose(pipe);
@@ -184,7 +183,8 @@ int main(int argc, char** argv) {
       const std::size_t bad = labels.size() == n && core.size() == n
                                   ? Compare(p, params.eps, ours, labels, core, &border)
                                   : n;
-      agree = bad == 0 ? "yes" : "NO(" + std::to_string(bad) + ")";
+      agree = bad == 0 ? "yes" : "NO(" + std::to_string(bad);
+      if (bad != 0) agree += ")";
       failures += bad != 0;
     } else {
       ++failures;

@@ -11,3 +11,13 @@ set_tests_properties(consumer.find_package PROPERTIES LABELS consumer TIMEOUT 30
 add_test(NAME sim.demo COMMAND aquavis-demo --robot aqua2_dual)
 set_tests_properties(sim.demo PROPERTIES LABELS sim
   PASS_REGULAR_EXPRESSION "straight +0\\.[0-9]+ +12\\.000.*detour")
+
+# .clang-format and .clang-tidy are used, not just committed: the tree must be clean.
+find_program(CLANG_FORMAT clang-format)
+find_program(CLANG_TIDY clang-tidy)
+if(CLANG_FORMAT AND CLANG_TIDY)
+  add_test(NAME lint.clang_format_and_tidy
+    COMMAND ${CMAKE_SOURCE_DIR}/deploy/lint.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(lint.clang_format_and_tidy PROPERTIES LABELS lint TIMEOUT 900
+    PASS_REGULAR_EXPRESSION "lint: clean")
+endif()

@@ -39,9 +39,9 @@ BuiltinScene PillarsScene() {
     pose.translation() = Eigen::Vector3d(x, y_pillar, 0.5 * (floor_z + top_z));
     b.scene.obstacles.push_back(Obstacle::Cylinder(pose, radius, top_z - floor_z));
     // Feature patch on the face towards the path: +-50 degrees of arc, z in [0.9, 1.5].
-    for (double a = -50.0; a <= 50.0 + 1e-9; a += 5.0) {
-      for (double z = 0.9; z <= 1.5 + 1e-9; z += 0.04) {
-        const double th = a * kPi / 180.0;
+    for (int ia = 0; ia <= 20; ++ia) {
+      for (int iz = 0; iz <= 15; ++iz) {
+        const double th = (-50.0 + 5.0 * ia) * kPi / 180.0, z = 0.9 + 0.04 * iz;
         b.scene.feature_cloud.emplace_back(
             float(x + radius * std::sin(th) + rng.Uniform(-0.005, 0.005)),
             float(y_pillar - radius * std::cos(th)), float(z + rng.Uniform(-0.005, 0.005)));
@@ -55,9 +55,10 @@ BuiltinScene PillarsScene() {
   }
   // Sea floor as an obstacle cloud, 0.1 m spacing, voxelized at 0.2 m.
   b.scene.voxel_size = 0.2;
-  for (double x = -2.0; x <= 14.0 + 1e-9; x += 0.1) {
-    for (double y = -4.0; y <= 6.0 + 1e-9; y += 0.1) {
-      b.scene.obstacle_cloud.emplace_back(float(x), float(y), float(floor_z - 0.1));
+  for (int ix = 0; ix <= 160; ++ix) {
+    for (int iy = 0; iy <= 100; ++iy) {
+      b.scene.obstacle_cloud.emplace_back(float(-2.0 + 0.1 * ix), float(-4.0 + 0.1 * iy),
+                                          float(floor_z - 0.1));
     }
   }
   return b;

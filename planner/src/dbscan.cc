@@ -15,7 +15,7 @@ inline double Dist2(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
 }
 
 // Column visiting order: the point's own column first, where counting queries mostly stop.
-constexpr int kOrder[9] = {4, 1, 3, 5, 7, 0, 2, 6, 8};
+constexpr std::size_t kOrder[9] = {4, 1, 3, 5, 7, 0, 2, 6, 8};
 
 // LSD radix sort of (key, index) pairs by key, 11 bits a pass: linear time, stable.
 void RadixSort(std::vector<std::uint64_t>* keys, std::vector<std::uint32_t>* idx) {
@@ -105,8 +105,8 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
         while (q < cells && cell_key[q] < first) ++q;
         std::size_t e = q;
         while (e < cells && cell_key[e] <= last) ++e;
-        column[c * 18 + 2 * col] = static_cast<std::uint32_t>(q);
-        column[c * 18 + 2 * col + 1] = static_cast<std::uint32_t>(e);
+        column[c * 18 + 2 * std::size_t(col)] = static_cast<std::uint32_t>(q);
+        column[c * 18 + 2 * std::size_t(col) + 1] = static_cast<std::uint32_t>(e);
       }
     }
   }
@@ -129,7 +129,7 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
     const Eigen::Vector3f pi = sorted[i];
     const std::uint32_t* r = &column[std::size_t(cell_at[i]) * 18];
     const auto lo_j = static_cast<std::uint32_t>(first);
-    for (int col : kOrder) {
+    for (const std::size_t col : kOrder) {
       const std::uint32_t a = std::max(cell_start[r[2 * col]], lo_j),
                           b = cell_start[r[2 * col + 1]];
       for (std::uint32_t j = a; j < b; ++j) {
@@ -160,7 +160,7 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
         if (!core[i]) continue;
         std::uint32_t ri = uf.Find(i);
         const Eigen::Vector3f pi = sorted[i];
-        for (int col : kOrder) {
+        for (const std::size_t col : kOrder) {
           for (std::uint32_t d = std::max<std::uint32_t>(r[2 * col], std::uint32_t(c));
                d < r[2 * col + 1]; ++d) {
             if (rep[d] == ~0u) continue;
