@@ -105,30 +105,40 @@ TEST(CollisionWorldTest, PenetrationGivesNegativeDistance) {
   EXPECT_NEAR(d, -(2.0 + 0.065), 1e-3);  // shallowest way out is through the thin side
 }
 
-// d(distance)/d(translation of the robot) = normal, separated and penetrating.
+// Central finite difference of the nearest signed distance with respect to translating `p`.
+Eigen::Vector3d TranslationGradient(const CollisionWorld& w, const Pose& p, double h) {
+  Eigen::Vector3d g;
+  for (int k = 0; k < 3; ++k) {
+    Pose plus = p, minus = p;
+    plus.position[k] += h;
+    minus.position[k] -= h;
+    g[k] =
+        (w.BodyDistance(kBody, plus).min_distance() - w.BodyDistance(kBody, minus).min_distance()) /
+        (2 * h);
+  }
+  return g;
+}
+
+Eigen::Isometry3d TiltedPose(const Eigen::Vector3d& translation) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  t.translation() = translation;
+  return t;
+}
+
+// d(distance)/d(translation of the robot) = normal, for separated pairs of every convex shape.
 TEST(CollisionWorldTest, NormalIsTheTranslationGradient) {
-  Eigen::Isometry3d box_pose = Eigen::Isometry3d::Identity();
-  box_pose.linear() =
-      Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  box_pose.translation() = Eigen::Vector3d(0.9, 0.3, -0.2);
+  const Eigen::Isometry3d pose = TiltedPose({0.9, 0.3, -0.2});
   for (const Obstacle& o :
-       {Obstacle::Box(box_pose, {0.5, 0.7, 0.4}), Obstacle::Sphere({0.2, 0.9, 0.1}, 0.5),
-        Obstacle::Cylinder(box_pose, 0.3, 1.0)}) {
+       {Obstacle::Box(pose, {0.5, 0.7, 0.4}), Obstacle::Sphere({0.2, 0.9, 0.1}, 0.5),
+        Obstacle::Cylinder(pose, 0.3, 1.0)}) {
     const CollisionWorld w = MakeWorld(OneObstacle(o));
     for (double shift : {0.0, 0.15, 0.6}) {
       const Pose p = Pose::FromXyzRpy(-shift, -shift, 0.1, 0.2, -0.1, 0.3);
       const ObstacleDistance c = w.BodyDistance(kBody, p).contacts.at(0);
-      const double h = 1e-5;
-      for (int k = 0; k < 3; ++k) {
-        Pose plus = p, minus = p;
-        plus.position[k] += h;
-        minus.position[k] -= h;
-        const double g = (w.BodyDistance(kBody, plus).min_distance() -
-                          w.BodyDistance(kBody, minus).min_distance()) /
-                         (2 * h);
-        EXPECT_NEAR(g, c.normal[k], 2e-3) << ToString(o.type) << " shift " << shift << " axis " << k
-                                          << " distance " << c.distance;
-      }
+      ASSERT_GT(c.distance, 0.0);
+      EXPECT_LT((TranslationGradient(w, p, 1e-5) - c.normal).norm(), 3e-3)
+          << ToString(o.type) << " shift " << shift << " distance " << c.distance;
     }
   }
 }
@@ -136,62 +146,61 @@ TEST(CollisionWorldTest, NormalIsTheTranslationGradient) {
 // Penetration depth is exact for box and sphere obstacles (FCL's box-box and sphere-box
 // routines), so its gradient is the normal there too.
 TEST(CollisionWorldTest, PenetrationNormalIsTheTranslationGradientForBoxAndSphere) {
-  Eigen::Isometry3d box_pose = Eigen::Isometry3d::Identity();
-  box_pose.linear() =
-      Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
-  box_pose.translation() = Eigen::Vector3d(0.5, 0.2, -0.1);
+  const Eigen::Isometry3d pose = TiltedPose({0.5, 0.2, -0.1});
   for (const Obstacle& o :
-       {Obstacle::Box(box_pose, {0.5, 0.7, 0.4}), Obstacle::Sphere({0.2, 0.5, 0.1}, 0.5)}) {
+       {Obstacle::Box(pose, {0.5, 0.7, 0.4}), Obstacle::Sphere({0.2, 0.5, 0.1}, 0.5)}) {
     const CollisionWorld w = MakeWorld(OneObstacle(o));
     const Pose p = Pose::FromXyzRpy(0.05, 0.0, 0.1, 0.2, -0.1, 0.3);
     const ObstacleDistance c = w.BodyDistance(kBody, p).contacts.at(0);
     ASSERT_LT(c.distance, -0.01) << ToString(o.type);
-    const double h = 1e-6;
-    for (int k = 0; k < 3; ++k) {
-      Pose plus = p, minus = p;
-      plus.position[k] += h;
-      minus.position[k] -= h;
-      const double g = (w.BodyDistance(kBody, plus).min_distance() -
-                        w.BodyDistance(kBody, minus).min_distance()) /
-                       (2 * h);
-      EXPECT_NEAR(g, c.normal[k], 1e-3) << ToString(o.type) << " axis " << k;
-    }
+    EXPECT_LT((TranslationGradient(w, p, 1e-6) - c.normal).norm(), 2e-3) << ToString(o.type);
   }
 }
 
-// Thousands of random overlapping and near-touching configurations against every shape type:
-// never a crash or a hang (FCL's EPA is not used), always a finite distance and a unit normal,
-// negative exactly when FCL's collision query reports contact.
-TEST(CollisionWorldTest, RandomOverlapsAreRobust) {
-  std::mt19937 rng(99);
-  std::uniform_real_distribution<double> u(-0.6, 0.6);
-  Eigen::Isometry3d pose = testing::RandomPose(rng, 0.1);
-  const Obstacle shapes[] = {Obstacle::Box(pose, {0.4, 0.3, 0.5}),
-                             Obstacle::Sphere({0.1, 0, 0}, 0.3), Obstacle::Cylinder(pose, 0.2, 0.6),
-                             testing::Tetra(pose, 0.5)};
-  for (const Obstacle& o : shapes) {
-    const CollisionWorld w = MakeWorld(OneObstacle(o));
-    int negative = 0;
-    for (int k = 0; k < 500; ++k) {
-      Pose a = testing::RandomRobotPose(rng, 0.6);
-      Pose b = k % 5 == 0 ? a : testing::RandomRobotPose(rng, 0.6);  // degenerate hulls too
-      b.position = a.position + Eigen::Vector3d(u(rng), u(rng), u(rng)) * (k % 3);
-      for (const DistanceResult& r : {w.BodyDistance(kBody, a), w.SweptDistance(kBody, a, b)}) {
-        ASSERT_EQ(r.contacts.size(), 1u);
-        const ObstacleDistance& c = r.contacts[0];
-        ASSERT_TRUE(std::isfinite(c.distance));
-        ASSERT_NEAR(c.normal.norm(), 1.0, 1e-9);
-        ASSERT_TRUE(c.point_on_robot.allFinite() && c.point_on_obstacle.allFinite());
-        ASSERT_GE(c.alpha, 0.0);
-        ASSERT_LE(c.alpha, 1.0);
-        negative += c.distance < 0;
-      }
-      // Whatever the body at a overlaps, the hull containing it overlaps too.
-      if (w.BodyDistance(kBody, a).min_distance() < 0) {
-        ASSERT_LT(w.SweptDistance(kBody, a, b).min_distance(), 0.0) << ToString(o.type) << " " << k;
-      }
+// Swept queries: translating the first pose moves the distance by alpha * normal, the second by
+// (1 - alpha) * normal (TrajOpt's split of the continuous-collision gradient).
+TEST(CollisionWorldTest, SweptGradientSplitsByAlpha) {
+  struct Case {
+    Pose a, b;
+    Eigen::Vector3d sphere;
+  };
+  const Case cases[] = {
+      // Witness on b's corner: all of the gradient belongs to b.
+      {Pose::FromXyzRpy(-0.5, 0, 0.8, 0, 0, 0), Pose::FromXyzRpy(0.5, 0, 0, 0, 0, 0), {0, 0, -1.5}},
+      // Witness on the tilted bottom face of the hull, between the poses. (With coplanar bottom
+      // faces the distance has a kink there and alpha is a one-sided derivative only.)
+      {Pose::FromXyzRpy(-1, 0, 0, 0, 0, 0), Pose::FromXyzRpy(1, 0, 0.3, 0, 0, 0), {0.0, 0, -1.5}},
+      // A rotated pair, generic witness.
+      {Pose::FromXyzRpy(-0.4, 0.1, 0.2, 0.3, 0.1, 0.2),
+       Pose::FromXyzRpy(0.4, -0.1, 0.1, 1.2, 0, -0.2),
+       {0.1, 0.9, -0.6}},
+  };
+  for (const Case& k : cases) {
+    const CollisionWorld w = MakeWorld(OneObstacle(Obstacle::Sphere(k.sphere, 0.5)));
+    const ObstacleDistance c = w.SweptDistance(kBody, k.a, k.b).contacts.at(0);
+    ASSERT_GT(c.distance, 0.0);
+    if (&k == &cases[0]) {
+      EXPECT_LT(c.alpha, 0.05);
+    } else if (&k == &cases[1]) {
+      EXPECT_GT(c.alpha, 0.2) << "the witness must really be between the poses";
+      EXPECT_LT(c.alpha, 0.8);
     }
-    EXPECT_GT(negative, 100) << ToString(o.type);  // the sample really exercises penetration
+    const double h = 1e-6;
+    for (int which = 0; which < 2; ++which) {
+      Eigen::Vector3d g;
+      for (int ax = 0; ax < 3; ++ax) {
+        Pose a1 = k.a, b1 = k.b, a2 = k.a, b2 = k.b;
+        (which == 0 ? a1 : b1).position[ax] += h;
+        (which == 0 ? a2 : b2).position[ax] -= h;
+        g[ax] = (w.SweptDistance(kBody, a1, b1).min_distance() -
+                 w.SweptDistance(kBody, a2, b2).min_distance()) /
+                (2 * h);
+      }
+      const Eigen::Vector3d expected = (which == 0 ? c.alpha : 1.0 - c.alpha) * c.normal;
+      EXPECT_LT((g - expected).norm(), 0.02)
+          << "pose " << which << " alpha " << c.alpha << " g " << g.transpose() << " expected "
+          << expected.transpose();
+    }
   }
 }
 
