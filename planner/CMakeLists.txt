@@ -4,16 +4,22 @@ add_library(aquavis_planner SHARED
   src/builtin_scenes.cc
   src/collision_world.cc
   src/dbscan.cc
+  src/ipopt_solver.cc
   src/objective_extractor.cc
   src/objective_memory.cc
   src/obstacle.cc
+  src/optimizer_options.cc
   src/pcl_backend.cc
+  src/planner.cc
   src/point_cloud.cc
   src/pose.cc
   src/robot_model.cc
+  src/rrt_connect.cc
   src/scene.cc
   src/status.cc
+  src/stop_condition.cc
   src/trajectory_evaluator.cc
+  src/trajectory_problem.cc
 )
 add_library(aquavis::planner ALIAS aquavis_planner)
 set_target_properties(aquavis_planner PROPERTIES

@@ -2,3 +2,5 @@
 add_executable(aquavis-demo aquavis_demo.cc)
 target_link_libraries(aquavis-demo PRIVATE aquavis::planner aquavis_warnings)
 install(TARGETS aquavis-demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+add_executable(plan_probe plan_probe.cc)
+target_link_libraries(plan_probe PRIVATE aquavis::planner aquavis_warnings)

@@ -64,12 +64,161 @@ BuiltinScene PillarsScene() {
   return b;
 }
 
+namespace {
+
+// A feature patch: points on a planar rectangle centred at c with in-plane axes u, v.
+void Patch(PointCloud* cloud, Rng* rng, const Eigen::Vector3d& c, const Eigen::Vector3d& u,
+           const Eigen::Vector3d& v, double half_u, double half_v, double spacing) {
+  const int nu = int(std::lround(2 * half_u / spacing)), nv = int(std::lround(2 * half_v / spacing));
+  for (int i = 0; i <= nu; ++i) {
+    for (int j = 0; j <= nv; ++j) {
+      const Eigen::Vector3d p = c + (-half_u + spacing * i + rng->Uniform(-0.005, 0.005)) * u +
+                                (-half_v + spacing * j + rng->Uniform(-0.005, 0.005)) * v;
+      cloud->emplace_back(p.cast<float>());
+    }
+  }
+}
+
+void SeaFloor(Scene* s, double z, double x0, double x1, double y0, double y1) {
+  s->voxel_size = 0.2;
+  const int nx = int(std::lround((x1 - x0) / 0.1)), ny = int(std::lround((y1 - y0) / 0.1));
+  for (int ix = 0; ix <= nx; ++ix) {
+    for (int iy = 0; iy <= ny; ++iy) {
+      s->obstacle_cloud.emplace_back(float(x0 + 0.1 * ix), float(y0 + 0.1 * iy), float(z - 0.1));
+    }
+  }
+}
+
+Eigen::Isometry3d At(double x, double y, double z) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.translation() = Eigen::Vector3d(x, y, z);
+  return t;
+}
+
+}  // namespace
+
+BuiltinScene OpenWaterScene() {
+  BuiltinScene b;
+  b.name = "open_water";
+  b.description = "no obstacles; three feature blobs 3 m to the left of the path";
+  b.start = Pose::FromXyzRpy(0, 0, 0, 0, 0, 0);
+  b.goal = Eigen::Vector3d(12, 0, 0);
+  Rng rng(7001);
+  for (double x : {3.0, 6.0, 9.0}) {
+    for (int k = 0; k < 120; ++k) {
+      b.scene.feature_cloud.emplace_back(float(x + rng.Uniform(-0.15, 0.15)),
+                                         float(3.0 + rng.Uniform(-0.15, 0.15)),
+                                         float(rng.Uniform(-0.15, 0.15)));
+    }
+  }
+  return b;
+}
+
+BuiltinScene ShipwreckScene() {
+  BuiltinScene b;
+  b.name = "shipwreck";
+  b.description = "a 9 m hull 3.4 m to the left of the path, feature patches along its side";
+  b.start = Pose::FromXyzRpy(0, 0, 0, 0, 0, 0);
+  b.goal = Eigen::Vector3d(12, 0, 0);
+  const double floor_z = -1.8, yc = 3.4, half_w = 1.2, top = 0.6;
+  // Hexagonal section (y, z) extruded from x = 1.5 to 10.5: flat bottom on the floor, bilge
+  // corners, flat deck.
+  const double sec[6][2] = {{-0.8, floor_z}, {0.8, floor_z},  {half_w, floor_z + 0.9},
+                            {half_w, top},   {-half_w, top},  {-half_w, floor_z + 0.9}};
+  std::vector<Eigen::Vector3d> v;
+  for (double x : {1.5, 10.5}) {
+    for (const auto& q : sec) v.emplace_back(x, yc + q[0], q[1]);
+  }
+  std::vector<Eigen::Vector3i> t;
+  for (int i = 0; i < 6; ++i) {  // sides
+    const int j = (i + 1) % 6;
+    t.emplace_back(i, j, 6 + j);
+    t.emplace_back(i, 6 + j, 6 + i);
+  }
+  for (int i = 1; i < 5; ++i) {  // end caps (fans)
+    t.emplace_back(0, i + 1, i);
+    t.emplace_back(6, 6 + i, 6 + i + 1);
+  }
+  b.scene.obstacles.push_back(Obstacle::Mesh(Eigen::Isometry3d::Identity(), v, t));
+  SeaFloor(&b.scene, floor_z, -2, 14, -4, 7);
+  Rng rng(7002);
+  const Eigen::Vector3d ux = Eigen::Vector3d::UnitX(), uz = Eigen::Vector3d::UnitZ();
+  for (double x : {2.5, 4.5, 6.5, 8.5}) {  // side patches facing the path (-y)
+    Patch(&b.scene.feature_cloud, &rng, {x, yc - half_w - 0.01, -0.3}, ux, uz, 0.3, 0.3, 0.05);
+  }
+  for (double x : {3.5, 7.5}) {  // deck edge
+    Patch(&b.scene.feature_cloud, &rng, {x, yc - half_w + 0.3, top + 0.01}, ux,
+          Eigen::Vector3d::UnitY(), 0.3, 0.2, 0.05);
+  }
+  return b;
+}
+
+BuiltinScene ClutterScene(std::uint64_t seed) {
+  BuiltinScene b;
+  b.name = "clutter:" + std::to_string(seed);
+  b.description = "18 random boxes in the corridor of a 12 m line";
+  b.start = Pose::FromXyzRpy(0, 0, 0, 0, 0, 0);
+  b.goal = Eigen::Vector3d(12, 0, 0);
+  Rng rng(0xc1077e4ULL + seed * 7919);
+  while (b.scene.obstacles.size() < 18) {
+    const Eigen::Vector3d c(rng.Uniform(1.5, 10.5), rng.Uniform(-3, 3), rng.Uniform(-2, 2));
+    const Eigen::Vector3d size(rng.Uniform(0.3, 1.2), rng.Uniform(0.3, 1.2), rng.Uniform(0.3, 1.2));
+    const double keep_out = 1.5 + 0.5 * size.norm();
+    if ((c - b.start.position).norm() < keep_out || (c - b.goal).norm() < keep_out) continue;
+    Eigen::Isometry3d pose = At(c.x(), c.y(), c.z());
+    pose.linear() =
+        Eigen::AngleAxisd(rng.Uniform(-kPi, kPi), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    b.scene.obstacles.push_back(Obstacle::Box(pose, size));
+    if (rng.Uniform(0, 1) < 0.5) {  // features on the side towards the line
+      const double side = c.y() > 0 ? -1.0 : 1.0;
+      const Eigen::Vector3d face = c + Eigen::Vector3d(0, side * (0.5 * size.norm() + 0.05), 0);
+      Patch(&b.scene.feature_cloud, &rng, face, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(),
+            0.15, 0.15, 0.05);
+    }
+  }
+  return b;
+}
+
+BuiltinScene NarrowPassageScene() {
+  BuiltinScene b;
+  b.name = "narrow_passage";
+  b.description = "a wall across the line with a 2.6 m window 2.8 m to the left";
+  b.start = Pose::FromXyzRpy(0, 0, 0, 0, 0, 0);
+  b.goal = Eigen::Vector3d(12, 0, 0);
+  const double x = 6.0, t = 0.3, wy = 2.8, half = 1.3;
+  // Four boxes around the window: left of it, right of it, above, below (12 x 10 m wall).
+  b.scene.obstacles.push_back(
+      Obstacle::Box(At(x, (wy + half + 6.0) / 2, 0), {t, 6.0 - wy - half, 10}));
+  b.scene.obstacles.push_back(
+      Obstacle::Box(At(x, (wy - half - 6.0) / 2, 0), {t, wy - half + 6.0, 10}));
+  b.scene.obstacles.push_back(Obstacle::Box(At(x, wy, (half + 5.0) / 2), {t, 2 * half, 5.0 - half}));
+  b.scene.obstacles.push_back(Obstacle::Box(At(x, wy, -(half + 5.0) / 2), {t, 2 * half, 5.0 - half}));
+  Rng rng(7004);
+  Patch(&b.scene.feature_cloud, &rng, {x - t / 2 - 0.01, wy - half - 0.5, 0.5},
+        Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), 0.2, 0.2, 0.05);
+  return b;
+}
+
 std::optional<BuiltinScene> MakeBuiltinScene(std::string_view name) {
   if (name == "pillars") return PillarsScene();
+  if (name == "open_water") return OpenWaterScene();
+  if (name == "shipwreck") return ShipwreckScene();
+  if (name == "narrow_passage") return NarrowPassageScene();
+  if (name == "clutter") return ClutterScene(1);
+  if (name.substr(0, 8) == "clutter:") {
+    const std::string digits(name.substr(8));
+    if (digits.empty() || digits.size() > 18 ||
+        digits.find_first_not_of("0123456789") != std::string::npos) {
+      return std::nullopt;
+    }
+    return ClutterScene(std::stoull(digits));
+  }
   return std::nullopt;
 }
 
-std::vector<std::string> BuiltinSceneNames() { return {"pillars"}; }
+std::vector<std::string> BuiltinSceneNames() {
+  return {"pillars", "open_water", "shipwreck", "clutter", "narrow_passage"};
+}
 
 Trajectory StraightLine(const Pose& start, const Eigen::Vector3d& goal, int n) {
   Trajectory t;

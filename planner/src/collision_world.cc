@@ -89,6 +89,96 @@ struct QueryVolume {
   Pose a, b;
 };
 
+
+// Writes the hull's witness as a convex combination of hull vertices lying on the supporting plane
+// (the plane through the witness with the contact normal): alpha is the weight on the first pose's
+// corners, witness_a / witness_b the weighted points on each body. With at most three vertices
+// the decomposition is unique; faces of two translated boxes (parallel edges) give a unique alpha
+// as well. Falls back to the nearest support points when no decomposition fits (numerical noise).
+void SplitSweptWitness(const QueryVolume& q, ObstacleDistance* d) {
+  std::array<Eigen::Vector3d, 16> v;
+  const auto corners = BoxCorners(q.body_size);
+  for (int i = 0; i < 8; ++i) {
+    v[i] = q.a.ToWorld(corners[i]);
+    v[8 + i] = q.b.ToWorld(corners[i]);
+  }
+  const Eigen::Vector3d& w = d->point_on_robot;
+  const Eigen::Vector3d& n = d->normal;
+  const double h = n.dot(w);
+  const double scale = 1.0 + q.body_size.norm();
+  std::vector<int> on;
+  for (int i = 0; i < 16 && d->distance > 0; ++i) {
+    if (n.dot(v[i]) - h < 1e-6 * scale) on.push_back(i);
+  }
+  // Smallest subset (1, 2 or 3 vertices) whose convex hull contains w.
+  auto try_set = [&](const std::vector<int>& idx, Eigen::Vector3d* lambda) -> bool {
+    const int k = static_cast<int>(idx.size());
+    Eigen::Vector3d lam = Eigen::Vector3d::Zero();
+    if (k == 1) {
+      if ((v[idx[0]] - w).norm() > 1e-6 * scale) return false;
+      lam[0] = 1;
+    } else {
+      Eigen::Matrix<double, 3, Eigen::Dynamic> e(3, k - 1);
+      for (int j = 1; j < k; ++j) e.col(j - 1) = v[idx[j]] - v[idx[0]];
+      const Eigen::VectorXd c = e.colPivHouseholderQr().solve(w - v[idx[0]]);
+      if ((e * c - (w - v[idx[0]])).norm() > 1e-6 * scale) return false;
+      for (int j = 1; j < k; ++j) lam[j] = c[j - 1];
+      lam[0] = 1 - c.sum();
+      for (int j = 0; j < k; ++j) {
+        if (lam[j] < -1e-9) return false;
+      }
+    }
+    *lambda = lam;
+    return true;
+  };
+  const int m = static_cast<int>(on.size());
+  std::vector<int> best;
+  Eigen::Vector3d lam;
+  for (int size = 1; size <= 3 && best.empty(); ++size) {
+    for (int i = 0; i < m && best.empty(); ++i) {
+      for (int j = (size > 1 ? i + 1 : m); (size > 1 ? j < m : j == m) && best.empty(); ++j) {
+        for (int k = (size > 2 ? j + 1 : m); (size > 2 ? k < m : k == m) && best.empty(); ++k) {
+          std::vector<int> idx = {on[i]};
+          if (size > 1) idx.push_back(on[j]);
+          if (size > 2) idx.push_back(on[k]);
+          if (try_set(idx, &lam)) best = idx;
+        }
+      }
+    }
+  }
+  if (best.empty()) {
+    // Penetration (the witness is not on the hull's surface) or numerical noise: the body that
+    // reaches deeper along the normal owns the gradient; near a tie (both reach the plane within
+    // kTie) the share blends into the witness's position between the two support points.
+    constexpr double kTie = 1e-3;
+    const Eigen::Vector3d sa = BoxSupport(q.body_size, q.a, -n), sb = BoxSupport(q.body_size, q.b, -n);
+    const double da = n.dot(sa), db = n.dot(sb);
+    const Eigen::Vector3d ab = sa - sb;
+    const double between =
+        ab.squaredNorm() > 1e-18 ? std::clamp((w - sb).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.5;
+    const double t = std::min(1.0, std::abs(da - db) / kTie);
+    d->alpha = t * (da < db ? 1.0 : 0.0) + (1 - t) * between;
+    d->witness_a = sa;
+    d->witness_b = sb;
+    return;
+  }
+  double alpha = 0;
+  Eigen::Vector3d pa = Eigen::Vector3d::Zero(), pb = Eigen::Vector3d::Zero();
+  for (std::size_t j = 0; j < best.size(); ++j) {
+    const double l = std::max(0.0, lam[j]);
+    if (best[j] < 8) {
+      alpha += l;
+      pa += l * v[best[j]];
+    } else {
+      pb += l * v[best[j]];
+    }
+  }
+  alpha = std::clamp(alpha, 0.0, 1.0);
+  d->alpha = alpha;
+  d->witness_a = alpha > 1e-12 ? Eigen::Vector3d(pa / alpha) : BoxSupport(q.body_size, q.a, -n);
+  d->witness_b = alpha < 1 - 1e-12 ? Eigen::Vector3d(pb / (1 - alpha)) : BoxSupport(q.body_size, q.b, -n);
+}
+
 }  // namespace
 
 struct CollisionWorld::Impl {
@@ -187,16 +277,8 @@ struct CollisionWorld::Impl {
         d.normal = cc.norm() > 1e-12 ? cc.normalized() : Eigen::Vector3d::UnitZ();
       }
     }
-    if (q.swept) {
-      // The witness on the hull lies between the two poses' support points towards the obstacle;
-      // its position along that segment is the share of the gradient each pose gets.
-      const Eigen::Vector3d sa = BoxSupport(q.body_size, q.a, -d.normal);
-      const Eigen::Vector3d sb = BoxSupport(q.body_size, q.b, -d.normal);
-      const Eigen::Vector3d ab = sa - sb;
-      d.alpha = ab.squaredNorm() > 1e-18
-                    ? std::clamp((d.point_on_robot - sb).dot(ab) / ab.squaredNorm(), 0.0, 1.0)
-                    : 0.5;
-    }
+    d.witness_a = d.witness_b = d.point_on_robot;
+    if (q.swept) SplitSweptWitness(q, &d);
     return d;
   }
 

@@ -36,6 +36,12 @@ struct ObstacleDistance {
   /// (1 - alpha) * (support point of the second), so a gradient splits between the two states in
   /// these proportions (TrajOpt's continuous collision). 1 for single-pose queries.
   double alpha = 1.0;
+  /// Points (world frame) on the body at the first and the second pose with
+  /// point_on_robot = alpha * witness_a + (1 - alpha) * witness_b. Attached rigidly to their pose,
+  /// their motion along the normal is the distance's derivative (envelope theorem), which gives
+  /// the rotation gradients. Single-pose queries: both are point_on_robot.
+  Eigen::Vector3d witness_a = Eigen::Vector3d::Zero();
+  Eigen::Vector3d witness_b = Eigen::Vector3d::Zero();
 };
 
 /// Options of one distance query (FCL CollisionRequest style: documented defaults).

@@ -1,0 +1,53 @@
+// Solves a TrajectoryProblem with Ipopt (TNLP interface, limited-memory Hessian, MUMPS).
+//
+// Debian's Ipopt 3.11.9 with MUMPS crashes when two solves run at once in one process (MUMPS is not
+// thread-safe), so Solve() holds a process-wide lock: solves in one process are serialized, and
+// concurrency comes from several processes. The linear solver is fixed to MUMPS; no caller string
+// ever reaches Ipopt's option parser.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+
+#include "aquavis/planner/optimizer_options.h"
+#include "aquavis/planner/stop_condition.h"
+#include "aquavis/planner/trajectory_problem.h"
+
+namespace aquavis {
+
+enum class SolveStatus {
+  kConverged,       ///< Ipopt's Solve_Succeeded
+  kAcceptable,      ///< Solved_To_Acceptable_Level
+  kIterationLimit,  ///< Maximum_Iterations_Exceeded
+  kStopped,         ///< the stop condition fired (User_Requested_Stop)
+  kInfeasible,      ///< Infeasible_Problem_Detected or restoration failure
+  kFailed,          ///< any other Ipopt return (numerical trouble, invalid numbers, ...)
+};
+const char* ToString(SolveStatus status);
+
+struct IpoptSolverOptions {
+  int max_iterations = 300;  ///< >= 1
+  double tolerance = 1e-3;   ///< Ipopt tol; acceptable_tol is 100x
+  HessianMode hessian = HessianMode::kGaussNewton;
+  /// Run Ipopt's first-order derivative checker at the starting point instead of trusting the
+  /// gradients; the report goes to `derivative_report_file`.
+  bool derivative_test = false;
+  std::string derivative_report_file;
+};
+
+struct SolveResult {
+  SolveStatus status = SolveStatus::kFailed;
+  std::string ipopt_status;  ///< Ipopt's ApplicationReturnStatus name
+  StopReason stop = StopReason::kNone;
+  int iterations = 0;
+  double cost = 0.0;
+  Eigen::VectorXd x;  ///< the final iterate (also after a stop or failure)
+};
+
+class IpoptSolver {
+ public:
+  static SolveResult Solve(const TrajectoryProblem& problem, const Eigen::VectorXd& x0,
+                           const IpoptSolverOptions& options, const StopCondition& stop);
+};
+
+}  // namespace aquavis

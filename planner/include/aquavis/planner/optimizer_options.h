@@ -1,0 +1,64 @@
+// Weights and options of the AquaVis trajectory optimization (paper: "Motion Planning
+// Modifications", "Visibility Constraints", "Kinematic Constraints", "Sensitivity Analysis").
+#pragma once
+
+#include <string>
+
+#include "aquavis/planner/status.h"
+
+namespace aquavis {
+
+/// The six weights of the sensitivity analysis (Table I). All >= 0. v_w = 0 is AquaNav mode.
+struct CostWeights {
+  double t_w = 1.0;  ///< translation change: sum |p_{i+1} - p_i|^2 (Eq. trajopt_obj)
+  double r_w = 1.0;  ///< rotation change: sum |R_{i+1} - R_i|_F^2 (chordal; = 8 sin^2(theta/2))
+  double o_w = 20.0; ///< obstacle: l1 penalty weight on clearance violations (penalty form only)
+  double d_w = 1.0;  ///< waypoint uniformity: sum (l_i - av(S))^2, l_i segment lengths
+  double a_w = 1.0;  ///< alignment: sum A(s_i)^2 (Eq. spec_align with av(S) of Eq. ave_length)
+  double v_w = 1.0;  ///< visibility: sum Vis(s_i) (Eq. gen_vis over the points of Eq. spec_vis)
+
+  Status Validate(const std::string& prefix = "") const;
+};
+
+/// How the swept-hull clearance (Eq. HH_s) enters the NLP.
+enum class CollisionForm {
+  kConstraint,  ///< sd(L_k) >= d_safe as Ipopt inequality constraints (default; measured better)
+  kPenalty,     ///< TrajOpt's l1 penalty o_w * sum max(0, d_safe - sd(L_k)), via slack variables
+};
+const char* ToString(CollisionForm form);
+
+/// The Hessian Ipopt works with.
+enum class HessianMode {
+  /// Gauss-Newton: sum of J^T J over the cost residuals (translation, rotation, uniformity and
+  /// alignment residuals; visibility by iteratively reweighted least squares). Positive
+  /// semi-definite, sparse (block tridiagonal); constraint curvature left out. Default: measured
+  /// to need several times fewer iterations than limited-memory (docs/benchmarks.md).
+  kGaussNewton,
+  kLimitedMemory,  ///< Ipopt's L-BFGS
+};
+const char* ToString(HessianMode mode);
+
+struct OptimizerOptions {
+  int states = 30;                     ///< n, including start and goal, in [3, 500]
+  CollisionForm collision = CollisionForm::kConstraint;
+  HessianMode hessian = HessianMode::kGaussNewton;
+  /// Obstacles farther than d_safe + margin from a segment's hull do not enter (metres, > 0).
+  double collision_margin = 0.3;
+  /// Temperature of the soft minimum over a segment's nearby obstacles (metres, > 0). The soft
+  /// minimum is below the true one by at most beta log(contacts + 1), so the constraint is
+  /// conservative; it makes the constraint smooth where the nearest obstacle changes.
+  double collision_temperature = 0.02;
+  /// Temperature of the smooth minimum over objectives and cameras in Vis(s) (metres, > 0):
+  /// Vis = -tau log sum_j exp(-d_j / tau), within tau log(#pairs) of the exact min.
+  double visibility_temperature = 0.1;
+  double align_epsilon = 0.05;  ///< the paper's epsilon in av(S) - epsilon, metres, >= 0
+  int max_iterations = 300;     ///< Ipopt iterations per solve, >= 1
+  double tolerance = 1e-3;      ///< Ipopt tol (acceptable: x100 or a stalled cost), > 0
+  /// Outer iterations: after each solve the orientation references are moved to the solution
+  /// and the problem solved again from there (keeps rotation increments small), >= 1.
+  int outer_iterations = 2;
+
+  Status Validate(const std::string& prefix = "") const;
+};
+
+}  // namespace aquavis

@@ -1,0 +1,114 @@
+// The planning pipeline: objectives (DBSCAN + bounded memory), warm starts (straight line, then
+// AquaNav's sampling-based correction with RRT-Connect, then lateral and vertical detours), the
+// Ipopt optimization of the AquaVis problem, and the evaluator's continuous safety check.
+//
+// Safety contract: a result is reported safe (IsSafe(outcome)) only if the evaluator's swept-hull
+// check passes at d_safe - acceptance_tolerance on every segment; otherwise no trajectory is
+// returned. Contract errors (invalid input) come back as outcome kInvalidInput with `status`.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "aquavis/planner/ipopt_solver.h"
+#include "aquavis/planner/objective_extractor.h"
+#include "aquavis/planner/optimizer_options.h"
+#include "aquavis/planner/pose.h"
+#include "aquavis/planner/robot_model.h"
+#include "aquavis/planner/rrt_connect.h"
+#include "aquavis/planner/scene.h"
+#include "aquavis/planner/stop_condition.h"
+#include "aquavis/planner/trajectory_evaluator.h"
+
+namespace aquavis {
+
+enum class PlanOutcome {
+  kConverged,            ///< the straight-line initialization converged to a safe trajectory
+  kConvergedAfterRetry,  ///< another initialization (see `initialization`) converged safely
+  kIterationLimitSafe,   ///< no solve converged; the best safe iterate is returned
+  kTimeLimitSafe,        ///< stopped (deadline, cancel, shutdown); the best safe trajectory so far
+  kNoSafeTrajectory,     ///< nothing safe found (no trajectory returned)
+  kStartInCollision,     ///< the body at the start is closer than the clearance to an obstacle
+  kGoalInCollision,      ///< the body at the goal is closer than the clearance to an obstacle
+  kInvalidInput,         ///< `status` says which field and why
+};
+const char* ToString(PlanOutcome outcome);
+/// True for the outcomes that return a trajectory that passed the safety check.
+bool IsSafe(PlanOutcome outcome);
+
+struct PlannerOptions {
+  double time_budget = 2.0;  ///< seconds of wall time for the whole plan, > 0
+  std::uint64_t seed = 1;    ///< seeds the sampling warm start (same seed, same plan)
+  bool sampling_warm_start = true;  ///< RRT-Connect initialization when the straight line fails
+  bool detours = true;              ///< lateral and vertical detour initializations
+  double detour_amplitude = 2.0;    ///< metres, > 0
+  RrtOptions rrt;
+  /// Reported-safe trajectories clear every obstacle by at least d_safe - this, metres, >= 0.
+  double acceptance_tolerance = 0.005;
+  EvaluatorOptions evaluator;  ///< for the final metrics (clearance_tolerance is set from above)
+
+  Status Validate(const std::string& prefix = "") const;
+};
+
+struct PlanRequest {
+  Pose start;
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+  RobotModel robot = RobotModel::Aqua2();
+  Scene scene;
+  /// The objective memory returned by the previous plan (empty on the first call).
+  std::vector<StoredObjective> memory;
+  ObjectiveMemoryOptions memory_options;
+  ExtractionOptions extraction;
+  std::vector<Eigen::Vector3d> user_objectives;
+  CostWeights weights;
+  OptimizerOptions optimizer;
+  PlannerOptions planner;
+  bool aquanav_mode = false;  ///< v_w = 0: path length, clearance and kinematics only
+};
+
+/// What the AquaNav path follower takes: a position and the constant roll to hold towards it.
+struct Waypoint {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  double roll = 0.0;  ///< radians, Z-Y-X convention of pose.h
+};
+
+struct StageTimings {  ///< seconds
+  double objectives = 0, warm_start = 0, optimization = 0, evaluation = 0, total = 0;
+};
+
+struct AttemptReport {
+  std::string initialization;  ///< "straight", "rrt_connect", "detour_left", ...
+  SolveStatus solve = SolveStatus::kFailed;
+  int iterations = 0;
+  bool safe = false;
+  double min_clearance = 0;  ///< swept, metres
+  double cost = 0;
+};
+
+struct PlanResult {
+  PlanOutcome outcome = PlanOutcome::kInvalidInput;
+  std::string reason;  ///< human-readable
+  Status status;       ///< non-OK only for kInvalidInput
+  StopReason stop = StopReason::kNone;
+  Trajectory trajectory;          ///< empty unless IsSafe(outcome)
+  std::vector<double> timestamps;  ///< seconds from the start at the robot's speed
+  std::vector<Waypoint> waypoints;
+  TrajectoryMetrics metrics;  ///< of `trajectory`
+  std::vector<Eigen::Vector3d> objectives;  ///< memory then user objectives, as planned against
+  std::vector<StoredObjective> memory;      ///< updated memory, to send back next time
+  ExtractionResult extraction;
+  std::string initialization;  ///< which initialization produced the answer
+  int iterations = 0;          ///< Ipopt iterations over all attempts
+  std::vector<AttemptReport> attempts;
+  StageTimings timings;
+};
+
+class Planner {
+ public:
+  /// Never throws; every outcome is a PlanResult. Deterministic for the same request unless the
+  /// stop condition or the time budget cuts it short.
+  static PlanResult Plan(const PlanRequest& request, const StopCondition& stop = {});
+};
+
+}  // namespace aquavis

@@ -1,0 +1,91 @@
+// The AquaVis trajectory optimization problem: variables, cost terms and collision constraints,
+// each term supplying its own exact gradient (TrajOpt style). Solver-independent: IpoptSolver
+// (ipopt_solver.h) hands it to Ipopt.
+//
+// Variables (the start pose and the goal position are fixed; the goal orientation is free):
+//   positions p_i, i = 1..n-2                                      3 (n - 2)
+//   rotation increments w_i, i = 1..n-1, with R_i = R_ref,i Exp(w_i)   3 (n - 1)
+//   slacks t_k >= 0, k = 0..n-2 (penalty form only)                 n - 1
+// The orientation is a reference rotation per state times a rotation vector, re-anchored between
+// outer iterations, so no parameterization singularity exists on any path (steep dives and 90-degree
+// rolls included); increments are bounded to |w| components <= 2 rad.
+//
+// Cost (weights in CostWeights; l_i = sqrt(|p_{i+1} - p_i|^2 + delta^2), av(S) = mean l_i):
+//   t_w sum_i |p_{i+1} - p_i|^2                                   translation (Eq. trajopt_obj)
+//   r_w sum_i |R_{i+1} - R_i|_F^2                                  rotation
+//   d_w sum_i (l_i - av(S))^2                                       waypoint uniformity
+//   a_w sum_{i<n-1} |p_i + (av(S) - eps) R_i e_x - p_{i+1}|^2        alignment (Eq. spec_align)
+//   v_w sum_{i>=1} smin_tau { |p_i + R_i q_c - v| : c in C, v in V }  visibility (Eqs. gen_vis,
+//        spec_vis), q_c = T_r^c [d_vis 0 0 1]^T, smin_tau = -tau log sum exp(-d / tau)
+//   o_w sum_k t_k                                                   obstacle (penalty form)
+// Constraints, one per segment k (the swept hull L_k of states k and k+1, Eq. HH_s):
+//   c_k = smin_beta({ sd(L_k, o) : o within d_safe + margin } U { d_safe + margin })
+//   constraint form: c_k >= d_safe;  penalty form: c_k + t_k >= d_safe
+// smin_beta is the soft minimum (below the true minimum, so conservative); each sd's gradient is
+// alpha n at state k and (1 - alpha) n at state k + 1, with rotation parts from the hull's support
+// points (collision_world.h). Separated pairs have exact gradients (Ipopt's derivative checker
+// agrees); for penetrating pairs FCL's MPR depth is used and the gradient is a descent direction
+// (push out along the contact normal), not its exact derivative.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "aquavis/planner/collision_world.h"
+#include "aquavis/planner/optimizer_options.h"
+#include "aquavis/planner/pose.h"
+#include "aquavis/planner/robot_model.h"
+
+namespace aquavis {
+
+class TrajectoryProblem {
+ public:
+  /// `world` must outlive the problem. Inputs are assumed validated (the planner does it).
+  TrajectoryProblem(const RobotModel& robot, const CollisionWorld& world,
+                    std::vector<Eigen::Vector3d> objectives, const CostWeights& weights,
+                    const OptimizerOptions& options, const Pose& start, const Eigen::Vector3d& goal);
+  ~TrajectoryProblem();
+  TrajectoryProblem(const TrajectoryProblem&) = delete;
+  TrajectoryProblem& operator=(const TrajectoryProblem&) = delete;
+
+  int states() const { return n_; }
+  int num_variables() const;
+  int num_constraints() const { return n_ - 1; }
+  int jacobian_nonzeros() const;
+
+  /// Sets the reference orientations (and the starting positions) from a trajectory of n states
+  /// whose first state is the start and last position the goal; increments become zero.
+  void SetReference(const Trajectory& initial);
+  /// The decision vector of the current reference (positions of the reference, w = 0, slacks from
+  /// the reference's clearance violations).
+  Eigen::VectorXd ReferencePoint() const;
+  /// Poses of the decision vector x.
+  Trajectory ToTrajectory(const double* x) const;
+
+  void Bounds(double* x_lo, double* x_hi, double* g_lo, double* g_hi) const;
+
+  /// The weighted cost; with `grad` (size num_variables) its exact gradient.
+  double Cost(const double* x, double* grad) const;
+  /// Constraint values (size num_constraints).
+  void Constraints(const double* x, double* g) const;
+  /// Jacobian sparsity (row, column pairs) and values, in the same order.
+  void JacobianStructure(int* rows, int* cols) const;
+  void JacobianValues(const double* x, double* values) const;
+
+  /// Gauss-Newton approximation of the cost Hessian (see HessianMode), lower triangle in the
+  /// structure's order, scaled by `factor`. Constraint curvature is not included.
+  int hessian_nonzeros() const;
+  void HessianStructure(int* rows, int* cols) const;
+  void HessianValues(const double* x, double factor, double* values) const;
+
+  /// Swept-hull clearance of every segment at x (capped at d_safe + margin), from the cache.
+  std::vector<double> SegmentClearance(const double* x) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  int n_;
+};
+
+}  // namespace aquavis

@@ -1,0 +1,200 @@
+#include "aquavis/planner/ipopt_solver.h"
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+
+#include <cmath>
+#include <mutex>
+
+namespace aquavis {
+namespace {
+
+std::mutex& SolveMutex() {
+  static std::mutex m;
+  return m;
+}
+
+// The TNLP adapter: every callback forwards to the problem, which owns the math.
+class Nlp : public Ipopt::TNLP {
+ public:
+  Nlp(const TrajectoryProblem& p, const Eigen::VectorXd& x0, const StopCondition& stop, bool hess)
+      : p_(p), x0_(x0), stop_(stop), x_(x0), hess_(hess) {}
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac,
+                    Ipopt::Index& nnz_h, IndexStyleEnum& style) override {
+    n = p_.num_variables();
+    m = p_.num_constraints();
+    nnz_jac = p_.jacobian_nonzeros();
+    nnz_h = hess_ ? p_.hessian_nonzeros() : 0;
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index,
+                       Ipopt::Number* gl, Ipopt::Number* gu) override {
+    p_.Bounds(xl, xu, gl, gu);
+    return true;
+  }
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool init_z,
+                          Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool init_lambda,
+                          Ipopt::Number*) override {
+    if (!init_x || init_z || init_lambda) return false;
+    for (Ipopt::Index j = 0; j < n; ++j) x[j] = x0_[j];
+    return true;
+  }
+  bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    f = p_.Cost(x, nullptr);
+    return std::isfinite(f);
+  }
+  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
+    p_.Cost(x, g);
+    return true;
+  }
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Number* g) override {
+    p_.Constraints(x, g);
+    return true;
+  }
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index,
+                  Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
+    if (values == nullptr) {
+      p_.JacobianStructure(rows, cols);
+    } else {
+      p_.JacobianValues(x, values);
+    }
+    return true;
+  }
+  bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index,
+              const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index* rows, Ipopt::Index* cols,
+              Ipopt::Number* values) override {
+    if (!hess_) return false;
+    if (values == nullptr) {
+      p_.HessianStructure(rows, cols);
+    } else {
+      p_.HessianValues(x, obj_factor, values);
+    }
+    return true;
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    iterations_ = iter;
+    stop_reason_ = stop_.Check();
+    return stop_reason_ == StopReason::kNone;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number obj,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    x_ = Eigen::Map<const Eigen::VectorXd>(x, n);
+    cost_ = obj;
+  }
+
+  const Eigen::VectorXd& x() const { return x_; }
+  double cost() const { return cost_; }
+  int iterations() const { return iterations_; }
+  StopReason stop_reason() const { return stop_reason_; }
+
+ private:
+  const TrajectoryProblem& p_;
+  Eigen::VectorXd x0_;
+  StopCondition stop_;
+  Eigen::VectorXd x_;
+  double cost_ = 0;
+  int iterations_ = 0;
+  StopReason stop_reason_ = StopReason::kNone;
+  bool hess_;
+};
+
+const char* StatusName(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed: return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option: return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
+    default: return "Internal_Error";
+  }
+}
+
+}  // namespace
+
+const char* ToString(SolveStatus status) {
+  switch (status) {
+    case SolveStatus::kConverged: return "converged";
+    case SolveStatus::kAcceptable: return "acceptable";
+    case SolveStatus::kIterationLimit: return "iteration_limit";
+    case SolveStatus::kStopped: return "stopped";
+    case SolveStatus::kInfeasible: return "infeasible";
+    case SolveStatus::kFailed: return "failed";
+  }
+  return "unknown";
+}
+
+SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::VectorXd& x0,
+                               const IpoptSolverOptions& options, const StopCondition& stop) {
+  std::lock_guard<std::mutex> lock(SolveMutex());
+  const bool gauss_newton = options.hessian == HessianMode::kGaussNewton;
+  Ipopt::SmartPtr<Nlp> nlp = new Nlp(problem, x0, stop, gauss_newton);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Ipopt::OptionsList& o = *app->Options();
+  o.SetIntegerValue("print_level", 0);
+  o.SetStringValue("sb", "yes");  // no banner
+  o.SetStringValue("linear_solver", "mumps");
+  o.SetStringValue("hessian_approximation", gauss_newton ? "exact" : "limited-memory");
+  o.SetStringValue("mu_strategy", "adaptive");
+  o.SetIntegerValue("max_iter", options.max_iterations);
+
+
+
+  o.SetNumericValue("tol", options.tolerance);
+  // L-BFGS on a problem whose collision terms are only piecewise smooth rarely reaches a tight
+  // dual tolerance; stop as "acceptable" once the cost has stopped moving for a few iterations.
+  o.SetNumericValue("acceptable_tol", 100 * options.tolerance);
+  o.SetNumericValue("acceptable_obj_change_tol", 1e-5);
+  o.SetNumericValue("acceptable_constr_viol_tol", 1e-4);
+  o.SetNumericValue("constr_viol_tol", 1e-4);
+  o.SetIntegerValue("acceptable_iter", 4);
+  if (options.derivative_test) {
+    o.SetStringValue("derivative_test", "first-order");
+    o.SetNumericValue("derivative_test_tol", 1e-4);
+    o.SetNumericValue("point_perturbation_radius", 0.0);
+    o.SetStringValue("output_file", options.derivative_report_file);
+    o.SetIntegerValue("file_print_level", 4);
+    o.SetIntegerValue("max_iter", 0);
+  }
+  SolveResult r;
+  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    r.ipopt_status = "Initialize_Failed";
+    r.x = x0;
+    return r;
+  }
+  const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
+  r.ipopt_status = StatusName(s);
+  r.iterations = nlp->iterations();
+  r.x = nlp->x();
+  r.cost = nlp->cost();
+  r.stop = nlp->stop_reason();
+  switch (s) {
+    case Ipopt::Solve_Succeeded: r.status = SolveStatus::kConverged; break;
+    case Ipopt::Solved_To_Acceptable_Level: r.status = SolveStatus::kAcceptable; break;
+    case Ipopt::Maximum_Iterations_Exceeded: r.status = SolveStatus::kIterationLimit; break;
+    case Ipopt::User_Requested_Stop: r.status = SolveStatus::kStopped; break;
+    case Ipopt::Infeasible_Problem_Detected:
+    case Ipopt::Restoration_Failed: r.status = SolveStatus::kInfeasible; break;
+    default: r.status = SolveStatus::kFailed; break;
+  }
+  if (r.x.size() != x0.size()) r.x = x0;  // finalize_solution not reached
+  return r;
+}
+
+}  // namespace aquavis

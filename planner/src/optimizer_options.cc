@@ -1,0 +1,49 @@
+#include "aquavis/planner/optimizer_options.h"
+
+#include "validation.h"
+
+namespace aquavis {
+
+const char* ToString(CollisionForm form) {
+  return form == CollisionForm::kConstraint ? "constraint" : "penalty";
+}
+
+const char* ToString(HessianMode mode) {
+  return mode == HessianMode::kGaussNewton ? "gauss_newton" : "limited_memory";
+}
+
+Status CostWeights::Validate(const std::string& prefix) const {
+  using internal::CheckNonNegative;
+  AQUAVIS_RETURN_IF_ERROR(CheckNonNegative(prefix + "t_w", t_w));
+  AQUAVIS_RETURN_IF_ERROR(CheckNonNegative(prefix + "r_w", r_w));
+  AQUAVIS_RETURN_IF_ERROR(CheckNonNegative(prefix + "o_w", o_w));
+  AQUAVIS_RETURN_IF_ERROR(CheckNonNegative(prefix + "d_w", d_w));
+  AQUAVIS_RETURN_IF_ERROR(CheckNonNegative(prefix + "a_w", a_w));
+  AQUAVIS_RETURN_IF_ERROR(CheckNonNegative(prefix + "v_w", v_w));
+  return Status::Ok();
+}
+
+Status OptimizerOptions::Validate(const std::string& prefix) const {
+  if (states < 3 || states > 500) {
+    return Status::InvalidArgument(prefix + "states",
+                                   "must be in [3, 500], got " + std::to_string(states));
+  }
+  AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "collision_margin", collision_margin));
+  AQUAVIS_RETURN_IF_ERROR(
+      internal::CheckPositive(prefix + "visibility_temperature", visibility_temperature));
+  AQUAVIS_RETURN_IF_ERROR(
+      internal::CheckPositive(prefix + "collision_temperature", collision_temperature));
+  AQUAVIS_RETURN_IF_ERROR(internal::CheckNonNegative(prefix + "align_epsilon", align_epsilon));
+  if (max_iterations < 1 || max_iterations > 100000) {
+    return Status::InvalidArgument(prefix + "max_iterations",
+                                   "must be in [1, 100000], got " + std::to_string(max_iterations));
+  }
+  AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "tolerance", tolerance));
+  if (outer_iterations < 1 || outer_iterations > 20) {
+    return Status::InvalidArgument(prefix + "outer_iterations", "must be in [1, 20], got " +
+                                                                    std::to_string(outer_iterations));
+  }
+  return Status::Ok();
+}
+
+}  // namespace aquavis

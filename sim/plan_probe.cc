@@ -1,0 +1,35 @@
+// Development probe: plans every built-in scene in AquaVis and AquaNav mode and prints outcomes.
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/planner/planner.h"
+
+int main(int argc, char** argv) {
+  for (int a = 1; a < argc; ++a) {
+    const auto s = aquavis::MakeBuiltinScene(argv[a]);
+    if (!s) return 2;
+    for (bool nav : {false, true}) {
+      aquavis::PlanRequest r;
+      r.start = s->start;
+      r.goal = s->goal;
+      r.scene = s->scene;
+      r.aquanav_mode = nav;
+      const aquavis::PlanResult p = aquavis::Planner::Plan(r);
+      double max_roll = 0;
+      for (const auto& w : p.waypoints) max_roll = std::max(max_roll, std::abs(w.roll));
+      std::printf("%-16s %-8s %-22s init=%-12s M=%.3f len=%.2f clr=%.3f roll=%.0f it=%d t=%.0fms "
+                  "(opt %.0f eval %.0f ws %.0f) obj=%zu %s\n",
+                  argv[a], nav ? "aquanav" : "aquavis", aquavis::ToString(p.outcome),
+                  p.initialization.c_str(), p.metrics.m, p.metrics.path_length,
+                  p.metrics.min_segment_clearance, max_roll * 57.3, p.iterations,
+                  p.timings.total * 1e3, p.timings.optimization * 1e3, p.timings.evaluation * 1e3,
+                  p.timings.warm_start * 1e3, p.objectives.size(), p.reason.c_str());
+      for (const auto& at : p.attempts) {
+        std::printf("    %-12s %-16s it=%d safe=%d clr=%.3f cost=%.3f\n", at.initialization.c_str(),
+                    aquavis::ToString(at.solve), at.iterations, at.safe, at.min_clearance, at.cost);
+      }
+    }
+  }
+}
