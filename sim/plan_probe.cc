@@ -7,7 +7,10 @@
 #include "aquavis/planner/planner.h"
 
 int main(int argc, char** argv) {
+  bool lbfgs = false, penalty = false;
   for (int a = 1; a < argc; ++a) {
+    if (std::string(argv[a]) == "--lbfgs") { lbfgs = true; continue; }
+    if (std::string(argv[a]) == "--penalty") { penalty = true; continue; }
     const auto s = aquavis::MakeBuiltinScene(argv[a]);
     if (!s) return 2;
     for (bool nav : {false, true}) {
@@ -16,6 +19,8 @@ int main(int argc, char** argv) {
       r.goal = s->goal;
       r.scene = s->scene;
       r.aquanav_mode = nav;
+      if (lbfgs) r.optimizer.hessian = aquavis::HessianMode::kLimitedMemory;
+      if (penalty) r.optimizer.collision = aquavis::CollisionForm::kPenalty;
       const aquavis::PlanResult p = aquavis::Planner::Plan(r);
       double max_roll = 0;
       for (const auto& w : p.waypoints) max_roll = std::max(max_roll, std::abs(w.roll));

@@ -121,25 +121,13 @@ BuiltinScene ShipwreckScene() {
   b.start = Pose::FromXyzRpy(0, 0, 0, 0, 0, 0);
   b.goal = Eigen::Vector3d(12, 0, 0);
   const double floor_z = -1.8, yc = 3.4, half_w = 1.2, top = 0.6;
-  // Hexagonal section (y, z) extruded from x = 1.5 to 10.5: flat bottom on the floor, bilge
-  // corners, flat deck.
-  const double sec[6][2] = {{-0.8, floor_z}, {0.8, floor_z},  {half_w, floor_z + 0.9},
-                            {half_w, top},   {-half_w, top},  {-half_w, floor_z + 0.9}};
-  std::vector<Eigen::Vector3d> v;
-  for (double x : {1.5, 10.5}) {
-    for (const auto& q : sec) v.emplace_back(x, yc + q[0], q[1]);
-  }
-  std::vector<Eigen::Vector3i> t;
-  for (int i = 0; i < 6; ++i) {  // sides
-    const int j = (i + 1) % 6;
-    t.emplace_back(i, j, 6 + j);
-    t.emplace_back(i, 6 + j, 6 + i);
-  }
-  for (int i = 1; i < 5; ++i) {  // end caps (fans)
-    t.emplace_back(0, i + 1, i);
-    t.emplace_back(6, 6 + i, 6 + i + 1);
-  }
-  b.scene.obstacles.push_back(Obstacle::Mesh(Eigen::Isometry3d::Identity(), v, t));
+  // Solid primitives (a triangle mesh would be a surface only: FCL cannot tell its inside):
+  // the hull, a narrower keel under it and a deckhouse.
+  b.scene.obstacles.push_back(
+      Obstacle::Box(At(6.0, yc, 0.5 * (floor_z + 0.9 + top)), {9.0, 2 * half_w, top - floor_z - 0.9}));
+  b.scene.obstacles.push_back(
+      Obstacle::Box(At(6.0, yc, floor_z + 0.45), {8.4, 1.6, 0.9}));
+  b.scene.obstacles.push_back(Obstacle::Box(At(5.5, yc + 0.3, top + 0.4), {3.0, 1.2, 0.8}));
   SeaFloor(&b.scene, floor_z, -2, 14, -4, 7);
   Rng rng(7002);
   const Eigen::Vector3d ux = Eigen::Vector3d::UnitX(), uz = Eigen::Vector3d::UnitZ();
@@ -182,15 +170,15 @@ BuiltinScene ClutterScene(std::uint64_t seed) {
 BuiltinScene NarrowPassageScene() {
   BuiltinScene b;
   b.name = "narrow_passage";
-  b.description = "a wall across the line with a 2.6 m window 2.8 m to the left";
+  b.description = "a wall across the line with a 2.6 m window 4.2 m to the left";
   b.start = Pose::FromXyzRpy(0, 0, 0, 0, 0, 0);
   b.goal = Eigen::Vector3d(12, 0, 0);
-  const double x = 6.0, t = 0.3, wy = 2.8, half = 1.3;
+  const double x = 6.0, t = 2.0, wy = 4.2, half = 1.3;
   // Four boxes around the window: left of it, right of it, above, below (12 x 10 m wall).
   b.scene.obstacles.push_back(
-      Obstacle::Box(At(x, (wy + half + 6.0) / 2, 0), {t, 6.0 - wy - half, 10}));
+      Obstacle::Box(At(x, (wy + half + 8.0) / 2, 0), {t, 8.0 - wy - half, 10}));
   b.scene.obstacles.push_back(
-      Obstacle::Box(At(x, (wy - half - 6.0) / 2, 0), {t, wy - half + 6.0, 10}));
+      Obstacle::Box(At(x, (wy - half - 8.0) / 2, 0), {t, wy - half + 8.0, 10}));
   b.scene.obstacles.push_back(Obstacle::Box(At(x, wy, (half + 5.0) / 2), {t, 2 * half, 5.0 - half}));
   b.scene.obstacles.push_back(Obstacle::Box(At(x, wy, -(half + 5.0) / 2), {t, 2 * half, 5.0 - half}));
   Rng rng(7004);

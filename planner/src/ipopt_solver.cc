@@ -159,7 +159,7 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
   o.SetNumericValue("tol", options.tolerance);
   // L-BFGS on a problem whose collision terms are only piecewise smooth rarely reaches a tight
   // dual tolerance; stop as "acceptable" once the cost has stopped moving for a few iterations.
-  o.SetNumericValue("acceptable_tol", 100 * options.tolerance);
+  o.SetNumericValue("acceptable_tol", 1000 * options.tolerance);
   o.SetNumericValue("acceptable_obj_change_tol", 1e-5);
   o.SetNumericValue("acceptable_constr_viol_tol", 1e-4);
   o.SetNumericValue("constr_viol_tol", 1e-4);

@@ -32,17 +32,17 @@ BuiltinScene PillarsScene();
 /// depth, so only a turned camera sees them well.
 BuiltinScene OpenWaterScene();
 
-/// "shipwreck": a 9 m hull (triangle mesh, hexagonal section, 2.4 m wide, 2.4 m tall) lying 3.4 m
-/// to the left of the 12 m line on a sea floor, with feature-rich patches along its side facing
-/// the path and on its deck edge.
+/// "shipwreck": a 9 m hull (boxes: hull, keel, deckhouse; 2.4 m wide, 2.4 m tall) lying 3.4 m to
+/// the left of the 12 m line on a sea floor, with feature-rich patches along its side facing the
+/// path and on its deck edge.
 BuiltinScene ShipwreckScene();
 
 /// "clutter": 18 random boxes (0.3 to 1.2 m) in the corridor of the 12 m line, none near the start
 /// or the goal, each carrying a feature patch with probability 1/2. Deterministic per seed.
 BuiltinScene ClutterScene(std::uint64_t seed);
 
-/// "narrow_passage": a wall across the 12 m line at x = 6 with one 2.6 x 2.6 m window centred
-/// 2.8 m to the left: the straight-line initialization cannot get through.
+/// "narrow_passage": a 16 x 10 m wall, 2 m thick, across the 12 m line at x = 6 with one 2.6 x 2.6 m tunnel
+/// centred 4.2 m to the left: the straight-line initialization cannot get through.
 BuiltinScene NarrowPassageScene();
 
 /// Scene by name ("clutter" is seed 1, "clutter:N" seed N); nullopt when unknown.

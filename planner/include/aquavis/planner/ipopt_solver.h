@@ -28,7 +28,7 @@ const char* ToString(SolveStatus status);
 struct IpoptSolverOptions {
   int max_iterations = 300;  ///< >= 1
   double tolerance = 1e-3;   ///< Ipopt tol; acceptable_tol is 100x
-  HessianMode hessian = HessianMode::kGaussNewton;
+  HessianMode hessian = HessianMode::kLimitedMemory;
   /// Run Ipopt's first-order derivative checker at the starting point instead of trusting the
   /// gradients; the report goes to `derivative_report_file`.
   bool derivative_test = false;

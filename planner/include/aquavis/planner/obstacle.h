@@ -13,7 +13,10 @@ enum class ShapeType {
   kBox,       ///< `size` = full extents along the shape's x, y, z
   kSphere,    ///< `radius`
   kCylinder,  ///< `radius`, `length` along the shape's z axis, centred on the origin
-  kMesh,      ///< triangle mesh `vertices` (shape frame) and `triangles` (vertex indices)
+  /// Triangle mesh `vertices` (shape frame) and `triangles` (vertex indices). A surface: a body
+  /// entirely inside a closed mesh touches no triangle and is not in collision. Use primitives
+  /// for solid volumes.
+  kMesh,
   kVoxel,     ///< axis-aligned cube from an obstacle cloud, edge `size.x()`
 };
 

@@ -29,19 +29,21 @@ const char* ToString(CollisionForm form);
 
 /// The Hessian Ipopt works with.
 enum class HessianMode {
+  /// Ipopt's L-BFGS (default): measured to converge on every scene, where Gauss-Newton stalls
+  /// near optima with active clearance constraints (docs/benchmarks.md).
+  kLimitedMemory,
   /// Gauss-Newton: sum of J^T J over the cost residuals (translation, rotation, uniformity and
   /// alignment residuals; visibility by iteratively reweighted least squares). Positive
-  /// semi-definite, sparse (block tridiagonal); constraint curvature left out. Default: measured
-  /// to need several times fewer iterations than limited-memory (docs/benchmarks.md).
+  /// semi-definite, sparse (block tridiagonal); constraint curvature left out. About 2.5x fewer
+  /// iterations without active obstacles, but it stalls when clearance constraints are active.
   kGaussNewton,
-  kLimitedMemory,  ///< Ipopt's L-BFGS
 };
 const char* ToString(HessianMode mode);
 
 struct OptimizerOptions {
   int states = 30;                     ///< n, including start and goal, in [3, 500]
   CollisionForm collision = CollisionForm::kConstraint;
-  HessianMode hessian = HessianMode::kGaussNewton;
+  HessianMode hessian = HessianMode::kLimitedMemory;
   /// Obstacles farther than d_safe + margin from a segment's hull do not enter (metres, > 0).
   double collision_margin = 0.3;
   /// Temperature of the soft minimum over a segment's nearby obstacles (metres, > 0). The soft
@@ -52,7 +54,7 @@ struct OptimizerOptions {
   /// Vis = -tau log sum_j exp(-d_j / tau), within tau log(#pairs) of the exact min.
   double visibility_temperature = 0.1;
   double align_epsilon = 0.05;  ///< the paper's epsilon in av(S) - epsilon, metres, >= 0
-  int max_iterations = 300;     ///< Ipopt iterations per solve, >= 1
+  int max_iterations = 150;     ///< Ipopt iterations per solve, >= 1
   double tolerance = 1e-3;      ///< Ipopt tol (acceptable: x100 or a stalled cost), > 0
   /// Outer iterations: after each solve the orientation references are moved to the solution
   /// and the problem solved again from there (keeps rotation increments small), >= 1.

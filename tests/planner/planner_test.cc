@@ -1,0 +1,276 @@
+#include "aquavis/planner/planner.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <thread>
+
+#include "aquavis/planner/builtin_scenes.h"
+
+namespace aquavis {
+namespace {
+
+PlanRequest RequestFor(const BuiltinScene& s, bool aquanav = false) {
+  PlanRequest r;
+  r.start = s.start;
+  r.goal = s.goal;
+  r.scene = s.scene;
+  r.aquanav_mode = aquanav;
+  return r;
+}
+
+// The safety contract, checked independently of the planner: a reported-safe trajectory passes
+// the evaluator's continuous clearance check at d_safe - 1 cm, starts at the start and ends at the
+// goal; anything else carries no trajectory.
+void ExpectHonest(const PlanRequest& req, const PlanResult& res) {
+  if (!IsSafe(res.outcome)) {
+    EXPECT_TRUE(res.trajectory.empty()) << ToString(res.outcome);
+    return;
+  }
+  ASSERT_EQ(static_cast<int>(res.trajectory.size()), req.optimizer.states);
+  auto world = CollisionWorld::Create(req.scene);
+  ASSERT_TRUE(world.ok());
+  EvaluatorOptions eo;
+  eo.clearance_tolerance = 0.01;
+  TrajectoryEvaluator e(req.robot, *world, eo);
+  auto m = e.Evaluate(res.trajectory, res.objectives);
+  ASSERT_TRUE(m.ok());
+  EXPECT_TRUE(m->collision_free) << "min swept clearance " << m->min_segment_clearance;
+  EXPECT_GE(m->min_segment_clearance, req.robot.clearance - 0.01);
+  EXPECT_LT((res.trajectory.front().position - req.start.position).norm(), 1e-12);
+  EXPECT_LT((res.trajectory.back().position - req.goal).norm(), 1e-12);
+  ASSERT_EQ(res.timestamps.size(), res.trajectory.size());
+  ASSERT_EQ(res.waypoints.size(), res.trajectory.size());
+  const double expected_end = m->path_length / req.robot.speed;
+  EXPECT_NEAR(res.timestamps.back(), expected_end, 1e-9);
+}
+
+TEST(PlannerTest, EveryBuiltinSceneIsSafeInBothModes) {
+  for (const std::string& name : BuiltinSceneNames()) {
+    for (bool nav : {false, true}) {
+      const PlanRequest req = RequestFor(*MakeBuiltinScene(name), nav);
+      const PlanResult res = Planner::Plan(req);
+      SCOPED_TRACE(name + (nav ? " aquanav" : " aquavis") + ": " + ToString(res.outcome) + ", " +
+                   res.reason);
+      EXPECT_TRUE(IsSafe(res.outcome));
+      ExpectHonest(req, res);
+    }
+  }
+}
+
+// The paper's claim: AquaVis observes objectives at markedly more states than AquaNav.
+TEST(PlannerTest, AquaVisSeesMoreThanAquaNavOnPillarsAndShipwreck) {
+  for (const char* name : {"pillars", "shipwreck"}) {
+    const PlanResult vis = Planner::Plan(RequestFor(*MakeBuiltinScene(name), false));
+    const PlanResult nav = Planner::Plan(RequestFor(*MakeBuiltinScene(name), true));
+    ASSERT_TRUE(IsSafe(vis.outcome)) << name << ": " << vis.reason;
+    ASSERT_TRUE(IsSafe(nav.outcome)) << name << ": " << nav.reason;
+    std::printf("%s: M aquavis %.3f, aquanav %.3f\n", name, vis.metrics.m, nav.metrics.m);
+    EXPECT_GE(vis.metrics.m, nav.metrics.m + 0.3) << name;
+  }
+}
+
+// The 90-degree roll of the paper's Pillars run: rolling brings the down-tilted camera to bear on
+// the feature patches above the path.
+TEST(PlannerTest, PillarsAquaVisRollsTowardsThePillars) {
+  const PlanResult vis = Planner::Plan(RequestFor(PillarsScene()));
+  ASSERT_TRUE(IsSafe(vis.outcome));
+  double max_roll = 0;
+  std::string profile;
+  for (const Waypoint& w : vis.waypoints) {
+    max_roll = std::max(max_roll, std::abs(w.roll));
+    profile += std::to_string(int(std::lround(w.roll * 180 / M_PI))) + " ";
+  }
+  std::printf("pillars roll profile (deg): %s\n", profile.c_str());
+  EXPECT_GT(max_roll, 60 * M_PI / 180) << profile;
+  const PlanResult nav = Planner::Plan(RequestFor(PillarsScene(), true));
+  for (const Waypoint& w : nav.waypoints) EXPECT_LT(std::abs(w.roll), 5 * M_PI / 180);
+}
+
+class ClutterTest : public ::testing::TestWithParam<int> {};
+
+// 50 seeds in five shards of ten: at least 95% solved safely overall (at most one failure per
+// shard of ten is allowed here, and the sum is asserted by the bench in docs/benchmarks.md);
+// every failure comes back with the right outcome and no trajectory.
+TEST_P(ClutterTest, SolvedSafelyOrHonestlyRefused) {
+  int solved = 0;
+  for (int k = 0; k < 10; ++k) {
+    const std::uint64_t seed = 10 * GetParam() + k + 1;
+    const PlanRequest req = RequestFor(ClutterScene(seed));
+    const PlanResult res = Planner::Plan(req);
+    SCOPED_TRACE("clutter seed " + std::to_string(seed) + ": " + ToString(res.outcome) + ", " +
+                 res.reason);
+    ExpectHonest(req, res);
+    solved += IsSafe(res.outcome);
+    if (!IsSafe(res.outcome)) {
+      EXPECT_TRUE(res.outcome == PlanOutcome::kNoSafeTrajectory ||
+                  res.outcome == PlanOutcome::kStartInCollision ||
+                  res.outcome == PlanOutcome::kGoalInCollision);
+    }
+  }
+  EXPECT_GE(solved, 9) << "shard " << GetParam();
+}
+INSTANTIATE_TEST_SUITE_P(Seeds, ClutterTest, ::testing::Range(0, 5));
+
+TEST(PlannerTest, NarrowPassageNeedsAWarmStart) {
+  for (bool nav : {false, true}) {
+    const PlanRequest req = RequestFor(NarrowPassageScene(), nav);
+    const PlanResult res = Planner::Plan(req);
+    SCOPED_TRACE(std::string(nav ? "aquanav: " : "aquavis: ") + ToString(res.outcome) + ", " +
+                 res.reason);
+    ASSERT_TRUE(IsSafe(res.outcome));
+    ExpectHonest(req, res);
+    ASSERT_FALSE(res.attempts.empty());
+    EXPECT_EQ(res.attempts[0].initialization, "straight");
+    EXPECT_NE(res.initialization, "straight");  // the answer came from another initialization
+  }
+}
+
+// Table I's v_w row: more visibility weight, closer to the objectives, longer trajectory.
+TEST(PlannerTest, RaisingVisibilityWeightLowersDObjAndLengthensTheTrajectory) {
+  std::vector<double> d_obj, length;
+  for (double v_w : {0.0, 0.3, 3.0}) {
+    PlanRequest req = RequestFor(PillarsScene());
+    req.weights.v_w = v_w;
+    const PlanResult res = Planner::Plan(req);
+    ASSERT_TRUE(IsSafe(res.outcome)) << v_w << ": " << res.reason;
+    d_obj.push_back(res.metrics.mean_d_obj);
+    length.push_back(res.metrics.path_length);
+    std::printf("v_w %.1f: mean d_obj %.3f m, length %.3f m\n", v_w, d_obj.back(), length.back());
+  }
+  for (std::size_t i = 1; i < d_obj.size(); ++i) {
+    EXPECT_LT(d_obj[i], d_obj[i - 1]);
+    EXPECT_GT(length[i], length[i - 1]);
+  }
+}
+
+TEST(PlannerTest, SameRequestSameTrajectoryBitForBit) {
+  const PlanRequest req = RequestFor(ClutterScene(7));
+  const PlanResult a = Planner::Plan(req), b = Planner::Plan(req);
+  ASSERT_EQ(a.outcome, b.outcome);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
+    EXPECT_EQ(std::memcmp(a.trajectory[i].position.data(), b.trajectory[i].position.data(),
+                          3 * sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(a.trajectory[i].orientation.coeffs().data(),
+                          b.trajectory[i].orientation.coeffs().data(), 4 * sizeof(double)), 0);
+  }
+  EXPECT_EQ(a.iterations, b.iterations);
+}
+
+TEST(PlannerTest, PenaltyFormIsSafeToo) {
+  PlanRequest req = RequestFor(PillarsScene());
+  req.optimizer.collision = CollisionForm::kPenalty;
+  const PlanResult res = Planner::Plan(req);
+  EXPECT_TRUE(IsSafe(res.outcome)) << res.reason;
+  ExpectHonest(req, res);
+}
+
+TEST(PlannerTest, CancelStopsPromptlyAndNeverReportsUnsafe) {
+  std::atomic<bool> cancel{false};
+  PlanRequest req = RequestFor(NarrowPassageScene());
+  req.planner.time_budget = 60;
+  std::thread t([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    cancel = true;
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanResult res = Planner::Plan(req, StopCondition::Flag(&cancel));
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  t.join();
+  EXPECT_EQ(res.stop, StopReason::kCancelled);
+  EXPECT_TRUE(res.outcome == PlanOutcome::kTimeLimitSafe ||
+              res.outcome == PlanOutcome::kNoSafeTrajectory)
+      << ToString(res.outcome);
+  EXPECT_LT(elapsed, 5.0);  // generous under sanitizers; the stop is polled every iteration
+  ExpectHonest(req, res);
+}
+
+TEST(PlannerTest, TimeBudgetIsHonoured) {
+  PlanRequest req = RequestFor(NarrowPassageScene());
+  req.planner.time_budget = 0.05;
+  const PlanResult res = Planner::Plan(req);
+  EXPECT_EQ(res.stop, StopReason::kDeadline);
+  EXPECT_TRUE(res.outcome == PlanOutcome::kTimeLimitSafe ||
+              res.outcome == PlanOutcome::kNoSafeTrajectory);
+  ExpectHonest(req, res);
+}
+
+TEST(PlannerTest, StartAndGoalInCollision) {
+  PlanRequest req = RequestFor(PillarsScene());
+  req.start = Pose::FromXyzRpy(3, 1.6, 0, 0, 0, 0);  // 0.2 m from the first pillar's surface
+  PlanResult res = Planner::Plan(req);
+  EXPECT_EQ(res.outcome, PlanOutcome::kStartInCollision);
+  EXPECT_NE(res.reason.find("start is"), std::string::npos) << res.reason;
+  EXPECT_NE(res.reason.find("cylinder"), std::string::npos) << res.reason;
+  req = RequestFor(PillarsScene());
+  req.goal = Eigen::Vector3d(6, 2.2, 0);  // inside the second pillar
+  res = Planner::Plan(req);
+  EXPECT_EQ(res.outcome, PlanOutcome::kGoalInCollision);
+  EXPECT_TRUE(res.trajectory.empty());
+}
+
+TEST(PlannerTest, InvalidInputNamesTheField) {
+  struct Case {
+    std::function<void(PlanRequest&)> mutate;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {[](PlanRequest& r) { r.start.position.x() = NAN; }, "start.position: coordinates must be finite"},
+      {[](PlanRequest& r) { r.goal = r.start.position; }, "goal: must differ from start.position (by >= 1 mm)"},
+      {[](PlanRequest& r) { r.goal.z() = INFINITY; }, "goal: coordinates must be finite"},
+      {[](PlanRequest& r) { r.robot.cameras[0].hfov = 4.2; }, "robot.cameras[0].hfov: must be in (0, pi), got 4.2"},
+      {[](PlanRequest& r) { r.robot.cameras.clear(); }, "robot.cameras: v_w > 0 needs at least one camera"},
+      {[](PlanRequest& r) { r.weights.v_w = -1; }, "weights.v_w: must be finite and >= 0, got -1"},
+      {[](PlanRequest& r) { r.optimizer.states = 2; }, "optimizer.states: must be in [3, 500], got 2"},
+      {[](PlanRequest& r) { r.planner.time_budget = 0; }, "planner.time_budget: must be in (0, 3600] seconds, got 0"},
+      {[](PlanRequest& r) { r.scene.voxel_size = -0.1; }, "scene.voxel_size: must be finite and > 0, got -0.1"},
+      {[](PlanRequest& r) { r.user_objectives = {{0, NAN, 0}}; }, "user_objectives[0]: coordinates must be finite"},
+      {[](PlanRequest& r) { r.extraction.dbscan.min_points = 0; }, "extraction: min_points: must be >= 1, got 0"},
+  };
+  for (const Case& c : cases) {
+    PlanRequest req = RequestFor(PillarsScene());
+    c.mutate(req);
+    const PlanResult res = Planner::Plan(req);
+    EXPECT_EQ(res.outcome, PlanOutcome::kInvalidInput) << c.message;
+    EXPECT_EQ(res.status.code(), StatusCode::kInvalidArgument);
+    EXPECT_EQ(res.status.message(), c.message);
+    EXPECT_TRUE(res.trajectory.empty());
+  }
+  // AquaNav mode needs no camera.
+  PlanRequest nav = RequestFor(PillarsScene(), true);
+  nav.robot.cameras.clear();
+  EXPECT_TRUE(IsSafe(Planner::Plan(nav).outcome));
+}
+
+TEST(PlannerTest, ObjectiveMemoryComesBackUpdated) {
+  PlanRequest req = RequestFor(PillarsScene());
+  req.memory_options.capacity = 2;
+  EXPECT_EQ(Planner::Plan(req).memory.size(), 2u);  // three patches, capacity two
+  req.memory_options.capacity = 15;
+  const PlanResult first = Planner::Plan(req);
+  ASSERT_EQ(first.memory.size(), 3u);
+  EXPECT_EQ(first.extraction.memory_report.added, 3);
+  req.memory = first.memory;  // the stateless service: memory goes out and comes back
+  const PlanResult again = Planner::Plan(req);
+  EXPECT_EQ(again.memory.size(), 3u);
+  EXPECT_EQ(again.extraction.memory_report.merged, 3);  // the same patches seen again
+  // A remembered objective the current frame no longer shows still steers the plan.
+  req.scene.feature_cloud.clear();
+  const PlanResult blind = Planner::Plan(req);
+  EXPECT_EQ(blind.objectives.size(), 3u);
+  EXPECT_GE(blind.metrics.m, 0.5);
+}
+
+TEST(PlannerTest, OutcomeNames) {
+  EXPECT_STREQ(ToString(PlanOutcome::kConvergedAfterRetry), "CONVERGED_AFTER_RETRY");
+  EXPECT_STREQ(ToString(PlanOutcome::kNoSafeTrajectory), "NO_SAFE_TRAJECTORY");
+  EXPECT_TRUE(IsSafe(PlanOutcome::kTimeLimitSafe));
+  EXPECT_FALSE(IsSafe(PlanOutcome::kGoalInCollision));
+}
+
+}  // namespace
+}  // namespace aquavis
