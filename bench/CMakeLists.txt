@@ -5,3 +5,9 @@ target_link_libraries(dbscan_bench PRIVATE aquavis::planner aquavis_warnings)
 add_executable(collision_bench collision_bench.cc)
 target_link_libraries(collision_bench PRIVATE aquavis::planner fcl octomap benchmark::benchmark
                       aquavis_warnings)
+
+# OMPL only here, for the side-by-side comparison: the planner library never links it.
+find_package(ompl REQUIRED)
+add_executable(plan_bench plan_bench.cc)
+target_include_directories(plan_bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(plan_bench PRIVATE aquavis::planner ${OMPL_LIBRARIES} aquavis_warnings)

@@ -1,9 +1,9 @@
-// aquavis-demo: the main job on a built-in scene, before the optimizer exists. Extracts the
-// visual objectives of the scene's feature cloud (DBSCAN + bounded memory) and evaluates two
-// hand-made trajectories through it: the straight line AquaNav flies, and a detour that moves
-// closer to the pillars and rolls 90 degrees so the down-tilted camera sees their feature patches.
+// aquavis-demo: the main job on a built-in scene, in-process (the gRPC service comes next).
+// Extracts the visual objectives of the scene's feature cloud (DBSCAN + bounded memory), evaluates
+// two hand-made trajectories (the straight line, and a rolled detour), then plans the scene with
+// the optimizer in AquaVis and AquaNav mode and prints them side by side.
 //
-//   aquavis-demo [--scene pillars] [--robot aqua2|aqua2_dual] [--states N]
+//   aquavis-demo [--scene NAME] [--robot aqua2|aqua2_dual] [--states N]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -14,6 +14,7 @@
 #include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/collision_world.h"
 #include "aquavis/planner/objective_extractor.h"
+#include "aquavis/planner/planner.h"
 #include "aquavis/planner/robot_model.h"
 #include "aquavis/planner/trajectory_evaluator.h"
 
@@ -128,6 +129,28 @@ int main(int argc, char** argv) {
     std::printf("%-10s %6.3f %10.3f %14.3f %14.3f %6s %10.3f %12.4f\n", r.name, m->m,
                 m->path_length, m->min_state_clearance, m->min_segment_clearance,
                 m->collision_free ? "yes" : "NO", m->mean_d_obj, m->mean_d_align);
+  }
+
+  std::printf("\nplanned (Ipopt, %d states, clearance %.2f m over every swept segment):\n", states,
+              robot->clearance);
+  std::printf("%-8s %-22s %6s %10s %14s %10s %10s %9s  %s\n", "mode", "outcome", "M", "length_m",
+              "min_swept_m", "max_roll", "time_ms", "iters", "initialization");
+  for (bool nav : {false, true}) {
+    aquavis::PlanRequest req;
+    req.start = scene->start;
+    req.goal = scene->goal;
+    req.robot = *robot;
+    req.scene = scene->scene;
+    req.optimizer.states = states;
+    req.aquanav_mode = nav;
+    const aquavis::PlanResult p = aquavis::Planner::Plan(req);
+    double roll = 0;
+    for (const auto& w : p.waypoints) roll = std::max(roll, std::abs(w.roll));
+    std::printf("%-8s %-22s %6.3f %10.3f %14.3f %9.0f° %10.1f %9d  %s\n",
+                nav ? "AquaNav" : "AquaVis", aquavis::ToString(p.outcome), p.metrics.m,
+                p.metrics.path_length, p.metrics.min_segment_clearance, roll * 180 / kPi,
+                p.timings.total * 1e3, p.iterations,
+                aquavis::IsSafe(p.outcome) ? p.initialization.c_str() : p.reason.c_str());
   }
   return 0;
 }

@@ -9,8 +9,14 @@
 int main(int argc, char** argv) {
   bool lbfgs = false, penalty = false;
   for (int a = 1; a < argc; ++a) {
-    if (std::string(argv[a]) == "--lbfgs") { lbfgs = true; continue; }
-    if (std::string(argv[a]) == "--penalty") { penalty = true; continue; }
+    if (std::string(argv[a]) == "--lbfgs") {
+      lbfgs = true;
+      continue;
+    }
+    if (std::string(argv[a]) == "--penalty") {
+      penalty = true;
+      continue;
+    }
     const auto s = aquavis::MakeBuiltinScene(argv[a]);
     if (!s) return 2;
     for (bool nav : {false, true}) {
@@ -24,13 +30,14 @@ int main(int argc, char** argv) {
       const aquavis::PlanResult p = aquavis::Planner::Plan(r);
       double max_roll = 0;
       for (const auto& w : p.waypoints) max_roll = std::max(max_roll, std::abs(w.roll));
-      std::printf("%-16s %-8s %-22s init=%-12s M=%.3f len=%.2f clr=%.3f roll=%.0f it=%d t=%.0fms "
-                  "(opt %.0f eval %.0f ws %.0f) obj=%zu %s\n",
-                  argv[a], nav ? "aquanav" : "aquavis", aquavis::ToString(p.outcome),
-                  p.initialization.c_str(), p.metrics.m, p.metrics.path_length,
-                  p.metrics.min_segment_clearance, max_roll * 57.3, p.iterations,
-                  p.timings.total * 1e3, p.timings.optimization * 1e3, p.timings.evaluation * 1e3,
-                  p.timings.warm_start * 1e3, p.objectives.size(), p.reason.c_str());
+      std::printf(
+          "%-16s %-8s %-22s init=%-12s M=%.3f len=%.2f clr=%.3f roll=%.0f it=%d t=%.0fms "
+          "(opt %.0f eval %.0f ws %.0f) obj=%zu %s\n",
+          argv[a], nav ? "aquanav" : "aquavis", aquavis::ToString(p.outcome),
+          p.initialization.c_str(), p.metrics.m, p.metrics.path_length,
+          p.metrics.min_segment_clearance, max_roll * 57.3, p.iterations, p.timings.total * 1e3,
+          p.timings.optimization * 1e3, p.timings.evaluation * 1e3, p.timings.warm_start * 1e3,
+          p.objectives.size(), p.reason.c_str());
       for (const auto& at : p.attempts) {
         std::printf("    %-12s %-16s it=%d safe=%d clr=%.3f cost=%.3f\n", at.initialization.c_str(),
                     aquavis::ToString(at.solve), at.iterations, at.safe, at.min_clearance, at.cost);

@@ -69,7 +69,8 @@ namespace {
 // A feature patch: points on a planar rectangle centred at c with in-plane axes u, v.
 void Patch(PointCloud* cloud, Rng* rng, const Eigen::Vector3d& c, const Eigen::Vector3d& u,
            const Eigen::Vector3d& v, double half_u, double half_v, double spacing) {
-  const int nu = int(std::lround(2 * half_u / spacing)), nv = int(std::lround(2 * half_v / spacing));
+  const int nu = int(std::lround(2 * half_u / spacing)),
+            nv = int(std::lround(2 * half_v / spacing));
   for (int i = 0; i <= nu; ++i) {
     for (int j = 0; j <= nv; ++j) {
       const Eigen::Vector3d p = c + (-half_u + spacing * i + rng->Uniform(-0.005, 0.005)) * u +
@@ -123,10 +124,9 @@ BuiltinScene ShipwreckScene() {
   const double floor_z = -1.8, yc = 3.4, half_w = 1.2, top = 0.6;
   // Solid primitives (a triangle mesh would be a surface only: FCL cannot tell its inside):
   // the hull, a narrower keel under it and a deckhouse.
-  b.scene.obstacles.push_back(
-      Obstacle::Box(At(6.0, yc, 0.5 * (floor_z + 0.9 + top)), {9.0, 2 * half_w, top - floor_z - 0.9}));
-  b.scene.obstacles.push_back(
-      Obstacle::Box(At(6.0, yc, floor_z + 0.45), {8.4, 1.6, 0.9}));
+  b.scene.obstacles.push_back(Obstacle::Box(At(6.0, yc, 0.5 * (floor_z + 0.9 + top)),
+                                            {9.0, 2 * half_w, top - floor_z - 0.9}));
+  b.scene.obstacles.push_back(Obstacle::Box(At(6.0, yc, floor_z + 0.45), {8.4, 1.6, 0.9}));
   b.scene.obstacles.push_back(Obstacle::Box(At(5.5, yc + 0.3, top + 0.4), {3.0, 1.2, 0.8}));
   SeaFloor(&b.scene, floor_z, -2, 14, -4, 7);
   Rng rng(7002);
@@ -179,8 +179,10 @@ BuiltinScene NarrowPassageScene() {
       Obstacle::Box(At(x, (wy + half + 8.0) / 2, 0), {t, 8.0 - wy - half, 10}));
   b.scene.obstacles.push_back(
       Obstacle::Box(At(x, (wy - half - 8.0) / 2, 0), {t, wy - half + 8.0, 10}));
-  b.scene.obstacles.push_back(Obstacle::Box(At(x, wy, (half + 5.0) / 2), {t, 2 * half, 5.0 - half}));
-  b.scene.obstacles.push_back(Obstacle::Box(At(x, wy, -(half + 5.0) / 2), {t, 2 * half, 5.0 - half}));
+  b.scene.obstacles.push_back(
+      Obstacle::Box(At(x, wy, (half + 5.0) / 2), {t, 2 * half, 5.0 - half}));
+  b.scene.obstacles.push_back(
+      Obstacle::Box(At(x, wy, -(half + 5.0) / 2), {t, 2 * half, 5.0 - half}));
   Rng rng(7004);
   Patch(&b.scene.feature_cloud, &rng, {x - t / 2 - 0.01, wy - half - 0.5, 0.5},
         Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), 0.2, 0.2, 0.05);

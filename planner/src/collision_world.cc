@@ -89,7 +89,6 @@ struct QueryVolume {
   Pose a, b;
 };
 
-
 // Writes the hull's witness as a convex combination of hull vertices lying on the supporting plane
 // (the plane through the witness with the contact normal): alpha is the weight on the first pose's
 // corners, witness_a / witness_b the weighted points on each body. With at most three vertices
@@ -151,7 +150,8 @@ void SplitSweptWitness(const QueryVolume& q, ObstacleDistance* d) {
     // reaches deeper along the normal owns the gradient; near a tie (both reach the plane within
     // kTie) the share blends into the witness's position between the two support points.
     constexpr double kTie = 1e-3;
-    const Eigen::Vector3d sa = BoxSupport(q.body_size, q.a, -n), sb = BoxSupport(q.body_size, q.b, -n);
+    const Eigen::Vector3d sa = BoxSupport(q.body_size, q.a, -n),
+                          sb = BoxSupport(q.body_size, q.b, -n);
     const double da = n.dot(sa), db = n.dot(sb);
     const Eigen::Vector3d ab = sa - sb;
     const double between =
@@ -176,7 +176,8 @@ void SplitSweptWitness(const QueryVolume& q, ObstacleDistance* d) {
   alpha = std::clamp(alpha, 0.0, 1.0);
   d->alpha = alpha;
   d->witness_a = alpha > 1e-12 ? Eigen::Vector3d(pa / alpha) : BoxSupport(q.body_size, q.a, -n);
-  d->witness_b = alpha < 1 - 1e-12 ? Eigen::Vector3d(pb / (1 - alpha)) : BoxSupport(q.body_size, q.b, -n);
+  d->witness_b =
+      alpha < 1 - 1e-12 ? Eigen::Vector3d(pb / (1 - alpha)) : BoxSupport(q.body_size, q.b, -n);
 }
 
 }  // namespace

@@ -20,8 +20,8 @@ class Nlp : public Ipopt::TNLP {
   Nlp(const TrajectoryProblem& p, const Eigen::VectorXd& x0, const StopCondition& stop, bool hess)
       : p_(p), x0_(x0), stop_(stop), x_(x0), hess_(hess) {}
 
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac,
-                    Ipopt::Index& nnz_h, IndexStyleEnum& style) override {
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override {
     n = p_.num_variables();
     m = p_.num_constraints();
     nnz_jac = p_.jacobian_nonzeros();
@@ -75,8 +75,8 @@ class Nlp : public Ipopt::TNLP {
   }
   bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
-                             Ipopt::Number, Ipopt::Number, Ipopt::Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+                             Ipopt::Number, Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
     stop_reason_ = stop_.Check();
     return stop_reason_ == StopReason::kNone;
@@ -107,22 +107,38 @@ class Nlp : public Ipopt::TNLP {
 
 const char* StatusName(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    default: return "Internal_Error";
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    default:
+      return "Internal_Error";
   }
 }
 
@@ -130,12 +146,18 @@ const char* StatusName(Ipopt::ApplicationReturnStatus s) {
 
 const char* ToString(SolveStatus status) {
   switch (status) {
-    case SolveStatus::kConverged: return "converged";
-    case SolveStatus::kAcceptable: return "acceptable";
-    case SolveStatus::kIterationLimit: return "iteration_limit";
-    case SolveStatus::kStopped: return "stopped";
-    case SolveStatus::kInfeasible: return "infeasible";
-    case SolveStatus::kFailed: return "failed";
+    case SolveStatus::kConverged:
+      return "converged";
+    case SolveStatus::kAcceptable:
+      return "acceptable";
+    case SolveStatus::kIterationLimit:
+      return "iteration_limit";
+    case SolveStatus::kStopped:
+      return "stopped";
+    case SolveStatus::kInfeasible:
+      return "infeasible";
+    case SolveStatus::kFailed:
+      return "failed";
   }
   return "unknown";
 }
@@ -153,8 +175,6 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
   o.SetStringValue("hessian_approximation", gauss_newton ? "exact" : "limited-memory");
   o.SetStringValue("mu_strategy", "adaptive");
   o.SetIntegerValue("max_iter", options.max_iterations);
-
-
 
   o.SetNumericValue("tol", options.tolerance);
   // L-BFGS on a problem whose collision terms are only piecewise smooth rarely reaches a tight
@@ -185,13 +205,25 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
   r.cost = nlp->cost();
   r.stop = nlp->stop_reason();
   switch (s) {
-    case Ipopt::Solve_Succeeded: r.status = SolveStatus::kConverged; break;
-    case Ipopt::Solved_To_Acceptable_Level: r.status = SolveStatus::kAcceptable; break;
-    case Ipopt::Maximum_Iterations_Exceeded: r.status = SolveStatus::kIterationLimit; break;
-    case Ipopt::User_Requested_Stop: r.status = SolveStatus::kStopped; break;
+    case Ipopt::Solve_Succeeded:
+      r.status = SolveStatus::kConverged;
+      break;
+    case Ipopt::Solved_To_Acceptable_Level:
+      r.status = SolveStatus::kAcceptable;
+      break;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      r.status = SolveStatus::kIterationLimit;
+      break;
+    case Ipopt::User_Requested_Stop:
+      r.status = SolveStatus::kStopped;
+      break;
     case Ipopt::Infeasible_Problem_Detected:
-    case Ipopt::Restoration_Failed: r.status = SolveStatus::kInfeasible; break;
-    default: r.status = SolveStatus::kFailed; break;
+    case Ipopt::Restoration_Failed:
+      r.status = SolveStatus::kInfeasible;
+      break;
+    default:
+      r.status = SolveStatus::kFailed;
+      break;
   }
   if (r.x.size() != x0.size()) r.x = x0;  // finalize_solution not reached
   return r;

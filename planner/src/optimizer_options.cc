@@ -40,8 +40,8 @@ Status OptimizerOptions::Validate(const std::string& prefix) const {
   }
   AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "tolerance", tolerance));
   if (outer_iterations < 1 || outer_iterations > 20) {
-    return Status::InvalidArgument(prefix + "outer_iterations", "must be in [1, 20], got " +
-                                                                    std::to_string(outer_iterations));
+    return Status::InvalidArgument(prefix + "outer_iterations",
+                                   "must be in [1, 20], got " + std::to_string(outer_iterations));
   }
   return Status::Ok();
 }

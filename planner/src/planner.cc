@@ -22,7 +22,8 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 // start orientation.
 Trajectory Resample(const std::vector<Eigen::Vector3d>& path, const Pose& start, int n) {
   std::vector<double> cum(path.size(), 0.0);
-  for (std::size_t i = 1; i < path.size(); ++i) cum[i] = cum[i - 1] + (path[i] - path[i - 1]).norm();
+  for (std::size_t i = 1; i < path.size(); ++i)
+    cum[i] = cum[i - 1] + (path[i] - path[i - 1]).norm();
   std::vector<Eigen::Vector3d> p(n);
   std::size_t seg = 0;
   for (int k = 0; k < n; ++k) {
@@ -76,14 +77,22 @@ Status ValidatePose(const std::string& field, const Pose& p) {
 
 const char* ToString(PlanOutcome o) {
   switch (o) {
-    case PlanOutcome::kConverged: return "CONVERGED";
-    case PlanOutcome::kConvergedAfterRetry: return "CONVERGED_AFTER_RETRY";
-    case PlanOutcome::kIterationLimitSafe: return "ITERATION_LIMIT_SAFE";
-    case PlanOutcome::kTimeLimitSafe: return "TIME_LIMIT_SAFE";
-    case PlanOutcome::kNoSafeTrajectory: return "NO_SAFE_TRAJECTORY";
-    case PlanOutcome::kStartInCollision: return "START_IN_COLLISION";
-    case PlanOutcome::kGoalInCollision: return "GOAL_IN_COLLISION";
-    case PlanOutcome::kInvalidInput: return "INVALID_INPUT";
+    case PlanOutcome::kConverged:
+      return "CONVERGED";
+    case PlanOutcome::kConvergedAfterRetry:
+      return "CONVERGED_AFTER_RETRY";
+    case PlanOutcome::kIterationLimitSafe:
+      return "ITERATION_LIMIT_SAFE";
+    case PlanOutcome::kTimeLimitSafe:
+      return "TIME_LIMIT_SAFE";
+    case PlanOutcome::kNoSafeTrajectory:
+      return "NO_SAFE_TRAJECTORY";
+    case PlanOutcome::kStartInCollision:
+      return "START_IN_COLLISION";
+    case PlanOutcome::kGoalInCollision:
+      return "GOAL_IN_COLLISION";
+    case PlanOutcome::kInvalidInput:
+      return "INVALID_INPUT";
   }
   return "UNKNOWN";
 }
@@ -95,16 +104,16 @@ bool IsSafe(PlanOutcome o) {
 
 Status PlannerOptions::Validate(const std::string& prefix) const {
   if (!(std::isfinite(time_budget) && time_budget > 0 && time_budget <= 3600)) {
-    return Status::InvalidArgument(prefix + "time_budget",
-                                   "must be in (0, 3600] seconds, got " + internal::Num(time_budget));
+    return Status::InvalidArgument(
+        prefix + "time_budget", "must be in (0, 3600] seconds, got " + internal::Num(time_budget));
   }
   AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "detour_amplitude", detour_amplitude));
   AQUAVIS_RETURN_IF_ERROR(
       internal::CheckNonNegative(prefix + "acceptance_tolerance", acceptance_tolerance));
   AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "rrt.step", rrt.step));
   if (rrt.max_samples < 1 || rrt.max_samples > 1000000) {
-    return Status::InvalidArgument(prefix + "rrt.max_samples",
-                                   "must be in [1, 1000000], got " + std::to_string(rrt.max_samples));
+    return Status::InvalidArgument(prefix + "rrt.max_samples", "must be in [1, 1000000], got " +
+                                                                   std::to_string(rrt.max_samples));
   }
   return Status::Ok();
 }
@@ -120,10 +129,10 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
     return out;
   };
   // ---- validation: every field named ---------------------------------------------------------
-  for (const Status& s : {ValidatePose("start", req.start), req.robot.Validate("robot."),
-                          req.weights.Validate("weights."), req.optimizer.Validate("optimizer."),
-                          req.planner.Validate("planner."),
-                          req.memory_options.Validate("memory_options.")}) {
+  for (const Status& s :
+       {ValidatePose("start", req.start), req.robot.Validate("robot."),
+        req.weights.Validate("weights."), req.optimizer.Validate("optimizer."),
+        req.planner.Validate("planner."), req.memory_options.Validate("memory_options.")}) {
     if (!s.ok()) return invalid(s);
   }
   if (!req.goal.allFinite()) {
@@ -149,7 +158,8 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
     Status s = extracted.status();
     return invalid(Status::InvalidArgument("extraction", s.message()));
   }
-  StatusOr<std::vector<Eigen::Vector3d>> objectives = CombineObjectives(*memory, req.user_objectives);
+  StatusOr<std::vector<Eigen::Vector3d>> objectives =
+      CombineObjectives(*memory, req.user_objectives);
   if (!objectives.ok()) return invalid(objectives.status());
   out.extraction = *extracted;
   out.memory = memory->stored();
@@ -190,7 +200,8 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
       user_stop ||
       StopCondition::Deadline(t0 + std::chrono::duration_cast<Clock::duration>(
                                        std::chrono::duration<double>(req.planner.time_budget)));
-  TrajectoryProblem problem(robot, *world, *objectives, weights, req.optimizer, req.start, req.goal);
+  TrajectoryProblem problem(robot, *world, *objectives, weights, req.optimizer, req.start,
+                            req.goal);
   IpoptSolverOptions sopt;
   sopt.max_iterations = req.optimizer.max_iterations;
   sopt.tolerance = req.optimizer.tolerance;
@@ -226,7 +237,8 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
       res = IpoptSolver::Solve(problem, x, sopt, stop);
       out.timings.optimization += Seconds(a, Clock::now());
       rep.iterations += res.iterations;
-      const bool solved = res.status == SolveStatus::kConverged || res.status == SolveStatus::kAcceptable;
+      const bool solved =
+          res.status == SolveStatus::kConverged || res.status == SolveStatus::kAcceptable;
       if (!solved || outer + 1 == req.optimizer.outer_iterations ||
           MaxRotationIncrement(problem, res.x) < 0.3) {
         break;
@@ -243,7 +255,8 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
     rep.safe = safe(traj, &rep.min_clearance);
     out.timings.evaluation += Seconds(e0, Clock::now());
     out.attempts.push_back(rep);
-    const bool solved = res.status == SolveStatus::kConverged || res.status == SolveStatus::kAcceptable;
+    const bool solved =
+        res.status == SolveStatus::kConverged || res.status == SolveStatus::kAcceptable;
     if (rep.safe && solved) {
       accepted = Candidate{traj, res.cost, name};
     } else if (rep.safe && (!fallback || res.cost < fallback->cost)) {

@@ -46,12 +46,10 @@ Eigen::Quaterniond FacingAlong(const Eigen::Vector3d& d) {
       .normalized();
 }
 
-std::optional<std::vector<Eigen::Vector3d>> RrtConnect(const CollisionWorld& world,
-                                                       const Eigen::Vector3d& body_size,
-                                                       double clearance, const Eigen::Vector3d& start,
-                                                       const Eigen::Vector3d& goal,
-                                                       const RrtOptions& options, std::uint64_t seed,
-                                                       const StopCondition& stop) {
+std::optional<std::vector<Eigen::Vector3d>> RrtConnect(
+    const CollisionWorld& world, const Eigen::Vector3d& body_size, double clearance,
+    const Eigen::Vector3d& start, const Eigen::Vector3d& goal, const RrtOptions& options,
+    std::uint64_t seed, const StopCondition& stop) {
   DistanceQuery q;
   q.reach = clearance;
   auto edge_ok = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -82,7 +80,8 @@ std::optional<std::vector<Eigen::Vector3d>> RrtConnect(const CollisionWorld& wor
     const int near = t.Nearest(target);
     Eigen::Vector3d d = target - t.node[near];
     const double len = d.norm();
-    const Eigen::Vector3d next = len > options.step ? t.node[near] + d * (options.step / len) : target;
+    const Eigen::Vector3d next =
+        len > options.step ? t.node[near] + d * (options.step / len) : target;
     if (!edge_ok(t.node[near], next)) return -1;
     t.node.push_back(next);
     t.parent.push_back(near);

@@ -1,6 +1,6 @@
 // Rotation helpers for the optimizer: exponential map and its right Jacobian.
-// R(w) = R_ref Exp(w); a perturbation R -> R (I + [d]x) of the body frame relates to the variable by
-// d = J_r(w) dw, so a gradient g_d with respect to d becomes J_r(w)^T g_d with respect to w.
+// R(w) = R_ref Exp(w); a perturbation R -> R (I + [d]x) of the body frame relates to the variable
+// by d = J_r(w) dw, so a gradient g_d with respect to d becomes J_r(w)^T g_d with respect to w.
 #pragma once
 
 #include <Eigen/Core>

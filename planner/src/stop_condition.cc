@@ -4,10 +4,14 @@ namespace aquavis {
 
 const char* ToString(StopReason reason) {
   switch (reason) {
-    case StopReason::kNone: return "none";
-    case StopReason::kDeadline: return "deadline";
-    case StopReason::kCancelled: return "cancelled";
-    case StopReason::kShutdown: return "shutdown";
+    case StopReason::kNone:
+      return "none";
+    case StopReason::kDeadline:
+      return "deadline";
+    case StopReason::kCancelled:
+      return "cancelled";
+    case StopReason::kShutdown:
+      return "shutdown";
   }
   return "unknown";
 }

@@ -1,9 +1,9 @@
 #include "aquavis/planner/trajectory_problem.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
-#include <array>
 #include <map>
 #include <optional>
 
@@ -15,9 +15,9 @@ constexpr double kLengthSmoothing = 1e-6;  // delta in l_i = sqrt(|d|^2 + delta^
 // Pseudo-Huber smoothing of the visibility distances: sqrt(d^2 + h^2) is smooth where the
 // projected point reaches the objective (d = 0), which the optimum often does.
 constexpr double kVisibilitySmoothing = 0.1;
-constexpr double kRotationBound = 2.0;     // |w| components, radians
-constexpr double kInf = 2e19;              // beyond Ipopt's 1e19 "infinity"
-constexpr std::size_t kMaxContacts = 16;   // nearest obstacles per segment in the soft minimum
+constexpr double kRotationBound = 2.0;    // |w| components, radians
+constexpr double kInf = 2e19;             // beyond Ipopt's 1e19 "infinity"
+constexpr std::size_t kMaxContacts = 16;  // nearest obstacles per segment in the soft minimum
 }  // namespace
 
 using internal::Exp;
@@ -48,8 +48,8 @@ struct TrajectoryProblem::Impl {
   // Collision cache: the contacts of the last x seen.
   mutable std::vector<double> cached_x;
   mutable std::vector<std::vector<ObstacleDistance>> contacts;  // per segment, within reach
-  mutable std::vector<double> clearance;                         // per segment, soft minimum
-  mutable std::vector<std::vector<double>> weight;                // per contact, d g / d sd
+  mutable std::vector<double> clearance;                        // per segment, soft minimum
+  mutable std::vector<std::vector<double>> weight;              // per contact, d g / d sd
 
   int PosIdx(int i) const { return (i >= 1 && i <= n - 2) ? 3 * (i - 1) : -1; }
   int RotIdx(int i) const { return (i >= 1 && i <= n - 1) ? 3 * (n - 2) + 3 * (i - 1) : -1; }
@@ -195,7 +195,9 @@ TrajectoryProblem::TrajectoryProblem(const RobotModel& robot, const CollisionWor
 TrajectoryProblem::~TrajectoryProblem() = default;
 
 int TrajectoryProblem::num_variables() const { return impl_->NumVariables(); }
-int TrajectoryProblem::jacobian_nonzeros() const { return static_cast<int>(impl_->jac_rows.size()); }
+int TrajectoryProblem::jacobian_nonzeros() const {
+  return static_cast<int>(impl_->jac_rows.size());
+}
 
 void TrajectoryProblem::SetReference(const Trajectory& initial) {
   Impl& m = *impl_;
@@ -408,7 +410,9 @@ void TrajectoryProblem::JacobianValues(const double* x, double* values) const {
   }
 }
 
-int TrajectoryProblem::hessian_nonzeros() const { return static_cast<int>(impl_->hess_rows.size()); }
+int TrajectoryProblem::hessian_nonzeros() const {
+  return static_cast<int>(impl_->hess_rows.size());
+}
 
 void TrajectoryProblem::HessianStructure(int* rows, int* cols) const {
   std::copy(impl_->hess_rows.begin(), impl_->hess_rows.end(), rows);

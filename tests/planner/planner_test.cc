@@ -154,9 +154,11 @@ TEST(PlannerTest, SameRequestSameTrajectoryBitForBit) {
   ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
   for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
     EXPECT_EQ(std::memcmp(a.trajectory[i].position.data(), b.trajectory[i].position.data(),
-                          3 * sizeof(double)), 0);
+                          3 * sizeof(double)),
+              0);
     EXPECT_EQ(std::memcmp(a.trajectory[i].orientation.coeffs().data(),
-                          b.trajectory[i].orientation.coeffs().data(), 4 * sizeof(double)), 0);
+                          b.trajectory[i].orientation.coeffs().data(), 4 * sizeof(double)),
+              0);
   }
   EXPECT_EQ(a.iterations, b.iterations);
 }
@@ -179,7 +181,8 @@ TEST(PlannerTest, CancelStopsPromptlyAndNeverReportsUnsafe) {
   });
   const auto t0 = std::chrono::steady_clock::now();
   const PlanResult res = Planner::Plan(req, StopCondition::Flag(&cancel));
-  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   t.join();
   EXPECT_EQ(res.stop, StopReason::kCancelled);
   EXPECT_TRUE(res.outcome == PlanOutcome::kTimeLimitSafe ||
@@ -219,17 +222,28 @@ TEST(PlannerTest, InvalidInputNamesTheField) {
     std::string message;
   };
   const std::vector<Case> cases = {
-      {[](PlanRequest& r) { r.start.position.x() = NAN; }, "start.position: coordinates must be finite"},
-      {[](PlanRequest& r) { r.goal = r.start.position; }, "goal: must differ from start.position (by >= 1 mm)"},
+      {[](PlanRequest& r) { r.start.position.x() = NAN; },
+       "start.position: coordinates must be finite"},
+      {[](PlanRequest& r) { r.goal = r.start.position; },
+       "goal: must differ from start.position (by >= 1 mm)"},
       {[](PlanRequest& r) { r.goal.z() = INFINITY; }, "goal: coordinates must be finite"},
-      {[](PlanRequest& r) { r.robot.cameras[0].hfov = 4.2; }, "robot.cameras[0].hfov: must be in (0, pi), got 4.2"},
-      {[](PlanRequest& r) { r.robot.cameras.clear(); }, "robot.cameras: v_w > 0 needs at least one camera"},
+      {[](PlanRequest& r) { r.robot.cameras[0].hfov = 4.2; },
+       "robot.cameras[0].hfov: must be in (0, pi), got 4.2"},
+      {[](PlanRequest& r) { r.robot.cameras.clear(); },
+       "robot.cameras: v_w > 0 needs at least one camera"},
       {[](PlanRequest& r) { r.weights.v_w = -1; }, "weights.v_w: must be finite and >= 0, got -1"},
-      {[](PlanRequest& r) { r.optimizer.states = 2; }, "optimizer.states: must be in [3, 500], got 2"},
-      {[](PlanRequest& r) { r.planner.time_budget = 0; }, "planner.time_budget: must be in (0, 3600] seconds, got 0"},
-      {[](PlanRequest& r) { r.scene.voxel_size = -0.1; }, "scene.voxel_size: must be finite and > 0, got -0.1"},
-      {[](PlanRequest& r) { r.user_objectives = {{0, NAN, 0}}; }, "user_objectives[0]: coordinates must be finite"},
-      {[](PlanRequest& r) { r.extraction.dbscan.min_points = 0; }, "extraction: min_points: must be >= 1, got 0"},
+      {[](PlanRequest& r) { r.optimizer.states = 2; },
+       "optimizer.states: must be in [3, 500], got 2"},
+      {[](PlanRequest& r) { r.planner.time_budget = 0; },
+       "planner.time_budget: must be in (0, 3600] seconds, got 0"},
+      {[](PlanRequest& r) { r.scene.voxel_size = -0.1; },
+       "scene.voxel_size: must be finite and > 0, got -0.1"},
+      {[](PlanRequest& r) {
+         r.user_objectives = {{0, NAN, 0}};
+       },
+       "user_objectives[0]: coordinates must be finite"},
+      {[](PlanRequest& r) { r.extraction.dbscan.min_points = 0; },
+       "extraction: min_points: must be >= 1, got 0"},
   };
   for (const Case& c : cases) {
     PlanRequest req = RequestFor(PillarsScene());

@@ -19,10 +19,11 @@ Trajectory Wavy(const Pose& start, const Eigen::Vector3d& goal, int n, double la
   Trajectory t;
   for (int i = 0; i < n; ++i) {
     const double s = double(i) / (n - 1);
-    const Eigen::Vector3d p = start.position + s * (goal - start.position) +
-                              Eigen::Vector3d(0, lateral * std::sin(3.1 * s), 0.4 * std::sin(5.3 * s));
-    t.push_back(Pose::FromXyzRpy(p.x(), p.y(), p.z(), 0.7 * std::sin(2.3 * s), 0.2 * std::cos(1.7 * s),
-                                 0.3 * std::sin(4.1 * s)));
+    const Eigen::Vector3d p =
+        start.position + s * (goal - start.position) +
+        Eigen::Vector3d(0, lateral * std::sin(3.1 * s), 0.4 * std::sin(5.3 * s));
+    t.push_back(Pose::FromXyzRpy(p.x(), p.y(), p.z(), 0.7 * std::sin(2.3 * s),
+                                 0.2 * std::cos(1.7 * s), 0.3 * std::sin(4.1 * s)));
   }
   t.front() = start;
   return t;
@@ -88,9 +89,12 @@ TEST(TrajectoryProblemTest, IpoptDerivativeCheckerFindsNoErrorInAnyTerm) {
   ASSERT_TRUE(scene.has_value()) << "no clutter seed gives a free wavy trajectory";
   const std::vector<Eigen::Vector3d> objectives = {{3, 1.5, 0.5}, {7, -1.0, 1.0}, {9, 2.0, -0.5}};
   const std::vector<std::pair<std::string, CostWeights>> terms = {
-      {"translation", Only(&CostWeights::t_w, 1.3)}, {"rotation", Only(&CostWeights::r_w, 0.7)},
-      {"uniformity", Only(&CostWeights::d_w, 2.0)},  {"alignment", Only(&CostWeights::a_w, 1.1)},
-      {"visibility", Only(&CostWeights::v_w, 0.9)},  {"obstacle", Only(&CostWeights::o_w, 5.0)},
+      {"translation", Only(&CostWeights::t_w, 1.3)},
+      {"rotation", Only(&CostWeights::r_w, 0.7)},
+      {"uniformity", Only(&CostWeights::d_w, 2.0)},
+      {"alignment", Only(&CostWeights::a_w, 1.1)},
+      {"visibility", Only(&CostWeights::v_w, 0.9)},
+      {"obstacle", Only(&CostWeights::o_w, 5.0)},
       {"all", CostWeights{}}};
   for (const CollisionForm form : {CollisionForm::kConstraint, CollisionForm::kPenalty}) {
     for (const auto& [name, w] : terms) {

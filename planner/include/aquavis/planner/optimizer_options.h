@@ -10,12 +10,12 @@ namespace aquavis {
 
 /// The six weights of the sensitivity analysis (Table I). All >= 0. v_w = 0 is AquaNav mode.
 struct CostWeights {
-  double t_w = 1.0;  ///< translation change: sum |p_{i+1} - p_i|^2 (Eq. trajopt_obj)
-  double r_w = 1.0;  ///< rotation change: sum |R_{i+1} - R_i|_F^2 (chordal; = 8 sin^2(theta/2))
-  double o_w = 20.0; ///< obstacle: l1 penalty weight on clearance violations (penalty form only)
-  double d_w = 1.0;  ///< waypoint uniformity: sum (l_i - av(S))^2, l_i segment lengths
-  double a_w = 1.0;  ///< alignment: sum A(s_i)^2 (Eq. spec_align with av(S) of Eq. ave_length)
-  double v_w = 1.0;  ///< visibility: sum Vis(s_i) (Eq. gen_vis over the points of Eq. spec_vis)
+  double t_w = 1.0;   ///< translation change: sum |p_{i+1} - p_i|^2 (Eq. trajopt_obj)
+  double r_w = 1.0;   ///< rotation change: sum |R_{i+1} - R_i|_F^2 (chordal; = 8 sin^2(theta/2))
+  double o_w = 20.0;  ///< obstacle: l1 penalty weight on clearance violations (penalty form only)
+  double d_w = 1.0;   ///< waypoint uniformity: sum (l_i - av(S))^2, l_i segment lengths
+  double a_w = 1.0;   ///< alignment: sum A(s_i)^2 (Eq. spec_align with av(S) of Eq. ave_length)
+  double v_w = 1.0;   ///< visibility: sum Vis(s_i) (Eq. gen_vis over the points of Eq. spec_vis)
 
   Status Validate(const std::string& prefix = "") const;
 };
@@ -41,7 +41,7 @@ enum class HessianMode {
 const char* ToString(HessianMode mode);
 
 struct OptimizerOptions {
-  int states = 30;                     ///< n, including start and goal, in [3, 500]
+  int states = 30;  ///< n, including start and goal, in [3, 500]
   CollisionForm collision = CollisionForm::kConstraint;
   HessianMode hessian = HessianMode::kLimitedMemory;
   /// Obstacles farther than d_safe + margin from a segment's hull do not enter (metres, > 0).

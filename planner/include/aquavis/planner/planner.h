@@ -38,8 +38,8 @@ const char* ToString(PlanOutcome outcome);
 bool IsSafe(PlanOutcome outcome);
 
 struct PlannerOptions {
-  double time_budget = 2.0;  ///< seconds of wall time for the whole plan, > 0
-  std::uint64_t seed = 1;    ///< seeds the sampling warm start (same seed, same plan)
+  double time_budget = 2.0;         ///< seconds of wall time for the whole plan, > 0
+  std::uint64_t seed = 1;           ///< seeds the sampling warm start (same seed, same plan)
   bool sampling_warm_start = true;  ///< RRT-Connect initialization when the straight line fails
   bool detours = true;              ///< lateral and vertical detour initializations
   double detour_amplitude = 2.0;    ///< metres, > 0
@@ -91,10 +91,10 @@ struct PlanResult {
   std::string reason;  ///< human-readable
   Status status;       ///< non-OK only for kInvalidInput
   StopReason stop = StopReason::kNone;
-  Trajectory trajectory;          ///< empty unless IsSafe(outcome)
+  Trajectory trajectory;           ///< empty unless IsSafe(outcome)
   std::vector<double> timestamps;  ///< seconds from the start at the robot's speed
   std::vector<Waypoint> waypoints;
-  TrajectoryMetrics metrics;  ///< of `trajectory`
+  TrajectoryMetrics metrics;                ///< of `trajectory`
   std::vector<Eigen::Vector3d> objectives;  ///< memory then user objectives, as planned against
   std::vector<StoredObjective> memory;      ///< updated memory, to send back next time
   ExtractionResult extraction;

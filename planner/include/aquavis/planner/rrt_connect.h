@@ -14,20 +14,19 @@
 namespace aquavis {
 
 struct RrtOptions {
-  double step = 0.6;           ///< longest tree edge, metres
-  int max_samples = 4000;      ///< samples before giving up
-  double bounds_margin = 3.0;  ///< sampling box: start, goal and obstacles' box grown by this, metres
+  double step = 0.6;       ///< longest tree edge, metres
+  int max_samples = 4000;  ///< samples before giving up
+  double bounds_margin =
+      3.0;  ///< sampling box: start, goal and obstacles' box grown by this, metres
   int shortcut_attempts = 60;  ///< random shortcut tries after a path is found
 };
 
 /// A collision-free polyline from start to goal, or nullopt (no path within the sample budget or
 /// before `stop`). `body_size` and `clearance` as in RobotModel.
-std::optional<std::vector<Eigen::Vector3d>> RrtConnect(const CollisionWorld& world,
-                                                       const Eigen::Vector3d& body_size,
-                                                       double clearance, const Eigen::Vector3d& start,
-                                                       const Eigen::Vector3d& goal,
-                                                       const RrtOptions& options, std::uint64_t seed,
-                                                       const StopCondition& stop = {});
+std::optional<std::vector<Eigen::Vector3d>> RrtConnect(
+    const CollisionWorld& world, const Eigen::Vector3d& body_size, double clearance,
+    const Eigen::Vector3d& start, const Eigen::Vector3d& goal, const RrtOptions& options,
+    std::uint64_t seed, const StopCondition& stop = {});
 
 /// Orientation facing along `direction` with zero roll (R = Rz(yaw) Ry(pitch)).
 Eigen::Quaterniond FacingAlong(const Eigen::Vector3d& direction);

@@ -24,7 +24,8 @@ class StopCondition {
   /// Stops at `deadline`.
   static StopCondition Deadline(Clock::time_point deadline);
   /// Stops once *flag is true; the flag must outlive every copy of the condition.
-  static StopCondition Flag(const std::atomic<bool>* flag, StopReason reason = StopReason::kCancelled);
+  static StopCondition Flag(const std::atomic<bool>* flag,
+                            StopReason reason = StopReason::kCancelled);
   /// Stops when `predicate` returns true.
   static StopCondition Predicate(std::function<bool()> predicate,
                                  StopReason reason = StopReason::kCancelled);

@@ -7,8 +7,8 @@
 //   rotation increments w_i, i = 1..n-1, with R_i = R_ref,i Exp(w_i)   3 (n - 1)
 //   slacks t_k >= 0, k = 0..n-2 (penalty form only)                 n - 1
 // The orientation is a reference rotation per state times a rotation vector, re-anchored between
-// outer iterations, so no parameterization singularity exists on any path (steep dives and 90-degree
-// rolls included); increments are bounded to |w| components <= 2 rad.
+// outer iterations, so no parameterization singularity exists on any path (steep dives and
+// 90-degree rolls included); increments are bounded to |w| components <= 2 rad.
 //
 // Cost (weights in CostWeights; l_i = sqrt(|p_{i+1} - p_i|^2 + delta^2), av(S) = mean l_i):
 //   t_w sum_i |p_{i+1} - p_i|^2                                   translation (Eq. trajopt_obj)
@@ -44,7 +44,8 @@ class TrajectoryProblem {
   /// `world` must outlive the problem. Inputs are assumed validated (the planner does it).
   TrajectoryProblem(const RobotModel& robot, const CollisionWorld& world,
                     std::vector<Eigen::Vector3d> objectives, const CostWeights& weights,
-                    const OptimizerOptions& options, const Pose& start, const Eigen::Vector3d& goal);
+                    const OptimizerOptions& options, const Pose& start,
+                    const Eigen::Vector3d& goal);
   ~TrajectoryProblem();
   TrajectoryProblem(const TrajectoryProblem&) = delete;
   TrajectoryProblem& operator=(const TrajectoryProblem&) = delete;

@@ -1,0 +1,312 @@
+// Planning benchmark (docs/benchmarks.md): planning-time distribution of the AquaVis planner on
+// Pillars, Shipwreck and clutter (n = 30, 15 objectives, one core), with the per-stage breakdown;
+// side by side in the same run, OMPL's RRT-Connect plus path simplification on the same scenes;
+// then how planning time grows with the number of states and with obstacle voxels.
+//
+//   plan_bench [--runs 50] [--sections distribution,ompl,states,voxels,forms]
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/planner/planner.h"
+
+namespace {
+
+using namespace aquavis;
+using Clock = std::chrono::steady_clock;
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+struct Stats {
+  double median, p95, max;
+};
+Stats Summarize(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) {
+    return v[std::min(v.size() - 1, std::size_t(q * (v.size() - 1) + 0.5))];
+  };
+  return {at(0.5), at(0.95), v.back()};
+}
+
+// Pads the objectives to 15 with user objectives taken evenly from the feature cloud.
+PlanRequest Request(const BuiltinScene& s, int states = 30) {
+  PlanRequest r;
+  r.start = s.start;
+  r.goal = s.goal;
+  r.scene = s.scene;
+  r.optimizer.states = states;
+  ObjectiveMemory m;
+  auto e = ExtractObjectives(s.scene.feature_cloud, {}, &m);
+  const int extracted = e.ok() ? int(m.size()) : 0;
+  const int pad = std::max(0, 15 - extracted);
+  const std::size_t nf = s.scene.feature_cloud.size();
+  for (int k = 0; k < pad && nf > 0; ++k) {
+    r.user_objectives.push_back(s.scene.feature_cloud[(k * 7919 + 13) % nf].cast<double>());
+  }
+  return r;
+}
+
+struct OmplResult {
+  bool solved = false;
+  double seconds = 0;
+  TrajectoryMetrics metrics;
+};
+
+// RRT-Connect in position space, states valid when the body facing the goal clears every obstacle
+// by the robot's clearance, 1 s budget, then OMPL's path simplification; scored by our evaluator
+// after resampling to n states facing along the path.
+OmplResult Ompl(const PlanRequest& req, const CollisionWorld& world, unsigned seed) {
+  OmplResult out;
+  const auto t0 = Clock::now();
+  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  ob::RealVectorBounds b(3);
+  const Eigen::Vector3d lo = req.start.position.cwiseMin(req.goal) - Eigen::Vector3d::Constant(5);
+  const Eigen::Vector3d hi = req.start.position.cwiseMax(req.goal) + Eigen::Vector3d::Constant(5);
+  for (int k = 0; k < 3; ++k) {
+    b.setLow(k, lo[k]);
+    b.setHigh(k, hi[k]);
+  }
+  space->setBounds(b);
+  og::SimpleSetup ss(space);
+  const Eigen::Quaterniond facing = FacingAlong(req.goal - req.start.position);
+  DistanceQuery q;
+  q.reach = req.robot.clearance;
+  ss.setStateValidityChecker([&](const ob::State* s) {
+    const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+    const DistanceResult r = world.BodyDistance(
+        req.robot.body_size, Pose({v->values[0], v->values[1], v->values[2]}, facing), q);
+    return r.empty() || r.min_distance() >= req.robot.clearance;
+  });
+  ss.getSpaceInformation()->setStateValidityCheckingResolution(0.002);
+  ob::ScopedState<> start(space), goal(space);
+  for (int k = 0; k < 3; ++k) {
+    start[k] = req.start.position[k];
+    goal[k] = req.goal[k];
+  }
+  ss.setStartAndGoalStates(start, goal);
+  ss.setPlanner(std::make_shared<og::RRTConnect>(ss.getSpaceInformation()));
+  ompl::RNG::setSeed(seed);
+  const ob::PlannerStatus st = ss.solve(1.0);
+  if (st != ob::PlannerStatus::EXACT_SOLUTION) {
+    out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return out;
+  }
+  ss.simplifySolution();
+  og::PathGeometric path = ss.getSolutionPath();
+  path.interpolate(req.optimizer.states);
+  out.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  Trajectory t;
+  for (std::size_t i = 0; i < path.getStateCount(); ++i) {
+    const auto* v = path.getState(i)->as<ob::RealVectorStateSpace::StateType>();
+    t.push_back(Pose({v->values[0], v->values[1], v->values[2]}, facing));
+  }
+  for (std::size_t i = 0; i + 1 < t.size(); ++i) {
+    if ((t[i + 1].position - t[i].position).norm() > 1e-9) {
+      t[i].orientation = FacingAlong(t[i + 1].position - t[i].position);
+    }
+  }
+  if (t.size() > 1) t.back().orientation = t[t.size() - 2].orientation;
+  ObjectiveMemory m;
+  (void)ExtractObjectives(req.scene.feature_cloud, {}, &m);
+  auto objectives = CombineObjectives(m, req.user_objectives);
+  TrajectoryEvaluator e(req.robot, world);
+  auto metrics = e.Evaluate(t, *objectives);
+  out.solved = metrics.ok();
+  if (metrics.ok()) out.metrics = *metrics;
+  return out;
+}
+
+void Distribution(int runs, bool with_ompl) {
+  std::printf("\n## Planning time, n = 30, 15 objectives (%d runs each)\n\n", runs);
+  std::printf(
+      "| scene | mode | safe | median ms | p95 ms | max ms | objectives ms | warm start ms | "
+      "optimization ms | evaluation ms | iterations (median) | M (median) |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  struct Row {
+    std::string scene, mode;
+    std::vector<double> t, obj, ws, opt, ev, it, m, len, clr;
+    int safe = 0;
+  };
+  std::vector<Row> rows;
+  std::vector<std::pair<std::string, OmplResult>> ompl_rows;
+  for (const char* scene_name : {"pillars", "shipwreck", "clutter"}) {
+    const std::string name = scene_name;
+    for (bool nav : {false, true}) {
+      Row row;
+      row.scene = name;
+      row.mode = nav ? "AquaNav" : "AquaVis";
+      for (int r = 0; r < runs; ++r) {
+        const BuiltinScene s = name == "clutter" ? ClutterScene(r + 1) : *MakeBuiltinScene(name);
+        PlanRequest req = Request(s);
+        req.aquanav_mode = nav;
+        const PlanResult p = Planner::Plan(req);
+        row.t.push_back(p.timings.total * 1e3);
+        row.obj.push_back(p.timings.objectives * 1e3);
+        row.ws.push_back(p.timings.warm_start * 1e3);
+        row.opt.push_back(p.timings.optimization * 1e3);
+        row.ev.push_back(p.timings.evaluation * 1e3);
+        row.it.push_back(p.iterations);
+        if (IsSafe(p.outcome)) {
+          ++row.safe;
+          row.m.push_back(p.metrics.m);
+          row.len.push_back(p.metrics.path_length);
+          row.clr.push_back(p.metrics.min_segment_clearance);
+        }
+        if (!nav && with_ompl && (name == "clutter" || r < 10)) {
+          auto world = CollisionWorld::Create(req.scene);
+          ompl_rows.emplace_back(name, Ompl(req, *world, 1000 + r));
+        }
+      }
+      const Stats st = Summarize(row.t);
+      auto med = [](std::vector<double> v) { return v.empty() ? NAN : Summarize(v).median; };
+      std::printf(
+          "| %s | %s | %d/%d | %.1f | %.1f | %.1f | %.2f | %.1f | %.1f | %.1f | %.0f | %.3f |\n",
+          row.scene.c_str(), row.mode.c_str(), row.safe, runs, st.median, st.p95, st.max,
+          med(row.obj), med(row.ws), med(row.opt), med(row.ev), med(row.it), med(row.m));
+      std::fflush(stdout);
+      rows.push_back(row);
+    }
+  }
+  if (!with_ompl) return;
+  std::printf(
+      "\n## Side by side: OMPL RRT-Connect + simplification versus the optimizer (medians)\n\n");
+  std::printf(
+      "| scene | planner | solved | time ms | length m | M | min clearance m "
+      "|\n|---|---|---:|---:|---:|---:|---:|\n");
+  for (const char* scene_name : {"pillars", "shipwreck", "clutter"}) {
+    const std::string name = scene_name;
+    std::vector<double> t, len, m, clr;
+    int solved = 0, total = 0;
+    for (const auto& [n, o] : ompl_rows) {
+      if (n != name) continue;
+      ++total;
+      t.push_back(o.seconds * 1e3);
+      if (o.solved) {
+        ++solved;
+        len.push_back(o.metrics.path_length);
+        m.push_back(o.metrics.m);
+        clr.push_back(o.metrics.min_segment_clearance);
+      }
+    }
+    auto med = [](std::vector<double> v) { return v.empty() ? NAN : Summarize(v).median; };
+    std::printf("| %s | OMPL RRT-Connect | %d/%d | %.1f | %.2f | %.3f | %.3f |\n", name.c_str(),
+                solved, total, med(t), med(len), med(m), med(clr));
+    for (const Row& row : rows) {
+      if (row.scene != name) continue;
+      std::printf("| %s | %s | %d/%zu | %.1f | %.2f | %.3f | %.3f |\n", name.c_str(),
+                  row.mode.c_str(), row.safe, row.t.size(), med(row.t), med(row.len), med(row.m),
+                  med(row.clr));
+    }
+  }
+}
+
+void States() {
+  std::printf(
+      "\n## Planning time versus states (Pillars, AquaVis, median of 5)\n\n| states | median ms | "
+      "iterations | outcome |\n|---:|---:|---:|---|\n");
+  for (int n : {10, 20, 30, 50, 100}) {
+    std::vector<double> t;
+    PlanResult last;
+    for (int r = 0; r < 5; ++r) {
+      last = Planner::Plan(Request(PillarsScene(), n));
+      t.push_back(last.timings.total * 1e3);
+    }
+    std::printf("| %d | %.1f | %d | %s |\n", n, Summarize(t).median, last.iterations,
+                ToString(last.outcome));
+    std::fflush(stdout);
+  }
+}
+
+void Voxels() {
+  std::printf(
+      "\n## Planning time versus obstacle voxels (Pillars plus a voxel floor 0.8 m below the "
+      "path, AquaVis, median of 5)\n\n| voxels | median ms | iterations | outcome "
+      "|\n|---:|---:|---:|---|\n");
+  for (int voxels : {100, 1000, 10000, 100000}) {
+    BuiltinScene s = PillarsScene();
+    s.scene.obstacle_cloud.clear();
+    s.scene.voxel_size = 0.1;
+    const int side = int(std::lround(std::sqrt(double(voxels))));
+    for (int i = 0; i < side; ++i) {
+      for (int j = 0; j < side; ++j) {
+        s.scene.obstacle_cloud.emplace_back(float(6.0 + (i - side / 2 + 0.5) * 0.1),
+                                            float((j - side / 2 + 0.5) * 0.1), -0.85f);
+      }
+    }
+    std::vector<double> t;
+    PlanResult last;
+    for (int r = 0; r < 5; ++r) {
+      last = Planner::Plan(Request(s));
+      t.push_back(last.timings.total * 1e3);
+    }
+    std::printf("| %d | %.1f | %d | %s |\n", side * side, Summarize(t).median, last.iterations,
+                ToString(last.outcome));
+    std::fflush(stdout);
+  }
+}
+
+// Which formulation converges better: collision as constraints or as an l1 penalty, with
+// limited-memory or Gauss-Newton Hessians, on the same scenes.
+void Forms() {
+  std::printf(
+      "\n## Formulations (Pillars, Shipwreck, Narrow passage, clutter seeds 1-10; AquaVis)\n\n"
+      "| collision | Hessian | converged first try | safe | median iterations | median ms |\n"
+      "|---|---|---:|---:|---:|---:|\n");
+  for (CollisionForm form : {CollisionForm::kConstraint, CollisionForm::kPenalty}) {
+    for (HessianMode h : {HessianMode::kLimitedMemory, HessianMode::kGaussNewton}) {
+      std::vector<double> it, t;
+      int first = 0, safe = 0, total = 0;
+      std::vector<BuiltinScene> scenes = {PillarsScene(), ShipwreckScene(), NarrowPassageScene()};
+      for (int k = 1; k <= 10; ++k) scenes.push_back(ClutterScene(k));
+      for (const BuiltinScene& s : scenes) {
+        PlanRequest req = Request(s);
+        req.optimizer.collision = form;
+        req.optimizer.hessian = h;
+        const PlanResult p = Planner::Plan(req);
+        ++total;
+        first += p.outcome == PlanOutcome::kConverged;
+        safe += IsSafe(p.outcome);
+        it.push_back(p.iterations);
+        t.push_back(p.timings.total * 1e3);
+      }
+      std::printf("| %s | %s | %d/%d | %d/%d | %.0f | %.0f |\n", ToString(form), ToString(h), first,
+                  total, safe, total, Summarize(it).median, Summarize(t).median);
+      std::fflush(stdout);
+    }
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int runs = 50;
+  std::string sections = "distribution,ompl,states,voxels,forms";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--runs"))
+      runs = std::max(1, std::atoi(argv[i + 1]));
+    else if (!std::strcmp(argv[i], "--sections"))
+      sections = argv[i + 1];
+    else {
+      std::fprintf(stderr, "plan_bench: unknown flag %s\n", argv[i]);
+      return 2;
+    }
+  }
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  auto has = [&](const char* s) { return sections.find(s) != std::string::npos; };
+  if (has("distribution")) Distribution(runs, has("ompl"));
+  if (has("states")) States();
+  if (has("voxels")) Voxels();
+  if (has("forms")) Forms();
+  return 0;
+}
