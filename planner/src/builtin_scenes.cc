@@ -1,27 +1,15 @@
 #include "aquavis/planner/builtin_scenes.h"
 
 #include <cmath>
+
 #include <cstdint>
+#include "rng.h"
 
 namespace aquavis {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-// Tiny deterministic generator (SplitMix64): the same scene on every platform and library.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : s_(seed) {}
-  double Uniform(double lo, double hi) {
-    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
-    return lo + (hi - lo) * double(z >> 11) * (1.0 / 9007199254740992.0);
-  }
-
- private:
-  std::uint64_t s_;
-};
+using internal::Rng;
 }  // namespace
 
 BuiltinScene PillarsScene() {

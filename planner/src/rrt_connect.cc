@@ -3,24 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "rng.h"
+
 namespace aquavis {
 namespace {
 
-// SplitMix64: tiny, portable, deterministic across platforms and standard libraries.
-class Rng {
- public:
-  explicit Rng(std::uint64_t seed) : s_(seed) {}
-  double Uniform(double lo, double hi) {
-    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
-    return lo + (hi - lo) * double(z >> 11) * (1.0 / 9007199254740992.0);
-  }
-
- private:
-  std::uint64_t s_;
-};
+using internal::Rng;
 
 struct Tree {
   std::vector<Eigen::Vector3d> node;
