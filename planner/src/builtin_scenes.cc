@@ -1,8 +1,8 @@
 #include "aquavis/planner/builtin_scenes.h"
 
 #include <cmath>
-
 #include <cstdint>
+
 #include "rng.h"
 
 namespace aquavis {
