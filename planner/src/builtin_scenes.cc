@@ -158,21 +158,29 @@ BuiltinScene ClutterScene(std::uint64_t seed) {
 BuiltinScene NarrowPassageScene() {
   BuiltinScene b;
   b.name = "narrow_passage";
-  b.description = "a wall across the line with a 2.6 m window 4.2 m to the left";
+  b.description =
+      "a wall across the line with one 2.6 m window 4.5 m to the left, and a cup on the line in "
+      "front of it that traps a straight start";
   b.start = Pose::FromXyzRpy(0, 0, 0, 0, 0, 0);
   b.goal = Eigen::Vector3d(12, 0, 0);
-  const double x = 6.0, t = 2.0, wy = 4.2, half = 1.3;
-  // Four boxes around the window: left of it, right of it, above, below (12 x 10 m wall).
+  const double x = 7.0, t = 0.4, wy = 4.5, half = 1.3, extent = 12.0;
+  // The wall (x = 7, 24 x 24 m) with the window at y in [3.2, 5.8], z in [-1.3, 1.3].
   b.scene.obstacles.push_back(
-      Obstacle::Box(At(x, (wy + half + 8.0) / 2, 0), {t, 8.0 - wy - half, 10}));
+      Obstacle::Box(At(x, (wy + half + extent) / 2, 0), {t, extent - wy - half, 2 * extent}));
   b.scene.obstacles.push_back(
-      Obstacle::Box(At(x, (wy - half - 8.0) / 2, 0), {t, wy - half + 8.0, 10}));
+      Obstacle::Box(At(x, (wy - half - extent) / 2, 0), {t, wy - half + extent, 2 * extent}));
   b.scene.obstacles.push_back(
-      Obstacle::Box(At(x, wy, (half + 5.0) / 2), {t, 2 * half, 5.0 - half}));
+      Obstacle::Box(At(x, wy, (half + extent) / 2), {t, 2 * half, extent - half}));
   b.scene.obstacles.push_back(
-      Obstacle::Box(At(x, wy, -(half + 5.0) / 2), {t, 2 * half, 5.0 - half}));
+      Obstacle::Box(At(x, wy, -(half + extent) / 2), {t, 2 * half, extent - half}));
+  // A cup open towards the start, its bottom the wall: concave, so a straight start is trapped.
+  const double cx0 = 4.0, cy = 2.6, cd = x - cx0;
+  b.scene.obstacles.push_back(Obstacle::Box(At(cx0 + cd / 2, cy, 0), {cd, t, 2 * cy + t}));
+  b.scene.obstacles.push_back(Obstacle::Box(At(cx0 + cd / 2, -cy, 0), {cd, t, 2 * cy + t}));
+  b.scene.obstacles.push_back(Obstacle::Box(At(cx0 + cd / 2, 0, cy), {cd, 2 * cy + t, t}));
+  b.scene.obstacles.push_back(Obstacle::Box(At(cx0 + cd / 2, 0, -cy), {cd, 2 * cy + t, t}));
   Rng rng(7004);
-  Patch(&b.scene.feature_cloud, &rng, {x - t / 2 - 0.01, wy - half - 0.5, 0.5},
+  Patch(&b.scene.feature_cloud, &rng, {x - t / 2 - 0.01, wy + half + 0.6, 0.5},
         Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), 0.2, 0.2, 0.05);
   return b;
 }

@@ -178,12 +178,14 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
 
   o.SetNumericValue("tol", options.tolerance);
   // L-BFGS on a problem whose collision terms are only piecewise smooth rarely reaches a tight
-  // dual tolerance; stop as "acceptable" once the cost has stopped moving for a few iterations.
+  // dual tolerance; stop as "acceptable" once the cost has moved by less than 0.1 % for two
+  // iterations with the constraints satisfied (measured: 2.5x fewer iterations than 1e-5 over four
+  // iterations, the same M; docs/benchmarks.md). Safety never depends on it: the planner checks.
   o.SetNumericValue("acceptable_tol", 1000 * options.tolerance);
-  o.SetNumericValue("acceptable_obj_change_tol", 1e-5);
+  o.SetNumericValue("acceptable_obj_change_tol", 1e-3);
   o.SetNumericValue("acceptable_constr_viol_tol", 1e-4);
   o.SetNumericValue("constr_viol_tol", 1e-4);
-  o.SetIntegerValue("acceptable_iter", 4);
+  o.SetIntegerValue("acceptable_iter", 2);
   if (options.derivative_test) {
     o.SetStringValue("derivative_test", "first-order");
     o.SetNumericValue("derivative_test_tol", 1e-4);

@@ -115,6 +115,9 @@ TEST_P(ClutterTest, SolvedSafelyOrHonestlyRefused) {
 }
 INSTANTIATE_TEST_SUITE_P(Seeds, ClutterTest, ::testing::Range(0, 5));
 
+// The cup in front of the wall traps the straight start of AquaVis (the window's feature patch
+// pulls it into the wall); the answer must come from a warm start. AquaNav mode escapes the cup
+// from the straight line on its own; it must be safe either way.
 TEST(PlannerTest, NarrowPassageNeedsAWarmStart) {
   for (bool nav : {false, true}) {
     const PlanRequest req = RequestFor(NarrowPassageScene(), nav);
@@ -125,7 +128,11 @@ TEST(PlannerTest, NarrowPassageNeedsAWarmStart) {
     ExpectHonest(req, res);
     ASSERT_FALSE(res.attempts.empty());
     EXPECT_EQ(res.attempts[0].initialization, "straight");
-    EXPECT_NE(res.initialization, "straight");  // the answer came from another initialization
+    if (!nav) {
+      EXPECT_FALSE(res.attempts[0].safe);
+      EXPECT_EQ(res.outcome, PlanOutcome::kConvergedAfterRetry);
+      EXPECT_NE(res.initialization, "straight");
+    }
   }
 }
 

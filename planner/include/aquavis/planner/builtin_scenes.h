@@ -41,8 +41,9 @@ BuiltinScene ShipwreckScene();
 /// or the goal, each carrying a feature patch with probability 1/2. Deterministic per seed.
 BuiltinScene ClutterScene(std::uint64_t seed);
 
-/// "narrow_passage": a 16 x 10 m wall, 2 m thick, across the 12 m line at x = 6 with one 2.6 x 2.6
-/// m tunnel centred 4.2 m to the left: the straight-line initialization cannot get through.
+/// "narrow_passage": a 24 x 24 m wall across the 12 m line at x = 7 whose only opening is a 2.6 x
+/// 2.6 m window centred 4.5 m to the left, with a 5 x 5 m cup on the line in front of it, open
+/// towards the start: a straight-line initialization is trapped in the cup.
 BuiltinScene NarrowPassageScene();
 
 /// Scene by name ("clutter" is seed 1, "clutter:N" seed N); nullopt when unknown.
