@@ -13,12 +13,16 @@
 namespace aquavis {
 namespace {
 
+// Test outcomes must not depend on the machine's speed (sanitizers make it 3-5x slower): the
+// budget is generous and the solver's iteration limits bound the work. Time limits have their own
+// tests below; planning times are benchmarks (docs/benchmarks.md).
 PlanRequest RequestFor(const BuiltinScene& s, bool aquanav = false) {
   PlanRequest r;
   r.start = s.start;
   r.goal = s.goal;
   r.scene = s.scene;
   r.aquanav_mode = aquanav;
+  r.planner.time_budget = 120;
   return r;
 }
 
