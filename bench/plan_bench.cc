@@ -34,7 +34,7 @@ struct Stats {
 Stats Summarize(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   auto at = [&](double q) {
-    return v[std::min(v.size() - 1, std::size_t(q * (v.size() - 1) + 0.5))];
+    return v[std::min(v.size() - 1, std::size_t(std::lround(q * double(v.size() - 1))))];
   };
   return {at(0.5), at(0.95), v.back()};
 }
@@ -169,7 +169,7 @@ void Distribution(int runs, bool with_ompl) {
         }
       }
       const Stats st = Summarize(row.t);
-      auto med = [](std::vector<double> v) { return v.empty() ? NAN : Summarize(v).median; };
+      auto med = [](const std::vector<double>& v) { return v.empty() ? NAN : Summarize(v).median; };
       std::printf(
           "| %s | %s | %d/%d | %.1f | %.1f | %.1f | %.2f | %.1f | %.1f | %.1f | %.0f | %.3f |\n",
           row.scene.c_str(), row.mode.c_str(), row.safe, runs, st.median, st.p95, st.max,
@@ -199,7 +199,7 @@ void Distribution(int runs, bool with_ompl) {
         clr.push_back(o.metrics.min_segment_clearance);
       }
     }
-    auto med = [](std::vector<double> v) { return v.empty() ? NAN : Summarize(v).median; };
+    auto med = [](const std::vector<double>& v) { return v.empty() ? NAN : Summarize(v).median; };
     std::printf("| %s | OMPL RRT-Connect | %d/%d | %.1f | %.2f | %.3f | %.3f |\n", name.c_str(),
                 solved, total, med(t), med(len), med(m), med(clr));
     for (const Row& row : rows) {
@@ -240,8 +240,9 @@ void Voxels() {
     const int side = int(std::lround(std::sqrt(double(voxels))));
     for (int i = 0; i < side; ++i) {
       for (int j = 0; j < side; ++j) {
-        s.scene.obstacle_cloud.emplace_back(float(6.0 + (i - side / 2 + 0.5) * 0.1),
-                                            float((j - side / 2 + 0.5) * 0.1), -0.85f);
+        const double half = 0.5 * side;
+        s.scene.obstacle_cloud.emplace_back(float(6.0 + (i - half + 0.5) * 0.1),
+                                            float((j - half + 0.5) * 0.1), -0.85f);
       }
     }
     std::vector<double> t;

@@ -168,7 +168,9 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
   const bool gauss_newton = options.hessian == HessianMode::kGaussNewton;
   Ipopt::SmartPtr<Nlp> nlp = new Nlp(problem, x0, stop, gauss_newton);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  Ipopt::OptionsList& o = *app->Options();
+  // Held by Ipopt's intrusive SmartPtr for the whole solve.
+  const Ipopt::SmartPtr<Ipopt::OptionsList> options_list = app->Options();
+  Ipopt::OptionsList& o = *options_list;
   o.SetIntegerValue("print_level", 0);
   o.SetStringValue("sb", "yes");  // no banner
   o.SetStringValue("linear_solver", "mumps");

@@ -155,8 +155,7 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
   StatusOr<ExtractionResult> extracted =
       ExtractObjectives(req.scene.feature_cloud, req.extraction, &*memory);
   if (!extracted.ok()) {
-    Status s = extracted.status();
-    return invalid(Status::InvalidArgument("extraction", s.message()));
+    return invalid(Status::InvalidArgument("extraction", extracted.status().message()));
   }
   StatusOr<std::vector<Eigen::Vector3d>> objectives =
       CombineObjectives(*memory, req.user_objectives);
