@@ -94,7 +94,30 @@ struct QueryVolume {
 // corners, witness_a / witness_b the weighted points on each body. With at most three vertices
 // the decomposition is unique; faces of two translated boxes (parallel edges) give a unique alpha
 // as well. Falls back to the nearest support points when no decomposition fits (numerical noise).
-void SplitSweptWitness(const QueryVolume& q, ObstacleDistance* d) {
+// Not exact, penetration (the witness is not on the hull's surface) or numerical noise: the body
+// that reaches deeper along the normal owns the gradient; near a tie (both reach the plane within
+// kTie) the share blends into the witness's position between the two support points.
+void SplitBySupports(const QueryVolume& q, ObstacleDistance* d) {
+  constexpr double kTie = 1e-3;
+  const Eigen::Vector3d& n = d->normal;
+  const Eigen::Vector3d& w = d->point_on_robot;
+  const Eigen::Vector3d sa = BoxSupport(q.body_size, q.a, -n),
+                        sb = BoxSupport(q.body_size, q.b, -n);
+  const double da = n.dot(sa), db = n.dot(sb);
+  const Eigen::Vector3d ab = sa - sb;
+  const double between =
+      ab.squaredNorm() > 1e-18 ? std::clamp((w - sb).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.5;
+  const double t = std::min(1.0, std::abs(da - db) / kTie);
+  d->alpha = t * (da < db ? 1.0 : 0.0) + (1 - t) * between;
+  d->witness_a = sa;
+  d->witness_b = sb;
+}
+
+void SplitSweptWitness(const QueryVolume& q, bool exact, ObstacleDistance* d) {
+  if (!exact || d->distance <= 0) {
+    SplitBySupports(q, d);
+    return;
+  }
   std::array<Eigen::Vector3d, 16> v;
   const auto corners = BoxCorners(q.body_size);
   for (int i = 0; i < 8; ++i) {
@@ -106,7 +129,7 @@ void SplitSweptWitness(const QueryVolume& q, ObstacleDistance* d) {
   const double h = n.dot(w);
   const double scale = 1.0 + q.body_size.norm();
   std::vector<int> on;
-  for (int i = 0; i < 16 && d->distance > 0; ++i) {
+  for (int i = 0; i < 16; ++i) {
     if (n.dot(v[i]) - h < 1e-6 * scale) on.push_back(i);
   }
   // Smallest subset (1, 2 or 3 vertices) whose convex hull contains w.
@@ -146,20 +169,7 @@ void SplitSweptWitness(const QueryVolume& q, ObstacleDistance* d) {
     }
   }
   if (best.empty()) {
-    // Penetration (the witness is not on the hull's surface) or numerical noise: the body that
-    // reaches deeper along the normal owns the gradient; near a tie (both reach the plane within
-    // kTie) the share blends into the witness's position between the two support points.
-    constexpr double kTie = 1e-3;
-    const Eigen::Vector3d sa = BoxSupport(q.body_size, q.a, -n),
-                          sb = BoxSupport(q.body_size, q.b, -n);
-    const double da = n.dot(sa), db = n.dot(sb);
-    const Eigen::Vector3d ab = sa - sb;
-    const double between =
-        ab.squaredNorm() > 1e-18 ? std::clamp((w - sb).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.5;
-    const double t = std::min(1.0, std::abs(da - db) / kTie);
-    d->alpha = t * (da < db ? 1.0 : 0.0) + (1 - t) * between;
-    d->witness_a = sa;
-    d->witness_b = sb;
+    SplitBySupports(q, d);
     return;
   }
   double alpha = 0;
@@ -219,7 +229,7 @@ struct CollisionWorld::Impl {
     return q;
   }
 
-  ObstacleDistance Narrow(const QueryVolume& q, std::size_t index) const {
+  ObstacleDistance Narrow(const QueryVolume& q, std::size_t index, bool exact_split) const {
     // Separated: FCL's GJK distance (libccd). FCL's EPA, which its signed-distance mode uses for
     // penetration, asserts and can loop forever on near-degenerate polytopes (FCL issues #322,
     // #578), so it is never called: overlapping pairs go through FCL's collision query instead,
@@ -279,7 +289,7 @@ struct CollisionWorld::Impl {
       }
     }
     d.witness_a = d.witness_b = d.point_on_robot;
-    if (q.swept) SplitSweptWitness(q, &d);
+    if (q.swept) SplitSweptWitness(q, exact_split, &d);
     return d;
   }
 
@@ -347,7 +357,8 @@ struct CollisionWorld::Impl {
     const double limit = MaxUsefulReach(q);
     if (query.all_within_reach) {
       const double reach = std::isfinite(query.reach) ? std::max(0.0, query.reach) : limit;
-      for (const Candidate& c : Candidates(q, reach)) r.contacts.push_back(Narrow(q, c.index));
+      for (const Candidate& c : Candidates(q, reach))
+        r.contacts.push_back(Narrow(q, c.index, query.exact_split));
       r.narrowphase_tests = r.contacts.size();
       Finish(query, query.reach, &r);
       return r;
@@ -365,7 +376,7 @@ struct CollisionWorld::Impl {
         // Penetrating obstacles all have gap 0, and any of them may be the deepest.
         if (best && c.gap > std::max(0.0, best->distance)) break;
         if (!tested.insert(c.index).second) continue;
-        ObstacleDistance d = Narrow(q, c.index);
+        ObstacleDistance d = Narrow(q, c.index, query.exact_split);
         if (!best || d.distance < best->distance ||
             (d.distance == best->distance && d.obstacle < best->obstacle)) {
           best = d;
@@ -381,7 +392,8 @@ struct CollisionWorld::Impl {
 
   DistanceResult BruteForce(const QueryVolume& q, const DistanceQuery& query) const {
     DistanceResult r;
-    for (std::size_t i = 0; i < objects.size(); ++i) r.contacts.push_back(Narrow(q, i));
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      r.contacts.push_back(Narrow(q, i, query.exact_split));
     r.narrowphase_tests = objects.size();
     Finish(query, query.reach, &r);
     return r;

@@ -105,6 +105,7 @@ struct TrajectoryProblem::Impl {
     DistanceQuery q;
     q.reach = cap;
     q.all_within_reach = true;
+    q.exact_split = true;
     const double beta = opt.collision_temperature;
     for (int k = 0; k + 1 < n; ++k) {
       DistanceResult r = world->SweptDistance(robot.body_size, PoseOf(s, k), PoseOf(s, k + 1), q);

@@ -177,7 +177,9 @@ TEST(CollisionWorldTest, SweptGradientSplitsByAlpha) {
   };
   for (const Case& k : cases) {
     const CollisionWorld w = MakeWorld(OneObstacle(Obstacle::Sphere(k.sphere, 0.5)));
-    const ObstacleDistance c = w.SweptDistance(kBody, k.a, k.b).contacts.at(0);
+    DistanceQuery exact;
+    exact.exact_split = true;
+    const ObstacleDistance c = w.SweptDistance(kBody, k.a, k.b, exact).contacts.at(0);
     ASSERT_GT(c.distance, 0.0);
     if (&k == &cases[0]) {
       EXPECT_LT(c.alpha, 0.05);

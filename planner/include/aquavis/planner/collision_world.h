@@ -51,6 +51,10 @@ struct DistanceQuery {
   double reach = std::numeric_limits<double>::infinity();
   /// Report every obstacle within reach (sorted by distance), not only the nearest.
   bool all_within_reach = false;
+  /// Swept queries: decompose each witness over the hull's vertices for exact alpha and
+  /// witness_a/b (what gradients need; costs up to ~2x per query on flat contacts). Off: alpha from
+  /// the two support points, exact when one pose's body owns the witness or for hull edges.
+  bool exact_split = false;
   double initial_reach = 0.5;  ///< metres; first search radius when reach is infinite (doubles)
 };
 
