@@ -265,7 +265,8 @@ void Forms() {
       "| collision | Hessian | converged first try | safe | median iterations | median ms |\n"
       "|---|---|---:|---:|---:|---:|\n");
   for (CollisionForm form : {CollisionForm::kConstraint, CollisionForm::kPenalty}) {
-    for (HessianMode h : {HessianMode::kLimitedMemory, HessianMode::kGaussNewton}) {
+    for (HessianMode h :
+         {HessianMode::kHybrid, HessianMode::kLimitedMemory, HessianMode::kGaussNewton}) {
       std::vector<double> it, t;
       int first = 0, safe = 0, total = 0;
       std::vector<BuiltinScene> scenes = {PillarsScene(), ShipwreckScene(), NarrowPassageScene()};

@@ -9,7 +9,15 @@ const char* ToString(CollisionForm form) {
 }
 
 const char* ToString(HessianMode mode) {
-  return mode == HessianMode::kGaussNewton ? "gauss_newton" : "limited_memory";
+  switch (mode) {
+    case HessianMode::kHybrid:
+      return "hybrid";
+    case HessianMode::kLimitedMemory:
+      return "limited_memory";
+    case HessianMode::kGaussNewton:
+      return "gauss_newton";
+  }
+  return "unknown";
 }
 
 Status CostWeights::Validate(const std::string& prefix) const {
@@ -39,6 +47,11 @@ Status OptimizerOptions::Validate(const std::string& prefix) const {
                                    "must be in [1, 100000], got " + std::to_string(max_iterations));
   }
   AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "tolerance", tolerance));
+  if (gauss_newton_iterations < 1 || gauss_newton_iterations > 1000) {
+    return Status::InvalidArgument(
+        prefix + "gauss_newton_iterations",
+        "must be in [1, 1000], got " + std::to_string(gauss_newton_iterations));
+  }
   if (outer_iterations < 1 || outer_iterations > 20) {
     return Status::InvalidArgument(prefix + "outer_iterations",
                                    "must be in [1, 20], got " + std::to_string(outer_iterations));

@@ -233,6 +233,16 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
     SolveResult res;
     for (int outer = 0; outer < req.optimizer.outer_iterations; ++outer) {
       const Clock::time_point a = Clock::now();
+      if (req.optimizer.hessian == HessianMode::kHybrid) {
+        // Gauss-Newton steps first, then L-BFGS from where they got to.
+        IpoptSolverOptions gn = sopt;
+        gn.hessian = HessianMode::kGaussNewton;
+        gn.max_iterations = req.optimizer.gauss_newton_iterations;
+        const SolveResult pre = IpoptSolver::Solve(problem, x, gn, stop);
+        rep.iterations += pre.iterations;
+        if (pre.x.allFinite()) x = pre.x;
+        sopt.hessian = HessianMode::kLimitedMemory;
+      }
       res = IpoptSolver::Solve(problem, x, sopt, stop);
       out.timings.optimization += Seconds(a, Clock::now());
       rep.iterations += res.iterations;

@@ -68,6 +68,7 @@ std::optional<std::vector<Eigen::Vector3d>> RrtConnect(
     const int near = t.Nearest(target);
     Eigen::Vector3d d = target - t.node[near];
     const double len = d.norm();
+    if (len < 1e-9) return near;  // already there: no zero-length edge
     const Eigen::Vector3d next =
         len > options.step ? t.node[near] + d * (options.step / len) : target;
     if (!edge_ok(t.node[near], next)) return -1;

@@ -1,7 +1,7 @@
 # One test binary per planner source module; ctest sees every gtest case.
 include(GoogleTest)
 foreach(name collision_world dbscan objective_memory objective_extractor trajectory_evaluator
-             trajectory_problem planner
+             trajectory_problem planner rrt_connect
              robot_model pose builtin_scenes)
   add_executable(${name}_test ${name}_test.cc)
   target_link_libraries(${name}_test PRIVATE aquavis::planner GTest::gtest_main aquavis_warnings)

@@ -119,10 +119,9 @@ TEST_P(ClutterTest, SolvedSafelyOrHonestlyRefused) {
 }
 INSTANTIATE_TEST_SUITE_P(Seeds, ClutterTest, ::testing::Range(0, 5));
 
-// The cup in front of the wall traps the straight start of AquaVis (the window's feature patch
-// pulls it into the wall); the answer must come from a warm start. AquaNav mode escapes the cup
-// from the straight line on its own; it must be safe either way.
-TEST(PlannerTest, NarrowPassageNeedsAWarmStart) {
+// The narrow passage (a cup in front of a wall whose only window is 4.5 m off the line) is solved
+// safely in both modes, whichever initialization it takes.
+TEST(PlannerTest, NarrowPassageIsSolvedSafely) {
   for (bool nav : {false, true}) {
     const PlanRequest req = RequestFor(NarrowPassageScene(), nav);
     const PlanResult res = Planner::Plan(req);
@@ -130,14 +129,33 @@ TEST(PlannerTest, NarrowPassageNeedsAWarmStart) {
                  res.reason);
     ASSERT_TRUE(IsSafe(res.outcome));
     ExpectHonest(req, res);
-    ASSERT_FALSE(res.attempts.empty());
-    EXPECT_EQ(res.attempts[0].initialization, "straight");
-    if (!nav) {
-      EXPECT_FALSE(res.attempts[0].safe);
-      EXPECT_EQ(res.outcome, PlanOutcome::kConvergedAfterRetry);
-      EXPECT_NE(res.initialization, "straight");
-    }
+    // The path goes through the window, not around the 24 m wall.
+    double max_y = 0;
+    for (const Pose& p : res.trajectory) max_y = std::max(max_y, p.position.y());
+    EXPECT_GT(max_y, 3.2);
+    EXPECT_LT(max_y, 7.0);
   }
+}
+
+// Where the straight line does not converge to a safe trajectory, the warm starts answer: clutter
+// seed 21, whose straight-line solve fails, converges from RRT-Connect's path.
+TEST(PlannerTest, WarmStartAnswersWhenTheStraightLineFails) {
+  const PlanRequest req = RequestFor(ClutterScene(21));
+  const PlanResult res = Planner::Plan(req);
+  ASSERT_EQ(res.outcome, PlanOutcome::kConvergedAfterRetry) << res.reason;
+  ASSERT_GE(res.attempts.size(), 2u);
+  EXPECT_EQ(res.attempts[0].initialization, "straight");
+  EXPECT_EQ(res.initialization, "rrt_connect");
+  ExpectHonest(req, res);
+  // And with every warm start switched off, the same request has no safe answer.
+  PlanRequest bare = req;
+  bare.planner.sampling_warm_start = false;
+  bare.planner.detours = false;
+  const PlanResult none = Planner::Plan(bare);
+  EXPECT_FALSE(none.outcome == PlanOutcome::kConverged ||
+               none.outcome == PlanOutcome::kConvergedAfterRetry)
+      << ToString(none.outcome);
+  ExpectHonest(bare, none);
 }
 
 // Table I's v_w row: more visibility weight, closer to the objectives, longer trajectory.

@@ -28,6 +28,7 @@ const char* ToString(SolveStatus status);
 struct IpoptSolverOptions {
   int max_iterations = 300;  ///< >= 1
   double tolerance = 1e-3;   ///< Ipopt tol; acceptable_tol is 100x
+  /// kGaussNewton or kLimitedMemory (the planner runs kHybrid as two solves).
   HessianMode hessian = HessianMode::kLimitedMemory;
   /// Run Ipopt's first-order derivative checker at the starting point instead of trusting the
   /// gradients; the report goes to `derivative_report_file`.

@@ -29,8 +29,12 @@ const char* ToString(CollisionForm form);
 
 /// The Hessian Ipopt works with.
 enum class HessianMode {
-  /// Ipopt's L-BFGS (default): measured to converge on every scene, where Gauss-Newton stalls
-  /// near optima with active clearance constraints (docs/benchmarks.md).
+  /// Default: Gauss-Newton for the first `gauss_newton_iterations`, then L-BFGS from that point.
+  /// Gauss-Newton makes fast progress far from the optimum; L-BFGS finishes where Gauss-Newton
+  /// stalls (active clearance constraints, whose curvature it leaves out). Measured 2.4x faster
+  /// than L-BFGS alone on Pillars (docs/benchmarks.md).
+  kHybrid,
+  /// Ipopt's L-BFGS alone: converges on every scene, in more iterations.
   kLimitedMemory,
   /// Gauss-Newton: sum of J^T J over the cost residuals (translation, rotation, uniformity and
   /// alignment residuals; visibility by iteratively reweighted least squares). Positive
@@ -43,7 +47,8 @@ const char* ToString(HessianMode mode);
 struct OptimizerOptions {
   int states = 30;  ///< n, including start and goal, in [3, 500]
   CollisionForm collision = CollisionForm::kConstraint;
-  HessianMode hessian = HessianMode::kLimitedMemory;
+  HessianMode hessian = HessianMode::kHybrid;
+  int gauss_newton_iterations = 8;  ///< Gauss-Newton iterations of the hybrid mode, >= 1
   /// Obstacles farther than d_safe + margin from a segment's hull do not enter (metres, > 0).
   double collision_margin = 0.3;
   /// Temperature of the soft minimum over a segment's nearby obstacles (metres, > 0). The soft

@@ -15,7 +15,7 @@ namespace aquavis {
 
 struct RrtOptions {
   double step = 0.6;       ///< longest tree edge, metres
-  int max_samples = 4000;  ///< samples before giving up
+  int max_samples = 20000;  ///< samples before giving up
   double bounds_margin =
       3.0;  ///< sampling box: start, goal and obstacles' box grown by this, metres
   int shortcut_attempts = 60;  ///< random shortcut tries after a path is found
