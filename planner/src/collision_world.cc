@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <type_traits>
 #include <unordered_set>
 
 namespace aquavis {
@@ -442,10 +443,15 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
 
   std::vector<CollisionObjectd*> raw;
   raw.reserve(impl->obstacles.size());
+  GeometryPtr voxel_geometry;
   bool first = true;
   for (std::size_t i = 0; i < impl->obstacles.size(); ++i) {
     const Obstacle& o = impl->obstacles[i];
-    auto obj = std::make_unique<CollisionObjectd>(MakeGeometry(o), ToFcl(o.pose));
+    // All voxels share one box geometry (thousands of them; saves an allocation each).
+    static_assert(std::is_same_v<decltype(MakeGeometry(o)), GeometryPtr>);
+    if (o.type == ShapeType::kVoxel && !voxel_geometry) voxel_geometry = MakeGeometry(o);
+    auto obj = std::make_unique<CollisionObjectd>(
+        o.type == ShapeType::kVoxel ? voxel_geometry : MakeGeometry(o), ToFcl(o.pose));
     obj->setUserData(reinterpret_cast<void*>(static_cast<std::uintptr_t>(i)));
     obj->computeAABB();
     const fcl::AABBd& box = obj->getAABB();
