@@ -14,7 +14,7 @@
 namespace aquavis {
 
 struct RrtOptions {
-  double step = 0.6;       ///< longest tree edge, metres
+  double step = 0.6;        ///< longest tree edge, metres
   int max_samples = 20000;  ///< samples before giving up
   double bounds_margin =
       3.0;  ///< sampling box: start, goal and obstacles' box grown by this, metres
