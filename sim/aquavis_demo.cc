@@ -41,9 +41,7 @@ aquavis::Trajectory Detour(const aquavis::BuiltinScene& s, int n) {
   }
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d d = (i + 1 < n) ? (p[i + 1] - p[i]) : (p[i] - p[i - 1]);
-    const double yaw = std::atan2(d.y(), d.x());
-    const double pitch = -std::atan2(d.z(), std::hypot(d.x(), d.y()));
-    t.push_back(aquavis::Pose::FromXyzRpy(p[i].x(), p[i].y(), p[i].z(), roll[i], pitch, yaw));
+    t.push_back(aquavis::Pose(p[i], aquavis::FacingAlong(d, roll[i])));
   }
   return t;
 }

@@ -209,12 +209,10 @@ std::vector<std::string> BuiltinSceneNames() {
 Trajectory StraightLine(const Pose& start, const Eigen::Vector3d& goal, int n) {
   Trajectory t;
   const Eigen::Vector3d d = goal - start.position;
-  const double yaw = std::atan2(d.y(), d.x());
-  const double pitch = -std::atan2(d.z(), std::hypot(d.x(), d.y()));
+  const Eigen::Quaterniond facing = FacingAlong(d);
   for (int i = 0; i < n; ++i) {
     const double s = n > 1 ? double(i) / double(n - 1) : 0.0;
-    const Eigen::Vector3d p = start.position + s * d;
-    t.push_back(Pose::FromXyzRpy(p.x(), p.y(), p.z(), 0.0, pitch, yaw));
+    t.push_back(Pose(start.position + s * d, facing));
   }
   return t;
 }

@@ -22,6 +22,15 @@ Pose Pose::FromIsometry(const Eigen::Isometry3d& iso) {
   return Pose(iso.translation(), Eigen::Quaterniond(iso.linear()).normalized());
 }
 
+Eigen::Quaterniond FacingAlong(const Eigen::Vector3d& d, double roll) {
+  const double yaw = std::atan2(d.y(), d.x());
+  const double pitch = -std::atan2(d.z(), std::hypot(d.x(), d.y()));
+  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                            Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+      .normalized();
+}
+
 double Pose::Roll() const {
   // R = Rz Ry Rx: roll = atan2(R(2,1), R(2,2)).
   const Eigen::Matrix3d r = orientation.normalized().toRotationMatrix();

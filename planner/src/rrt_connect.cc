@@ -26,14 +26,6 @@ struct Tree {
 
 }  // namespace
 
-Eigen::Quaterniond FacingAlong(const Eigen::Vector3d& d) {
-  const double yaw = std::atan2(d.y(), d.x());
-  const double pitch = -std::atan2(d.z(), std::hypot(d.x(), d.y()));
-  return Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                            Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()))
-      .normalized();
-}
-
 std::optional<std::vector<Eigen::Vector3d>> RrtConnect(
     const CollisionWorld& world, const Eigen::Vector3d& body_size, double clearance,
     const Eigen::Vector3d& start, const Eigen::Vector3d& goal, const RrtOptions& options,

@@ -21,6 +21,14 @@ TEST(PoseTest, FrameConventions) {
   EXPECT_NEAR(r.Roll(), kPi / 2, 1e-12);
 }
 
+TEST(PoseTest, FacingAlongPointsTheBodyXAxisAndRolls) {
+  const Eigen::Vector3d d(1, 2, -2);
+  EXPECT_LT(((FacingAlong(d) * Eigen::Vector3d::UnitX()) - d.normalized()).norm(), 1e-12);
+  const Pose p(Eigen::Vector3d::Zero(), FacingAlong(d, 0.7));
+  EXPECT_NEAR(p.Roll(), 0.7, 1e-12);
+  EXPECT_LT(((p.orientation * Eigen::Vector3d::UnitX()) - d.normalized()).norm(), 1e-12);
+}
+
 TEST(PoseTest, IsometryRoundTrip) {
   const Pose p = Pose::FromXyzRpy(1, -2, 0.5, 0.3, -0.7, 2.0);
   const Pose q = Pose::FromIsometry(p.ToIsometry());

@@ -58,10 +58,5 @@ TEST(RrtConnectTest, FreeSpaceIsOneEdgeAndAStopEndsTheSearch) {
                    .has_value());
 }
 
-TEST(RrtConnectTest, FacingAlongPointsTheBodyXAxis) {
-  const Eigen::Vector3d d(1, 2, -2);
-  EXPECT_LT(((FacingAlong(d) * Eigen::Vector3d::UnitX()) - d.normalized()).norm(), 1e-12);
-}
-
 }  // namespace
 }  // namespace aquavis

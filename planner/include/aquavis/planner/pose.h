@@ -38,6 +38,10 @@ struct Pose {
   double Roll() const;
 };
 
+/// Orientation whose body x axis points along `direction` (non-zero), rolled by `roll` about it:
+/// R = Rz(yaw) Ry(pitch) Rx(roll), the way the waypoint follower faces its next waypoint.
+Eigen::Quaterniond FacingAlong(const Eigen::Vector3d& direction, double roll = 0.0);
+
 /// A trajectory is the sequence of states s_1..s_n of the paper.
 using Trajectory = std::vector<Pose>;
 

@@ -28,7 +28,4 @@ std::optional<std::vector<Eigen::Vector3d>> RrtConnect(
     const Eigen::Vector3d& start, const Eigen::Vector3d& goal, const RrtOptions& options,
     std::uint64_t seed, const StopCondition& stop = {});
 
-/// Orientation facing along `direction` with zero roll (R = Rz(yaw) Ry(pitch)).
-Eigen::Quaterniond FacingAlong(const Eigen::Vector3d& direction);
-
 }  // namespace aquavis
