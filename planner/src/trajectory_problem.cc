@@ -18,6 +18,18 @@ constexpr double kVisibilitySmoothing = 0.1;
 constexpr double kRotationBound = 2.0;    // |w| components, radians
 constexpr double kInf = 2e19;             // beyond Ipopt's 1e19 "infinity"
 constexpr std::size_t kMaxContacts = 16;  // nearest obstacles per segment in the soft minimum
+// Soft minimum -tau log sum exp(-d_j / tau), computed from the smallest value for stability; fills
+// `weight` with its gradient d smin / d d_j (non-negative, summing to one). Below min d_j by at
+// most tau log(count).
+double SoftMin(const std::vector<double>& d, double tau, std::vector<double>* weight) {
+  const double lo = *std::min_element(d.begin(), d.end());
+  weight->resize(d.size());
+  double z = 0;
+  for (std::size_t j = 0; j < d.size(); ++j) z += ((*weight)[j] = std::exp(-(d[j] - lo) / tau));
+  for (double& w : *weight) w /= z;
+  return lo - tau * std::log(z);
+}
+
 }  // namespace
 
 using internal::Exp;
@@ -87,6 +99,31 @@ struct TrajectoryProblem::Impl {
     return s;
   }
 
+  // Vis(s_i): the projected point of every camera (Eq. spec_vis) against every objective, with the
+  // pseudo-Huber distances, their soft-minimum weights, and the soft minimum itself (Eq. gen_vis).
+  struct VisibilityTerms {
+    std::vector<Eigen::Vector3d> diff;  // projected point minus objective
+    std::vector<double> dist;
+    std::vector<int> camera;
+    std::vector<double> weight;
+    double value = 0;
+  };
+  void Visibility(const States& s, int i, VisibilityTerms* v) const {
+    v->diff.clear();
+    v->dist.clear();
+    v->camera.clear();
+    for (std::size_t ci = 0; ci < camera_points.size(); ++ci) {
+      const Eigen::Vector3d f = s.p[i] + s.r[i] * camera_points[ci];
+      for (const Eigen::Vector3d& o : objectives) {
+        v->diff.push_back(f - o);
+        v->dist.push_back(
+            std::sqrt(v->diff.back().squaredNorm() + kVisibilitySmoothing * kVisibilitySmoothing));
+        v->camera.push_back(static_cast<int>(ci));
+      }
+    }
+    v->value = SoftMin(v->dist, opt.visibility_temperature, &v->weight);
+  }
+
   static Pose PoseOf(const States& s, int i) {
     return Pose(s.p[i], Eigen::Quaterniond(s.r[i]).normalized());
   }
@@ -112,14 +149,11 @@ struct TrajectoryProblem::Impl {
       if (r.contacts.size() > kMaxContacts) r.contacts.resize(kMaxContacts);
       // Soft minimum over the contacts and the cap: smooth where the nearest obstacle changes,
       // and never above the true minimum, so satisfying it satisfies the hard clearance.
-      double lo = cap;
-      for (const ObstacleDistance& c : r.contacts) lo = std::min(lo, c.distance);
-      double z = std::exp(-(cap - lo) / beta);
-      for (const ObstacleDistance& c : r.contacts) z += std::exp(-(c.distance - lo) / beta);
-      clearance[k] = lo - beta * std::log(z);
-      for (const ObstacleDistance& c : r.contacts) {
-        weight[k].push_back(std::exp(-(c.distance - lo) / beta) / z);
-      }
+      std::vector<double> d = {cap};
+      for (const ObstacleDistance& c : r.contacts) d.push_back(c.distance);
+      std::vector<double> w;
+      clearance[k] = SoftMin(d, beta, &w);
+      weight[k].assign(w.begin() + 1, w.end());  // the cap's weight carries no gradient
       contacts[k] = std::move(r.contacts);
     }
   }
@@ -317,32 +351,14 @@ double TrajectoryProblem::Cost(const double* x, double* grad) const {
 
   // Visibility: smooth minimum over cameras and objectives of the projected-point distance.
   if (m.w.v_w > 0 && !m.objectives.empty() && !m.camera_points.empty()) {
-    const double tau = m.opt.visibility_temperature;
-    std::vector<double> dist;
-    std::vector<Eigen::Vector3d> diff;
-    std::vector<int> cam;
+    Impl::VisibilityTerms v;
     for (int i = 1; i < n; ++i) {
-      dist.clear();
-      diff.clear();
-      cam.clear();
-      for (std::size_t ci = 0; ci < m.camera_points.size(); ++ci) {
-        const Eigen::Vector3d f = s.p[i] + s.r[i] * m.camera_points[ci];
-        for (const Eigen::Vector3d& v : m.objectives) {
-          diff.push_back(f - v);
-          dist.push_back(
-              std::sqrt(diff.back().squaredNorm() + kVisibilitySmoothing * kVisibilitySmoothing));
-          cam.push_back(static_cast<int>(ci));
-        }
-      }
-      const double lo = *std::min_element(dist.begin(), dist.end());
-      double z = 0;
-      for (double dj : dist) z += std::exp(-(dj - lo) / tau);
-      c += m.w.v_w * (lo - tau * std::log(z));
-      for (std::size_t j = 0; j < dist.size(); ++j) {
-        const double wj = std::exp(-(dist[j] - lo) / tau) / z;
-        const Eigen::Vector3d gf = m.w.v_w * wj * diff[j] / dist[j];
+      m.Visibility(s, i, &v);
+      c += m.w.v_w * v.value;
+      for (std::size_t j = 0; j < v.dist.size(); ++j) {
+        const Eigen::Vector3d gf = m.w.v_w * v.weight[j] * v.diff[j] / v.dist[j];
         gp[i] += gf;
-        gd[i] += m.camera_points[cam[j]].cross(s.r[i].transpose() * gf);
+        gd[i] += m.camera_points[v.camera[j]].cross(s.r[i].transpose() * gf);
       }
     }
   }
@@ -430,6 +446,7 @@ void TrajectoryProblem::HessianValues(const double* x, double factor, double* va
   for (int i = 0; i + 1 < n; ++i) av += (s.p[i + 1] - s.p[i]).norm();
   av /= double(n - 1);
   const Eigen::Matrix3d eye = Eigen::Matrix3d::Identity();
+  Impl::VisibilityTerms vis;
   for (int k = 0; k + 1 < n; ++k) {
     // Local columns: p_k, d_k, p_{k+1}, d_{k+1}; d are body-frame perturbations.
     Eigen::Matrix<double, 12, 12> h = Eigen::Matrix<double, 12, 12>::Zero();
@@ -470,27 +487,13 @@ void TrajectoryProblem::HessianValues(const double* x, double factor, double* va
     // Visibility of state k + 1 (state 0 is fixed), reweighted least squares.
     if (m.w.v_w > 0 && !m.objectives.empty() && !m.camera_points.empty()) {
       const int i = k + 1;
-      const double tau = m.opt.visibility_temperature;
-      std::vector<double> dist;
-      std::vector<int> cam;
-      for (std::size_t ci = 0; ci < m.camera_points.size(); ++ci) {
-        const Eigen::Vector3d f = s.p[i] + s.r[i] * m.camera_points[ci];
-        for (const Eigen::Vector3d& v : m.objectives) {
-          dist.push_back(
-              std::sqrt((f - v).squaredNorm() + kVisibilitySmoothing * kVisibilitySmoothing));
-          cam.push_back(static_cast<int>(ci));
-        }
-      }
-      const double lo = *std::min_element(dist.begin(), dist.end());
-      double z = 0;
-      for (double dj : dist) z += std::exp(-(dj - lo) / tau);
-      for (std::size_t jj = 0; jj < dist.size(); ++jj) {
-        const double wj = std::exp(-(dist[jj] - lo) / tau) / z;
-        if (wj < 1e-9) continue;
+      m.Visibility(s, i, &vis);
+      for (std::size_t jj = 0; jj < vis.dist.size(); ++jj) {
+        if (vis.weight[jj] < 1e-9) continue;
         Mat j = Mat::Zero(3, 12);
         j.block<3, 3>(0, 6) = eye;
-        j.block<3, 3>(0, 9) = -s.r[i] * internal::Skew(m.camera_points[cam[jj]]);
-        add(j, m.w.v_w * wj / dist[jj]);
+        j.block<3, 3>(0, 9) = -s.r[i] * internal::Skew(m.camera_points[vis.camera[jj]]);
+        add(j, m.w.v_w * vis.weight[jj] / vis.dist[jj]);
       }
     }
     // Chain rule to the rotation variables, then scatter the lower triangle.
