@@ -3,6 +3,7 @@
 #include <IpIpoptApplication.hpp>
 #include <IpTNLP.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <mutex>
 
@@ -17,8 +18,9 @@ std::mutex& SolveMutex() {
 // The TNLP adapter: every callback forwards to the problem, which owns the math.
 class Nlp : public Ipopt::TNLP {
  public:
-  Nlp(const TrajectoryProblem& p, const Eigen::VectorXd& x0, const StopCondition& stop, bool hess)
-      : p_(p), x0_(x0), stop_(stop), x_(x0), hess_(hess) {}
+  Nlp(const TrajectoryProblem& p, const Eigen::VectorXd& x0, const StopCondition& stop, bool hess,
+      const IpoptSolverOptions& o)
+      : p_(p), x0_(x0), stop_(stop), x_(x0), hess_(hess), o_(o) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -73,14 +75,33 @@ class Nlp : public Ipopt::TNLP {
     }
     return true;
   }
-  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number,
-                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
-                             Ipopt::Number, Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
-                             Ipopt::IpoptCalculatedQuantities*) override {
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj,
+                             Ipopt::Number inf_pr, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
     stop_reason_ = stop_.Check();
-    return stop_reason_ == StopReason::kNone;
+    if (stop_reason_ != StopReason::kNone) return false;
+    return !Stalled(mode, iter, obj, inf_pr);
   }
+  // The stall test (OptimizerOptions::stall_*): the best feasible cost has not improved by the
+  // fraction over the window, and the current iterate is feasible and about as good.
+  bool Stalled(Ipopt::AlgorithmMode mode, int iter, double obj, double inf_pr) {
+    if (o_.stall_iterations <= 0 || mode != Ipopt::RegularMode) return false;
+    if (!(inf_pr <= o_.stall_feasibility) || !std::isfinite(obj)) return false;
+    const double scale = std::max(1.0, std::abs(best_));
+    if (!have_best_ || obj < best_ - o_.stall_improvement * scale) {
+      best_ = obj;
+      best_iter_ = iter;
+      have_best_ = true;
+      return false;
+    }
+    best_ = std::min(best_, obj);
+    stalled_ =
+        iter - best_iter_ >= o_.stall_iterations && obj <= best_ + o_.stall_improvement * scale;
+    return stalled_;
+  }
+  bool stalled() const { return stalled_; }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
                          const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
                          const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number obj,
@@ -103,6 +124,11 @@ class Nlp : public Ipopt::TNLP {
   int iterations_ = 0;
   StopReason stop_reason_ = StopReason::kNone;
   bool hess_;
+  IpoptSolverOptions o_;
+  double best_ = 0;
+  int best_iter_ = 0;
+  bool have_best_ = false;
+  bool stalled_ = false;
 };
 
 const char* StatusName(Ipopt::ApplicationReturnStatus s) {
@@ -166,7 +192,7 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
                                const IpoptSolverOptions& options, const StopCondition& stop) {
   std::lock_guard<std::mutex> lock(SolveMutex());
   const bool gauss_newton = options.hessian == HessianMode::kGaussNewton;
-  Ipopt::SmartPtr<Nlp> nlp = new Nlp(problem, x0, stop, gauss_newton);
+  Ipopt::SmartPtr<Nlp> nlp = new Nlp(problem, x0, stop, gauss_newton, options);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   // Held by Ipopt's intrusive SmartPtr for the whole solve.
   const Ipopt::SmartPtr<Ipopt::OptionsList> options_list = app->Options();
@@ -197,7 +223,9 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
     o.SetIntegerValue("max_iter", 0);
   }
   SolveResult r;
-  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+  // An empty file name: never read an ipopt.opt from the working directory (it could select a
+  // linear solver that kills the process, or change results between machines).
+  if (app->Initialize("") != Ipopt::Solve_Succeeded) {
     r.ipopt_status = "Initialize_Failed";
     r.x = x0;
     return r;
@@ -219,7 +247,12 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
       r.status = SolveStatus::kIterationLimit;
       break;
     case Ipopt::User_Requested_Stop:
-      r.status = SolveStatus::kStopped;
+      if (nlp->stalled()) {
+        r.status = SolveStatus::kAcceptable;
+        r.ipopt_status = "Stalled";
+      } else {
+        r.status = SolveStatus::kStopped;
+      }
       break;
     case Ipopt::Infeasible_Problem_Detected:
     case Ipopt::Restoration_Failed:

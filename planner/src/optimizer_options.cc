@@ -56,6 +56,14 @@ Status OptimizerOptions::Validate(const std::string& prefix) const {
     return Status::InvalidArgument(prefix + "outer_iterations",
                                    "must be in [1, 20], got " + std::to_string(outer_iterations));
   }
+  if (stall_iterations < 0 || stall_iterations > 100000) {
+    return Status::InvalidArgument(
+        prefix + "stall_iterations",
+        "must be in [0, 100000], got " + std::to_string(stall_iterations));
+  }
+  AQUAVIS_RETURN_IF_ERROR(
+      internal::CheckOpen(prefix + "stall_improvement", stall_improvement, 0, 1, "(0, 1)"));
+  AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "stall_feasibility", stall_feasibility));
   return Status::Ok();
 }
 

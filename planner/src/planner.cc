@@ -205,6 +205,9 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
   sopt.max_iterations = req.optimizer.max_iterations;
   sopt.tolerance = req.optimizer.tolerance;
   sopt.hessian = req.optimizer.hessian;
+  sopt.stall_iterations = req.optimizer.stall_iterations;
+  sopt.stall_improvement = req.optimizer.stall_improvement;
+  sopt.stall_feasibility = req.optimizer.stall_feasibility;
   const double required = robot.clearance - req.planner.acceptance_tolerance;
   auto safe = [&](const Trajectory& t, double* min_clear) {
     DistanceQuery q;

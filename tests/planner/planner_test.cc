@@ -192,6 +192,23 @@ TEST(PlannerTest, SameRequestSameTrajectoryBitForBit) {
   EXPECT_EQ(a.iterations, b.iterations);
 }
 
+// The stall test ends the L-BFGS crawl early: fewer iterations, still safe, nearly the same cost.
+TEST(PlannerTest, StallTestSavesIterationsAndKeepsTheAnswerSafe) {
+  const BuiltinScene s = *MakeBuiltinScene("clutter:6");
+  PlanRequest on = RequestFor(s);
+  PlanRequest off = on;
+  off.optimizer.stall_iterations = 0;
+  const PlanResult a = Planner::Plan(on);
+  const PlanResult b = Planner::Plan(off);
+  ExpectHonest(on, a);
+  ExpectHonest(off, b);
+  ASSERT_TRUE(IsSafe(a.outcome) && IsSafe(b.outcome));
+  EXPECT_LT(a.iterations, b.iterations);
+  ASSERT_FALSE(a.attempts.empty());
+  ASSERT_FALSE(b.attempts.empty());
+  EXPECT_LT(a.attempts.back().cost, 1.05 * b.attempts.back().cost);
+}
+
 TEST(PlannerTest, PenaltyFormIsSafeToo) {
   PlanRequest req = RequestFor(PillarsScene());
   req.optimizer.collision = CollisionForm::kPenalty;
@@ -273,6 +290,10 @@ TEST(PlannerTest, InvalidInputNamesTheField) {
        "user_objectives[0]: coordinates must be finite"},
       {[](PlanRequest& r) { r.extraction.dbscan.min_points = 0; },
        "extraction: min_points: must be >= 1, got 0"},
+      {[](PlanRequest& r) { r.optimizer.stall_iterations = -1; },
+       "optimizer.stall_iterations: must be in [0, 100000], got -1"},
+      {[](PlanRequest& r) { r.optimizer.stall_improvement = 1; },
+       "optimizer.stall_improvement: must be in (0, 1), got 1"},
   };
   for (const Case& c : cases) {
     PlanRequest req = RequestFor(PillarsScene());

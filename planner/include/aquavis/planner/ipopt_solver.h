@@ -33,6 +33,11 @@ struct IpoptSolverOptions {
   /// Run Ipopt's first-order derivative checker at the starting point instead of trusting the
   /// gradients; the report goes to `derivative_report_file`.
   bool derivative_test = false;
+  /// The stall test of OptimizerOptions (stall_iterations 0: off). A stalled solve returns
+  /// kAcceptable with ipopt_status "Stalled".
+  int stall_iterations = 0;
+  double stall_improvement = 5e-3;
+  double stall_feasibility = 1e-3;
   std::string derivative_report_file;
 };
 

@@ -66,6 +66,16 @@ struct OptimizerOptions {
   /// the increments' +-2 rad bounds already allow the 90-degree rolls, and a second solve was
   /// measured to cost 10-25 % more iterations for the same M.
   int outer_iterations = 1;
+  /// Practical convergence, in the spirit of TrajOpt's minimum-improvement test: a solve stops
+  /// (as acceptable) once the best cost among feasible iterates (constraint violation at most
+  /// `stall_feasibility`, metres) has improved by less than the fraction `stall_improvement` over
+  /// the last `stall_iterations` iterations and the current iterate is feasible and within that
+  /// fraction of the best. L-BFGS on the piecewise-smooth clearance terms otherwise crawls for tens
+  /// of iterations gaining a few per cent of cost (docs/benchmarks.md). 0 iterations disables it.
+  /// Safety never depends on it: the planner's continuous check judges every result.
+  int stall_iterations = 6;         ///< >= 0
+  double stall_improvement = 5e-3;  ///< in (0, 1)
+  double stall_feasibility = 1e-3;  ///< metres, > 0
 
   Status Validate(const std::string& prefix = "") const;
 };
