@@ -1,4 +1,7 @@
-// Development probe: plans every built-in scene in AquaVis and AquaNav mode and prints outcomes.
+// Development probe: plans the named built-in scenes in AquaVis and AquaNav mode and prints each
+// outcome and attempt. Flags: --lbfgs, --gn (Hessian mode), --penalty, --gn-its=N. Option
+// overrides for sweeps (environment): AQV_BETA (collision_temperature), AQV_STALL
+// (stall_iterations), AQV_MAXIT (max_iterations), AQV_ISTALL / AQV_IRATIO (infeasible stall).
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -7,8 +10,17 @@
 #include "aquavis/planner/planner.h"
 
 int main(int argc, char** argv) {
-  bool lbfgs = false, penalty = false;
+  bool lbfgs = false, penalty = false, gn = false;
+  int gn_its = 0;
   for (int a = 1; a < argc; ++a) {
+    if (std::string(argv[a]) == "--gn") {
+      gn = true;
+      continue;
+    }
+    if (std::string(argv[a]).rfind("--gn-its=", 0) == 0) {
+      gn_its = std::atoi(argv[a] + 9);
+      continue;
+    }
     if (std::string(argv[a]) == "--lbfgs") {
       lbfgs = true;
       continue;
@@ -26,6 +38,15 @@ int main(int argc, char** argv) {
       r.scene = s->scene;
       r.aquanav_mode = nav;
       if (lbfgs) r.optimizer.hessian = aquavis::HessianMode::kLimitedMemory;
+      if (gn) r.optimizer.hessian = aquavis::HessianMode::kGaussNewton;
+      if (const char* e = std::getenv("AQV_BETA")) r.optimizer.collision_temperature = std::atof(e);
+      if (const char* e = std::getenv("AQV_STALL")) r.optimizer.stall_iterations = std::atoi(e);
+      if (const char* e = std::getenv("AQV_MAXIT")) r.optimizer.max_iterations = std::atoi(e);
+      if (const char* e = std::getenv("AQV_ISTALL"))
+        r.optimizer.infeasible_stall_iterations = std::atoi(e);
+      if (const char* e = std::getenv("AQV_IRATIO"))
+        r.optimizer.infeasible_stall_ratio = std::atof(e);
+      if (gn_its > 0) r.optimizer.gauss_newton_iterations = gn_its;
       if (penalty) r.optimizer.collision = aquavis::CollisionForm::kPenalty;
       const aquavis::PlanResult p = aquavis::Planner::Plan(r);
       double max_roll = 0;

@@ -1,11 +1,13 @@
 #include "aquavis/planner/ipopt_solver.h"
 
 #include <IpIpoptApplication.hpp>
+#include <IpIpoptCalculatedQuantities.hpp>
 #include <IpTNLP.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <vector>
 
 namespace aquavis {
 namespace {
@@ -65,25 +67,43 @@ class Nlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number obj_factor, Ipopt::Index,
-              const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index* rows, Ipopt::Index* cols,
-              Ipopt::Number* values) override {
+              const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows,
+              Ipopt::Index* cols, Ipopt::Number* values) override {
     if (!hess_) return false;
     if (values == nullptr) {
       p_.HessianStructure(rows, cols);
     } else {
-      p_.HessianValues(x, obj_factor, values);
+      p_.HessianValues(x, obj_factor, lambda, values);
     }
     return true;
   }
   bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj,
-                             Ipopt::Number inf_pr, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+                             const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities* cq) override {
     iterations_ = iter;
     stop_reason_ = stop_.Check();
     if (stop_reason_ != StopReason::kNone) return false;
-    return !Stalled(mode, iter, obj, inf_pr);
+    if (cq == nullptr) return true;
+    // The callback's inf_pr is the slack formulation's residual; the stall tests want the
+    // original constraints' violation (metres of clearance).
+    const double viol = cq->unscaled_curr_nlp_constraint_violation(Ipopt::NORM_MAX);
+    return !Stalled(mode, iter, obj, viol) && !StuckInfeasible(viol);
   }
+  // Violation above tolerance and not reduced by the ratio over the window (see OptimizerOptions).
+  bool StuckInfeasible(double viol) {
+    const int w = o_.infeasible_stall_iterations;
+    if (w <= 0) return false;
+    viol_.push_back(std::isfinite(viol) ? viol : 1e300);
+    const int k = static_cast<int>(viol_.size());
+    if (k <= w || viol <= o_.stall_feasibility) return false;
+    const double before = *std::min_element(viol_.begin(), viol_.end() - w);
+    const double recent = *std::min_element(viol_.end() - w, viol_.end());
+    stuck_ = recent > o_.infeasible_stall_ratio * before;
+    return stuck_;
+  }
+  bool stuck() const { return stuck_; }
   // The stall test (OptimizerOptions::stall_*): the best feasible cost has not improved by the
   // fraction over the window, and the current iterate is feasible and about as good.
   bool Stalled(Ipopt::AlgorithmMode mode, int iter, double obj, double inf_pr) {
@@ -129,6 +149,8 @@ class Nlp : public Ipopt::TNLP {
   int best_iter_ = 0;
   bool have_best_ = false;
   bool stalled_ = false;
+  std::vector<double> viol_;
+  bool stuck_ = false;
 };
 
 const char* StatusName(Ipopt::ApplicationReturnStatus s) {
@@ -201,7 +223,12 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
   o.SetStringValue("sb", "yes");  // no banner
   o.SetStringValue("linear_solver", "mumps");
   o.SetStringValue("hessian_approximation", gauss_newton ? "exact" : "limited-memory");
-  o.SetStringValue("mu_strategy", "adaptive");
+  // A fixed, small barrier parameter: every start is a nearby guess (straight line, warm start or
+  // the Gauss-Newton phase's result), so the central path need not be followed from far away.
+  // Measured against the adaptive strategy (quality-function oracle, which also costs extra
+  // solves per iteration) on clutter seeds 1-30: median 105 -> 45 ms (docs/benchmarks.md).
+  o.SetStringValue("mu_strategy", "monotone");
+  o.SetNumericValue("mu_init", 3e-3);
   o.SetIntegerValue("max_iter", options.max_iterations);
 
   o.SetNumericValue("tol", options.tolerance);
@@ -250,6 +277,9 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
       if (nlp->stalled()) {
         r.status = SolveStatus::kAcceptable;
         r.ipopt_status = "Stalled";
+      } else if (nlp->stuck()) {
+        r.status = SolveStatus::kInfeasible;
+        r.ipopt_status = "Stalled_Infeasible";
       } else {
         r.status = SolveStatus::kStopped;
       }

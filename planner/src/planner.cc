@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <optional>
 #include <sstream>
 
@@ -228,7 +229,8 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
   };
   std::optional<Candidate> accepted, fallback;
   int attempt_index = 0;
-  auto attempt = [&](const std::string& name, const Trajectory& init) {
+  // `last`: no initialization follows, so a stuck solve is not given up early.
+  auto attempt = [&](const std::string& name, const Trajectory& init, bool last) {
     problem.SetReference(init);
     Eigen::VectorXd x = problem.ReferencePoint();
     AttemptReport rep;
@@ -241,12 +243,18 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
         IpoptSolverOptions gn = sopt;
         gn.hessian = HessianMode::kGaussNewton;
         gn.max_iterations = req.optimizer.gauss_newton_iterations;
+        // Leave Gauss-Newton for L-BFGS as soon as it stops gaining (it cycles near optima where
+        // the visibility or clearance curvature it lacks matters).
+        if (gn.stall_iterations > 0) gn.stall_iterations = std::min(gn.stall_iterations, 3);
         const SolveResult pre = IpoptSolver::Solve(problem, x, gn, stop);
         rep.iterations += pre.iterations;
         if (pre.x.allFinite()) x = pre.x;
         sopt.hessian = HessianMode::kLimitedMemory;
       }
-      res = IpoptSolver::Solve(problem, x, sopt, stop);
+      IpoptSolverOptions lb = sopt;
+      if (!last) lb.infeasible_stall_iterations = req.optimizer.infeasible_stall_iterations;
+      lb.infeasible_stall_ratio = req.optimizer.infeasible_stall_ratio;
+      res = IpoptSolver::Solve(problem, x, lb, stop);
       out.timings.optimization += Seconds(a, Clock::now());
       rep.iterations += res.iterations;
       const bool solved =
@@ -278,7 +286,7 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
     ++attempt_index;
   };
 
-  attempt("straight", straight);
+  attempt("straight", straight, !req.planner.sampling_warm_start && !req.planner.detours);
   // AquaNav's sampling-based correction, then detours, until one converges safely.
   std::vector<std::pair<std::string, Trajectory>> more;
   if (!accepted && req.planner.sampling_warm_start && !stop.ShouldStop()) {
@@ -302,9 +310,9 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
     more.emplace_back("detour_down", Detour(req.start, req.goal, -up, a, n));
     out.timings.warm_start += Seconds(w0, Clock::now());
   }
-  for (const auto& [name, init] : more) {
+  for (std::size_t i = 0; i < more.size(); ++i) {
     if (accepted || stop.ShouldStop()) break;
-    attempt(name, init);
+    attempt(more[i].first, more[i].second, i + 1 == more.size());
   }
   if (out.stop == StopReason::kNone) out.stop = stop.Check();
 

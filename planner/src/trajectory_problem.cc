@@ -436,8 +436,10 @@ void TrajectoryProblem::HessianStructure(int* rows, int* cols) const {
   std::copy(impl_->hess_cols.begin(), impl_->hess_cols.end(), cols);
 }
 
-void TrajectoryProblem::HessianValues(const double* x, double factor, double* values) const {
+void TrajectoryProblem::HessianValues(const double* x, double factor, const double* lambda,
+                                      double* values) const {
   const Impl& m = *impl_;
+  if (lambda != nullptr) m.UpdateContacts(x);
   const int n = m.n;
   std::fill(values, values + m.hess_rows.size(), 0.0);
   const Impl::States s = m.Decode(x);
@@ -502,11 +504,35 @@ void TrajectoryProblem::HessianValues(const double* x, double factor, double* va
     t.block<3, 3>(9, 9) = s.jr[k + 1];
     const Eigen::Matrix<double, 12, 12> hw = t.transpose() * h * t;
     const std::array<int, 144>& nz = m.seg_nz[k];
+    Eigen::Matrix<double, 12, 12> hc = Eigen::Matrix<double, 12, 12>::Zero();
+    const double mult = lambda != nullptr ? std::max(0.0, -lambda[k]) : 0.0;
+    if (mult > 0 && !m.contacts[k].empty()) {
+      // Soft-min concavity: -lambda / beta * (E_w[g g^T] - E_w[g] E_w[g]^T), in (p, d) coordinates.
+      Eigen::Matrix<double, 12, 1> mean = Eigen::Matrix<double, 12, 1>::Zero();
+      for (std::size_t j = 0; j < m.contacts[k].size(); ++j) {
+        const ObstacleDistance& c = m.contacts[k][j];
+        Eigen::Matrix<double, 12, 1> g;
+        for (int side = 0; side < 2; ++side) {
+          const int i = k + side;
+          const double share = side == 0 ? c.alpha : 1.0 - c.alpha;
+          const Eigen::Vector3d on_body = side == 0 ? c.witness_a : c.witness_b;
+          const Eigen::Vector3d b = s.r[i].transpose() * (on_body - s.p[i]);
+          g.segment<3>(6 * side) = share * c.normal;
+          g.segment<3>(6 * side + 3) = share * b.cross(s.r[i].transpose() * c.normal);
+        }
+        const double wj = m.weight[k][j];
+        hc += wj * g * g.transpose();
+        mean += wj * g;
+      }
+      hc -= mean * mean.transpose();
+      hc *= mult / m.opt.collision_temperature;
+    }
+    const Eigen::Matrix<double, 12, 12> hl = factor * hw + t.transpose() * hc * t;
     for (int a = 0; a < 12; ++a) {
       for (int b = 0; b < 12; ++b) {
         // The table holds each pair once (global row >= column); fixed variables are -1.
         const int e = nz[12 * a + b];
-        if (e >= 0) values[e] += factor * hw(a, b);
+        if (e >= 0) values[e] += hl(a, b);
       }
     }
   }

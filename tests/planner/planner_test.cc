@@ -217,9 +217,25 @@ TEST(PlannerTest, PenaltyFormIsSafeToo) {
   ExpectHonest(req, res);
 }
 
+// A plan that takes seconds: the narrow passage in AquaNav mode (the straight line fails, so
+// warm starts follow) with 400 states.
+PlanRequest SlowRequest() {
+  PlanRequest req = RequestFor(NarrowPassageScene(), true);
+  req.optimizer.states = 400;
+  return req;
+}
+
+TEST(PlannerTest, SlowRequestIsSlow) {
+  // Guards the two tests below: unstopped, the slow request runs well past their stop times.
+  PlanRequest req = SlowRequest();
+  req.planner.time_budget = 0.5;
+  const PlanResult res = Planner::Plan(req);
+  EXPECT_EQ(res.stop, StopReason::kDeadline) << ToString(res.outcome);
+}
+
 TEST(PlannerTest, CancelStopsPromptlyAndNeverReportsUnsafe) {
   std::atomic<bool> cancel{false};
-  PlanRequest req = RequestFor(NarrowPassageScene());
+  PlanRequest req = SlowRequest();
   req.planner.time_budget = 60;
   std::thread t([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -239,7 +255,7 @@ TEST(PlannerTest, CancelStopsPromptlyAndNeverReportsUnsafe) {
 }
 
 TEST(PlannerTest, TimeBudgetIsHonoured) {
-  PlanRequest req = RequestFor(NarrowPassageScene());
+  PlanRequest req = SlowRequest();
   req.planner.time_budget = 0.05;
   const PlanResult res = Planner::Plan(req);
   EXPECT_EQ(res.stop, StopReason::kDeadline);

@@ -38,6 +38,10 @@ struct IpoptSolverOptions {
   int stall_iterations = 0;
   double stall_improvement = 5e-3;
   double stall_feasibility = 1e-3;
+  /// OptimizerOptions::infeasible_stall_* (0: off). A solve given up this way returns
+  /// kInfeasible with ipopt_status "Stalled_Infeasible".
+  int infeasible_stall_iterations = 0;
+  double infeasible_stall_ratio = 0.5;
   std::string derivative_report_file;
 };
 

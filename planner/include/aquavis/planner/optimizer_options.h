@@ -48,7 +48,7 @@ struct OptimizerOptions {
   int states = 30;  ///< n, including start and goal, in [3, 500]
   CollisionForm collision = CollisionForm::kConstraint;
   HessianMode hessian = HessianMode::kHybrid;
-  int gauss_newton_iterations = 8;  ///< Gauss-Newton iterations of the hybrid mode, >= 1
+  int gauss_newton_iterations = 20;  ///< Gauss-Newton iterations of the hybrid mode, >= 1
   /// Obstacles farther than d_safe + margin from a segment's hull do not enter (metres, > 0).
   double collision_margin = 0.3;
   /// Temperature of the soft minimum over a segment's nearby obstacles (metres, > 0). The soft
@@ -76,6 +76,14 @@ struct OptimizerOptions {
   int stall_iterations = 6;         ///< >= 0
   double stall_improvement = 5e-3;  ///< in (0, 1)
   double stall_feasibility = 1e-3;  ///< metres, > 0
+  /// Giving up on a hopeless start: the L-BFGS solve of an attempt that is not the last stops (as
+  /// infeasible, so the next initialization runs) when its constraint violation is above
+  /// `stall_feasibility` and the best violation of the last `infeasible_stall_iterations`
+  /// iterations is not below `infeasible_stall_ratio` times the best before them. Stuck starts
+  /// otherwise spend the whole iteration limit at 5-20 cm of violation (docs/benchmarks.md).
+  /// 0 iterations disables it.
+  int infeasible_stall_iterations = 15;  ///< >= 0
+  double infeasible_stall_ratio = 0.5;   ///< in (0, 1)
 
   Status Validate(const std::string& prefix = "") const;
 };

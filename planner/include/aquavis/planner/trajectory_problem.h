@@ -74,11 +74,18 @@ class TrajectoryProblem {
   void JacobianStructure(int* rows, int* cols) const;
   void JacobianValues(const double* x, double* values) const;
 
-  /// Gauss-Newton approximation of the cost Hessian (see HessianMode), lower triangle in the
-  /// structure's order, scaled by `factor`. Constraint curvature is not included.
+  /// Approximate Hessian of the Lagrangian factor * f + sum_k lambda_k c_k (Ipopt's convention:
+  /// lambda_k <= 0 on an active lower bound), lower triangle in the structure's order:
+  ///   factor * Gauss-Newton cost Hessian (see HessianMode), plus, with `lambda`, each clearance
+  ///   constraint's soft-minimum curvature
+  ///     lambda_k grad^2 smin = -lambda_k / beta (sum_j w_j g_j g_j^T - grad c_k grad c_k^T),
+  ///   with g_j the gradient of contact j's signed distance and w_j its soft-min weight: the
+  ///   concavity of smin where several obstacles compete (positive semi-definite for lambda_k <= 0;
+  ///   multipliers of the other sign are clipped to 0). The curvature of each sd itself is left
+  ///   out.
   int hessian_nonzeros() const;
   void HessianStructure(int* rows, int* cols) const;
-  void HessianValues(const double* x, double factor, double* values) const;
+  void HessianValues(const double* x, double factor, const double* lambda, double* values) const;
 
   /// Swept-hull clearance of every segment at x (capped at d_safe + margin), from the cache.
   std::vector<double> SegmentClearance(const double* x) const;
