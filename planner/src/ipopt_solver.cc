@@ -22,7 +22,7 @@ class Nlp : public Ipopt::TNLP {
  public:
   Nlp(const TrajectoryProblem& p, const Eigen::VectorXd& x0, const StopCondition& stop, bool hess,
       const IpoptSolverOptions& o)
-      : p_(p), x0_(x0), stop_(stop), x_(x0), hess_(hess), o_(o) {}
+      : p_(p), x0_(x0), stop_(stop), x_(x0), hess_(hess), o_(o), viol_(o.prior_violations) {}
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -94,8 +94,8 @@ class Nlp : public Ipopt::TNLP {
   // Violation above tolerance and not reduced by the ratio over the window (see OptimizerOptions).
   bool StuckInfeasible(double viol) {
     const int w = o_.infeasible_stall_iterations;
-    if (w <= 0) return false;
     viol_.push_back(std::isfinite(viol) ? viol : 1e300);
+    if (w <= 0) return false;
     const int k = static_cast<int>(viol_.size());
     if (k <= w || viol <= o_.stall_feasibility) return false;
     const double before = *std::min_element(viol_.begin(), viol_.end() - w);
@@ -104,6 +104,7 @@ class Nlp : public Ipopt::TNLP {
     return stuck_;
   }
   bool stuck() const { return stuck_; }
+  const std::vector<double>& violations() const { return viol_; }
   // The stall test (OptimizerOptions::stall_*): the best feasible cost has not improved by the
   // fraction over the window, and the current iterate is feasible and about as good.
   bool Stalled(Ipopt::AlgorithmMode mode, int iter, double obj, double inf_pr) {
@@ -263,6 +264,7 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
   r.x = nlp->x();
   r.cost = nlp->cost();
   r.stop = nlp->stop_reason();
+  r.violations = nlp->violations();
   switch (s) {
     case Ipopt::Solve_Succeeded:
       r.status = SolveStatus::kConverged;
@@ -280,6 +282,7 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
       } else if (nlp->stuck()) {
         r.status = SolveStatus::kInfeasible;
         r.ipopt_status = "Stalled_Infeasible";
+        r.gave_up = true;
       } else {
         r.status = SolveStatus::kStopped;
       }

@@ -238,6 +238,7 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
     SolveResult res;
     for (int outer = 0; outer < req.optimizer.outer_iterations; ++outer) {
       const Clock::time_point a = Clock::now();
+      SolveResult pre;
       if (req.optimizer.hessian == HessianMode::kHybrid) {
         // Gauss-Newton steps first, then L-BFGS from where they got to.
         IpoptSolverOptions gn = sopt;
@@ -246,7 +247,9 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
         // Leave Gauss-Newton for L-BFGS as soon as it stops gaining (it cycles near optima where
         // the visibility or clearance curvature it lacks matters).
         if (gn.stall_iterations > 0) gn.stall_iterations = std::min(gn.stall_iterations, 3);
-        const SolveResult pre = IpoptSolver::Solve(problem, x, gn, stop);
+        if (!last) gn.infeasible_stall_iterations = req.optimizer.infeasible_stall_iterations;
+        gn.infeasible_stall_ratio = req.optimizer.infeasible_stall_ratio;
+        pre = IpoptSolver::Solve(problem, x, gn, stop);
         rep.iterations += pre.iterations;
         if (pre.x.allFinite()) x = pre.x;
         sopt.hessian = HessianMode::kLimitedMemory;
@@ -254,7 +257,13 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
       IpoptSolverOptions lb = sopt;
       if (!last) lb.infeasible_stall_iterations = req.optimizer.infeasible_stall_iterations;
       lb.infeasible_stall_ratio = req.optimizer.infeasible_stall_ratio;
-      res = IpoptSolver::Solve(problem, x, lb, stop);
+      if (pre.gave_up || pre.stop != StopReason::kNone) {
+        res = pre;           // stuck (or stopped) already in the Gauss-Newton phase
+        res.iterations = 0;  // counted above
+      } else {
+        lb.prior_violations = pre.violations;
+        res = IpoptSolver::Solve(problem, x, lb, stop);
+      }
       out.timings.optimization += Seconds(a, Clock::now());
       rep.iterations += res.iterations;
       const bool solved =

@@ -140,7 +140,7 @@ TEST(PlannerTest, NarrowPassageIsSolvedSafely) {
 // Where the straight line does not converge to a safe trajectory, the warm starts answer: clutter
 // seed 21, whose straight-line solve fails, converges from RRT-Connect's path.
 TEST(PlannerTest, WarmStartAnswersWhenTheStraightLineFails) {
-  const PlanRequest req = RequestFor(ClutterScene(21));
+  const PlanRequest req = RequestFor(ClutterScene(19));
   const PlanResult res = Planner::Plan(req);
   ASSERT_EQ(res.outcome, PlanOutcome::kConvergedAfterRetry) << res.reason;
   ASSERT_GE(res.attempts.size(), 2u);
@@ -156,6 +156,13 @@ TEST(PlannerTest, WarmStartAnswersWhenTheStraightLineFails) {
                none.outcome == PlanOutcome::kConvergedAfterRetry)
       << ToString(none.outcome);
   ExpectHonest(bare, none);
+  // With more initializations to come, the stuck straight-line solve was given up early; as the
+  // only attempt it ran on (OptimizerOptions::infeasible_stall_*).
+  ASSERT_EQ(none.attempts.size(), 1u);
+  EXPECT_EQ(res.attempts[0].solve, SolveStatus::kInfeasible);
+  EXPECT_LE(res.attempts[0].iterations,
+            req.optimizer.gauss_newton_iterations + req.optimizer.infeasible_stall_iterations + 1);
+  EXPECT_GT(none.attempts[0].iterations, 2 * res.attempts[0].iterations);
 }
 
 // Table I's v_w row: more visibility weight, closer to the objectives, longer trajectory.

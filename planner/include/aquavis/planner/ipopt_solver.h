@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "aquavis/planner/optimizer_options.h"
 #include "aquavis/planner/stop_condition.h"
@@ -42,6 +43,9 @@ struct IpoptSolverOptions {
   /// kInfeasible with ipopt_status "Stalled_Infeasible".
   int infeasible_stall_iterations = 0;
   double infeasible_stall_ratio = 0.5;
+  /// Violations of an earlier solve this one continues (SolveResult::violations), so that the
+  /// infeasible-stall window spans both (the hybrid Hessian's two phases).
+  std::vector<double> prior_violations;
   std::string derivative_report_file;
 };
 
@@ -51,7 +55,10 @@ struct SolveResult {
   StopReason stop = StopReason::kNone;
   int iterations = 0;
   double cost = 0.0;
-  Eigen::VectorXd x;  ///< the final iterate (also after a stop or failure)
+  Eigen::VectorXd x;     ///< the final iterate (also after a stop or failure)
+  bool gave_up = false;  ///< stopped by the infeasible-stall test (status kInfeasible)
+  /// Constraint violation (max norm, metres) at each iteration, after prior_violations.
+  std::vector<double> violations;
 };
 
 class IpoptSolver {
