@@ -350,6 +350,9 @@ struct CollisionWorld::Impl {
       return x.distance != y.distance ? x.distance < y.distance : x.obstacle < y.obstacle;
     });
     if (!query.all_within_reach && c.size() > 1) c.resize(1);
+    if (query.all_within_reach && query.max_contacts > 0 && c.size() > query.max_contacts) {
+      c.resize(query.max_contacts);
+    }
   }
 
   DistanceResult Query(const QueryVolume& q, const DistanceQuery& query) const {
@@ -358,9 +361,29 @@ struct CollisionWorld::Impl {
     const double limit = MaxUsefulReach(q);
     if (query.all_within_reach) {
       const double reach = std::isfinite(query.reach) ? std::max(0.0, query.reach) : limit;
-      for (const Candidate& c : Candidates(q, reach))
-        r.contacts.push_back(Narrow(q, c.index, query.exact_split));
-      r.narrowphase_tests = r.contacts.size();
+      const std::size_t k = query.max_contacts;
+      // (distance, index) order; with a limit, a max-heap of the k best so far whose worst bounds
+      // the remaining candidates (sorted by box gap, a lower bound of the distance).
+      auto before = [](const ObstacleDistance& x, const ObstacleDistance& y) {
+        return x.distance != y.distance ? x.distance < y.distance : x.obstacle < y.obstacle;
+      };
+      for (const Candidate& c : Candidates(q, reach)) {
+        if (k > 0 && r.contacts.size() == k && c.gap > std::max(0.0, r.contacts.front().distance)) {
+          break;
+        }
+        ObstacleDistance d = Narrow(q, c.index, query.exact_split);
+        ++r.narrowphase_tests;
+        if (k == 0) {
+          r.contacts.push_back(d);
+        } else if (r.contacts.size() < k) {
+          r.contacts.push_back(d);
+          std::push_heap(r.contacts.begin(), r.contacts.end(), before);
+        } else if (before(d, r.contacts.front())) {
+          std::pop_heap(r.contacts.begin(), r.contacts.end(), before);
+          r.contacts.back() = d;
+          std::push_heap(r.contacts.begin(), r.contacts.end(), before);
+        }
+      }
       Finish(query, query.reach, &r);
       return r;
     }

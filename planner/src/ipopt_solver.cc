@@ -100,7 +100,9 @@ class Nlp : public Ipopt::TNLP {
     if (k <= w || viol <= o_.stall_feasibility) return false;
     const double before = *std::min_element(viol_.begin(), viol_.end() - w);
     const double recent = *std::min_element(viol_.end() - w, viol_.end());
-    stuck_ = recent > o_.infeasible_stall_ratio * before;
+    // A solve that was feasible before and wanders now is trading clearance for cost (normal for
+    // an interior-point method); only one that never got feasible and stopped gaining is stuck.
+    stuck_ = before > o_.stall_feasibility && recent > o_.infeasible_stall_ratio * before;
     return stuck_;
   }
   bool stuck() const { return stuck_; }

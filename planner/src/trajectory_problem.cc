@@ -142,11 +142,11 @@ struct TrajectoryProblem::Impl {
     DistanceQuery q;
     q.reach = cap;
     q.all_within_reach = true;
+    q.max_contacts = kMaxContacts;
     q.exact_split = true;
     const double beta = opt.collision_temperature;
     for (int k = 0; k + 1 < n; ++k) {
       DistanceResult r = world->SweptDistance(robot.body_size, PoseOf(s, k), PoseOf(s, k + 1), q);
-      if (r.contacts.size() > kMaxContacts) r.contacts.resize(kMaxContacts);
       // Soft minimum over the contacts and the cap: smooth where the nearest obstacle changes,
       // and never above the true minimum, so satisfying it satisfies the hard clearance.
       std::vector<double> d = {cap};

@@ -75,7 +75,48 @@ TEST_P(RandomSceneTest, SweptDistanceMatchesBruteForce) {
     // The hull contains both end bodies, so it can only be closer.
     EXPECT_LE(fast.min_distance(), w.BodyDistance(kBody, a).min_distance() + 1e-6);
     EXPECT_LE(fast.min_distance(), w.BodyDistance(kBody, b).min_distance() + 1e-6);
+    // The k nearest within reach (what the optimizer's soft minimum takes): the brute-force
+    // list's first k, the same obstacles in the same order.
+    for (const std::size_t k : {1u, 3u, 8u}) {
+      DistanceQuery q;
+      q.reach = 1.5;
+      q.all_within_reach = true;
+      q.max_contacts = k;
+      q.exact_split = true;
+      const DistanceResult kf = w.SweptDistance(kBody, a, b, q);
+      const DistanceResult kb = w.SweptDistanceBruteForce(kBody, a, b, q);
+      ASSERT_EQ(kf.contacts.size(), kb.contacts.size()) << "k = " << k;
+      EXPECT_LE(kf.contacts.size(), k);
+      for (std::size_t i = 0; i < kf.contacts.size(); ++i) {
+        EXPECT_EQ(kf.contacts[i].obstacle, kb.contacts[i].obstacle) << "k = " << k;
+        EXPECT_NEAR(kf.contacts[i].distance, kb.contacts[i].distance, 1e-6);
+        EXPECT_NEAR(kf.contacts[i].alpha, kb.contacts[i].alpha, 1e-6);
+      }
+    }
   }
+}
+
+// On a dense voxel floor, the k-nearest bound prunes most of the obstacles within reach.
+TEST(CollisionWorldTest, NearestContactsPruneADenseVoxelFloor) {
+  Scene s;
+  s.voxel_size = 0.1;
+  for (int i = 0; i < 100; ++i) {
+    for (int j = 0; j < 100; ++j) s.obstacle_cloud.emplace_back(0.1f * i, 0.1f * j, 0.0f);
+  }
+  const CollisionWorld w = MakeWorld(s);
+  const Pose a = Pose::FromXyzRpy(3, 5, 0.8, 0.3, 0, 0),
+             b = Pose::FromXyzRpy(3.4, 5.1, 0.7, 0, 0, 0.2);
+  DistanceQuery all;
+  all.reach = 1.0;
+  all.all_within_reach = true;
+  DistanceQuery near = all;
+  near.max_contacts = 16;
+  const DistanceResult ra = w.SweptDistance(kBody, a, b, all);
+  const DistanceResult rn = w.SweptDistance(kBody, a, b, near);
+  ASSERT_GT(ra.contacts.size(), 100u);
+  ASSERT_EQ(rn.contacts.size(), 16u);
+  for (std::size_t i = 0; i < 16; ++i) EXPECT_EQ(rn.contacts[i].obstacle, ra.contacts[i].obstacle);
+  EXPECT_LT(2 * rn.narrowphase_tests, ra.narrowphase_tests);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, RandomSceneTest, ::testing::Values(1u, 2u, 3u, 4u, 5u));

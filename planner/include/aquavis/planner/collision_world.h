@@ -51,6 +51,10 @@ struct DistanceQuery {
   double reach = std::numeric_limits<double>::infinity();
   /// Report every obstacle within reach (sorted by distance), not only the nearest.
   bool all_within_reach = false;
+  /// With all_within_reach: at most this many, the nearest ones (ties by obstacle index), found by
+  /// branch and bound, so dense voxel clouds cost only the narrowphase tests the bound cannot
+  /// prune. The same contacts as the full list truncated. 0: no limit.
+  std::size_t max_contacts = 0;
   /// Swept queries: decompose each witness over the hull's vertices for exact alpha and
   /// witness_a/b (what gradients need; costs up to ~2x per query on flat contacts). Off: alpha from
   /// the two support points, exact when one pose's body owns the witness or for hull edges.
