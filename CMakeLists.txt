@@ -34,8 +34,14 @@ find_package(fcl REQUIRED)
 find_package(PCL 1.12 REQUIRED COMPONENTS common kdtree filters)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+# The service (never the planner): protobuf, gRPC, prometheus-cpp.
+find_package(Protobuf 3.21 REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+find_package(prometheus-cpp CONFIG REQUIRED)
 
 add_subdirectory(planner)
+add_subdirectory(proto)
+add_subdirectory(server)
 add_subdirectory(sim)
 
 if(AQUAVIS_BUILD_BENCH)

@@ -16,6 +16,8 @@ PACKAGES=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libompl-dev
   python3-sklearn python3-numpy
+  # the second-language client test (Debian python only: /usr/bin/python3), certificates
+  python3-grpcio python3-protobuf openssl
 )
 
 SUDO=""

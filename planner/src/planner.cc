@@ -119,6 +119,43 @@ Status PlannerOptions::Validate(const std::string& prefix) const {
   return Status::Ok();
 }
 
+Status PlanRequest::Validate() const {
+  for (const Status& s :
+       {ValidatePose("start", start), robot.Validate("robot."), weights.Validate("weights."),
+        optimizer.Validate("optimizer."), planner.Validate("planner."),
+        memory_options.Validate("memory_options.")}) {
+    if (!s.ok()) return s;
+  }
+  if (!goal.allFinite()) return Status::InvalidArgument("goal", "coordinates must be finite");
+  if ((goal - start.position).norm() < 1e-3) {
+    return Status::InvalidArgument("goal", "must differ from start.position (by >= 1 mm)");
+  }
+  if (!aquanav_mode && weights.v_w > 0 && robot.cameras.empty()) {
+    return Status::InvalidArgument("robot.cameras", "v_w > 0 needs at least one camera");
+  }
+  AQUAVIS_RETURN_IF_ERROR(scene.Validate("scene."));
+  if (!(extraction.prefilter_voxel >= 0 && std::isfinite(extraction.prefilter_voxel))) {
+    return Status::InvalidArgument(
+        "extraction.prefilter_voxel",
+        "must be finite and >= 0, got " + internal::Num(extraction.prefilter_voxel));
+  }
+  if (!(extraction.dbscan.eps > 0 && std::isfinite(extraction.dbscan.eps))) {
+    return Status::InvalidArgument(
+        "extraction.eps", "must be finite and > 0, got " + internal::Num(extraction.dbscan.eps));
+  }
+  if (extraction.dbscan.min_points < 1) {
+    return Status::InvalidArgument(
+        "extraction.min_points", "must be >= 1, got " + std::to_string(extraction.dbscan.min_points));
+  }
+  for (std::size_t i = 0; i < user_objectives.size(); ++i) {
+    if (!user_objectives[i].allFinite()) {
+      return Status::InvalidArgument("user_objectives[" + std::to_string(i) + "]",
+                                     "coordinates must be finite");
+    }
+  }
+  return ObjectiveMemory::FromStored(memory, memory_options).status();
+}
+
 PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop) {
   const Clock::time_point t0 = Clock::now();
   PlanResult out;
@@ -130,23 +167,9 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
     return out;
   };
   // ---- validation: every field named ---------------------------------------------------------
-  for (const Status& s :
-       {ValidatePose("start", req.start), req.robot.Validate("robot."),
-        req.weights.Validate("weights."), req.optimizer.Validate("optimizer."),
-        req.planner.Validate("planner."), req.memory_options.Validate("memory_options.")}) {
-    if (!s.ok()) return invalid(s);
-  }
-  if (!req.goal.allFinite()) {
-    return invalid(Status::InvalidArgument("goal", "coordinates must be finite"));
-  }
-  if ((req.goal - req.start.position).norm() < 1e-3) {
-    return invalid(Status::InvalidArgument("goal", "must differ from start.position (by >= 1 mm)"));
-  }
+  if (Status s = req.Validate(); !s.ok()) return invalid(s);
   CostWeights weights = req.weights;
   if (req.aquanav_mode) weights.v_w = 0.0;
-  if (weights.v_w > 0 && req.robot.cameras.empty()) {
-    return invalid(Status::InvalidArgument("robot.cameras", "v_w > 0 needs at least one camera"));
-  }
   StatusOr<CollisionWorld> world = CollisionWorld::Create(req.scene);
   if (!world.ok()) return invalid(world.status());
 

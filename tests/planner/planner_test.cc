@@ -312,7 +312,7 @@ TEST(PlannerTest, InvalidInputNamesTheField) {
        },
        "user_objectives[0]: coordinates must be finite"},
       {[](PlanRequest& r) { r.extraction.dbscan.min_points = 0; },
-       "extraction: min_points: must be >= 1, got 0"},
+       "extraction.min_points: must be >= 1, got 0"},
       {[](PlanRequest& r) { r.optimizer.stall_iterations = -1; },
        "optimizer.stall_iterations: must be in [0, 100000], got -1"},
       {[](PlanRequest& r) { r.optimizer.stall_improvement = 1; },

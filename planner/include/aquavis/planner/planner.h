@@ -65,6 +65,12 @@ struct PlanRequest {
   OptimizerOptions optimizer;
   PlannerOptions planner;
   bool aquanav_mode = false;  ///< v_w = 0: path length, clearance and kinematics only
+
+  /// Every check that needs no collision geometry or clustering (fields, finiteness, ranges,
+  /// camera count against v_w, the scene's shapes and points, memory and objectives), the error
+  /// naming the field as Planner::Plan reports it. Plan() runs it first; a front end can run it
+  /// before queueing work.
+  Status Validate() const;
 };
 
 /// What the AquaNav path follower takes: a position and the constant roll to hold towards it.
