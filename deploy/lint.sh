@@ -7,7 +7,7 @@ build=${1:-$root/build/release}
 cd "$root"
 files=$(git ls-files '*.h' '*.cc')
 clang-format --dry-run --Werror $files
-out=$(clang-tidy -p "$build" --quiet $(git ls-files 'planner/src/*.cc' 'sim/*.cc' 'bench/*.cc') 2>/dev/null |
+out=$(clang-tidy -p "$build" --quiet $(git ls-files 'planner/src/*.cc' 'server/*.cc' 'sim/*.cc' 'bench/*.cc') 2>/dev/null |
       grep -E '^/.*(warning|error):' | grep -v '^/usr/' || true)
 if [ -n "$out" ]; then echo "$out"; exit 1; fi
 echo "lint: clean"

@@ -512,8 +512,8 @@ void TrajectoryProblem::HessianValues(const double* x, double factor, const doub
       for (std::size_t j = 0; j < m.contacts[k].size(); ++j) {
         const ObstacleDistance& c = m.contacts[k][j];
         Eigen::Matrix<double, 12, 1> g;
-        for (int side = 0; side < 2; ++side) {
-          const int i = k + side;
+        for (Eigen::Index side = 0; side < 2; ++side) {
+          const int i = k + static_cast<int>(side);
           const double share = side == 0 ? c.alpha : 1.0 - c.alpha;
           const Eigen::Vector3d on_body = side == 0 ? c.witness_a : c.witness_b;
           const Eigen::Vector3d b = s.r[i].transpose() * (on_body - s.p[i]);

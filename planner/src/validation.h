@@ -51,10 +51,4 @@ inline Status CheckRigid(const std::string& field, const Eigen::Isometry3d& t) {
   return Status::Ok();
 }
 
-#define AQUAVIS_RETURN_IF_ERROR(expr) \
-  do {                                \
-    ::aquavis::Status _st = (expr);   \
-    if (!_st.ok()) return _st;        \
-  } while (0)
-
 }  // namespace aquavis::internal

@@ -94,3 +94,10 @@ void StatusOr<T>::Check() const {
 }
 
 }  // namespace aquavis
+
+/// Returns the Status of `expr` from the enclosing function when it is not OK.
+#define AQUAVIS_RETURN_IF_ERROR(expr) \
+  do {                                \
+    ::aquavis::Status _st = (expr);   \
+    if (!_st.ok()) return _st;        \
+  } while (0)

@@ -1,0 +1,503 @@
+#include "convert.h"
+
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <sstream>
+
+#include "aquavis/planner/robot_model.h"
+
+namespace aquavis::service {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+Status Invalid(const std::string& field, const std::string& reason) {
+  return Status::InvalidArgument(field, reason);
+}
+
+// Little-endian float32 on every platform we build for (x86-64, aarch64): a memcpy is the decode.
+static_assert(sizeof(float) == 4, "float32 expected");
+
+Status CheckOptionalPositive(const std::string& field, bool has, double v) {
+  if (has && !(std::isfinite(v) && v > 0)) {
+    return Invalid(field, "must be finite and > 0, got " + Num(v));
+  }
+  return Status::Ok();
+}
+
+Status CheckOptionalNonNegative(const std::string& field, bool has, double v) {
+  if (has && !(std::isfinite(v) && v >= 0)) {
+    return Invalid(field, "must be finite and >= 0, got " + Num(v));
+  }
+  return Status::Ok();
+}
+
+Status RobotFromProto(bool present, const v1::Robot& in, RobotModel* out) {
+  if (!present) {
+    *out = RobotModel::Aqua2();
+    return Status::Ok();
+  }
+  if (!in.preset().empty()) {
+    const std::optional<RobotModel> preset = RobotPreset(in.preset());
+    if (!preset) {
+      std::string known;
+      for (const std::string& n : RobotPresetNames()) known += (known.empty() ? "" : ", ") + n;
+      return Invalid("robot.preset", "unknown preset '" + in.preset() + "' (known: " + known + ")");
+    }
+    *out = *preset;
+  } else {
+    *out = RobotModel();
+    out->cameras.clear();
+  }
+  if (in.has_body_size()) out->body_size = FromProto(in.body_size());
+  if (in.cameras_size() > 0 || in.preset().empty()) {
+    out->cameras.clear();
+    for (int i = 0; i < in.cameras_size(); ++i) {
+      const v1::Camera& c = in.cameras(i);
+      const std::string field = "robot.cameras[" + std::to_string(i) + "]";
+      Camera cam;
+      if (!c.name().empty()) cam.name = c.name();
+      Pose extrinsic;
+      AQUAVIS_RETURN_IF_ERROR(FromProto(field + ".extrinsic", c.extrinsic(), &extrinsic));
+      cam.extrinsic = extrinsic.ToIsometry();
+      if (c.has_hfov()) cam.hfov = c.hfov();
+      if (c.has_vfov()) cam.vfov = c.vfov();
+      if (c.has_min_range()) cam.min_range = c.min_range();
+      if (c.has_max_range()) cam.max_range = c.max_range();
+      out->cameras.push_back(cam);
+    }
+  }
+  if (in.has_clearance()) out->clearance = in.clearance();
+  if (in.has_d_vis()) out->d_vis = in.d_vis();
+  if (in.has_speed()) out->speed = in.speed();
+  return out->Validate("robot.");
+}
+
+Status ObstacleFromProto(const std::string& field, const v1::Obstacle& in, Obstacle* out) {
+  Pose pose;
+  AQUAVIS_RETURN_IF_ERROR(FromProto(field + ".pose", in.pose(), &pose));
+  out->pose = pose.ToIsometry();
+  switch (in.type()) {
+    case v1::Obstacle::BOX:
+      out->type = ShapeType::kBox;
+      out->size = FromProto(in.size());
+      break;
+    case v1::Obstacle::SPHERE:
+      out->type = ShapeType::kSphere;
+      out->radius = in.radius();
+      break;
+    case v1::Obstacle::CYLINDER:
+      out->type = ShapeType::kCylinder;
+      out->radius = in.radius();
+      out->length = in.length();
+      break;
+    case v1::Obstacle::MESH: {
+      out->type = ShapeType::kMesh;
+      if (in.triangles_size() % 3 != 0) {
+        return Invalid(field + ".triangles",
+                       std::to_string(in.triangles_size()) + " indices, not a multiple of 3");
+      }
+      for (const v1::Vector3& v : in.vertices()) out->vertices.push_back(FromProto(v));
+      for (int t = 0; t < in.triangles_size(); t += 3) {
+        for (int k = 0; k < 3; ++k) {
+          if (in.triangles(t + k) >= static_cast<std::uint32_t>(in.vertices_size())) {
+            return Invalid(field + ".triangles[" + std::to_string(t + k) + "]",
+                           "vertex index " + std::to_string(in.triangles(t + k)) +
+                               " out of range (" + std::to_string(in.vertices_size()) +
+                               " vertices)");
+          }
+        }
+        out->triangles.emplace_back(in.triangles(t), in.triangles(t + 1), in.triangles(t + 2));
+      }
+      break;
+    }
+    default:
+      return Invalid(field + ".type", "must be BOX, SPHERE, CYLINDER or MESH, got " +
+                                          std::to_string(static_cast<int>(in.type())));
+  }
+  return Status::Ok();
+}
+
+Status CheckPointLimit(const std::string& what, std::size_t points, const Limits& limits) {
+  if (points > limits.max_points) {
+    return Status::ResourceExhausted(what + ": " + std::to_string(points) +
+                                     " points over all clouds, more than the server's limit of " +
+                                     std::to_string(limits.max_points) + " (--max-points)");
+  }
+  return Status::Ok();
+}
+
+// Byte lengths first (no decoding), so that an oversized or malformed request costs nothing.
+Status CheckCloudBytes(const std::string& field, const v1::PointCloud& c) {
+  if (c.xyz().size() % 12 != 0) {
+    return Invalid(field + ".xyz", "byte length " + std::to_string(c.xyz().size()) +
+                                       " is not a multiple of 12 (packed float32 x, y, z)");
+  }
+  return Status::Ok();
+}
+
+Status SceneFromProto(const v1::Scene& in, Scene* out) {
+  for (int i = 0; i < in.obstacles_size(); ++i) {
+    Obstacle o;
+    AQUAVIS_RETURN_IF_ERROR(
+        ObstacleFromProto("scene.obstacles[" + std::to_string(i) + "]", in.obstacles(i), &o));
+    out->obstacles.push_back(std::move(o));
+  }
+  AQUAVIS_RETURN_IF_ERROR(
+      DecodeCloud("scene.obstacle_cloud.xyz", in.obstacle_cloud().xyz(), &out->obstacle_cloud));
+  if (in.has_voxel_size()) out->voxel_size = in.voxel_size();
+  if (in.has_feature_cloud()) {
+    AQUAVIS_RETURN_IF_ERROR(
+        DecodeCloud("scene.feature_cloud.xyz", in.feature_cloud().xyz(), &out->feature_cloud));
+  } else {
+    out->feature_cloud = out->obstacle_cloud;  // the paper's setting: one map for both
+  }
+  return Status::Ok();
+}
+
+Status ExtractionFromProto(const v1::ExtractionOptions& in, ExtractionOptions* ex,
+                           ObjectiveMemoryOptions* mem) {
+  AQUAVIS_RETURN_IF_ERROR(CheckOptionalPositive("extraction.eps", in.has_eps(), in.eps()));
+  if (in.has_min_points() && in.min_points() < 1) {
+    return Invalid("extraction.min_points", "must be >= 1, got " + std::to_string(in.min_points()));
+  }
+  AQUAVIS_RETURN_IF_ERROR(CheckOptionalNonNegative("extraction.prefilter_voxel",
+                                                   in.has_prefilter_voxel(), in.prefilter_voxel()));
+  if (in.has_memory_capacity() && in.memory_capacity() < 1) {
+    return Invalid("extraction.memory_capacity", "must be >= 1, got 0");
+  }
+  AQUAVIS_RETURN_IF_ERROR(CheckOptionalNonNegative("extraction.merge_radius", in.has_merge_radius(),
+                                                   in.merge_radius()));
+  if (in.has_eps()) ex->dbscan.eps = in.eps();
+  if (in.has_min_points()) ex->dbscan.min_points = in.min_points();
+  if (in.has_prefilter_voxel()) ex->prefilter_voxel = in.prefilter_voxel();
+  if (in.has_memory_capacity()) mem->capacity = in.memory_capacity();
+  if (in.has_merge_radius()) mem->merge_radius = in.merge_radius();
+  return Status::Ok();
+}
+
+Status MemoryFromProto(const v1::ObjectiveMemory& in, const ObjectiveMemoryOptions& options,
+                       std::vector<StoredObjective>* out) {
+  if (static_cast<std::size_t>(in.objectives_size()) > options.capacity) {
+    return Invalid("memory.objectives", "holds " + std::to_string(in.objectives_size()) +
+                                            " objectives, more than extraction.memory_capacity " +
+                                            std::to_string(options.capacity));
+  }
+  std::set<std::uint64_t> stamps;
+  for (int i = 0; i < in.objectives_size(); ++i) {
+    const std::string field = "memory.objectives[" + std::to_string(i) + "]";
+    StoredObjective o;
+    o.position = FromProto(in.objectives(i).position());
+    o.stamp = in.objectives(i).stamp();
+    if (!o.position.allFinite()) return Invalid(field + ".position", "coordinates must be finite");
+    if (!stamps.insert(o.stamp).second) {
+      return Invalid(field + ".stamp", "duplicate stamp " + std::to_string(o.stamp));
+    }
+    out->push_back(o);
+  }
+  return Status::Ok();
+}
+
+void MemoryToProto(const std::vector<StoredObjective>& memory, v1::ObjectiveMemory* out) {
+  for (const StoredObjective& o : memory) {
+    v1::StoredObjective* p = out->add_objectives();
+    *p->mutable_position() = ToProto(o.position);
+    p->set_stamp(o.stamp);
+  }
+}
+
+void MemoryUpdateToProto(const MemoryUpdateReport& r, v1::MemoryUpdate* out) {
+  out->set_merged(r.merged);
+  out->set_added(r.added);
+  out->set_replaced(r.replaced);
+}
+
+v1::PlanResponse::Outcome OutcomeToProto(PlanOutcome o) {
+  switch (o) {
+    case PlanOutcome::kConverged:
+      return v1::PlanResponse::CONVERGED;
+    case PlanOutcome::kConvergedAfterRetry:
+      return v1::PlanResponse::CONVERGED_AFTER_RETRY;
+    case PlanOutcome::kIterationLimitSafe:
+      return v1::PlanResponse::ITERATION_LIMIT_SAFE;
+    case PlanOutcome::kTimeLimitSafe:
+      return v1::PlanResponse::TIME_LIMIT_SAFE;
+    case PlanOutcome::kNoSafeTrajectory:
+      return v1::PlanResponse::NO_SAFE_TRAJECTORY;
+    default:
+      return v1::PlanResponse::OUTCOME_UNSPECIFIED;  // errors never become responses
+  }
+}
+
+}  // namespace
+
+Status DecodeCloud(const std::string& field, const std::string& bytes, PointCloud* out) {
+  if (bytes.size() % 12 != 0) {
+    return Invalid(field, "byte length " + std::to_string(bytes.size()) +
+                              " is not a multiple of 12 (packed float32 x, y, z)");
+  }
+  const std::size_t n = bytes.size() / 12;
+  out->resize(n);
+  for (std::size_t i = 0; i < n; ++i) std::memcpy((*out)[i].data(), bytes.data() + 12 * i, 12);
+  return Status::Ok();
+}
+
+std::string EncodeCloud(const PointCloud& cloud) {
+  std::string bytes(12 * cloud.size(), '\0');
+  for (std::size_t i = 0; i < cloud.size(); ++i) std::memcpy(&bytes[12 * i], cloud[i].data(), 12);
+  return bytes;
+}
+
+v1::Vector3 ToProto(const Eigen::Vector3d& v) {
+  v1::Vector3 p;
+  p.set_x(v.x());
+  p.set_y(v.y());
+  p.set_z(v.z());
+  return p;
+}
+
+v1::Pose ToProto(const Pose& p) {
+  v1::Pose out;
+  *out.mutable_position() = ToProto(p.position);
+  out.mutable_orientation()->set_w(p.orientation.w());
+  out.mutable_orientation()->set_x(p.orientation.x());
+  out.mutable_orientation()->set_y(p.orientation.y());
+  out.mutable_orientation()->set_z(p.orientation.z());
+  return out;
+}
+
+Eigen::Vector3d FromProto(const v1::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+
+Status FromProto(const std::string& field, const v1::Pose& in, Pose* out) {
+  out->position = FromProto(in.position());
+  if (!out->position.allFinite()) {
+    return Invalid(field + ".position", "coordinates must be finite");
+  }
+  const v1::Quaternion& q = in.orientation();
+  if (q.w() == 0 && q.x() == 0 && q.y() == 0 && q.z() == 0) {
+    out->orientation = Eigen::Quaterniond::Identity();
+    return Status::Ok();
+  }
+  const Eigen::Quaterniond e(q.w(), q.x(), q.y(), q.z());
+  const double norm = e.coeffs().norm();
+  if (!std::isfinite(norm) || std::abs(norm - 1.0) > 1e-6) {
+    return Invalid(field + ".orientation", "must be a unit quaternion, got norm " + Num(norm));
+  }
+  out->orientation = e;
+  return Status::Ok();
+}
+
+std::size_t RequestPoints(const v1::PlanRequest& in) {
+  return CloudPoints(in.scene().obstacle_cloud()) + CloudPoints(in.scene().feature_cloud());
+}
+std::size_t RequestPoints(const v1::ExtractObjectivesRequest& in) {
+  return CloudPoints(in.features());
+}
+std::size_t RequestPoints(const v1::EvaluateTrajectoryRequest& in) {
+  return CloudPoints(in.scene().obstacle_cloud()) + CloudPoints(in.scene().feature_cloud());
+}
+
+StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits) {
+  AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.obstacle_cloud", in.scene().obstacle_cloud()));
+  AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.feature_cloud", in.scene().feature_cloud()));
+  AQUAVIS_RETURN_IF_ERROR(CheckPointLimit("scene", RequestPoints(in), limits));
+  PlanRequest r;
+  if (!in.has_start()) return Invalid("start", "required");
+  if (!in.has_goal()) return Invalid("goal", "required");
+  AQUAVIS_RETURN_IF_ERROR(FromProto("start", in.start(), &r.start));
+  r.goal = FromProto(in.goal());
+  AQUAVIS_RETURN_IF_ERROR(RobotFromProto(in.has_robot(), in.robot(), &r.robot));
+  AQUAVIS_RETURN_IF_ERROR(SceneFromProto(in.scene(), &r.scene));
+  AQUAVIS_RETURN_IF_ERROR(ExtractionFromProto(in.extraction(), &r.extraction, &r.memory_options));
+  AQUAVIS_RETURN_IF_ERROR(MemoryFromProto(in.memory(), r.memory_options, &r.memory));
+  for (const v1::Vector3& v : in.user_objectives()) r.user_objectives.push_back(FromProto(v));
+
+  const v1::Weights& w = in.weights();
+  if (w.has_t_w()) r.weights.t_w = w.t_w();
+  if (w.has_r_w()) r.weights.r_w = w.r_w();
+  if (w.has_o_w()) r.weights.o_w = w.o_w();
+  if (w.has_d_w()) r.weights.d_w = w.d_w();
+  if (w.has_a_w()) r.weights.a_w = w.a_w();
+  if (w.has_v_w()) r.weights.v_w = w.v_w();
+
+  const v1::PlanOptions& o = in.options();
+  if (o.has_states()) {
+    if (o.states() < 3 || o.states() > 500) {
+      return Invalid("options.states", "must be in [3, 500], got " + std::to_string(o.states()));
+    }
+    r.optimizer.states = o.states();
+  }
+  if (o.has_time_budget()) {
+    if (!(std::isfinite(o.time_budget()) && o.time_budget() > 0 && o.time_budget() <= 3600)) {
+      return Invalid("options.time_budget",
+                     "must be in (0, 3600] seconds, got " + Num(o.time_budget()));
+    }
+  }
+  r.planner.time_budget =
+      std::min(o.has_time_budget() ? o.time_budget() : limits.default_budget, limits.max_budget);
+  r.aquanav_mode = o.aquanav_mode();
+  if (o.has_seed()) r.planner.seed = o.seed();
+  if (o.has_sampling_warm_start()) r.planner.sampling_warm_start = o.sampling_warm_start();
+  if (o.has_detours()) r.planner.detours = o.detours();
+  switch (o.collision()) {
+    case v1::PlanOptions::COLLISION_FORM_UNSPECIFIED:
+    case v1::PlanOptions::CONSTRAINT:
+      r.optimizer.collision = CollisionForm::kConstraint;
+      break;
+    case v1::PlanOptions::PENALTY:
+      r.optimizer.collision = CollisionForm::kPenalty;
+      break;
+    default:
+      return Invalid("options.collision", "unknown value " + std::to_string(o.collision()));
+  }
+  switch (o.hessian()) {
+    case v1::PlanOptions::HESSIAN_MODE_UNSPECIFIED:
+    case v1::PlanOptions::HYBRID:
+      r.optimizer.hessian = HessianMode::kHybrid;
+      break;
+    case v1::PlanOptions::LIMITED_MEMORY:
+      r.optimizer.hessian = HessianMode::kLimitedMemory;
+      break;
+    case v1::PlanOptions::GAUSS_NEWTON:
+      r.optimizer.hessian = HessianMode::kGaussNewton;
+      break;
+    default:
+      return Invalid("options.hessian", "unknown value " + std::to_string(o.hessian()));
+  }
+  if (o.has_max_iterations()) {
+    if (o.max_iterations() < 1 || o.max_iterations() > 100000) {
+      return Invalid("options.max_iterations",
+                     "must be in [1, 100000], got " + std::to_string(o.max_iterations()));
+    }
+    r.optimizer.max_iterations = o.max_iterations();
+  }
+  AQUAVIS_RETURN_IF_ERROR(r.Validate());
+  return r;
+}
+
+StatusOr<ExtractCall> FromProto(const v1::ExtractObjectivesRequest& in, const Limits& limits) {
+  AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("features", in.features()));
+  AQUAVIS_RETURN_IF_ERROR(CheckPointLimit("features", RequestPoints(in), limits));
+  ExtractCall c;
+  AQUAVIS_RETURN_IF_ERROR(DecodeCloud("features.xyz", in.features().xyz(), &c.features));
+  if (const long bad = FirstNonFinitePoint(c.features); bad >= 0) {
+    return Invalid("features[" + std::to_string(bad) + "]", "coordinates must be finite");
+  }
+  AQUAVIS_RETURN_IF_ERROR(ExtractionFromProto(in.extraction(), &c.extraction, &c.memory_options));
+  AQUAVIS_RETURN_IF_ERROR(MemoryFromProto(in.memory(), c.memory_options, &c.memory));
+  return c;
+}
+
+StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const Limits& limits) {
+  AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.obstacle_cloud", in.scene().obstacle_cloud()));
+  AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.feature_cloud", in.scene().feature_cloud()));
+  AQUAVIS_RETURN_IF_ERROR(CheckPointLimit("scene", RequestPoints(in), limits));
+  EvaluateCall c;
+  AQUAVIS_RETURN_IF_ERROR(RobotFromProto(in.has_robot(), in.robot(), &c.robot));
+  AQUAVIS_RETURN_IF_ERROR(SceneFromProto(in.scene(), &c.scene));
+  AQUAVIS_RETURN_IF_ERROR(c.scene.Validate("scene."));
+  if (in.trajectory_size() < 2) {
+    return Invalid("trajectory",
+                   "needs at least 2 states, got " + std::to_string(in.trajectory_size()));
+  }
+  for (int i = 0; i < in.trajectory_size(); ++i) {
+    Pose p;
+    AQUAVIS_RETURN_IF_ERROR(
+        FromProto("trajectory[" + std::to_string(i) + "]", in.trajectory(i), &p));
+    c.trajectory.push_back(p);
+  }
+  ObjectiveMemoryOptions unlimited;
+  unlimited.capacity = static_cast<std::size_t>(in.memory().objectives_size()) + 1;
+  std::vector<StoredObjective> memory;
+  AQUAVIS_RETURN_IF_ERROR(MemoryFromProto(in.memory(), unlimited, &memory));
+  for (const StoredObjective& o : memory) c.objectives.push_back(o.position);
+  for (int i = 0; i < in.objectives_size(); ++i) {
+    const Eigen::Vector3d v = FromProto(in.objectives(i));
+    if (!v.allFinite()) {
+      return Invalid("objectives[" + std::to_string(i) + "]", "coordinates must be finite");
+    }
+    c.objectives.push_back(v);
+  }
+  if (in.has_check_occlusion()) c.options.check_occlusion = in.check_occlusion();
+  AQUAVIS_RETURN_IF_ERROR(CheckOptionalNonNegative(
+      "clearance_tolerance", in.has_clearance_tolerance(), in.clearance_tolerance()));
+  if (in.has_clearance_tolerance()) c.options.clearance_tolerance = in.clearance_tolerance();
+  return c;
+}
+
+void ToProto(const TrajectoryMetrics& m, v1::TrajectoryMetrics* out) {
+  out->set_m(m.m);
+  out->set_states_seeing(m.states_seeing);
+  out->set_path_length(m.path_length);
+  out->set_min_state_clearance(m.min_state_clearance);
+  out->set_min_segment_clearance(m.min_segment_clearance);
+  out->set_collision_free(m.collision_free);
+  out->set_first_unsafe_segment(m.first_unsafe_segment);
+  out->set_mean_d_obj(m.mean_d_obj);
+  out->set_mean_d_align(m.mean_d_align);
+  for (const StateMetrics& s : m.states) {
+    v1::StateMetrics* p = out->add_states();
+    for (int v : s.visible_objectives) p->add_visible_objectives(v);
+    p->set_clearance(s.clearance);
+    p->set_d_obj(s.d_obj);
+    p->set_d_align(s.d_align);
+  }
+  for (double c : m.segment_clearance) out->add_segment_clearance(c);
+}
+
+void ToProto(const PlanResult& r, double time_budget, v1::PlanResponse* out) {
+  out->set_outcome(OutcomeToProto(r.outcome));
+  out->set_reason(r.reason);
+  for (std::size_t i = 0; i < r.trajectory.size(); ++i) {
+    v1::TimedPose* t = out->add_trajectory();
+    *t->mutable_pose() = ToProto(r.trajectory[i]);
+    t->set_time(i < r.timestamps.size() ? r.timestamps[i] : 0.0);
+  }
+  for (const Waypoint& w : r.waypoints) {
+    v1::Waypoint* p = out->add_waypoints();
+    *p->mutable_position() = ToProto(w.position);
+    p->set_roll(w.roll);
+  }
+  MemoryToProto(r.memory, out->mutable_memory());
+  for (const Eigen::Vector3d& o : r.objectives) *out->add_objectives() = ToProto(o);
+  for (const Eigen::Vector3d& c : r.extraction.centroids) *out->add_extracted() = ToProto(c);
+  MemoryUpdateToProto(r.extraction.memory_report, out->mutable_memory_update());
+  if (IsSafe(r.outcome)) ToProto(r.metrics, out->mutable_metrics());
+  v1::StageTimings* t = out->mutable_timings();
+  t->set_objectives(r.timings.objectives);
+  t->set_warm_start(r.timings.warm_start);
+  t->set_optimization(r.timings.optimization);
+  t->set_evaluation(r.timings.evaluation);
+  t->set_total(r.timings.total);
+  out->set_iterations(r.iterations);
+  out->set_initialization(r.initialization);
+  for (const AttemptReport& a : r.attempts) {
+    v1::Attempt* p = out->add_attempts();
+    p->set_initialization(a.initialization);
+    p->set_solve(ToString(a.solve));
+    p->set_iterations(a.iterations);
+    p->set_safe(a.safe);
+    p->set_min_clearance(a.min_clearance);
+    p->set_cost(a.cost);
+  }
+  out->set_time_budget(time_budget);
+  out->set_stop_reason(r.stop == StopReason::kNone ? "" : ToString(r.stop));
+}
+
+void ToProto(const ExtractionResult& r, const std::vector<StoredObjective>& memory, double seconds,
+             v1::ExtractObjectivesResponse* out) {
+  for (const Eigen::Vector3d& c : r.centroids) *out->add_centroids() = ToProto(c);
+  for (int s : r.cluster_sizes) out->add_cluster_sizes(s);
+  MemoryToProto(memory, out->mutable_memory());
+  MemoryUpdateToProto(r.memory_report, out->mutable_memory_update());
+  out->set_points_used(r.points_used);
+  out->set_seconds(seconds);
+}
+
+}  // namespace aquavis::service

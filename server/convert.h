@@ -1,0 +1,71 @@
+// Translation between the aquavis.v1 protobuf contract and the planner's types.
+//
+// FromProto functions validate while they translate: every error names the request field in the
+// proto's spelling (e.g. "options.states", "scene.obstacle_cloud.xyz") and the reason; the checks
+// the planner itself makes (PlanRequest::Validate) run last, so both layers report the same
+// messages for the same fields. Codes: kInvalidArgument, or kResourceExhausted for a request over
+// the point limit. Defaults for absent fields are the ones documented in the .proto files.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "aquavis/planner/objective_extractor.h"
+#include "aquavis/planner/planner.h"
+#include "aquavis/planner/trajectory_evaluator.h"
+#include "aquavis/v1/planner_service.pb.h"
+
+namespace aquavis::service {
+
+struct Limits {
+  std::size_t max_points = 4000000;  ///< over all clouds of one request
+  double default_budget = 2.0;       ///< seconds, when options.time_budget is absent
+  double max_budget = 30.0;          ///< seconds, caps every budget
+};
+
+/// Packed little-endian float32 x, y, z (12 bytes per point). `field` names the bytes field.
+Status DecodeCloud(const std::string& field, const std::string& bytes, PointCloud* out);
+std::string EncodeCloud(const PointCloud& cloud);
+/// Points in a packed cloud (bytes / 12), without decoding.
+inline std::size_t CloudPoints(const v1::PointCloud& c) { return c.xyz().size() / 12; }
+
+/// The plan request; `time_budget` is set to the effective budget (request or default, capped).
+StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits);
+
+struct ExtractCall {
+  PointCloud features;
+  std::vector<StoredObjective> memory;
+  ObjectiveMemoryOptions memory_options;
+  ExtractionOptions extraction;
+};
+StatusOr<ExtractCall> FromProto(const v1::ExtractObjectivesRequest& in, const Limits& limits);
+
+struct EvaluateCall {
+  RobotModel robot;
+  Scene scene;
+  Trajectory trajectory;
+  std::vector<Eigen::Vector3d> objectives;  ///< memory positions, then the request's list
+  EvaluatorOptions options;
+};
+StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const Limits& limits);
+
+/// Points over all clouds of a request (for the limit, metrics and logs).
+std::size_t RequestPoints(const v1::PlanRequest& in);
+std::size_t RequestPoints(const v1::ExtractObjectivesRequest& in);
+std::size_t RequestPoints(const v1::EvaluateTrajectoryRequest& in);
+
+/// A safe or no-safe plan result as a response (outcomes that are errors never get here).
+void ToProto(const PlanResult& result, double time_budget, v1::PlanResponse* out);
+void ToProto(const ExtractionResult& result, const std::vector<StoredObjective>& memory,
+             double seconds, v1::ExtractObjectivesResponse* out);
+void ToProto(const TrajectoryMetrics& metrics, v1::TrajectoryMetrics* out);
+
+// Small pieces, exposed for the tests and the client.
+v1::Vector3 ToProto(const Eigen::Vector3d& v);
+v1::Pose ToProto(const Pose& p);
+Eigen::Vector3d FromProto(const v1::Vector3& v);
+/// Quaternion all zero: identity. Otherwise must have unit norm within 1e-6.
+Status FromProto(const std::string& field, const v1::Pose& in, Pose* out);
+
+}  // namespace aquavis::service

@@ -1,0 +1,189 @@
+// aquavis-server: the gRPC front end (callback API) plus a pool of solver worker processes,
+// Prometheus metrics on their own port, health and reflection, graceful shutdown.
+//
+// Signals: SIGTERM and SIGINT are blocked in every thread and taken by one sigwait thread (gRPC
+// 1.51 aborts if Server::Shutdown runs in a signal handler). On the first one: health goes
+// NOT_SERVING, new calls are refused, in-flight calls get --grace seconds to finish, the rest are
+// cancelled (their solves stop within an Ipopt iteration), the workers are closed, exit 0.
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/grpcpp.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <prometheus/exposer.h>
+#include <signal.h>
+
+#include <unistd.h>
+#include <csignal>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "metrics.h"
+#include "planner_service.h"
+#include "request_log.h"
+#include "server_options.h"
+#include "worker.h"
+#include "worker_pool.h"
+
+extern char** environ;
+
+namespace {
+
+using aquavis::service::Log;
+using aquavis::service::LogLevel;
+
+bool ReadFile(const std::string& path, std::string* out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  *out = ss.str();
+  return true;
+}
+
+int Fail(const std::string& message, int code = 2) {
+  std::fprintf(stderr, "aquavis-server: %s\n", message.c_str());
+  return code;
+}
+
+std::shared_ptr<grpc::ServerCredentials> Credentials(const aquavis::service::ServerOptions& o,
+                                                     std::string* error) {
+  if (o.tls_cert.empty()) return grpc::InsecureServerCredentials();
+  grpc::SslServerCredentialsOptions ssl(
+      o.tls_client_ca.empty() ? GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE
+                              : GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
+  grpc::SslServerCredentialsOptions::PemKeyCertPair pair;
+  if (!ReadFile(o.tls_key, &pair.private_key) || !ReadFile(o.tls_cert, &pair.cert_chain)) {
+    *error = "cannot read --tls-cert or --tls-key";
+    return nullptr;
+  }
+  ssl.pem_key_cert_pairs.push_back(pair);
+  if (!o.tls_client_ca.empty() && !ReadFile(o.tls_client_ca, &ssl.pem_root_certs)) {
+    *error = "cannot read --tls-client-ca";
+    return nullptr;
+  }
+  return grpc::SslServerCredentials(ssl);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args[0] == "--worker") return aquavis::service::RunWorker(0, 1);
+  if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
+    std::fputs(aquavis::service::ServerOptions::Usage().c_str(), stdout);
+    return 0;
+  }
+
+  // Before any thread exists, so that every thread inherits the mask.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  std::map<std::string, std::string> env;
+  for (char** e = environ; *e != nullptr; ++e) {
+    const std::string kv(*e);
+    const std::size_t eq = kv.find('=');
+    if (eq != std::string::npos && kv.rfind("AQUAVIS_", 0) == 0) {
+      env[kv.substr(0, eq)] = kv.substr(eq + 1);
+    }
+  }
+  auto parsed = aquavis::service::ServerOptions::Parse(args, env);
+  if (!parsed.ok()) return Fail(parsed.status().message() + " (see --help)");
+  const aquavis::service::ServerOptions opt = *parsed;
+  aquavis::service::SetLogLevel(opt.log_level);
+
+  aquavis::service::Metrics metrics;
+  std::unique_ptr<prometheus::Exposer> exposer;
+  int metrics_port = 0;
+  if (opt.metrics_address != "off") {
+    try {
+      exposer = std::make_unique<prometheus::Exposer>(opt.metrics_address);
+    } catch (const std::exception& e) {
+      return Fail("--metrics-address " + opt.metrics_address + ": cannot listen (" + e.what() +
+                  "); is the port taken?");
+    }
+    exposer->RegisterCollectable(metrics.registry());
+    const std::vector<int> ports = exposer->GetListeningPorts();
+    metrics_port = ports.empty() ? 0 : ports[0];
+  }
+
+  aquavis::service::PoolOptions pool_options;
+  pool_options.workers = opt.workers;
+  pool_options.queue = opt.queue;
+  pool_options.executable = "/proc/self/exe";
+  pool_options.args = {"aquavis-server", "--worker"};
+  aquavis::service::WorkerPool pool(pool_options, &metrics);
+  aquavis::service::Limits limits;
+  limits.max_points = static_cast<std::size_t>(opt.max_points);
+  limits.default_budget = opt.default_budget;
+  limits.max_budget = opt.max_budget;
+  aquavis::service::PlannerServiceImpl service(&pool, &metrics, limits);
+
+  std::string error;
+  auto creds = Credentials(opt, &error);
+  if (!creds) return Fail(error);
+  grpc::EnableDefaultHealthCheckService(true);
+  if (opt.reflection) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  int port = 0;
+  builder.AddListeningPort(opt.listen, creds, &port);
+  builder.SetMaxReceiveMessageSize(opt.max_message_bytes);
+  builder.SetMaxSendMessageSize(opt.max_message_bytes);
+  builder.RegisterService(&service);
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  if (!server || port == 0) return Fail("--listen " + opt.listen + ": cannot listen");
+  grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService();
+  health->SetServingStatus(false);  // NOT_SERVING until the workers are warm
+
+  if (!opt.port_file.empty()) {
+    const std::string tmp = opt.port_file + ".tmp";
+    {
+      std::ofstream out(tmp);
+      out << "grpc_port " << port << "\nmetrics_port " << metrics_port << "\n";
+    }
+    if (std::rename(tmp.c_str(), opt.port_file.c_str()) != 0) {
+      return Fail("--port-file " + opt.port_file + ": cannot write");
+    }
+  }
+  Log(LogLevel::kInfo, "listening on port " + std::to_string(port) + " (metrics port " +
+                           std::to_string(metrics_port) + "); starting " +
+                           std::to_string(opt.workers) + " solver workers");
+  if (!pool.Start(&error)) {
+    server->Shutdown();
+    return Fail("cannot start the solver workers: " + error, 1);
+  }
+  service.SetReady(true);
+  health->SetServingStatus(true);
+  Log(LogLevel::kInfo, "serving: " + std::to_string(opt.workers) + " workers, queue " +
+                           std::to_string(opt.queue) + ", " +
+                           (opt.tls_cert.empty()        ? "plaintext"
+                            : opt.tls_client_ca.empty() ? "TLS"
+                                                        : "mTLS"));
+
+  std::thread signals([&] {
+    int sig = 0;
+    sigwait(&stop_signals, &sig);
+    Log(LogLevel::kInfo, std::string("received ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") +
+                             "; draining for up to " + std::to_string(opt.grace) + " s");
+    health->SetServingStatus(false);
+    service.SetDraining(true);
+    server->Shutdown(std::chrono::system_clock::now() +
+                     std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                         std::chrono::duration<double>(opt.grace)));
+  });
+  server->Wait();
+  signals.join();
+  pool.Stop();
+  Log(LogLevel::kInfo, "stopped");
+  return 0;
+}

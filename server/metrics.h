@@ -1,0 +1,69 @@
+// Prometheus metrics of the service (prometheus-cpp), exposed on their own port. Names follow the
+// Prometheus conventions (aquavis_ prefix, _total counters, _seconds and _bytes units); every
+// label has a bounded set of values (method: 3, code: gRPC's 17, stage: 4, reason: 5).
+//
+//   aquavis_requests_total{method,code}              calls answered
+//   aquavis_request_duration_seconds{method}         histogram, receipt to answer
+//   aquavis_stage_duration_seconds{stage}            histogram: objectives, warm_start,
+//                                                    optimization, evaluation (Plan only)
+//   aquavis_queue_wait_seconds                       histogram, waiting for a worker
+//   aquavis_in_flight_requests                       gauge, calls running on a worker
+//   aquavis_queued_requests                          gauge, calls waiting for a worker
+//   aquavis_points_received_total                    points over all clouds of accepted calls
+//   aquavis_received_bytes_total                     request bytes of every call
+//   aquavis_objectives_extracted_total               DBSCAN centroids (Plan, ExtractObjectives)
+//   aquavis_visibility_m                             histogram of M of answered plans/evaluations
+//   aquavis_solver_iterations                        histogram of Ipopt iterations per plan
+//   aquavis_rejected_requests_total{reason}          capacity, too_large, invalid, shutting_down,
+//                                                    not_ready
+//   aquavis_worker_restarts_total                    solver workers that died and were replaced
+//   aquavis_workers                                  gauge, configured solver workers
+#pragma once
+
+#include <prometheus/counter.h>
+#include <prometheus/family.h>
+#include <prometheus/gauge.h>
+#include <prometheus/histogram.h>
+#include <prometheus/registry.h>
+
+#include <memory>
+#include <string>
+
+#include "worker.pb.h"
+
+namespace aquavis::service {
+
+class Metrics {
+ public:
+  Metrics();
+  std::shared_ptr<prometheus::Registry> registry() const { return registry_; }
+
+  void Answered(const std::string& method, const char* code, double seconds);
+  void Worked(const std::string& method, const internal::WorkerReply& reply, double queued_s);
+  void Rejected(const std::string& reason);
+  void Received(std::size_t bytes);
+  void Points(std::size_t points);
+  void SetInFlight(int n);
+  void SetQueued(int n);
+  void WorkerRestarted();
+  void SetWorkers(int n);
+
+ private:
+  std::shared_ptr<prometheus::Registry> registry_;
+  prometheus::Family<prometheus::Counter>* requests_;
+  prometheus::Family<prometheus::Histogram>* duration_;
+  prometheus::Family<prometheus::Histogram>* stage_;
+  prometheus::Histogram* queue_wait_;
+  prometheus::Gauge* in_flight_;
+  prometheus::Gauge* queued_;
+  prometheus::Counter* points_;
+  prometheus::Counter* bytes_;
+  prometheus::Counter* objectives_;
+  prometheus::Histogram* m_;
+  prometheus::Histogram* iterations_;
+  prometheus::Family<prometheus::Counter>* rejected_;
+  prometheus::Counter* restarts_;
+  prometheus::Gauge* workers_;
+};
+
+}  // namespace aquavis::service

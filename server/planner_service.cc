@@ -1,0 +1,214 @@
+#include "planner_service.h"
+
+#include <grpcpp/support/byte_buffer.h>
+
+#include <chrono>
+#include <memory>
+
+#include "request_log.h"
+#include "status_mapping.h"
+
+namespace aquavis::service {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const char* MethodName(internal::WorkerRequest::Method m) {
+  switch (m) {
+    case internal::WorkerRequest::PLAN:
+      return "Plan";
+    case internal::WorkerRequest::EXTRACT_OBJECTIVES:
+      return "ExtractObjectives";
+    case internal::WorkerRequest::EVALUATE_TRAJECTORY:
+      return "EvaluateTrajectory";
+    default:
+      return "Unknown";
+  }
+}
+
+std::string Flatten(const grpc::ByteBuffer& buffer) {
+  std::vector<grpc::Slice> slices;
+  std::string out;
+  if (!buffer.Dump(&slices).ok()) return out;
+  out.reserve(buffer.Length());
+  for (const grpc::Slice& s : slices)
+    out.append(reinterpret_cast<const char*>(s.begin()), s.size());
+  return out;
+}
+
+// A reactor per call: forwards cancellation (client cancel, deadline, shutdown) to the pool and
+// deletes itself when gRPC is done with the call.
+// The flag is shared with the job: a cancel that comes before the job reaches the pool is seen
+// when a worker picks it up.
+class CallReactor final : public grpc::ServerUnaryReactor {
+ public:
+  CallReactor(WorkerPool* pool, std::uint64_t id)
+      : pool_(pool), id_(id), cancelled_(std::make_shared<std::atomic<bool>>(false)) {}
+  const std::shared_ptr<std::atomic<bool>>& cancelled() const { return cancelled_; }
+  void OnCancel() override {
+    *cancelled_ = true;
+    pool_->Cancel(id_);
+  }
+  void OnDone() override { delete this; }
+
+ private:
+  WorkerPool* pool_;
+  std::uint64_t id_;
+  std::shared_ptr<std::atomic<bool>> cancelled_;
+};
+
+// Translation and validation only: the request is checked here, planned in a worker.
+template <typename Proto>
+grpc::Status Check(const std::string& bytes, const Limits& limits, std::size_t* points,
+                   double* budget) {
+  Proto msg;
+  if (!msg.ParseFromString(bytes)) {
+    return {grpc::StatusCode::INVALID_ARGUMENT,
+            "request: the bytes do not parse as " + msg.GetTypeName()};
+  }
+  *points = RequestPoints(msg);
+  auto call = FromProto(msg, limits);
+  if (!call.ok()) return ToGrpc(call.status());
+  if constexpr (std::is_same_v<Proto, v1::PlanRequest>) *budget = call->planner.time_budget;
+  return grpc::Status::OK;
+}
+
+}  // namespace
+
+PlannerServiceImpl::PlannerServiceImpl(WorkerPool* pool, Metrics* metrics, Limits limits)
+    : pool_(pool), metrics_(metrics), limits_(limits) {}
+
+grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* context,
+                                                   const grpc::ByteBuffer* request,
+                                                   grpc::ByteBuffer* response) {
+  return Handle(internal::WorkerRequest::PLAN, context, request, response);
+}
+
+grpc::ServerUnaryReactor* PlannerServiceImpl::ExtractObjectives(
+    grpc::CallbackServerContext* context, const grpc::ByteBuffer* request,
+    grpc::ByteBuffer* response) {
+  return Handle(internal::WorkerRequest::EXTRACT_OBJECTIVES, context, request, response);
+}
+
+grpc::ServerUnaryReactor* PlannerServiceImpl::EvaluateTrajectory(
+    grpc::CallbackServerContext* context, const grpc::ByteBuffer* request,
+    grpc::ByteBuffer* response) {
+  return Handle(internal::WorkerRequest::EVALUATE_TRAJECTORY, context, request, response);
+}
+
+grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(internal::WorkerRequest::Method method,
+                                                     grpc::CallbackServerContext* context,
+                                                     const grpc::ByteBuffer* request,
+                                                     grpc::ByteBuffer* response) {
+  const Clock::time_point t0 = Clock::now();
+  const std::uint64_t id = next_id_++;
+  auto* reactor = new CallReactor(pool_, id);
+  const std::string name = MethodName(method);
+  RequestLog entry;
+  entry.id = id;
+  entry.method = name;
+  entry.bytes = request->Length();
+  metrics_->Received(request->Length());
+
+  auto finish_now = [&](const grpc::Status& status, const char* reason) {
+    entry.code = CodeName(status.error_code());
+    entry.message = status.error_message();
+    entry.total_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (reason != nullptr) metrics_->Rejected(reason);
+    metrics_->Answered(name, entry.code.c_str(), entry.total_s);
+    LogRequest(entry);
+    reactor->Finish(status);
+    return reactor;
+  };
+  if (draining_) {
+    return finish_now({grpc::StatusCode::UNAVAILABLE, "the server is shutting down"},
+                      "shutting_down");
+  }
+  if (!ready_) {
+    return finish_now({grpc::StatusCode::UNAVAILABLE, "the server is warming up"}, "not_ready");
+  }
+
+  std::string bytes = Flatten(*request);
+  std::size_t points = 0;
+  double budget = 0;
+  grpc::Status checked;
+  switch (method) {
+    case internal::WorkerRequest::PLAN:
+      checked = Check<v1::PlanRequest>(bytes, limits_, &points, &budget);
+      break;
+    case internal::WorkerRequest::EXTRACT_OBJECTIVES:
+      checked = Check<v1::ExtractObjectivesRequest>(bytes, limits_, &points, &budget);
+      break;
+    default:
+      checked = Check<v1::EvaluateTrajectoryRequest>(bytes, limits_, &points, &budget);
+      break;
+  }
+  entry.points = points;
+  entry.budget_s = budget;
+  if (!checked.ok()) {
+    const bool too_large = checked.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED;
+    return finish_now(checked, too_large ? "too_large" : "invalid");
+  }
+  metrics_->Points(points);
+
+  auto job = std::make_unique<Job>();
+  job->id = id;
+  job->method = method;
+  job->request = std::move(bytes);
+  job->time_budget = budget;
+  job->cancelled = reactor->cancelled();
+  const auto deadline = context->deadline();
+  if (deadline != std::chrono::system_clock::time_point::max()) {
+    const auto left = deadline - std::chrono::system_clock::now();
+    job->stop_at =
+        t0 + std::chrono::duration_cast<Clock::duration>(left) -
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kDeadlineMargin));
+    if (*job->stop_at <= Clock::now()) {
+      return finish_now({grpc::StatusCode::DEADLINE_EXCEEDED,
+                         "the call's deadline leaves no time to work (margin 50 ms)"},
+                        nullptr);
+    }
+  }
+  Metrics* metrics = metrics_;
+  job->done = [reactor, response, entry, name, t0, metrics](const internal::WorkerReply& reply,
+                                                            double queued_s) mutable {
+    const auto code = static_cast<grpc::StatusCode>(reply.code());
+    entry.code = CodeName(code);
+    entry.message = code == grpc::StatusCode::OK ? "" : reply.message();
+    entry.outcome = reply.outcome();
+    entry.iterations = reply.iterations();
+    entry.queued_s = queued_s;
+    entry.worker_s = reply.total_s();
+    entry.objectives_s = reply.objectives_s();
+    entry.warm_start_s = reply.warm_start_s();
+    entry.optimization_s = reply.optimization_s();
+    entry.evaluation_s = reply.evaluation_s();
+    entry.total_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    metrics->Worked(name, reply, queued_s);
+    metrics->Answered(name, entry.code.c_str(), entry.total_s);
+    LogRequest(entry);
+    if (code == grpc::StatusCode::OK) {
+      grpc::Slice slice(reply.response());
+      *response = grpc::ByteBuffer(&slice, 1);
+      reactor->Finish(grpc::Status::OK);
+    } else {
+      reactor->Finish(grpc::Status(code, reply.message()));
+    }
+  };
+  switch (pool_->Submit(std::move(job))) {
+    case WorkerPool::Admit::kAccepted:
+      break;
+    case WorkerPool::Admit::kFull:
+      return finish_now({grpc::StatusCode::RESOURCE_EXHAUSTED,
+                         "the server is at capacity: every solver worker is busy and the queue "
+                         "is full (" +
+                             std::to_string(pool_->capacity()) + " calls); retry later"},
+                        "capacity");
+    case WorkerPool::Admit::kStopped:
+      return finish_now({grpc::StatusCode::UNAVAILABLE, "the server is shutting down"},
+                        "shutting_down");
+  }
+  return reactor;  // the job may already be answered: neither it nor the context is touched here
+}
+
+}  // namespace aquavis::service

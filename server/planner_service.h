@@ -1,0 +1,58 @@
+// aquavis.v1.PlannerService on gRPC's callback API with raw (byte) messages: the bytes are parsed
+// here, so that unparseable requests are INVALID_ARGUMENT like any other bad input, and handed
+// to a solver worker unchanged. A call is validated on arrival (translation to planner types,
+// convert.h), admitted or refused at once (WorkerPool), and answered when its worker replies.
+// Cancellation and deadlines reach the worker through the reactor's OnCancel.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+#include "aquavis/v1/planner_service.grpc.pb.h"
+#include "convert.h"
+#include "metrics.h"
+#include "worker_pool.h"
+
+namespace aquavis::service {
+
+using RawPlannerService = v1::PlannerService::WithRawCallbackMethod_Plan<
+    v1::PlannerService::WithRawCallbackMethod_ExtractObjectives<
+        v1::PlannerService::WithRawCallbackMethod_EvaluateTrajectory<v1::PlannerService::Service>>>;
+
+class PlannerServiceImpl final : public RawPlannerService {
+ public:
+  /// Plans stop this long before the call's deadline, so the answer is out before it passes.
+  static constexpr double kDeadlineMargin = 0.05;
+
+  PlannerServiceImpl(WorkerPool* pool, Metrics* metrics, Limits limits);
+
+  /// Until ready, calls get UNAVAILABLE ("warming up"); once draining, UNAVAILABLE ("shutting
+  /// down").
+  void SetReady(bool ready) { ready_ = ready; }
+  void SetDraining(bool draining) { draining_ = draining; }
+
+  grpc::ServerUnaryReactor* Plan(grpc::CallbackServerContext* context,
+                                 const grpc::ByteBuffer* request,
+                                 grpc::ByteBuffer* response) override;
+  grpc::ServerUnaryReactor* ExtractObjectives(grpc::CallbackServerContext* context,
+                                              const grpc::ByteBuffer* request,
+                                              grpc::ByteBuffer* response) override;
+  grpc::ServerUnaryReactor* EvaluateTrajectory(grpc::CallbackServerContext* context,
+                                               const grpc::ByteBuffer* request,
+                                               grpc::ByteBuffer* response) override;
+
+ private:
+  grpc::ServerUnaryReactor* Handle(internal::WorkerRequest::Method method,
+                                   grpc::CallbackServerContext* context,
+                                   const grpc::ByteBuffer* request, grpc::ByteBuffer* response);
+
+  WorkerPool* pool_;
+  Metrics* metrics_;
+  Limits limits_;
+  std::atomic<bool> ready_{false};
+  std::atomic<bool> draining_{false};
+  std::atomic<std::uint64_t> next_id_{1};
+};
+
+}  // namespace aquavis::service

@@ -1,0 +1,38 @@
+// aquavis-server's configuration: every flag has a matching environment variable (AQUAVIS_ plus
+// the flag name in upper case with '-' as '_', e.g. --max-points and AQUAVIS_MAX_POINTS); a flag
+// overrides its variable. Values are checked at start-up and a bad one is a clear error.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "aquavis/planner/status.h"
+
+namespace aquavis::service {
+
+struct ServerOptions {
+  std::string listen = "0.0.0.0:50051";  ///< --listen: gRPC address; port 0 picks a free one
+  std::string metrics_address = "0.0.0.0:9464";  ///< --metrics-address; "off" disables
+  std::string port_file;  ///< --port-file: written once listening (see README)
+  int workers = 0;        ///< --workers: solver processes; 0 = the CPU count
+  int queue = -1;         ///< --queue: calls that may wait for a worker; -1 (default) = 2 x workers
+  int max_message_bytes = 64 << 20;  ///< --max-message-bytes: largest request, bytes
+  long max_points = 4000000;         ///< --max-points: points over all clouds of a request
+  double default_budget = 2.0;       ///< --default-budget: seconds, when a request sets none
+  double max_budget = 30.0;          ///< --max-budget: seconds, caps every request's budget
+  double grace = 10.0;               ///< --grace: seconds in-flight calls get at shutdown
+  bool reflection = true;            ///< --reflection: serve grpc.reflection.v1alpha
+  std::string tls_cert;              ///< --tls-cert: PEM certificate chain (enables TLS)
+  std::string tls_key;               ///< --tls-key: PEM private key
+  std::string tls_client_ca;         ///< --tls-client-ca: PEM CA; requires client certs (mTLS)
+  std::string log_level = "info";    ///< --log-level: error, warn, info or debug
+
+  /// Parses flags (--name=value or --name value; booleans also --name / --no-name) over the
+  /// environment. Errors name the flag: "--workers: must be in [1, 256], got 0".
+  static StatusOr<ServerOptions> Parse(const std::vector<std::string>& args,
+                                       const std::map<std::string, std::string>& env);
+  static std::string Usage();
+};
+
+}  // namespace aquavis::service

@@ -1,0 +1,265 @@
+#include "worker.h"
+
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <csignal>
+#include <deque>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+#include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/planner/collision_world.h"
+#include "framing.h"
+#include "status_mapping.h"
+
+namespace aquavis::service {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void SetStatus(const grpc::Status& s, internal::WorkerReply* r) {
+  r->set_code(static_cast<int>(s.error_code()));
+  r->set_message(s.error_message());
+}
+
+// The front end has checked sizes already; the worker trusts them.
+Limits Unlimited(double budget) {
+  Limits l;
+  l.max_points = std::numeric_limits<std::size_t>::max();
+  l.default_budget = budget;
+  l.max_budget = budget;
+  return l;
+}
+
+void Plan(const internal::WorkerRequest& job, const std::atomic<bool>* cancel,
+          internal::WorkerReply* reply) {
+  v1::PlanRequest in;
+  if (!in.ParseFromString(job.request())) {
+    SetStatus({grpc::StatusCode::INVALID_ARGUMENT, "request: not a valid aquavis.v1.PlanRequest"},
+              reply);
+    return;
+  }
+  const double budget = job.time_budget() > 0 ? job.time_budget() : 2.0;
+  StatusOr<PlanRequest> req = FromProto(in, Unlimited(budget));
+  reply->set_points(RequestPoints(in));
+  if (!req.ok()) {
+    SetStatus(ToGrpc(req.status()), reply);
+    return;
+  }
+  req->planner.time_budget = budget;
+  const Clock::time_point t0 = Clock::now();
+  StopCondition stop;
+  if (cancel != nullptr) stop = StopCondition::Flag(cancel, StopReason::kCancelled);
+  bool deadline_binding = false;
+  if (job.stop_at_ns() != 0) {
+    const Clock::time_point stop_at{std::chrono::nanoseconds(job.stop_at_ns())};
+    deadline_binding = stop_at < t0 + std::chrono::duration_cast<Clock::duration>(
+                                          std::chrono::duration<double>(budget));
+    stop = stop || StopCondition::Deadline(stop_at);
+  }
+  const PlanResult res = Planner::Plan(*req, stop);
+  const grpc::Status status = PlanCallStatus(res, deadline_binding);
+  SetStatus(status, reply);
+  reply->set_outcome(ToString(res.outcome));
+  reply->set_iterations(res.iterations);
+  reply->set_objectives(static_cast<int>(res.objectives.size()));
+  reply->set_objectives_s(res.timings.objectives);
+  reply->set_warm_start_s(res.timings.warm_start);
+  reply->set_optimization_s(res.timings.optimization);
+  reply->set_evaluation_s(res.timings.evaluation);
+  reply->set_total_s(res.timings.total);
+  if (IsSafe(res.outcome)) {
+    reply->set_has_m(true);
+    reply->set_m(res.metrics.m);
+  }
+  if (!status.ok()) return;
+  v1::PlanResponse out;
+  ToProto(res, budget, &out);
+  out.SerializeToString(reply->mutable_response());
+}
+
+void Extract(const internal::WorkerRequest& job, internal::WorkerReply* reply) {
+  v1::ExtractObjectivesRequest in;
+  if (!in.ParseFromString(job.request())) {
+    SetStatus({grpc::StatusCode::INVALID_ARGUMENT,
+               "request: not a valid aquavis.v1.ExtractObjectivesRequest"},
+              reply);
+    return;
+  }
+  const Clock::time_point t0 = Clock::now();
+  reply->set_points(RequestPoints(in));
+  StatusOr<ExtractCall> call = FromProto(in, Unlimited(1));
+  if (!call.ok()) {
+    SetStatus(ToGrpc(call.status()), reply);
+    return;
+  }
+  StatusOr<ObjectiveMemory> memory =
+      ObjectiveMemory::FromStored(call->memory, call->memory_options);
+  if (!memory.ok()) {
+    SetStatus(ToGrpc(memory.status()), reply);
+    return;
+  }
+  StatusOr<ExtractionResult> r = ExtractObjectives(call->features, call->extraction, &*memory);
+  if (!r.ok()) {
+    SetStatus(ToGrpc(r.status()), reply);
+    return;
+  }
+  v1::ExtractObjectivesResponse out;
+  ToProto(*r, memory->stored(), Since(t0), &out);
+  reply->set_objectives(static_cast<int>(r->centroids.size()));
+  reply->set_total_s(Since(t0));
+  reply->set_outcome("EXTRACTED");
+  SetStatus(grpc::Status::OK, reply);
+  out.SerializeToString(reply->mutable_response());
+}
+
+void Evaluate(const internal::WorkerRequest& job, internal::WorkerReply* reply) {
+  v1::EvaluateTrajectoryRequest in;
+  if (!in.ParseFromString(job.request())) {
+    SetStatus({grpc::StatusCode::INVALID_ARGUMENT,
+               "request: not a valid aquavis.v1.EvaluateTrajectoryRequest"},
+              reply);
+    return;
+  }
+  const Clock::time_point t0 = Clock::now();
+  reply->set_points(RequestPoints(in));
+  StatusOr<EvaluateCall> call = FromProto(in, Unlimited(1));
+  if (!call.ok()) {
+    SetStatus(ToGrpc(call.status()), reply);
+    return;
+  }
+  StatusOr<CollisionWorld> world = CollisionWorld::Create(call->scene);
+  if (!world.ok()) {
+    SetStatus(ToGrpc(world.status()), reply);
+    return;
+  }
+  const TrajectoryEvaluator evaluator(call->robot, *world, call->options);
+  StatusOr<TrajectoryMetrics> m = evaluator.Evaluate(call->trajectory, call->objectives);
+  if (!m.ok()) {
+    SetStatus(ToGrpc(m.status()), reply);
+    return;
+  }
+  v1::EvaluateTrajectoryResponse out;
+  ToProto(*m, out.mutable_metrics());
+  for (const Eigen::Vector3d& o : call->objectives) *out.add_objectives() = ToProto(o);
+  out.set_seconds(Since(t0));
+  reply->set_has_m(true);
+  reply->set_m(m->m);
+  reply->set_objectives(static_cast<int>(call->objectives.size()));
+  reply->set_total_s(Since(t0));
+  reply->set_outcome("EVALUATED");
+  SetStatus(grpc::Status::OK, reply);
+  out.SerializeToString(reply->mutable_response());
+}
+
+// Loads Ipopt, MUMPS and the page cache before the first real request.
+void WarmUp() {
+  const BuiltinScene s = OpenWaterScene();
+  PlanRequest r;
+  r.start = s.start;
+  r.goal = s.goal;
+  r.scene = s.scene;
+  r.optimizer.states = 10;
+  r.planner.time_budget = 10;
+  Planner::Plan(r);
+}
+
+}  // namespace
+
+internal::WorkerReply HandleJob(const internal::WorkerRequest& job,
+                                const std::atomic<bool>* cancel) {
+  internal::WorkerReply reply;
+  reply.set_id(job.id());
+  try {
+    switch (job.method()) {
+      case internal::WorkerRequest::PLAN:
+        Plan(job, cancel, &reply);
+        break;
+      case internal::WorkerRequest::EXTRACT_OBJECTIVES:
+        Extract(job, &reply);
+        break;
+      case internal::WorkerRequest::EVALUATE_TRAJECTORY:
+        Evaluate(job, &reply);
+        break;
+      default:
+        SetStatus({grpc::StatusCode::INTERNAL, "worker: unknown method"}, &reply);
+    }
+  } catch (const std::exception& e) {
+    reply.clear_response();
+    SetStatus({grpc::StatusCode::INTERNAL, std::string("worker: ") + e.what()}, &reply);
+  }
+  return reply;
+}
+
+int RunWorker(int in_fd, int out_fd) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() == 1) return 1;  // the front end is already gone
+  std::signal(SIGINT, SIG_IGN);
+  std::signal(SIGTERM, SIG_IGN);
+  WarmUp();
+  internal::WorkerReply ready;
+  ready.set_ready(true);
+  if (!WriteFrame(out_fd, ready)) return 1;
+
+  std::mutex mu;
+  std::condition_variable cv;
+  std::deque<internal::WorkerRequest> jobs;
+  bool eof = false;
+  std::uint64_t current = 0;
+  std::uint64_t cancelled = 0;  // the last id a cancel named (it may arrive before its job starts)
+  bool running = false;
+  std::atomic<bool> cancel{false};
+  std::thread reader([&] {
+    while (true) {
+      internal::WorkerRequest msg;
+      const bool ok = ReadFrame(in_fd, &msg);
+      std::lock_guard<std::mutex> lock(mu);
+      if (!ok) {
+        eof = true;
+        cancel = true;
+        cv.notify_all();
+        return;
+      }
+      if (msg.cancel()) {
+        cancelled = msg.id();
+        if (running && msg.id() == current) cancel = true;
+        continue;  // a cancel for a job already answered is moot
+      }
+      jobs.push_back(std::move(msg));
+      cv.notify_all();
+    }
+  });
+  while (true) {
+    internal::WorkerRequest job;
+    {
+      std::unique_lock<std::mutex> lock(mu);
+      cv.wait(lock, [&] { return eof || !jobs.empty(); });
+      if (eof) break;
+      job = std::move(jobs.front());
+      jobs.pop_front();
+      current = job.id();
+      running = true;
+      cancel = job.id() == cancelled;
+    }
+    const internal::WorkerReply reply = HandleJob(job, &cancel);
+    {
+      std::lock_guard<std::mutex> lock(mu);
+      running = false;
+    }
+    if (!WriteFrame(out_fd, reply)) break;
+  }
+  // The reader may still be blocked on a pipe the front end keeps open; the process exit ends it.
+  reader.detach();
+  return 0;
+}
+
+}  // namespace aquavis::service

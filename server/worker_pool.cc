@@ -1,0 +1,330 @@
+#include "worker_pool.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+
+#include <grpcpp/support/status.h>
+
+#include <csignal>
+
+#include "framing.h"
+#include "request_log.h"
+
+extern char** environ;
+
+namespace aquavis::service {
+namespace {
+
+double Since(Job::Clock::time_point t) {
+  return std::chrono::duration<double>(Job::Clock::now() - t).count();
+}
+
+internal::WorkerReply Error(std::uint64_t id, grpc::StatusCode code, const std::string& message) {
+  internal::WorkerReply r;
+  r.set_id(id);
+  r.set_code(static_cast<int>(code));
+  r.set_message(message);
+  return r;
+}
+
+}  // namespace
+
+WorkerPool::WorkerPool(PoolOptions options, Metrics* metrics)
+    : options_(std::move(options)), metrics_(metrics) {}
+
+WorkerPool::~WorkerPool() { Stop(); }
+
+// PR_SET_PDEATHSIG (worker.cc) fires when the spawning *thread* ends, so workers are launched by
+// threads that live as long as their workers: the one calling Start(), or the slot's own thread.
+bool WorkerPool::Launch(Slot* slot, std::string* error) {
+  int in[2], out[2];
+  if (::pipe2(in, O_CLOEXEC) != 0) {
+    *error = std::string("pipe: ") + std::strerror(errno);
+    return false;
+  }
+  if (::pipe2(out, O_CLOEXEC) != 0) {
+    *error = std::string("pipe: ") + std::strerror(errno);
+    ::close(in[0]);
+    ::close(in[1]);
+    return false;
+  }
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, in[0], 0);
+  posix_spawn_file_actions_adddup2(&fa, out[1], 1);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none, defaults;
+  sigemptyset(&none);
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGPIPE);  // the front end ignores it; a worker may die of it
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  std::vector<char*> argv;
+  for (const std::string& a : options_.args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = ::posix_spawn(&pid, options_.executable.c_str(), &fa, &attr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&attr);
+  ::close(in[0]);
+  ::close(out[1]);
+  if (rc != 0) {
+    *error = "cannot start worker '" + options_.executable + "': " + std::strerror(rc);
+    ::close(in[1]);
+    ::close(out[0]);
+    return false;
+  }
+  slot->pid = pid;
+  slot->to_worker = in[1];
+  slot->from_worker = out[0];
+  return true;
+}
+
+bool WorkerPool::Handshake(Slot* slot, std::string* error) {
+  const pid_t pid = slot->pid;
+  // The worker says ready after its warm-up plan.
+  pollfd p{slot->from_worker, POLLIN, 0};
+  const int ready = ::poll(&p, 1, static_cast<int>(options_.ready_timeout * 1000));
+  internal::WorkerReply hello;
+  if (ready <= 0 || !ReadFrame(slot->from_worker, &hello) || !hello.ready()) {
+    std::string how;
+    Reap(slot, &how);
+    *error = "worker " + std::to_string(pid) + " did not become ready (" +
+             (ready == 0 ? "timed out" : how) + ")";
+    return false;
+  }
+  Log(LogLevel::kInfo,
+      "worker " + std::to_string(slot->index) + " ready, pid " + std::to_string(pid));
+  return true;
+}
+
+void WorkerPool::Reap(Slot* slot, std::string* how) {
+  {
+    std::lock_guard<std::mutex> lock(slot->write_mu);
+    if (slot->to_worker >= 0) ::close(slot->to_worker);
+    slot->to_worker = -1;
+  }
+  if (slot->from_worker >= 0) ::close(slot->from_worker);
+  slot->from_worker = -1;
+  const pid_t pid = slot->pid;
+  if (pid <= 0) return;
+  int st = 0;
+  pid_t r = ::waitpid(pid, &st, WNOHANG);
+  if (r == 0) {
+    // Alive but unusable (a protocol error): stop it. A worker exits on EOF within a solve.
+    for (int i = 0; i < 50 && r == 0; ++i) {
+      ::usleep(10000);
+      r = ::waitpid(pid, &st, WNOHANG);
+    }
+    if (r == 0) {
+      ::kill(pid, SIGKILL);
+      r = ::waitpid(pid, &st, 0);
+    }
+  }
+  if (r == pid && WIFSIGNALED(st)) {
+    *how = "was killed by signal " + std::to_string(WTERMSIG(st)) + " (" +
+           ::strsignal(WTERMSIG(st)) + ")";
+  } else if (r == pid && WIFEXITED(st)) {
+    *how = "exited with status " + std::to_string(WEXITSTATUS(st));
+  } else {
+    *how = "stopped answering";
+  }
+  slot->pid = -1;
+}
+
+bool WorkerPool::Start(std::string* error) {
+  std::signal(SIGPIPE, SIG_IGN);  // a dead worker's pipe gives EPIPE, not a signal
+  for (int i = 0; i < options_.workers; ++i) {
+    auto slot = std::make_unique<Slot>();
+    slot->index = i;
+    slots_.push_back(std::move(slot));
+  }
+  // Launched from this thread, warm-ups waited for in parallel.
+  std::vector<std::string> errors(slots_.size());
+  std::vector<std::thread> starters;
+  for (std::size_t i = 0; i < slots_.size(); ++i) {
+    if (Launch(slots_[i].get(), &errors[i])) {
+      starters.emplace_back([&, i] { Handshake(slots_[i].get(), &errors[i]); });
+    }
+  }
+  for (std::thread& t : starters) t.join();
+  for (std::size_t i = 0; i < slots_.size(); ++i) {
+    if (slots_[i]->pid <= 0) {
+      *error = errors[i];
+      for (auto& s : slots_) {
+        std::string how;
+        if (s->pid > 0) Reap(s.get(), &how);
+      }
+      return false;
+    }
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    started_ = true;
+  }
+  if (metrics_) metrics_->SetWorkers(options_.workers);
+  for (auto& s : slots_) {
+    Slot* slot = s.get();
+    slot->thread = std::thread([this, slot] { Run(slot); });
+  }
+  return true;
+}
+
+void WorkerPool::UpdateGauges() {
+  if (metrics_ == nullptr) return;
+  metrics_->SetInFlight(running_);
+  metrics_->SetQueued(static_cast<int>(queue_.size()));
+}
+
+WorkerPool::Admit WorkerPool::Submit(std::unique_ptr<Job> job) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (stopping_ || !started_) return Admit::kStopped;
+  if (running_ + static_cast<int>(queue_.size()) >= capacity()) return Admit::kFull;
+  job->enqueued = Job::Clock::now();
+  queue_.push_back(std::move(job));
+  UpdateGauges();
+  cv_.notify_one();
+  return Admit::kAccepted;
+}
+
+void WorkerPool::Cancel(std::uint64_t id) {
+  std::unique_ptr<Job> removed;
+  Slot* target = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (auto it = queue_.begin(); it != queue_.end(); ++it) {
+      if ((*it)->id == id) {
+        removed = std::move(*it);
+        queue_.erase(it);
+        UpdateGauges();
+        break;
+      }
+    }
+    if (!removed) {
+      for (auto& s : slots_) {
+        if (s->current == id) target = s.get();
+      }
+    }
+  }
+  if (removed) {
+    removed->done(Error(id, grpc::StatusCode::CANCELLED, "cancelled while waiting for a worker"),
+                  Since(removed->enqueued));
+  } else if (target != nullptr) {
+    internal::WorkerRequest cancel;
+    cancel.set_id(id);
+    cancel.set_cancel(true);
+    std::lock_guard<std::mutex> lock(target->write_mu);
+    if (target->to_worker >= 0) WriteFrame(target->to_worker, cancel);
+  }
+}
+
+void WorkerPool::Run(Slot* slot) {
+  while (true) {
+    std::unique_ptr<Job> job;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      if (queue_.empty()) return;  // stopping
+      job = std::move(queue_.front());
+      queue_.pop_front();
+      slot->current = job->id;
+      ++running_;
+      UpdateGauges();
+    }
+    const double queued_s = Since(job->enqueued);
+    internal::WorkerReply reply;
+    if (*job->cancelled) {
+      reply = Error(job->id, grpc::StatusCode::CANCELLED, "cancelled before a worker took it");
+    } else if (job->stop_at && Job::Clock::now() >= *job->stop_at) {
+      reply = Error(job->id, grpc::StatusCode::DEADLINE_EXCEEDED,
+                    "the call's deadline passed while it waited for a worker");
+    } else if (slot->pid <= 0) {
+      reply = Error(job->id, grpc::StatusCode::UNAVAILABLE, "no solver worker could be started");
+    } else {
+      internal::WorkerRequest req;
+      req.set_id(job->id);
+      req.set_method(job->method);
+      req.set_request(std::move(job->request));
+      req.set_time_budget(job->time_budget);
+      if (job->stop_at) req.set_stop_at_ns(job->stop_at->time_since_epoch().count());
+      bool ok;
+      {
+        std::lock_guard<std::mutex> lock(slot->write_mu);
+        ok = WriteFrame(slot->to_worker, req);
+      }
+      ok = ok && ReadFrame(slot->from_worker, &reply) && reply.id() == job->id;
+      if (!ok) {
+        const pid_t pid = slot->pid;
+        std::string how;
+        Reap(slot, &how);
+        reply = Error(job->id, grpc::StatusCode::INTERNAL,
+                      "the solver worker (pid " + std::to_string(pid) + ") " + how +
+                          " while handling this request; it has been restarted");
+        Log(LogLevel::kWarn, "worker " + std::to_string(slot->index) + " (pid " +
+                                 std::to_string(pid) + ") " + how + "; restarting it");
+        if (metrics_) metrics_->WorkerRestarted();
+        std::string error;
+        if (!Launch(slot, &error) || !Handshake(slot, &error)) {
+          Log(LogLevel::kError, "worker restart failed: " + error);
+        }
+      }
+    }
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      slot->current = 0;
+      --running_;
+      UpdateGauges();
+    }
+    job->done(reply, queued_s);
+  }
+}
+
+void WorkerPool::Stop() {
+  std::deque<std::unique_ptr<Job>> drained;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stopping_) return;
+    stopping_ = true;
+    drained.swap(queue_);
+    UpdateGauges();
+    cv_.notify_all();
+  }
+  for (auto& job : drained) {
+    job->done(Error(job->id, grpc::StatusCode::UNAVAILABLE, "the server is shutting down"),
+              Since(job->enqueued));
+  }
+  for (auto& s : slots_) {
+    if (s->thread.joinable()) s->thread.join();
+  }
+  for (auto& s : slots_) {
+    std::string how;
+    if (s->pid > 0) Reap(s.get(), &how);
+  }
+}
+
+int WorkerPool::running() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return running_;
+}
+
+int WorkerPool::queued() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return static_cast<int>(queue_.size());
+}
+
+std::vector<pid_t> WorkerPool::worker_pids() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<pid_t> out;
+  for (const auto& s : slots_) out.push_back(s->pid);
+  return out;
+}
+
+}  // namespace aquavis::service

@@ -1,0 +1,103 @@
+// The front end's pool of solver worker processes (worker.h), one solve at a time each, so that
+// the service scales with cores although Ipopt/MUMPS cannot run two solves in one process.
+//
+// Admission control: at most `workers` jobs run and `queue` wait; Submit() refuses the next one
+// at once (kFull) instead of letting it wait. A job is answered exactly once through its `done`
+// callback: with the worker's reply, or with CANCELLED (cancelled while queued), UNAVAILABLE
+// (pool stopping) or INTERNAL (its worker died; the worker is restarted and the pool goes on).
+#pragma once
+
+#include <sys/types.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "metrics.h"
+#include "worker.pb.h"
+
+namespace aquavis::service {
+
+struct PoolOptions {
+  int workers = 1;                ///< >= 1
+  int queue = 2;                  ///< >= 0
+  std::string executable;         ///< the worker binary (this server's own, via /proc/self/exe)
+  std::vector<std::string> args;  ///< argv of a worker, argv[0] included
+  double ready_timeout = 120.0;   ///< seconds a new worker gets for its warm-up
+};
+
+struct Job {
+  using Clock = std::chrono::steady_clock;
+  std::uint64_t id = 0;
+  internal::WorkerRequest::Method method = internal::WorkerRequest::PLAN;
+  std::string request;  ///< serialized aquavis.v1 request
+  double time_budget = 0;
+  std::optional<Clock::time_point> stop_at;  ///< the call's deadline minus the margin
+  Clock::time_point enqueued = Clock::now();
+  /// Set when the call is cancelled (possibly before Submit): checked when a worker picks it up.
+  std::shared_ptr<std::atomic<bool>> cancelled = std::make_shared<std::atomic<bool>>(false);
+  /// Called exactly once, from a pool thread, with the reply and the seconds spent queued.
+  std::function<void(const internal::WorkerReply& reply, double queued_s)> done;
+};
+
+class WorkerPool {
+ public:
+  enum class Admit { kAccepted, kFull, kStopped };
+
+  WorkerPool(PoolOptions options, Metrics* metrics);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  /// Spawns every worker and waits for their ready handshakes. False with `error` on failure.
+  bool Start(std::string* error);
+  Admit Submit(std::unique_ptr<Job> job);
+  /// The call behind job `id` is gone: a queued job is answered CANCELLED now, a running one
+  /// gets a cancel message (its solve stops within one Ipopt iteration). Unknown ids: no-op.
+  void Cancel(std::uint64_t id);
+  /// Refuses new jobs, answers queued ones UNAVAILABLE, lets running ones finish, then closes
+  /// the workers and reaps them.
+  void Stop();
+
+  int running() const;
+  int queued() const;
+  int capacity() const { return options_.workers + options_.queue; }
+  std::vector<pid_t> worker_pids() const;
+
+ private:
+  struct Slot {
+    int index = 0;
+    std::atomic<pid_t> pid{-1};
+    int to_worker = -1;
+    int from_worker = -1;
+    std::mutex write_mu;        // cancel messages come from other threads
+    std::uint64_t current = 0;  // running job id, 0 when idle (guarded by the pool's mu_)
+    std::thread thread;
+  };
+  bool Launch(Slot* slot, std::string* error);     // posix_spawn
+  bool Handshake(Slot* slot, std::string* error);  // wait for the ready message
+  void Reap(Slot* slot, std::string* how);
+  void Run(Slot* slot);
+  void UpdateGauges();  // with mu_ held
+
+  PoolOptions options_;
+  Metrics* metrics_;
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<std::unique_ptr<Job>> queue_;
+  std::vector<std::unique_ptr<Slot>> slots_;
+  int running_ = 0;
+  bool stopping_ = false;
+  bool started_ = false;
+};
+
+}  // namespace aquavis::service
