@@ -143,7 +143,10 @@ int main(int argc, char** argv) {
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (!server || port == 0) return Fail("--listen " + opt.listen + ": cannot listen");
   grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService();
-  health->SetServingStatus(false);  // NOT_SERVING until the workers are warm
+  // NOT_SERVING until the workers are warm, for the server as a whole ("") and for the service.
+  const std::string service_name = aquavis::v1::PlannerService::service_full_name();
+  health->SetServingStatus(service_name, false);
+  health->SetServingStatus(false);
 
   if (!opt.port_file.empty()) {
     const std::string tmp = opt.port_file + ".tmp";

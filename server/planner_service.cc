@@ -165,7 +165,7 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(internal::WorkerRequest::Me
         std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kDeadlineMargin));
     if (*job->stop_at <= Clock::now()) {
       return finish_now({grpc::StatusCode::DEADLINE_EXCEEDED,
-                         "the call's deadline leaves no time to work (margin 50 ms)"},
+                         "the call's deadline leaves no time to work (margin 20 ms)"},
                         nullptr);
     }
   }

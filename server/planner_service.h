@@ -23,7 +23,7 @@ using RawPlannerService = v1::PlannerService::WithRawCallbackMethod_Plan<
 class PlannerServiceImpl final : public RawPlannerService {
  public:
   /// Plans stop this long before the call's deadline, so the answer is out before it passes.
-  static constexpr double kDeadlineMargin = 0.05;
+  static constexpr double kDeadlineMargin = 0.02;
 
   PlannerServiceImpl(WorkerPool* pool, Metrics* metrics, Limits limits);
 

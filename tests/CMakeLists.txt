@@ -21,3 +21,5 @@ if(CLANG_FORMAT AND CLANG_TIDY)
   set_tests_properties(lint.clang_format_and_tidy PROPERTIES LABELS lint TIMEOUT 900
     PASS_REGULAR_EXPRESSION "lint: clean")
 endif()
+
+add_subdirectory(server)

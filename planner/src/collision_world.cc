@@ -455,6 +455,7 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
     std::sort(keys.begin(), keys.end());
     keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
     impl->num_voxels = keys.size();
+    impl->obstacles.reserve(impl->obstacles.size() + keys.size());
     for (const auto& k : keys) {
       Obstacle o;
       o.type = ShapeType::kVoxel;

@@ -145,7 +145,8 @@ Status PlanRequest::Validate() const {
   }
   if (extraction.dbscan.min_points < 1) {
     return Status::InvalidArgument(
-        "extraction.min_points", "must be >= 1, got " + std::to_string(extraction.dbscan.min_points));
+        "extraction.min_points",
+        "must be >= 1, got " + std::to_string(extraction.dbscan.min_points));
   }
   for (std::size_t i = 0; i < user_objectives.size(); ++i) {
     if (!user_objectives[i].allFinite()) {
@@ -170,8 +171,24 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
   if (Status s = req.Validate(); !s.ok()) return invalid(s);
   CostWeights weights = req.weights;
   if (req.aquanav_mode) weights.v_w = 0.0;
+  // The stop condition covers the preparation too: a deadline or cancel that comes while the
+  // collision index is built or DBSCAN runs ends the plan right after that step.
+  const StopCondition stop =
+      user_stop ||
+      StopCondition::Deadline(t0 + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(req.planner.time_budget)));
+  auto stopped_early = [&](const char* stage) {
+    out.stop = stop.Check();
+    if (out.stop == StopReason::kNone) return false;
+    out.outcome = PlanOutcome::kNoSafeTrajectory;
+    out.reason = std::string("stopped (") + ToString(out.stop) + ") " + stage +
+                 "; no trajectory was optimized";
+    out.timings.total = Seconds(t0, Clock::now());
+    return true;
+  };
   StatusOr<CollisionWorld> world = CollisionWorld::Create(req.scene);
   if (!world.ok()) return invalid(world.status());
+  if (stopped_early("after building the collision index")) return out;
 
   // ---- objectives ----------------------------------------------------------------------------
   StatusOr<ObjectiveMemory> memory = ObjectiveMemory::FromStored(req.memory, req.memory_options);
@@ -189,6 +206,7 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
   out.objectives = *objectives;
   const Clock::time_point t1 = Clock::now();
   out.timings.objectives = Seconds(t0, t1);
+  if (stopped_early("after objective extraction")) return out;
 
   // ---- start and goal ------------------------------------------------------------------------
   const RobotModel& robot = req.robot;
@@ -219,10 +237,6 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
   }
 
   // ---- optimization over initializations -------------------------------------------------------
-  const StopCondition stop =
-      user_stop ||
-      StopCondition::Deadline(t0 + std::chrono::duration_cast<Clock::duration>(
-                                       std::chrono::duration<double>(req.planner.time_budget)));
   TrajectoryProblem problem(robot, *world, *objectives, weights, req.optimizer, req.start,
                             req.goal);
   IpoptSolverOptions sopt;

@@ -261,6 +261,20 @@ TEST(PlannerTest, CancelStopsPromptlyAndNeverReportsUnsafe) {
   ExpectHonest(req, res);
 }
 
+// A stop that comes during the preparation (collision index, DBSCAN) ends the plan right after
+// that step, before any optimization.
+TEST(PlannerTest, AStopDuringPreparationEndsThePlanBeforeOptimizing) {
+  std::atomic<bool> cancel{true};
+  const PlanRequest req = RequestFor(PillarsScene());
+  const PlanResult res = Planner::Plan(req, StopCondition::Flag(&cancel));
+  EXPECT_EQ(res.outcome, PlanOutcome::kNoSafeTrajectory);
+  EXPECT_EQ(res.stop, StopReason::kCancelled);
+  EXPECT_TRUE(res.trajectory.empty());
+  EXPECT_TRUE(res.attempts.empty());
+  EXPECT_EQ(res.reason,
+            "stopped (cancelled) after building the collision index; no trajectory was optimized");
+}
+
 TEST(PlannerTest, TimeBudgetIsHonoured) {
   PlanRequest req = SlowRequest();
   req.planner.time_budget = 0.05;

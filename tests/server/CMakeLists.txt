@@ -1,0 +1,24 @@
+# Tests that start the real aquavis-server binary on loopback.
+include(GoogleTest)
+add_library(aquavis_server_testing STATIC server_process.cc)
+target_link_libraries(aquavis_server_testing PUBLIC aquavis::service GTest::gtest)
+target_compile_definitions(aquavis_server_testing PUBLIC
+  AQUAVIS_SERVER_BINARY="$<TARGET_FILE:aquavis-server>")
+
+foreach(name server convert shutdown tls)
+  add_executable(${name}_test ${name}_test.cc)
+  target_link_libraries(${name}_test PRIVATE aquavis_server_testing GTest::gtest_main
+                        aquavis_warnings)
+  add_dependencies(${name}_test aquavis-server)
+  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS server TIMEOUT 300 RUN_SERIAL TRUE)
+endforeach()
+
+# A second language: Debian's python3-grpcio (only /usr/bin/python3 has it) against the C++
+# server, with stubs generated from the proto at test time.
+add_test(NAME server.python_client
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py
+          --server $<TARGET_FILE:aquavis-server> --proto-root ${CMAKE_SOURCE_DIR}/proto
+          --work ${CMAKE_CURRENT_BINARY_DIR}/python)
+set_tests_properties(server.python_client PROPERTIES LABELS server TIMEOUT 300 RUN_SERIAL TRUE
+  PASS_REGULAR_EXPRESSION "python client: ok")

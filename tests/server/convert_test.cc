@@ -1,0 +1,159 @@
+// The translation layer (server/convert.h): defaults of absent fields, presets and overrides,
+// cloud packing, budgets, and the response mapping.
+#include "convert.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "status_mapping.h"
+
+namespace aquavis::service {
+namespace {
+
+v1::PlanRequest Minimal() {
+  v1::PlanRequest r;
+  r.mutable_start()->mutable_position()->set_x(0);
+  r.mutable_goal()->set_x(5);
+  return r;
+}
+
+TEST(ConvertTest, CloudsArePackedLittleEndianFloat32) {
+  const PointCloud cloud = {{1.5f, -2.25f, 3.0f}, {1e-7f, 4e7f, -0.0f}};
+  const std::string bytes = EncodeCloud(cloud);
+  ASSERT_EQ(bytes.size(), 24u);
+  float first;
+  std::memcpy(&first, bytes.data(), 4);
+  EXPECT_EQ(first, 1.5f);
+  EXPECT_EQ(static_cast<unsigned char>(bytes[3]), 0x3f);  // 1.5f = 0x3fc00000, little-endian
+  PointCloud back;
+  ASSERT_TRUE(DecodeCloud("c", bytes, &back).ok());
+  ASSERT_EQ(back.size(), 2u);
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(std::memcmp(back[i].data(), cloud[i].data(), 12), 0);
+  const Status bad = DecodeCloud("scene.obstacle_cloud.xyz", std::string(25, '\0'), &back);
+  EXPECT_EQ(bad.message(),
+            "scene.obstacle_cloud.xyz: byte length 25 is not a multiple of 12 (packed float32 x, "
+            "y, z)");
+}
+
+TEST(ConvertTest, AbsentFieldsTakeTheDocumentedDefaults) {
+  Limits limits;
+  limits.default_budget = 1.5;
+  auto r = FromProto(Minimal(), limits);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const RobotModel aqua2 = RobotModel::Aqua2();
+  EXPECT_EQ(r->robot.name, aqua2.name);
+  EXPECT_EQ(r->robot.cameras.size(), 1u);
+  EXPECT_EQ(r->robot.clearance, 0.6);
+  EXPECT_EQ(r->optimizer.states, 30);
+  EXPECT_EQ(r->planner.time_budget, 1.5);
+  EXPECT_EQ(r->planner.seed, 1u);
+  EXPECT_TRUE(r->planner.sampling_warm_start);
+  EXPECT_EQ(r->weights.v_w, 1.0);
+  EXPECT_EQ(r->weights.o_w, 20.0);
+  EXPECT_EQ(r->extraction.dbscan.eps, 0.2);
+  EXPECT_EQ(r->extraction.dbscan.min_points, 5);
+  EXPECT_EQ(r->memory_options.capacity, 15u);
+  EXPECT_EQ(r->memory_options.merge_radius, 0.5);
+  EXPECT_EQ(r->scene.voxel_size, 0.1);
+  EXPECT_TRUE(r->start.orientation.isApprox(Eigen::Quaterniond::Identity()));
+}
+
+TEST(ConvertTest, FeatureCloudDefaultsToTheObstacleCloud) {
+  v1::PlanRequest in = Minimal();
+  in.mutable_scene()->mutable_obstacle_cloud()->set_xyz(EncodeCloud({{3, 3, 3}, {3, 3, 3.05f}}));
+  auto a = FromProto(in, {});
+  ASSERT_TRUE(a.ok());
+  EXPECT_EQ(a->scene.feature_cloud.size(), 2u);
+  in.mutable_scene()->mutable_feature_cloud();  // present and empty: no features
+  auto b = FromProto(in, {});
+  ASSERT_TRUE(b.ok());
+  EXPECT_TRUE(b->scene.feature_cloud.empty());
+  EXPECT_EQ(b->scene.obstacle_cloud.size(), 2u);
+}
+
+TEST(ConvertTest, PresetsTakeOverridesAndCustomRobotsTakeExactlyTheirCameras) {
+  v1::PlanRequest in = Minimal();
+  in.mutable_robot()->set_preset("aqua2_dual");
+  in.mutable_robot()->set_clearance(0.8);
+  auto dual = FromProto(in, {});
+  ASSERT_TRUE(dual.ok());
+  EXPECT_EQ(dual->robot.cameras.size(), 2u);
+  EXPECT_EQ(dual->robot.clearance, 0.8);
+  EXPECT_EQ(dual->robot.d_vis, 1.0);
+
+  v1::PlanRequest custom = Minimal();
+  v1::Camera* c = custom.mutable_robot()->add_cameras();
+  c->set_name("down");
+  c->set_hfov(1.2);
+  c->mutable_extrinsic()->mutable_orientation()->set_w(std::sqrt(0.5));
+  c->mutable_extrinsic()->mutable_orientation()->set_y(std::sqrt(0.5));
+  auto r = FromProto(custom, {});
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_EQ(r->robot.cameras.size(), 1u);
+  EXPECT_EQ(r->robot.cameras[0].name, "down");
+  EXPECT_EQ(r->robot.cameras[0].hfov, 1.2);
+  EXPECT_NEAR(r->robot.cameras[0].vfov, 1.5707963267948966, 1e-12);  // default
+  EXPECT_NEAR((r->robot.cameras[0].extrinsic.linear() * Eigen::Vector3d::UnitX()).z(), -1, 1e-9);
+
+  // AquaNav mode needs no camera.
+  v1::PlanRequest nav = Minimal();
+  nav.mutable_robot()->set_preset("");
+  nav.mutable_options()->set_aquanav_mode(true);
+  EXPECT_TRUE(FromProto(nav, {}).ok());
+}
+
+TEST(ConvertTest, BudgetsAreCappedAndPointsLimited) {
+  Limits limits;
+  limits.max_budget = 5;
+  limits.max_points = 3;
+  v1::PlanRequest in = Minimal();
+  in.mutable_options()->set_time_budget(100);
+  auto r = FromProto(in, limits);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->planner.time_budget, 5);
+  in.mutable_scene()->mutable_obstacle_cloud()->set_xyz(EncodeCloud({{9, 9, 9}, {9, 9, 9}}));
+  in.mutable_scene()->mutable_feature_cloud()->set_xyz(EncodeCloud({{1, 1, 1}, {1, 1, 1}}));
+  auto big = FromProto(in, limits);
+  ASSERT_FALSE(big.ok());
+  EXPECT_EQ(big.status().code(), StatusCode::kResourceExhausted);
+  EXPECT_EQ(ToGrpcCode(big.status().code()), grpc::StatusCode::RESOURCE_EXHAUSTED);
+}
+
+TEST(ConvertTest, PlanResultsMapToResponsesAndCodes) {
+  PlanResult res;
+  res.outcome = PlanOutcome::kConvergedAfterRetry;
+  res.initialization = "rrt_connect";
+  res.trajectory = {Pose::FromXyzRpy(0, 0, 0, 0, 0, 0), Pose::FromXyzRpy(1, 0, 0, 1.5, 0, 0)};
+  res.timestamps = {0, 2.5};
+  res.waypoints = {{{0, 0, 0}, 0}, {{1, 0, 0}, 1.5}};
+  res.memory = {{{1, 2, 3}, 4}};
+  res.metrics.m = 0.5;
+  v1::PlanResponse out;
+  ToProto(res, 2.0, &out);
+  EXPECT_EQ(out.outcome(), v1::PlanResponse::CONVERGED_AFTER_RETRY);
+  EXPECT_EQ(out.trajectory_size(), 2);
+  EXPECT_EQ(out.trajectory(1).time(), 2.5);
+  EXPECT_EQ(out.waypoints(1).roll(), 1.5);
+  EXPECT_EQ(out.memory().objectives(0).stamp(), 4u);
+  EXPECT_EQ(out.metrics().m(), 0.5);
+  EXPECT_EQ(out.time_budget(), 2.0);
+  EXPECT_TRUE(PlanCallStatus(res, false).ok());
+
+  PlanResult start;
+  start.outcome = PlanOutcome::kStartInCollision;
+  start.reason = "start is 0.1 m from obstacle 0";
+  EXPECT_EQ(PlanCallStatus(start, false).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_EQ(PlanCallStatus(start, false).error_message(), start.reason);
+  PlanResult late;
+  late.outcome = PlanOutcome::kTimeLimitSafe;
+  late.stop = StopReason::kDeadline;
+  EXPECT_TRUE(PlanCallStatus(late, false).ok());  // the plan's own budget: an answer
+  EXPECT_EQ(PlanCallStatus(late, true).error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  late.stop = StopReason::kCancelled;
+  EXPECT_EQ(PlanCallStatus(late, false).error_code(), grpc::StatusCode::CANCELLED);
+}
+
+}  // namespace
+}  // namespace aquavis::service

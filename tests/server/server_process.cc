@@ -1,0 +1,243 @@
+#include "server_process.h"
+
+#include <arpa/inet.h>
+#include <dirent.h>
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "convert.h"
+
+extern char** environ;
+
+namespace aquavis::testing {
+
+ServerProcess::ServerProcess(std::vector<std::string> extra, bool wait_serving) {
+  char tmpl[] = "/tmp/aquavis-server-test-XXXXXX";
+  dir_ = ::mkdtemp(tmpl);
+  const std::string port_file = dir_ + "/ports";
+  std::vector<std::string> args = {
+      AQUAVIS_SERVER_BINARY, "--listen",    "127.0.0.1:0", "--metrics-address",
+      "127.0.0.1:0",         "--port-file", port_file};
+  args.insert(args.end(), extra.begin(), extra.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 2, (dir_ + "/stderr").c_str(), O_WRONLY | O_CREAT | O_TRUNC,
+                                   0644);
+  const int rc = ::posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc != 0) {
+    ADD_FAILURE() << "cannot start " << argv[0];
+    pid_ = -1;
+    return;
+  }
+  // The port file appears once the server listens.
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    std::ifstream in(port_file);
+    std::string k1, k2;
+    if (in >> k1 >> port_ >> k2 >> metrics_port_) break;
+    int st;
+    if (::waitpid(pid_, &st, WNOHANG) == pid_) {
+      pid_ = -1;
+      ADD_FAILURE() << "aquavis-server exited at start-up:\n" << Log();
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (port_ == 0) {
+    ADD_FAILURE() << "no port file after 60 s:\n" << Log();
+    return;
+  }
+  if (!wait_serving) return;
+  grpc::HealthCheckServiceInterface* unused = nullptr;
+  (void)unused;
+  auto channel = Channel();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120)) {
+    if (Log().find("\"serving:") != std::string::npos) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ADD_FAILURE() << "server not serving after 120 s:\n" << Log();
+}
+
+ServerProcess::~ServerProcess() {
+  if (pid_ > 0) Signal(SIGKILL, std::chrono::seconds(10));
+  if (!dir_.empty()) {
+    std::system(("rm -rf " + dir_).c_str());
+  }
+}
+
+std::shared_ptr<grpc::Channel> ServerProcess::Channel() const {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(256 << 20);
+  args.SetMaxSendMessageSize(256 << 20);
+  return grpc::CreateCustomChannel(address(), grpc::InsecureChannelCredentials(), args);
+}
+
+std::unique_ptr<aquavis::v1::PlannerService::Stub> ServerProcess::Stub() const {
+  return aquavis::v1::PlannerService::NewStub(Channel());
+}
+
+int ServerProcess::Signal(int sig, std::chrono::duration<double> timeout) {
+  if (pid_ <= 0) return -1;
+  ::kill(pid_, sig);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < timeout) {
+    int st = 0;
+    if (::waitpid(pid_, &st, WNOHANG) == pid_) {
+      pid_ = -1;
+      return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return -1;
+}
+
+std::vector<pid_t> ServerProcess::Workers() const {
+  std::vector<pid_t> out;
+  DIR* d = ::opendir("/proc");
+  if (d == nullptr) return out;
+  while (dirent* e = ::readdir(d)) {
+    const pid_t p = std::atoi(e->d_name);
+    if (p <= 0) continue;
+    std::ifstream stat("/proc/" + std::string(e->d_name) + "/stat");
+    std::string line;
+    std::getline(stat, line);
+    const std::size_t close = line.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state;
+    pid_t ppid;
+    rest >> state >> ppid;
+    if (ppid == pid_ && state != 'Z') out.push_back(p);
+  }
+  ::closedir(d);
+  return out;
+}
+
+std::string ServerProcess::Log() const {
+  std::ifstream in(dir_ + "/stderr");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string HttpGet(int port, const std::string& path) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return "";
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::string out;
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0) {
+    const std::string req = "GET " + path + " HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n";
+    if (::write(fd, req.data(), req.size()) == static_cast<ssize_t>(req.size())) {
+      char buf[65536];
+      ssize_t n;
+      while ((n = ::read(fd, buf, sizeof buf)) > 0) out.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+  ::close(fd);
+  const std::size_t body = out.find("\r\n\r\n");
+  return body == std::string::npos ? "" : out.substr(body + 4);
+}
+
+std::map<std::string, double> ParseMetrics(const std::string& text) {
+  std::map<std::string, double> m;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const std::size_t sp = line.rfind(' ');
+    if (sp == std::string::npos) continue;
+    m[line.substr(0, sp)] = std::strtod(line.c_str() + sp + 1, nullptr);
+  }
+  return m;
+}
+
+double Metric(const std::map<std::string, double>& m, const std::string& key) {
+  auto it = m.find(key);
+  return it == m.end() ? 0.0 : it->second;
+}
+
+aquavis::v1::PlanRequest PlanRequestFor(const BuiltinScene& s, bool aquanav) {
+  aquavis::v1::PlanRequest r;
+  *r.mutable_start() = service::ToProto(s.start);
+  *r.mutable_goal() = service::ToProto(s.goal);
+  for (const Obstacle& o : s.scene.obstacles) {
+    aquavis::v1::Obstacle* p = r.mutable_scene()->add_obstacles();
+    *p->mutable_pose() = service::ToProto(Pose::FromIsometry(o.pose));
+    switch (o.type) {
+      case ShapeType::kBox:
+        p->set_type(aquavis::v1::Obstacle::BOX);
+        *p->mutable_size() = service::ToProto(o.size);
+        break;
+      case ShapeType::kSphere:
+        p->set_type(aquavis::v1::Obstacle::SPHERE);
+        p->set_radius(o.radius);
+        break;
+      case ShapeType::kCylinder:
+        p->set_type(aquavis::v1::Obstacle::CYLINDER);
+        p->set_radius(o.radius);
+        p->set_length(o.length);
+        break;
+      case ShapeType::kMesh:
+        p->set_type(aquavis::v1::Obstacle::MESH);
+        for (const Eigen::Vector3d& v : o.vertices) *p->add_vertices() = service::ToProto(v);
+        for (const Eigen::Vector3i& t : o.triangles) {
+          for (int k = 0; k < 3; ++k) p->add_triangles(static_cast<std::uint32_t>(t[k]));
+        }
+        break;
+      case ShapeType::kVoxel:
+        break;
+    }
+  }
+  if (!s.scene.obstacle_cloud.empty()) {
+    r.mutable_scene()->mutable_obstacle_cloud()->set_xyz(
+        service::EncodeCloud(s.scene.obstacle_cloud));
+    r.mutable_scene()->set_voxel_size(s.scene.voxel_size);
+  }
+  r.mutable_scene()->mutable_feature_cloud()->set_xyz(service::EncodeCloud(s.scene.feature_cloud));
+  r.mutable_options()->set_aquanav_mode(aquanav);
+  r.mutable_options()->set_time_budget(60);  // sanitizers are slow; outcomes must not depend on it
+  return r;
+}
+
+aquavis::v1::PlanRequest SlowPlanRequest() {
+  // Pillars over a fine voxel floor under the whole route (14 x 6 m of 0.1 m voxels, 8400): the
+  // solve cycles without converging (docs/benchmarks.md, "Growth"), and with the warm starts off
+  // and no iteration limit to speak of it runs until the budget or a stop. The preparation
+  // (collision index, DBSCAN) stays short, so stops land in Ipopt iterations.
+  BuiltinScene s = PillarsScene();
+  s.scene.obstacle_cloud.clear();
+  s.scene.voxel_size = 0.1;
+  for (int i = 0; i < 140; ++i) {
+    for (int j = 0; j < 60; ++j) {
+      s.scene.obstacle_cloud.emplace_back(float(6.0 + (i - 69.5) * 0.1), float((j - 29.5) * 0.1),
+                                          -0.85f);
+    }
+  }
+  aquavis::v1::PlanRequest r = PlanRequestFor(s, false);
+  r.mutable_options()->set_states(100);
+  r.mutable_options()->set_time_budget(60);
+  r.mutable_options()->set_max_iterations(100000);
+  r.mutable_options()->set_sampling_warm_start(false);
+  r.mutable_options()->set_detours(false);
+  return r;
+}
+
+}  // namespace aquavis::testing

@@ -1,0 +1,99 @@
+// TLS and mTLS on the real server, with certificates made by openssl at test time.
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "server_process.h"
+
+namespace aquavis::testing {
+namespace {
+
+namespace v1 = aquavis::v1;
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class TlsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    char tmpl[] = "/tmp/aquavis-tls-XXXXXX";
+    dir_ = ::mkdtemp(tmpl);
+    const std::string d = dir_;
+    // Two CAs; a server certificate for 127.0.0.1 and a client certificate from the first, a
+    // client certificate from the second.
+    const std::string script =
+        "set -e; cd " + d +
+        "\n"
+        "q() { \"$@\" >/dev/null 2>&1; }\n"
+        "for ca in ca other; do q openssl req -x509 -newkey rsa:2048 -nodes -days 2 "
+        "-subj /CN=$ca -keyout $ca.key -out $ca.pem; done\n"
+        "q openssl req -newkey rsa:2048 -nodes -subj /CN=localhost -keyout server.key -out "
+        "server.csr\n"
+        "printf 'subjectAltName=IP:127.0.0.1,DNS:localhost\\n' > san.ext\n"
+        "q openssl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial -days 2 "
+        "-extfile san.ext -out server.pem\n"
+        "for c in client:ca stranger:other; do n=${c%%:*}; a=${c##*:};"
+        " q openssl req -newkey rsa:2048 -nodes -subj /CN=$n -keyout $n.key -out $n.csr;"
+        " q openssl x509 -req -in $n.csr -CA $a.pem -CAkey $a.key -CAcreateserial -days 2 "
+        "-out $n.pem; done\n";
+    ASSERT_EQ(std::system(("bash -c '" + Escape(script) + "'").c_str()), 0);
+  }
+  static void TearDownTestSuite() { std::system(("rm -rf " + dir_).c_str()); }
+  static std::string Escape(const std::string& s) {
+    std::string out;
+    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out;
+  }
+  static std::string File(const std::string& name) { return dir_ + "/" + name; }
+
+  // A plan call through the given credentials: OK or the failure code.
+  static grpc::StatusCode Call(const ServerProcess& s,
+                               std::shared_ptr<grpc::ChannelCredentials> creds) {
+    grpc::ChannelArguments args;
+    args.SetSslTargetNameOverride("localhost");
+    auto channel = grpc::CreateCustomChannel(s.address(), creds, args);
+    auto stub = v1::PlannerService::NewStub(channel);
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    v1::PlanResponse r;
+    return stub->Plan(&ctx, PlanRequestFor(PillarsScene()), &r).error_code();
+  }
+  static std::shared_ptr<grpc::ChannelCredentials> Tls(const std::string& client = "") {
+    grpc::SslCredentialsOptions o;
+    o.pem_root_certs = Read(File("ca.pem"));
+    if (!client.empty()) {
+      o.pem_private_key = Read(File(client + ".key"));
+      o.pem_cert_chain = Read(File(client + ".pem"));
+    }
+    return grpc::SslCredentials(o);
+  }
+
+  static std::string dir_;
+};
+std::string TlsTest::dir_;
+
+TEST_F(TlsTest, TlsServesTlsAndRefusesPlaintext) {
+  ServerProcess server(
+      {"--workers", "1", "--tls-cert", File("server.pem"), "--tls-key", File("server.key")});
+  EXPECT_EQ(Call(server, Tls()), grpc::StatusCode::OK);
+  EXPECT_EQ(Call(server, grpc::InsecureChannelCredentials()), grpc::StatusCode::UNAVAILABLE);
+}
+
+TEST_F(TlsTest, MutualTlsNeedsAClientCertificateFromTheTrustedCa) {
+  ServerProcess server({"--workers", "1", "--tls-cert", File("server.pem"), "--tls-key",
+                        File("server.key"), "--tls-client-ca", File("ca.pem")});
+  EXPECT_EQ(Call(server, Tls("client")), grpc::StatusCode::OK);
+  EXPECT_NE(Call(server, Tls()), grpc::StatusCode::OK);            // no client certificate
+  EXPECT_NE(Call(server, Tls("stranger")), grpc::StatusCode::OK);  // signed by another CA
+  EXPECT_NE(Call(server, grpc::InsecureChannelCredentials()), grpc::StatusCode::OK);
+}
+
+}  // namespace
+}  // namespace aquavis::testing
