@@ -11,3 +11,10 @@ find_package(ompl REQUIRED)
 add_executable(plan_bench plan_bench.cc)
 target_include_directories(plan_bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(plan_bench PRIVATE aquavis::planner ${OMPL_LIBRARIES} aquavis_warnings)
+
+# Service benchmarks start the real server through the tests' helper, so they need the tests.
+if(AQUAVIS_BUILD_TESTS)
+  add_executable(service_bench service_bench.cc)
+  target_link_libraries(service_bench PRIVATE aquavis_server_testing aquavis_warnings)
+  add_dependencies(service_bench aquavis-server)
+endif()

@@ -9,6 +9,7 @@
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <prometheus/exposer.h>
+#include <malloc.h>
 #include <signal.h>
 
 #include <unistd.h>
@@ -74,6 +75,10 @@ std::shared_ptr<grpc::ServerCredentials> Credentials(const aquavis::service::Ser
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Requests carry clouds of up to tens of MB. With glibc's defaults every such buffer is a fresh
+  // mmap whose pages fault in one by one (expensive on VMs); kept in the heap, they are reused.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
   std::vector<std::string> args(argv + 1, argv + argc);
   if (!args.empty() && args[0] == "--worker") return aquavis::service::RunWorker(0, 1);
   if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {

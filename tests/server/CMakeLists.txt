@@ -2,6 +2,7 @@
 include(GoogleTest)
 add_library(aquavis_server_testing STATIC server_process.cc)
 target_link_libraries(aquavis_server_testing PUBLIC aquavis::service GTest::gtest)
+target_include_directories(aquavis_server_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(aquavis_server_testing PUBLIC
   AQUAVIS_SERVER_BINARY="$<TARGET_FILE:aquavis-server>")
 

@@ -1,0 +1,149 @@
+// Service benchmarks against the real aquavis-server on loopback (results: docs/benchmarks.md).
+//
+//   service_bench [--sections overhead,throughput] [--calls N]
+//
+// overhead:   ExtractObjectives and Plan with 10k, 100k and 1M-point feature clouds: the time the
+//             client observes against the time the worker reports, so the difference is the cost
+//             of the wire, the front end's validation and the hand-off to the worker process.
+// throughput: the same mix of plans (Pillars, Shipwreck, clutter seeds) from 4 client threads
+//             against a server with 1 and then 2 solver workers, side by side in one run.
+#include <grpcpp/grpcpp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "convert.h"
+#include "server_process.h"
+
+namespace {
+
+namespace v1 = aquavis::v1;
+using Clock = std::chrono::steady_clock;
+using aquavis::testing::ServerProcess;
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+// A feature cloud of `n` points in 0.05 m-spaced patches (dense clusters) far from the route.
+aquavis::PointCloud Patches(std::size_t n) {
+  aquavis::PointCloud c;
+  c.reserve(n);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
+  // Sparse enough that DBSCAN's work stays small next to the transfer being measured.
+  std::uniform_real_distribution<float> box(0.0f, 200.0f);
+  for (std::size_t i = 0; i < n; ++i) c.emplace_back(box(rng), 20.0f + box(rng), box(rng) - 100);
+  (void)u;
+  return c;
+}
+
+void Overhead(int calls) {
+  std::printf(
+      "\n## Round-trip overhead (1 worker, loopback; medians of %d calls)\n\n"
+      "| method | points | request MB | client ms | worker ms | overhead ms |\n"
+      "|---|---:|---:|---:|---:|---:|\n",
+      calls);
+  ServerProcess server({"--workers", "1", "--max-points", "4000000"});
+  auto stub = server.Stub();
+  for (std::size_t n : {10000u, 100000u, 1000000u}) {
+    const std::string xyz = aquavis::service::EncodeCloud(Patches(n));
+    for (const char* method : {"ExtractObjectives", "Plan"}) {
+      std::vector<double> client, worker;
+      double mb = 0;
+      for (int i = 0; i < calls; ++i) {
+        grpc::ClientContext ctx;
+        ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+        const auto t0 = Clock::now();
+        bool ok;
+        double w;
+        if (std::strcmp(method, "Plan") == 0) {
+          v1::PlanRequest req = aquavis::testing::PlanRequestFor(aquavis::OpenWaterScene());
+          req.mutable_scene()->clear_obstacle_cloud();
+          req.mutable_scene()->mutable_feature_cloud()->set_xyz(xyz);
+          mb = req.ByteSizeLong() / 1e6;
+          v1::PlanResponse resp;
+          ok = stub->Plan(&ctx, req, &resp).ok();
+          w = resp.timings().total();
+        } else {
+          v1::ExtractObjectivesRequest req;
+          req.mutable_features()->set_xyz(xyz);
+          mb = req.ByteSizeLong() / 1e6;
+          v1::ExtractObjectivesResponse resp;
+          ok = stub->ExtractObjectives(&ctx, req, &resp).ok();
+          w = resp.seconds();
+        }
+        const double c = std::chrono::duration<double>(Clock::now() - t0).count();
+        if (!ok) {
+          std::printf("call failed\n");
+          return;
+        }
+        client.push_back(c * 1e3);
+        worker.push_back(w * 1e3);
+      }
+      std::printf("| %s | %zu | %.1f | %.1f | %.1f | %.1f |\n", method, n, mb, Median(client),
+                  Median(worker), Median(client) - Median(worker));
+      std::fflush(stdout);
+    }
+  }
+}
+
+double PlansPerSecond(int workers, int calls, int threads) {
+  ServerProcess server({"--workers", std::to_string(workers), "--queue", "64"});
+  std::vector<v1::PlanRequest> mix;
+  for (const char* s : {"pillars", "shipwreck", "clutter:1", "clutter:3", "clutter:5"}) {
+    mix.push_back(aquavis::testing::PlanRequestFor(*aquavis::MakeBuiltinScene(s)));
+  }
+  std::atomic<int> next{0}, failed{0};
+  const auto t0 = Clock::now();
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&] {
+      auto stub = server.Stub();
+      for (int i; (i = next++) < calls;) {
+        grpc::ClientContext ctx;
+        v1::PlanResponse resp;
+        if (!stub->Plan(&ctx, mix[i % mix.size()], &resp).ok()) ++failed;
+      }
+    });
+  }
+  for (auto& t : pool) t.join();
+  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (failed > 0) std::printf("(%d calls failed)\n", failed.load());
+  return calls / s;
+}
+
+void Throughput(int calls) {
+  std::printf(
+      "\n## Throughput (%d plans: Pillars, Shipwreck, clutter 1/3/5 in turn; 4 client threads)\n\n"
+      "| workers | plans/s | ratio |\n|---:|---:|---:|\n",
+      calls);
+  const double one = PlansPerSecond(1, calls, 4);
+  std::printf("| 1 | %.1f | 1.00 |\n", one);
+  std::fflush(stdout);
+  const double two = PlansPerSecond(2, calls, 4);
+  std::printf("| 2 | %.1f | %.2f |\n", two, two / one);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string sections = "overhead,throughput";
+  int calls = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--sections" && i + 1 < argc) sections = argv[++i];
+    if (a == "--calls" && i + 1 < argc) calls = std::atoi(argv[++i]);
+  }
+  if (sections.find("overhead") != std::string::npos) Overhead(calls > 0 ? calls : 5);
+  if (sections.find("throughput") != std::string::npos) Throughput(calls > 0 ? calls : 100);
+  return 0;
+}
