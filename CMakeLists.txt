@@ -27,6 +27,8 @@ endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+# Installed binaries find the installed libraries wherever the prefix is.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # ---- dependencies (all from Debian packages; deploy/install-deps.sh installs them) --------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -1,10 +1,12 @@
 // Service benchmarks against the real aquavis-server on loopback (results: docs/benchmarks.md).
 //
-//   service_bench [--sections overhead,throughput] [--calls N]
+//   service_bench [--sections overhead,stop,throughput] [--calls N]
 //
 // overhead:   ExtractObjectives and Plan with 10k, 100k and 1M-point feature clouds: the time the
 //             client observes against the time the worker reports, so the difference is the cost
 //             of the wire, the front end's validation and the hand-off to the worker process.
+// stop:       a 200 ms deadline and a cancel at 200 ms on a long plan: when the client sees the
+//             error and when the worker is free again (the in-flight gauge, polled every ms).
 // throughput: the same mix of plans (Pillars, Shipwreck, clutter seeds) from 4 client threads
 //             against a server with 1 and then 2 solver workers, side by side in one run.
 #include <grpcpp/grpcpp.h>
@@ -121,6 +123,57 @@ double PlansPerSecond(int workers, int calls, int threads) {
   return calls / s;
 }
 
+// Seconds until the in-flight gauge reads 0, polled every millisecond.
+double UntilIdle(const ServerProcess& s) {
+  const auto t0 = Clock::now();
+  while (std::chrono::duration<double>(Clock::now() - t0).count() < 10) {
+    const auto m =
+        aquavis::testing::ParseMetrics(aquavis::testing::HttpGet(s.metrics_port(), "/metrics"));
+    if (m.count("aquavis_in_flight_requests") &&
+        aquavis::testing::Metric(m, "aquavis_in_flight_requests") == 0) {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// How fast a deadline or a cancel stops a long solve and frees its worker.
+void StopLatency(int calls) {
+  std::printf(
+      "\n## Stop latency (a long plan, 1 worker; medians of %d)\n\n"
+      "| stop | client sees the error after ms | worker free after the stop, ms |\n"
+      "|---|---:|---:|\n",
+      calls);
+  ServerProcess server({"--workers", "1"});
+  auto stub = server.Stub();
+  const v1::PlanRequest slow = aquavis::testing::SlowPlanRequest();
+  for (const char* kind : {"200 ms deadline", "cancel at 200 ms"}) {
+    std::vector<double> seen, freed;
+    for (int i = 0; i < calls; ++i) {
+      grpc::ClientContext ctx;
+      const bool deadline = kind[0] == '2';
+      if (deadline)
+        ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(200));
+      std::thread canceller([&] {
+        if (deadline) return;
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        ctx.TryCancel();
+      });
+      v1::PlanResponse resp;
+      const auto t0 = Clock::now();
+      stub->Plan(&ctx, slow, &resp);
+      seen.push_back(std::chrono::duration<double>(Clock::now() - t0).count() * 1e3);
+      canceller.join();
+      // The stop happened at 200 ms (the deadline, or the cancel): time from then to idle.
+      UntilIdle(server);
+      freed.push_back(std::chrono::duration<double>(Clock::now() - t0).count() * 1e3 - 200);
+    }
+    std::printf("| %s | %.1f | %.1f |\n", kind, Median(seen), Median(freed));
+    std::fflush(stdout);
+  }
+}
+
 void Throughput(int calls) {
   std::printf(
       "\n## Throughput (%d plans: Pillars, Shipwreck, clutter 1/3/5 in turn; 4 client threads)\n\n"
@@ -136,7 +189,7 @@ void Throughput(int calls) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string sections = "overhead,throughput";
+  std::string sections = "overhead,stop,throughput";
   int calls = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -144,6 +197,7 @@ int main(int argc, char** argv) {
     if (a == "--calls" && i + 1 < argc) calls = std::atoi(argv[++i]);
   }
   if (sections.find("overhead") != std::string::npos) Overhead(calls > 0 ? calls : 5);
+  if (sections.find("stop") != std::string::npos) StopLatency(calls > 0 ? calls : 5);
   if (sections.find("throughput") != std::string::npos) Throughput(calls > 0 ? calls : 100);
   return 0;
 }

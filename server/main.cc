@@ -8,8 +8,8 @@
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
-#include <prometheus/exposer.h>
 #include <malloc.h>
+#include <prometheus/exposer.h>
 #include <signal.h>
 
 #include <unistd.h>

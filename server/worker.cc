@@ -57,15 +57,17 @@ void Plan(const internal::WorkerRequest& job, const std::atomic<bool>* cancel,
   }
   req->planner.time_budget = budget;
   const Clock::time_point t0 = Clock::now();
+  // The deadline first: when it has passed, gRPC cancels the call too, and the deadline is the
+  // reason to report.
   StopCondition stop;
-  if (cancel != nullptr) stop = StopCondition::Flag(cancel, StopReason::kCancelled);
   bool deadline_binding = false;
   if (job.stop_at_ns() != 0) {
     const Clock::time_point stop_at{std::chrono::nanoseconds(job.stop_at_ns())};
     deadline_binding = stop_at < t0 + std::chrono::duration_cast<Clock::duration>(
                                           std::chrono::duration<double>(budget));
-    stop = stop || StopCondition::Deadline(stop_at);
+    stop = StopCondition::Deadline(stop_at);
   }
+  if (cancel != nullptr) stop = stop || StopCondition::Flag(cancel, StopReason::kCancelled);
   const PlanResult res = Planner::Plan(*req, stop);
   const grpc::Status status = PlanCallStatus(res, deadline_binding);
   SetStatus(status, reply);
