@@ -107,6 +107,7 @@ double PlansPerSecond(int workers, int calls, int threads) {
   std::atomic<int> next{0}, failed{0};
   const auto t0 = Clock::now();
   std::vector<std::thread> pool;
+  pool.reserve(threads);
   for (int t = 0; t < threads; ++t) {
     pool.emplace_back([&] {
       auto stub = server.Stub();

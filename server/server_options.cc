@@ -82,21 +82,21 @@ const std::vector<Flag>& Flags() {
        }},
       {"workers", "solver worker processes [CPU count]",
        [](const std::string& v, ServerOptions* o) {
-         long x;
+         long x = 0;
          AQUAVIS_RETURN_IF_ERROR(ParseInt("workers", v, 1, 256, &x));
          o->workers = static_cast<int>(x);
          return Status::Ok();
        }},
       {"queue", "calls that may wait for a worker; beyond, RESOURCE_EXHAUSTED [2 x workers]",
        [](const std::string& v, ServerOptions* o) {
-         long x;
+         long x = 0;
          AQUAVIS_RETURN_IF_ERROR(ParseInt("queue", v, 0, 100000, &x));
          o->queue = static_cast<int>(x);
          return Status::Ok();
        }},
       {"max-message-bytes", "largest request accepted, bytes [67108864 = 64 MiB]",
        [](const std::string& v, ServerOptions* o) {
-         long x;
+         long x = 0;
          AQUAVIS_RETURN_IF_ERROR(ParseInt("max-message-bytes", v, 1024, 1L << 30, &x));
          o->max_message_bytes = static_cast<int>(x);
          return Status::Ok();
