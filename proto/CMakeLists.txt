@@ -40,7 +40,7 @@ aquavis_generate(${AQUAVIS_PROTO_SRC} aquavis/v1/types.proto OFF)
 aquavis_generate(${AQUAVIS_PROTO_SRC} aquavis/v1/planner_service.proto ON)
 aquavis_generate(${HEALTH_PROTO_ROOT} grpc/health/v1/health.proto ON)
 
-add_library(aquavis_proto SHARED ${GEN_SRCS})
+add_library(aquavis_proto SHARED ${GEN_SRCS} src/eigen_conversions.cc)
 add_library(aquavis::proto ALIAS aquavis_proto)
 set_target_properties(aquavis_proto PROPERTIES
   EXPORT_NAME proto
@@ -48,13 +48,16 @@ set_target_properties(aquavis_proto PROPERTIES
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_include_directories(aquavis_proto PUBLIC
   $<BUILD_INTERFACE:${GEN}>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(aquavis_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+target_link_libraries(aquavis_proto PUBLIC protobuf::libprotobuf gRPC::grpc++ Eigen3::Eigen)
+set_source_files_properties(src/eigen_conversions.cc PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra")
 
 install(TARGETS aquavis_proto EXPORT AquaVisprotoTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${GEN}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${AQUAVIS_PROTO_SRC}/aquavis DESTINATION ${CMAKE_INSTALL_DATADIR}/aquavis/proto
   FILES_MATCHING PATTERN "*.proto")
 install(EXPORT AquaVisprotoTargets NAMESPACE AquaVis::

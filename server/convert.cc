@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "aquavis/planner/robot_model.h"
+#include "aquavis/v1/eigen_conversions.h"
 
 namespace aquavis::service {
 namespace {
@@ -20,9 +21,6 @@ std::string Num(double v) {
 Status Invalid(const std::string& field, const std::string& reason) {
   return Status::InvalidArgument(field, reason);
 }
-
-// Little-endian float32 on every platform we build for (x86-64, aarch64): a memcpy is the decode.
-static_assert(sizeof(float) == 4, "float32 expected");
 
 Status CheckOptionalPositive(const std::string& field, bool has, double v) {
   if (has && !(std::isfinite(v) && v > 0)) {
@@ -238,41 +236,20 @@ v1::PlanResponse::Outcome OutcomeToProto(PlanOutcome o) {
 }  // namespace
 
 Status DecodeCloud(const std::string& field, const std::string& bytes, PointCloud* out) {
-  if (bytes.size() % 12 != 0) {
+  if (!v1::UnpackCloud(bytes, out)) {
     return Invalid(field, "byte length " + std::to_string(bytes.size()) +
                               " is not a multiple of 12 (packed float32 x, y, z)");
   }
-  const std::size_t n = bytes.size() / 12;
-  out->resize(n);
-  for (std::size_t i = 0; i < n; ++i) std::memcpy((*out)[i].data(), bytes.data() + 12 * i, 12);
   return Status::Ok();
 }
 
-std::string EncodeCloud(const PointCloud& cloud) {
-  std::string bytes(12 * cloud.size(), '\0');
-  for (std::size_t i = 0; i < cloud.size(); ++i) std::memcpy(&bytes[12 * i], cloud[i].data(), 12);
-  return bytes;
-}
+std::string EncodeCloud(const PointCloud& cloud) { return v1::PackCloud(cloud); }
 
-v1::Vector3 ToProto(const Eigen::Vector3d& v) {
-  v1::Vector3 p;
-  p.set_x(v.x());
-  p.set_y(v.y());
-  p.set_z(v.z());
-  return p;
-}
+v1::Vector3 ToProto(const Eigen::Vector3d& v) { return v1::ToProto(v); }
 
-v1::Pose ToProto(const Pose& p) {
-  v1::Pose out;
-  *out.mutable_position() = ToProto(p.position);
-  out.mutable_orientation()->set_w(p.orientation.w());
-  out.mutable_orientation()->set_x(p.orientation.x());
-  out.mutable_orientation()->set_y(p.orientation.y());
-  out.mutable_orientation()->set_z(p.orientation.z());
-  return out;
-}
+v1::Pose ToProto(const Pose& p) { return v1::ToProto(p.position, p.orientation); }
 
-Eigen::Vector3d FromProto(const v1::Vector3& v) { return {v.x(), v.y(), v.z()}; }
+Eigen::Vector3d FromProto(const v1::Vector3& v) { return v1::ToEigen(v); }
 
 Status FromProto(const std::string& field, const v1::Pose& in, Pose* out) {
   out->position = FromProto(in.position());
@@ -488,6 +465,23 @@ void ToProto(const PlanResult& r, double time_budget, v1::PlanResponse* out) {
   }
   out->set_time_budget(time_budget);
   out->set_stop_reason(r.stop == StopReason::kNone ? "" : ToString(r.stop));
+}
+
+void ToProto(const RobotModel& robot, v1::Robot* out) {
+  out->set_preset(robot.name == "custom" ? "" : robot.name);
+  *out->mutable_body_size() = ToProto(robot.body_size);
+  for (const Camera& c : robot.cameras) {
+    v1::Camera* p = out->add_cameras();
+    p->set_name(c.name);
+    *p->mutable_extrinsic() = ToProto(Pose::FromIsometry(c.extrinsic));
+    p->set_hfov(c.hfov);
+    p->set_vfov(c.vfov);
+    p->set_min_range(c.min_range);
+    p->set_max_range(c.max_range);
+  }
+  out->set_clearance(robot.clearance);
+  out->set_d_vis(robot.d_vis);
+  out->set_speed(robot.speed);
 }
 
 void ToProto(const ExtractionResult& r, const std::vector<StoredObjective>& memory, double seconds,

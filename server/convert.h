@@ -60,6 +60,8 @@ void ToProto(const PlanResult& result, double time_budget, v1::PlanResponse* out
 void ToProto(const ExtractionResult& result, const std::vector<StoredObjective>& memory,
              double seconds, v1::ExtractObjectivesResponse* out);
 void ToProto(const TrajectoryMetrics& metrics, v1::TrajectoryMetrics* out);
+/// Every field set, cameras included (the preset's name, "" for a custom robot).
+void ToProto(const RobotModel& robot, v1::Robot* out);
 
 // Small pieces, exposed for the tests and the client.
 v1::Vector3 ToProto(const Eigen::Vector3d& v);

@@ -86,6 +86,7 @@ void Plan(const internal::WorkerRequest& job, const std::atomic<bool>* cancel,
   if (!status.ok()) return;
   v1::PlanResponse out;
   ToProto(res, budget, &out);
+  ToProto(req->robot, out.mutable_robot());
   out.SerializeToString(reply->mutable_response());
 }
 
