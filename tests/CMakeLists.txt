@@ -23,3 +23,4 @@ if(CLANG_FORMAT AND CLANG_TIDY)
 endif()
 
 add_subdirectory(server)
+add_subdirectory(client)

@@ -1,0 +1,22 @@
+# aquavis::client — the thin client: gRPC stubs (aquavis::proto), a small C++ API, the replanning
+# session. The `aquavis` CLI and the follower bridge are built on it (cli/).
+add_library(aquavis_client SHARED
+  src/client.cc
+  src/replanning_session.cc
+)
+add_library(aquavis::client ALIAS aquavis_client)
+set_target_properties(aquavis_client PROPERTIES
+  EXPORT_NAME client
+  VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+target_include_directories(aquavis_client PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(aquavis_client PUBLIC aquavis::proto gRPC::grpc++ PRIVATE aquavis_warnings)
+
+install(TARGETS aquavis_client EXPORT AquaVisclientTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT AquaVisclientTargets NAMESPACE AquaVis::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AquaVis)

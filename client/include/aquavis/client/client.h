@@ -1,0 +1,86 @@
+// aquavis::client — a small C++ client of aquavis.v1.PlannerService over gRPC.
+//
+// One Client holds one channel to one or several servers: several addresses are balanced with
+// gRPC's own round_robin policy, calls that fail with UNAVAILABLE (a server down or draining) are
+// retried with backoff on the next server, within the call's deadline (plans are idempotent: the
+// server is stateless). Every call has a deadline: ClientOptions::deadline unless given.
+// The raw protobuf messages are the API (see proto/aquavis/v1/*.proto); Decode() turns a
+// PlanResponse into Eigen types, and ReplanningSession (replanning_session.h) keeps the
+// objective memory between plans.
+#pragma once
+
+#include <grpcpp/grpcpp.h>
+
+#include <Eigen/Geometry>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aquavis/v1/planner_service.grpc.pb.h"
+
+namespace aquavis::client {
+
+struct ClientOptions {
+  /// host:port of each server; more than one: round-robin across them. IP literals or names.
+  std::vector<std::string> servers = {"127.0.0.1:50051"};
+  double deadline = 30.0;        ///< seconds per call unless a call says otherwise, > 0
+  int max_attempts = 3;          ///< attempts per call for UNAVAILABLE, in [1, 5] (1: no retry)
+  double initial_backoff = 0.1;  ///< seconds before the first retry, > 0
+  double max_backoff = 1.0;      ///< seconds, >= initial_backoff
+  /// TLS: on when ca_file is set (the CA that signed the servers' certificates). cert_file and
+  /// key_file add a client certificate (mTLS). server_name overrides the name checked against
+  /// the server certificate (e.g. "localhost" when connecting to 127.0.0.1).
+  std::string ca_file, cert_file, key_file, server_name;
+  int max_message_bytes = 64 << 20;  ///< largest request or response, bytes
+
+  /// "" when valid, else "<field>: <reason>".
+  std::string Validate() const;
+};
+
+/// A PlanResponse in Eigen types (the raw message stays available).
+struct Plan {
+  std::string outcome;  ///< e.g. "CONVERGED"; see PlanResponse.Outcome
+  bool safe = false;    ///< a trajectory came back (CONVERGED*, *_SAFE)
+  std::vector<Eigen::Isometry3d> poses;
+  std::vector<double> times;
+  struct Waypoint {
+    Eigen::Vector3d position;
+    double roll = 0;
+  };
+  std::vector<Waypoint> waypoints;
+  double m = 0, path_length = 0, min_clearance = 0;
+  v1::PlanResponse raw;
+};
+
+class Client {
+ public:
+  /// Null with `error` set when the options are invalid or a TLS file cannot be read.
+  static std::unique_ptr<Client> Create(const ClientOptions& options, std::string* error);
+
+  grpc::Status Plan(const v1::PlanRequest& request, v1::PlanResponse* response,
+                    std::optional<double> deadline = std::nullopt);
+  grpc::Status ExtractObjectives(const v1::ExtractObjectivesRequest& request,
+                                 v1::ExtractObjectivesResponse* response,
+                                 std::optional<double> deadline = std::nullopt);
+  grpc::Status EvaluateTrajectory(const v1::EvaluateTrajectoryRequest& request,
+                                  v1::EvaluateTrajectoryResponse* response,
+                                  std::optional<double> deadline = std::nullopt);
+  /// grpc.health.v1 Check: `status` becomes "SERVING", "NOT_SERVING", ...
+  grpc::Status Health(std::string* status, const std::string& service = "",
+                      std::optional<double> deadline = std::nullopt);
+
+  static aquavis::client::Plan Decode(const v1::PlanResponse& response);
+  const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
+  const ClientOptions& options() const { return options_; }
+
+ private:
+  Client(ClientOptions options, std::shared_ptr<grpc::Channel> channel);
+  void SetDeadline(grpc::ClientContext* ctx, std::optional<double> deadline) const;
+
+  ClientOptions options_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::PlannerService::Stub> stub_;
+};
+
+}  // namespace aquavis::client

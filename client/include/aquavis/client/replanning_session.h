@@ -1,0 +1,36 @@
+// The paper's planning cycle from the client side: the server is stateless, so the session keeps
+// the objective memory each response returns and sends it with the next request, together with
+// the fixed parts of the request (robot, weights, options) given once.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "aquavis/client/client.h"
+
+namespace aquavis::client {
+
+class ReplanningSession {
+ public:
+  /// `base` holds what stays fixed between plans (robot, weights, extraction, options, scene
+  /// primitives); start, goal, clouds and memory are set per call. `client` must outlive this.
+  ReplanningSession(Client* client, v1::PlanRequest base);
+
+  /// Plans from the current pose to `goal` with the latest clouds (features: nullptr means "the
+  /// obstacle cloud", the paper's setting). On OK the returned memory replaces the session's;
+  /// on an error the memory is kept unchanged.
+  grpc::Status Plan(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
+                    const Eigen::Vector3d& goal, const std::vector<Eigen::Vector3f>& obstacles,
+                    const std::vector<Eigen::Vector3f>* features, v1::PlanResponse* response);
+
+  const v1::ObjectiveMemory& memory() const { return memory_; }
+  int plans() const { return plans_; }
+
+ private:
+  Client* client_;
+  v1::PlanRequest base_;
+  v1::ObjectiveMemory memory_;
+  int plans_ = 0;
+};
+
+}  // namespace aquavis::client

@@ -1,0 +1,173 @@
+#include "aquavis/client/client.h"
+
+#include <arpa/inet.h>
+#include <grpcpp/security/credentials.h>
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include "aquavis/v1/eigen_conversions.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+
+namespace aquavis::client {
+namespace {
+
+bool ReadFile(const std::string& path, std::string* out) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::stringstream ss;
+  ss << in.rdbuf();
+  *out = ss.str();
+  return true;
+}
+
+bool IsIpv4(const std::string& host) {
+  in_addr a;
+  return ::inet_pton(AF_INET, host.c_str(), &a) == 1;
+}
+
+// One target for all servers: "ipv4:a:p,b:q" for IP literals (gRPC's static list), else
+// "dns:///host:port" for a single name (several names: the first resolves them all).
+std::string Target(const std::vector<std::string>& servers) {
+  bool all_ip = true;
+  for (const std::string& s : servers) all_ip = all_ip && IsIpv4(s.substr(0, s.rfind(':')));
+  if (servers.size() == 1 && !all_ip) return "dns:///" + servers[0];
+  std::string t = all_ip ? "ipv4:" : "dns:///";
+  for (std::size_t i = 0; i < servers.size(); ++i) t += (i ? "," : "") + servers[i];
+  return t;
+}
+
+std::string Seconds(double s) {
+  std::ostringstream os;
+  os << s << "s";
+  return os.str();
+}
+
+}  // namespace
+
+std::string ClientOptions::Validate() const {
+  if (servers.empty()) return "servers: at least one host:port";
+  for (std::size_t i = 0; i < servers.size(); ++i) {
+    const std::size_t colon = servers[i].rfind(':');
+    if (colon == std::string::npos || colon == 0 || colon + 1 == servers[i].size()) {
+      return "servers[" + std::to_string(i) + "]: expected host:port, got '" + servers[i] + "'";
+    }
+  }
+  if (!(deadline > 0)) return "deadline: must be > 0 seconds";
+  if (max_attempts < 1 || max_attempts > 5) return "max_attempts: must be in [1, 5]";
+  if (!(initial_backoff > 0) || !(max_backoff >= initial_backoff)) {
+    return "initial_backoff, max_backoff: need 0 < initial_backoff <= max_backoff";
+  }
+  if ((!cert_file.empty() || !key_file.empty()) && ca_file.empty()) {
+    return "ca_file: a client certificate needs TLS (set ca_file)";
+  }
+  if (cert_file.empty() != key_file.empty()) return "cert_file, key_file: go together";
+  return "";
+}
+
+std::unique_ptr<Client> Client::Create(const ClientOptions& o, std::string* error) {
+  *error = o.Validate();
+  if (!error->empty()) return nullptr;
+  std::shared_ptr<grpc::ChannelCredentials> creds = grpc::InsecureChannelCredentials();
+  grpc::ChannelArguments args;
+  if (!o.ca_file.empty()) {
+    grpc::SslCredentialsOptions ssl;
+    if (!ReadFile(o.ca_file, &ssl.pem_root_certs)) {
+      *error = "ca_file: cannot read '" + o.ca_file + "'";
+      return nullptr;
+    }
+    if (!o.cert_file.empty() && (!ReadFile(o.cert_file, &ssl.pem_cert_chain) ||
+                                 !ReadFile(o.key_file, &ssl.pem_private_key))) {
+      *error = "cert_file, key_file: cannot read '" + o.cert_file + "' or '" + o.key_file + "'";
+      return nullptr;
+    }
+    creds = grpc::SslCredentials(ssl);
+    if (!o.server_name.empty()) args.SetSslTargetNameOverride(o.server_name);
+  }
+  // round_robin across the servers; UNAVAILABLE retried with backoff (within each deadline).
+  std::ostringstream config;
+  config << R"({"loadBalancingConfig":[{"round_robin":{}}],"methodConfig":[{"name":[{"service":")"
+         << v1::PlannerService::service_full_name() << R"("}])";
+  if (o.max_attempts > 1) {
+    config << R"(,"retryPolicy":{"maxAttempts":)" << o.max_attempts << R"(,"initialBackoff":")"
+           << Seconds(o.initial_backoff) << R"(","maxBackoff":")" << Seconds(o.max_backoff)
+           << R"(","backoffMultiplier":2,"retryableStatusCodes":["UNAVAILABLE"]})";
+  }
+  config << "}]}";
+  args.SetServiceConfigJSON(config.str());
+  args.SetInt(GRPC_ARG_ENABLE_RETRIES, o.max_attempts > 1 ? 1 : 0);
+  args.SetMaxReceiveMessageSize(o.max_message_bytes);
+  args.SetMaxSendMessageSize(o.max_message_bytes);
+  // Retries buffer the request: allow cloud-sized ones.
+  args.SetInt(GRPC_ARG_PER_RPC_RETRY_BUFFER_SIZE, o.max_message_bytes);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
+  auto channel = grpc::CreateCustomChannel(Target(o.servers), creds, args);
+  return std::unique_ptr<Client>(new Client(o, std::move(channel)));
+}
+
+Client::Client(ClientOptions options, std::shared_ptr<grpc::Channel> channel)
+    : options_(std::move(options)),
+      channel_(std::move(channel)),
+      stub_(v1::PlannerService::NewStub(channel_)) {}
+
+void Client::SetDeadline(grpc::ClientContext* ctx, std::optional<double> deadline) const {
+  ctx->set_deadline(std::chrono::system_clock::now() +
+                    std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                        std::chrono::duration<double>(deadline.value_or(options_.deadline))));
+}
+
+grpc::Status Client::Plan(const v1::PlanRequest& request, v1::PlanResponse* response,
+                          std::optional<double> deadline) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, deadline);
+  return stub_->Plan(&ctx, request, response);
+}
+
+grpc::Status Client::ExtractObjectives(const v1::ExtractObjectivesRequest& request,
+                                       v1::ExtractObjectivesResponse* response,
+                                       std::optional<double> deadline) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, deadline);
+  return stub_->ExtractObjectives(&ctx, request, response);
+}
+
+grpc::Status Client::EvaluateTrajectory(const v1::EvaluateTrajectoryRequest& request,
+                                        v1::EvaluateTrajectoryResponse* response,
+                                        std::optional<double> deadline) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, deadline);
+  return stub_->EvaluateTrajectory(&ctx, request, response);
+}
+
+grpc::Status Client::Health(std::string* status, const std::string& service,
+                            std::optional<double> deadline) {
+  auto stub = grpc::health::v1::Health::NewStub(channel_);
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, deadline);
+  grpc::health::v1::HealthCheckRequest req;
+  req.set_service(service);
+  grpc::health::v1::HealthCheckResponse resp;
+  const grpc::Status st = stub->Check(&ctx, req, &resp);
+  if (st.ok()) *status = grpc::health::v1::HealthCheckResponse::ServingStatus_Name(resp.status());
+  return st;
+}
+
+aquavis::client::Plan Client::Decode(const v1::PlanResponse& r) {
+  aquavis::client::Plan p;
+  p.outcome = v1::PlanResponse::Outcome_Name(r.outcome());
+  p.safe = r.trajectory_size() > 0;
+  for (const v1::TimedPose& t : r.trajectory()) {
+    p.poses.push_back(v1::ToIsometry(t.pose()));
+    p.times.push_back(t.time());
+  }
+  for (const v1::Waypoint& w : r.waypoints())
+    p.waypoints.push_back({v1::ToEigen(w.position()), w.roll()});
+  p.m = r.metrics().m();
+  p.path_length = r.metrics().path_length();
+  p.min_clearance = r.metrics().min_segment_clearance();
+  p.raw = r;
+  return p;
+}
+
+}  // namespace aquavis::client

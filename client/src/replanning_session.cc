@@ -1,0 +1,34 @@
+#include "aquavis/client/replanning_session.h"
+
+#include "aquavis/v1/eigen_conversions.h"
+
+namespace aquavis::client {
+
+ReplanningSession::ReplanningSession(Client* client, v1::PlanRequest base)
+    : client_(client), base_(std::move(base)) {
+  memory_ = base_.memory();
+}
+
+grpc::Status ReplanningSession::Plan(const Eigen::Vector3d& position,
+                                     const Eigen::Quaterniond& orientation,
+                                     const Eigen::Vector3d& goal,
+                                     const std::vector<Eigen::Vector3f>& obstacles,
+                                     const std::vector<Eigen::Vector3f>* features,
+                                     v1::PlanResponse* response) {
+  v1::PlanRequest req = base_;
+  *req.mutable_start() = v1::ToProto(position, orientation);
+  *req.mutable_goal() = v1::ToProto(goal);
+  req.mutable_scene()->mutable_obstacle_cloud()->set_xyz(v1::PackCloud(obstacles));
+  if (features != nullptr) {
+    req.mutable_scene()->mutable_feature_cloud()->set_xyz(v1::PackCloud(*features));
+  } else {
+    req.mutable_scene()->clear_feature_cloud();
+  }
+  *req.mutable_memory() = memory_;
+  const grpc::Status st = client_->Plan(req, response);
+  ++plans_;
+  if (st.ok()) memory_ = response->memory();
+  return st;
+}
+
+}  // namespace aquavis::client

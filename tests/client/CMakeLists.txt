@@ -1,0 +1,8 @@
+# The client library against real servers on loopback (tests/server's helper starts them).
+include(GoogleTest)
+add_executable(client_test client_test.cc)
+target_link_libraries(client_test PRIVATE aquavis::client aquavis_server_testing GTest::gtest_main
+                      aquavis_warnings)
+add_dependencies(client_test aquavis-server)
+gtest_discover_tests(client_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS client TIMEOUT 300 RUN_SERIAL TRUE)

@@ -1,0 +1,151 @@
+// The client library against real servers on loopback: calls, round-robin across two servers, a
+// retry when one is stopped, TLS, deadlines and the replanning session's memory.
+#include "aquavis/client/client.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <thread>
+
+#include "aquavis/client/replanning_session.h"
+#include "aquavis/v1/eigen_conversions.h"
+#include "server_process.h"
+
+namespace aquavis::client {
+namespace {
+
+using testing::HttpGet;
+using testing::Metric;
+using testing::ParseMetrics;
+using testing::PlanRequestFor;
+using testing::ServerProcess;
+
+std::unique_ptr<Client> Connect(std::vector<std::string> servers, double deadline = 60) {
+  ClientOptions o;
+  o.servers = std::move(servers);
+  o.deadline = deadline;
+  std::string error;
+  auto c = Client::Create(o, &error);
+  EXPECT_TRUE(c) << error;
+  return c;
+}
+
+double PlansServed(const ServerProcess& s) {
+  return Metric(ParseMetrics(HttpGet(s.metrics_port(), "/metrics")),
+                "aquavis_requests_total{code=\"OK\",method=\"Plan\"}");
+}
+
+TEST(ClientTest, OptionsAreValidatedWithTheFieldNamed) {
+  ClientOptions o;
+  std::string error;
+  o.servers = {"nohostport"};
+  EXPECT_EQ(Client::Create(o, &error), nullptr);
+  EXPECT_EQ(error, "servers[0]: expected host:port, got 'nohostport'");
+  o.servers = {"127.0.0.1:1"};
+  o.deadline = 0;
+  EXPECT_EQ(Client::Create(o, &error), nullptr);
+  EXPECT_EQ(error, "deadline: must be > 0 seconds");
+  o.deadline = 1;
+  o.ca_file = "/nonexistent.pem";
+  EXPECT_EQ(Client::Create(o, &error), nullptr);
+  EXPECT_EQ(error, "ca_file: cannot read '/nonexistent.pem'");
+}
+
+TEST(ClientTest, PlanExtractEvaluateAndHealth) {
+  ServerProcess server({"--workers", "1"});
+  auto c = Connect({server.address()});
+  std::string health;
+  ASSERT_TRUE(c->Health(&health).ok());
+  EXPECT_EQ(health, "SERVING");
+  v1::PlanResponse resp;
+  ASSERT_TRUE(c->Plan(PlanRequestFor(PillarsScene()), &resp).ok());
+  const Plan p = Client::Decode(resp);
+  EXPECT_EQ(p.outcome, "CONVERGED");
+  EXPECT_TRUE(p.safe);
+  ASSERT_EQ(p.poses.size(), 30u);
+  EXPECT_NEAR(p.poses.back().translation().x(), 12.0, 1e-12);
+  EXPECT_EQ(p.waypoints.size(), 30u);
+  EXPECT_GE(p.min_clearance, 0.59);
+  v1::ExtractObjectivesRequest ex;
+  ex.mutable_features()->set_xyz(PlanRequestFor(PillarsScene()).scene().feature_cloud().xyz());
+  v1::ExtractObjectivesResponse exr;
+  ASSERT_TRUE(c->ExtractObjectives(ex, &exr).ok());
+  EXPECT_GT(exr.centroids_size(), 0);
+  // An error comes back with the server's code and message.
+  v1::PlanRequest bad = PlanRequestFor(PillarsScene());
+  bad.mutable_options()->set_states(2);
+  const grpc::Status st = c->Plan(bad, &resp);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(st.error_message(), "options.states: must be in [3, 500], got 2");
+}
+
+TEST(ClientTest, RoundRobinSpreadsCallsOverBothServers) {
+  ServerProcess a({"--workers", "1"}), b({"--workers", "1"});
+  auto c = Connect({a.address(), b.address()});
+  const v1::PlanRequest req = PlanRequestFor(OpenWaterScene());
+  for (int i = 0; i < 8; ++i) {
+    v1::PlanResponse r;
+    ASSERT_TRUE(c->Plan(req, &r).ok());
+  }
+  EXPECT_GE(PlansServed(a), 2);
+  EXPECT_GE(PlansServed(b), 2);
+  EXPECT_EQ(PlansServed(a) + PlansServed(b), 8);
+}
+
+TEST(ClientTest, ACallSucceedsAfterTheFirstServerIsStopped) {
+  ServerProcess a({"--workers", "1"}), b({"--workers", "1"});
+  auto c = Connect({a.address(), b.address()});
+  const v1::PlanRequest req = PlanRequestFor(OpenWaterScene());
+  v1::PlanResponse r;
+  ASSERT_TRUE(c->Plan(req, &r).ok());
+  ASSERT_EQ(a.Signal(SIGTERM, std::chrono::seconds(15)), 0);
+  for (int i = 0; i < 4; ++i) {
+    const grpc::Status st = c->Plan(req, &r);
+    EXPECT_TRUE(st.ok()) << i << ": " << st.error_message();
+  }
+  EXPECT_GE(PlansServed(b), 4);
+}
+
+TEST(ClientTest, TheDeadlineIsOnEveryCall) {
+  ServerProcess server({"--workers", "1"});
+  auto c = Connect({server.address()}, /*deadline=*/0.3);
+  v1::PlanResponse r;
+  const auto t0 = std::chrono::steady_clock::now();
+  const grpc::Status st = c->Plan(testing::SlowPlanRequest(), &r);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+  // Overridden per call.
+  EXPECT_TRUE(c->Plan(PlanRequestFor(OpenWaterScene()), &r, 60).ok());
+}
+
+TEST(ClientTest, TheSessionCarriesTheObjectiveMemory) {
+  ServerProcess server({"--workers", "1"});
+  auto c = Connect({server.address()});
+  const BuiltinScene pillars = PillarsScene();
+  v1::PlanRequest base = PlanRequestFor(pillars);
+  base.mutable_scene()->clear_feature_cloud();
+  base.mutable_scene()->clear_obstacle_cloud();
+  ReplanningSession session(c.get(), base);
+  EXPECT_EQ(session.memory().objectives_size(), 0);
+  v1::PlanResponse first, second;
+  ASSERT_TRUE(session
+                  .Plan(pillars.start.position, pillars.start.orientation, pillars.goal, {},
+                        &pillars.scene.feature_cloud, &first)
+                  .ok());
+  const int remembered = session.memory().objectives_size();
+  EXPECT_GT(remembered, 0);
+  EXPECT_EQ(first.memory_update().added(), remembered);
+  // The next plan sees no new features but still plans against the remembered objectives.
+  const std::vector<Eigen::Vector3f> none;
+  ASSERT_TRUE(
+      session
+          .Plan(pillars.start.position, pillars.start.orientation, pillars.goal, {}, &none, &second)
+          .ok());
+  EXPECT_EQ(second.objectives_size(), remembered);
+  EXPECT_EQ(session.memory().objectives_size(), remembered);
+  EXPECT_GT(second.metrics().m(), 0.5);
+  EXPECT_EQ(session.plans(), 2);
+}
+
+}  // namespace
+}  // namespace aquavis::client
