@@ -7,6 +7,13 @@ add_test(NAME consumer.find_package
 set_tests_properties(consumer.find_package PROPERTIES LABELS consumer TIMEOUT 300
   PASS_REGULAR_EXPRESSION "consumer: 3 objectives")
 
+# The installed client package works for a downstream user, against the installed server.
+add_test(NAME consumer.client
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer_client_test.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/consumer_client "${AQUAVIS_SANITIZE}")
+set_tests_properties(consumer.client PROPERTIES LABELS consumer TIMEOUT 300 RUN_SERIAL TRUE
+  PASS_REGULAR_EXPRESSION "client consumer: CONVERGED")
+
 # The demo binary (Quick start 1) runs and prints its table.
 add_test(NAME sim.demo COMMAND aquavis-demo --robot aqua2_dual)
 set_tests_properties(sim.demo PROPERTIES LABELS sim
