@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.22)
-project(AquaVis VERSION 0.1.0 LANGUAGES CXX)
+# C too: PCL io pulls in VTK, whose MPI target needs the C language enabled.
+project(AquaVis VERSION 0.1.0 LANGUAGES C CXX)
 
 # ---- options -----------------------------------------------------------------------------------
 option(AQUAVIS_BUILD_TESTS "Build the test suite" ON)

@@ -20,3 +20,12 @@ install(TARGETS aquavis_client EXPORT AquaVisclientTargets
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT AquaVisclientTargets NAMESPACE AquaVis::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AquaVis)
+
+# The `aquavis` CLI. PCL's readers (PCD, PLY) stay in cloud_files.cc, the one PCL translation unit.
+find_package(PCL 1.12 REQUIRED COMPONENTS io)
+add_executable(aquavis cli/main.cc cli/cloud_files.cc cli/svg.cc)
+target_link_libraries(aquavis PRIVATE aquavis::client ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES}
+                      aquavis_warnings)
+target_include_directories(aquavis SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(aquavis PRIVATE ${PCL_DEFINITIONS})
+install(TARGETS aquavis RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

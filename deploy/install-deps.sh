@@ -18,6 +18,8 @@ PACKAGES=(
   python3-sklearn python3-numpy
   # the second-language client test (Debian python only: /usr/bin/python3), certificates
   python3-grpcio python3-protobuf openssl
+  # looking at the CLI's pictures as PNG (rsvg-convert)
+  librsvg2-bin
 )
 
 SUDO=""

@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/robot_model.h"
 #include "aquavis/v1/eigen_conversions.h"
 
@@ -492,6 +493,50 @@ void ToProto(const ExtractionResult& r, const std::vector<StoredObjective>& memo
   MemoryUpdateToProto(r.memory_report, out->mutable_memory_update());
   out->set_points_used(r.points_used);
   out->set_seconds(seconds);
+}
+
+void ToProto(const Scene& scene, v1::Scene* out) {
+  for (const Obstacle& o : scene.obstacles) {
+    v1::Obstacle* p = out->add_obstacles();
+    *p->mutable_pose() = ToProto(Pose::FromIsometry(o.pose));
+    switch (o.type) {
+      case ShapeType::kBox:
+        p->set_type(v1::Obstacle::BOX);
+        *p->mutable_size() = ToProto(o.size);
+        break;
+      case ShapeType::kSphere:
+        p->set_type(v1::Obstacle::SPHERE);
+        p->set_radius(o.radius);
+        break;
+      case ShapeType::kCylinder:
+        p->set_type(v1::Obstacle::CYLINDER);
+        p->set_radius(o.radius);
+        p->set_length(o.length);
+        break;
+      case ShapeType::kMesh:
+        p->set_type(v1::Obstacle::MESH);
+        for (const Eigen::Vector3d& v : o.vertices) *p->add_vertices() = ToProto(v);
+        for (const Eigen::Vector3i& t : o.triangles) {
+          for (int k = 0; k < 3; ++k) p->add_triangles(static_cast<std::uint32_t>(t[k]));
+        }
+        break;
+      case ShapeType::kVoxel:
+        break;  // voxels travel as the obstacle cloud
+    }
+  }
+  if (!scene.obstacle_cloud.empty()) {
+    out->mutable_obstacle_cloud()->set_xyz(EncodeCloud(scene.obstacle_cloud));
+    out->set_voxel_size(scene.voxel_size);
+  }
+  out->mutable_feature_cloud()->set_xyz(EncodeCloud(scene.feature_cloud));
+}
+
+v1::PlanRequest ToPlanRequest(const BuiltinScene& scene) {
+  v1::PlanRequest r;
+  *r.mutable_start() = ToProto(scene.start);
+  *r.mutable_goal() = ToProto(scene.goal);
+  ToProto(scene.scene, r.mutable_scene());
+  return r;
 }
 
 }  // namespace aquavis::service

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/objective_extractor.h"
 #include "aquavis/planner/planner.h"
 #include "aquavis/planner/trajectory_evaluator.h"
@@ -60,6 +61,11 @@ void ToProto(const PlanResult& result, double time_budget, v1::PlanResponse* out
 void ToProto(const ExtractionResult& result, const std::vector<StoredObjective>& memory,
              double seconds, v1::ExtractObjectivesResponse* out);
 void ToProto(const TrajectoryMetrics& metrics, v1::TrajectoryMetrics* out);
+/// A scene as sent: primitives, the obstacle cloud with its voxel size, the feature cloud (always
+/// present, so that it is used as is).
+void ToProto(const Scene& scene, v1::Scene* out);
+/// A built-in scene (builtin_scenes.h) as a request with every other field at its default.
+v1::PlanRequest ToPlanRequest(const BuiltinScene& scene);
 /// Every field set, cameras included (the preset's name, "" for a custom robot).
 void ToProto(const RobotModel& robot, v1::Robot* out);
 

@@ -175,43 +175,7 @@ double Metric(const std::map<std::string, double>& m, const std::string& key) {
 }
 
 aquavis::v1::PlanRequest PlanRequestFor(const BuiltinScene& s, bool aquanav) {
-  aquavis::v1::PlanRequest r;
-  *r.mutable_start() = service::ToProto(s.start);
-  *r.mutable_goal() = service::ToProto(s.goal);
-  for (const Obstacle& o : s.scene.obstacles) {
-    aquavis::v1::Obstacle* p = r.mutable_scene()->add_obstacles();
-    *p->mutable_pose() = service::ToProto(Pose::FromIsometry(o.pose));
-    switch (o.type) {
-      case ShapeType::kBox:
-        p->set_type(aquavis::v1::Obstacle::BOX);
-        *p->mutable_size() = service::ToProto(o.size);
-        break;
-      case ShapeType::kSphere:
-        p->set_type(aquavis::v1::Obstacle::SPHERE);
-        p->set_radius(o.radius);
-        break;
-      case ShapeType::kCylinder:
-        p->set_type(aquavis::v1::Obstacle::CYLINDER);
-        p->set_radius(o.radius);
-        p->set_length(o.length);
-        break;
-      case ShapeType::kMesh:
-        p->set_type(aquavis::v1::Obstacle::MESH);
-        for (const Eigen::Vector3d& v : o.vertices) *p->add_vertices() = service::ToProto(v);
-        for (const Eigen::Vector3i& t : o.triangles) {
-          for (int k = 0; k < 3; ++k) p->add_triangles(static_cast<std::uint32_t>(t[k]));
-        }
-        break;
-      case ShapeType::kVoxel:
-        break;
-    }
-  }
-  if (!s.scene.obstacle_cloud.empty()) {
-    r.mutable_scene()->mutable_obstacle_cloud()->set_xyz(
-        service::EncodeCloud(s.scene.obstacle_cloud));
-    r.mutable_scene()->set_voxel_size(s.scene.voxel_size);
-  }
-  r.mutable_scene()->mutable_feature_cloud()->set_xyz(service::EncodeCloud(s.scene.feature_cloud));
+  aquavis::v1::PlanRequest r = service::ToPlanRequest(s);
   r.mutable_options()->set_aquanav_mode(aquanav);
   r.mutable_options()->set_time_budget(60);  // sanitizers are slow; outcomes must not depend on it
   return r;
