@@ -6,3 +6,10 @@ target_link_libraries(client_test PRIVATE aquavis::client aquavis_server_testing
 add_dependencies(client_test aquavis-server)
 gtest_discover_tests(client_test DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS client TIMEOUT 300 RUN_SERIAL TRUE)
+
+add_executable(cli_test cli_test.cc)
+target_link_libraries(cli_test PRIVATE aquavis_server_testing GTest::gtest_main aquavis_warnings)
+target_compile_definitions(cli_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>")
+add_dependencies(cli_test aquavis-server aquavis)
+gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS client TIMEOUT 300 RUN_SERIAL TRUE)

@@ -1,0 +1,242 @@
+// The `aquavis` CLI against a real server: every subcommand, JSON and flag inputs with PCD and
+// PLY clouds, JSON, CSV and SVG outputs, and its error lines and exit codes.
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "aquavis/v1/planner_service.pb.h"
+#include "convert.h"
+#include "server_process.h"
+
+namespace aquavis::testing {
+namespace {
+
+namespace v1 = aquavis::v1;
+
+struct CliRun {
+  int code = -1;
+  std::string out;  // stdout and stderr
+};
+
+CliRun Cli(const std::string& args) {
+  CliRun r;
+  FILE* p = ::popen((std::string(AQUAVIS_CLI_BINARY) + " " + args + " 2>&1").c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int st = ::pclose(p);
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/aquavis-cli-XXXXXX";
+    dir_ = ::mkdtemp(tmpl);
+    std::string json;
+    google::protobuf::util::MessageToJsonString(service::ToPlanRequest(PillarsScene()), &json);
+    std::ofstream(dir_ + "/pillars.json") << json;
+  }
+  void TearDown() override { std::system(("rm -rf " + dir_).c_str()); }
+  std::string Conn() const { return "--server " + server_.address() + " --deadline 120"; }
+
+  ServerProcess server_{{"--workers", "1"}};
+  std::string dir_;
+};
+
+// An SVG as elements: tag name and attributes (enough of XML for the files the CLI writes).
+struct Element {
+  std::string tag;
+  std::map<std::string, std::string> attr;
+};
+std::vector<Element> ParseSvg(const std::string& text) {
+  std::vector<Element> out;
+  const std::regex tag(R"re(<([a-z]+)((?:\s+[a-zA-Z0-9:_-]+="[^"]*")*)\s*/?>)re");
+  const std::regex attr(R"re(([a-zA-Z0-9:_-]+)="([^"]*)")re");
+  for (std::sregex_iterator it(text.begin(), text.end(), tag), end; it != end; ++it) {
+    Element e;
+    e.tag = (*it)[1];
+    const std::string attrs = (*it)[2];
+    for (std::sregex_iterator a(attrs.begin(), attrs.end(), attr); a != end; ++a) {
+      e.attr[(*a)[1]] = (*a)[2];
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+// Elements with this tag and, unless empty, this word in their class attribute.
+int Count(const std::vector<Element>& els, const std::string& tag, const std::string& cls) {
+  int n = 0;
+  for (const Element& e : els) {
+    if (e.tag != tag) continue;
+    if (!cls.empty()) {
+      const auto it = e.attr.find("class");
+      if (it == e.attr.end()) continue;
+      std::istringstream words(it->second);
+      std::string w;
+      bool hit = false;
+      while (words >> w) hit = hit || w == cls;
+      if (!hit) continue;
+    }
+    ++n;
+  }
+  return n;
+}
+
+TEST_F(CliTest, PlanWritesJsonCsvAndPictures) {
+  const CliRun r = Cli("plan " + Conn() + " --request " + dir_ + "/pillars.json --out " + dir_ +
+                       "/plan.json --csv " + dir_ + "/plan.csv --svg " + dir_ + "/svg");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("CONVERGED"), std::string::npos) << r.out;
+  v1::PlanResponse resp;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(Read(dir_ + "/plan.json"), &resp).ok());
+  EXPECT_EQ(resp.outcome(), v1::PlanResponse::CONVERGED);
+  ASSERT_EQ(resp.trajectory_size(), 30);
+  // CSV: a header and one row per waypoint, the last at the goal.
+  std::istringstream csv(Read(dir_ + "/plan.csv"));
+  std::string line, last;
+  int rows = 0;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "index,time,x,y,z,roll");
+  while (std::getline(csv, line)) ++rows, last = line;
+  EXPECT_EQ(rows, 30);
+  EXPECT_EQ(last.rfind("29,", 0), 0u) << last;
+  // Pictures: the elements are there, one camera line per state, coloured by what it sees.
+  int seeing_total = 0;
+  for (const char* view : {"top", "side"}) {
+    const auto els = ParseSvg(Read(dir_ + "/svg/" + view + ".svg"));
+    ASSERT_FALSE(els.empty()) << view;
+    EXPECT_EQ(els.front().tag, "svg");
+    EXPECT_EQ(Count(els, "polyline", ""), 1) << view;
+    EXPECT_EQ(Count(els, "line", "camera"), 30) << view;
+    EXPECT_EQ(Count(els, "circle", "objective"), resp.objectives_size()) << view;
+    EXPECT_GE(Count(els, "circle", "obstacle") + Count(els, "polygon", "obstacle"), 3) << view;
+    seeing_total = Count(els, "line", "seeing");
+  }
+  EXPECT_EQ(seeing_total, resp.metrics().states_seeing());
+  const auto bars = ParseSvg(Read(dir_ + "/svg/visibility.svg"));
+  EXPECT_EQ(Count(bars, "rect", "bar"), 30);
+  int visible = 0;
+  for (const Element& e : bars) {
+    if (e.attr.count("class") && e.attr.at("class") == "bar") {
+      visible += std::stoi(e.attr.at("data-visible")) > 0;
+    }
+  }
+  EXPECT_EQ(visible, resp.metrics().states_seeing());
+}
+
+TEST_F(CliTest, PlanFromFlagsWithPcdAndPlyClouds) {
+  // Two feature patches as PCD (ASCII) and a few obstacle points as PLY.
+  {
+    std::ofstream pcd(dir_ + "/features.pcd");
+    pcd << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 40\nHEIGHT 1\n"
+           "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 40\nDATA ascii\n";
+    for (int i = 0; i < 40; ++i)
+      pcd << 5 + 0.02 * (i % 10) << " " << 2.0 << " " << 0.02 * (i / 10) << "\n";
+    std::ofstream ply(dir_ + "/obstacles.ply");
+    ply << "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+           "property float z\nend_header\n5 2.3 0\n5.1 2.3 0\n5.2 2.3 0\n";
+  }
+  const CliRun r = Cli("plan " + Conn() + " --start 0,0,0 --goal 10,0,0 --features " + dir_ +
+                       "/features.pcd --obstacles " + dir_ + "/obstacles.ply --robot aqua2_dual " +
+                       "--states 20 --out " + dir_ + "/p.json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  v1::PlanResponse resp;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(Read(dir_ + "/p.json"), &resp).ok());
+  EXPECT_EQ(resp.trajectory_size(), 20);
+  EXPECT_EQ(resp.extracted_size(), 1);  // the 40 features are one cluster
+  EXPECT_EQ(resp.robot().cameras_size(), 2);
+  // AquaNav mode from the same flags.
+  const CliRun nav = Cli("plan " + Conn() + " --start 0,0,0 --goal 10,0,0 --aquanav");
+  EXPECT_EQ(nav.code, 0) << nav.out;
+}
+
+TEST_F(CliTest, ExtractEvaluateAndHealth) {
+  std::string features_pcd = dir_ + "/f.pcd";
+  {
+    std::ofstream pcd(features_pcd);
+    pcd << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 20\nHEIGHT 1\n"
+           "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 20\nDATA ascii\n";
+    for (int i = 0; i < 20; ++i) pcd << 0.01 * i << " 0 0\n";
+  }
+  CliRun r =
+      Cli("extract " + Conn() + " --features " + features_pcd + " --out " + dir_ + "/ex.json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  v1::ExtractObjectivesResponse ex;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(Read(dir_ + "/ex.json"), &ex).ok());
+  EXPECT_EQ(ex.centroids_size(), 1);
+  EXPECT_EQ(ex.cluster_sizes(0), 20);
+
+  // Evaluate the straight line through Pillars against that memory.
+  v1::EvaluateTrajectoryRequest ev;
+  *ev.mutable_scene() = service::ToPlanRequest(PillarsScene()).scene();
+  for (int i = 0; i < 10; ++i) {
+    *ev.add_trajectory() = service::ToProto(Pose::FromXyzRpy(12.0 * i / 9, 0, 0, 0, 0, 0));
+  }
+  *ev.mutable_memory() = ex.memory();
+  std::string json;
+  google::protobuf::util::MessageToJsonString(ev, &json);
+  std::ofstream(dir_ + "/ev.json") << json;
+  r = Cli("evaluate " + Conn() + " --request " + dir_ + "/ev.json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  v1::EvaluateTrajectoryResponse evr;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &evr).ok()) << r.out;
+  EXPECT_EQ(evr.metrics().states_size(), 10);
+  EXPECT_DOUBLE_EQ(evr.metrics().path_length(), 12.0);
+
+  r = Cli("health " + Conn());
+  EXPECT_EQ(r.code, 0);
+  EXPECT_EQ(r.out, "SERVING\n");
+}
+
+TEST_F(CliTest, ErrorsNameTheCodeTheFlagOrTheFile) {
+  // A server error: the gRPC code and the server's message on one line, exit 1.
+  CliRun r = Cli("plan " + Conn() + " --request " + dir_ + "/pillars.json --states 2");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.out, "aquavis: INVALID_ARGUMENT: options.states: must be in [3, 500], got 2\n");
+  // No server there.
+  r = Cli("health --server 127.0.0.1:1 --deadline 1");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.out.rfind("aquavis: ", 0), 0u) << r.out;
+  EXPECT_TRUE(r.out.find("UNAVAILABLE") != std::string::npos ||
+              r.out.find("DEADLINE_EXCEEDED") != std::string::npos)
+      << r.out;
+  // Bad flags and files: named, exit 2.
+  r = Cli("plan --frobnicate 3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.out.rfind("aquavis: --frobnicate: unknown flag", 0), 0u) << r.out;
+  r = Cli("plan " + Conn() + " --start 0,0 --goal 1,1,1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--start: expected 3 to 6 comma-separated numbers, got '0,0'"),
+            std::string::npos)
+      << r.out;
+  r = Cli("plan " + Conn() + " --request /nonexistent.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--request /nonexistent.json: cannot read"), std::string::npos) << r.out;
+  r = Cli("plan " + Conn() + " --start 0,0,0 --goal 1,1,1 --features " + dir_ + "/missing.pcd");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find(dir_ + "/missing.pcd: cannot read"), std::string::npos) << r.out;
+  std::ofstream(dir_ + "/bad.json") << "{ not json";
+  r = Cli("plan " + Conn() + " --request " + dir_ + "/bad.json");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("--request " + dir_ + "/bad.json: not a aquavis.v1.PlanRequest"),
+            std::string::npos)
+      << r.out;
+}
+
+}  // namespace
+}  // namespace aquavis::testing
