@@ -14,7 +14,14 @@ add_test(NAME consumer.client
 set_tests_properties(consumer.client PROPERTIES LABELS consumer TIMEOUT 300 RUN_SERIAL TRUE
   PASS_REGULAR_EXPRESSION "client consumer: CONVERGED")
 
-# The demo binary (Quick start 1) runs and prints its table.
+# The main job of Quick start 1 on this build: server on loopback, AquaVis and AquaNav plans of
+# Pillars through the CLI, the side-by-side table, the pictures.
+add_test(NAME deploy.main_job
+  COMMAND ${CMAKE_SOURCE_DIR}/deploy/main-job.sh ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/main_job)
+set_tests_properties(deploy.main_job PROPERTIES LABELS sim TIMEOUT 300 RUN_SERIAL TRUE
+  PASS_REGULAR_EXPRESSION "aquavis +CONVERGED[^\n]*\naquanav +CONVERGED +0\.000")
+
+# The demo binary runs and prints its table.
 add_test(NAME sim.demo COMMAND aquavis-demo --robot aqua2_dual)
 set_tests_properties(sim.demo PROPERTIES LABELS sim
   PASS_REGULAR_EXPRESSION "straight +0\\.[0-9]+ +12\\.000.*detour")
