@@ -106,8 +106,13 @@ std::vector<double> Numbers(const std::string& flag, const std::string& s, std::
   while (std::getline(ss, item, ',')) {
     char* end = nullptr;
     const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(x))
-      Usage(flag + ": not a number: '" + item + "'");
+    if (item.empty() || *end != '\0' || !std::isfinite(x)) {
+      std::string msg = flag;
+      msg += ": not a number: '";
+      msg += item;
+      msg += "'";
+      Usage(msg);
+    }
     v.push_back(x);
   }
   if (v.size() < lo || v.size() > hi) {

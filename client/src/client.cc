@@ -148,7 +148,7 @@ grpc::Status Client::Health(std::string* status, const std::string& service,
   grpc::health::v1::HealthCheckRequest req;
   req.set_service(service);
   grpc::health::v1::HealthCheckResponse resp;
-  const grpc::Status st = stub->Check(&ctx, req, &resp);
+  grpc::Status st = stub->Check(&ctx, req, &resp);
   if (st.ok()) *status = grpc::health::v1::HealthCheckResponse::ServingStatus_Name(resp.status());
   return st;
 }

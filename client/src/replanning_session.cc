@@ -25,7 +25,7 @@ grpc::Status ReplanningSession::Plan(const Eigen::Vector3d& position,
     req.mutable_scene()->clear_feature_cloud();
   }
   *req.mutable_memory() = memory_;
-  const grpc::Status st = client_->Plan(req, response);
+  grpc::Status st = client_->Plan(req, response);
   ++plans_;
   if (st.ok()) memory_ = response->memory();
   return st;

@@ -16,13 +16,15 @@ int main(int argc, char** argv) {
     return 1;
   }
   aquavis::v1::PlanRequest req;
-  *req.mutable_start() = aquavis::v1::ToProto(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
+  *req.mutable_start() =
+      aquavis::v1::ToProto(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity());
   *req.mutable_goal() = aquavis::v1::ToProto(Eigen::Vector3d(10, 0, 0));
   aquavis::v1::Obstacle* pillar = req.mutable_scene()->add_obstacles();
   pillar->set_type(aquavis::v1::Obstacle::CYLINDER);
   pillar->set_radius(0.4);
   pillar->set_length(4);
-  *pillar->mutable_pose() = aquavis::v1::ToProto(Eigen::Vector3d(5, 1.5, 0), Eigen::Quaterniond::Identity());
+  *pillar->mutable_pose() =
+      aquavis::v1::ToProto(Eigen::Vector3d(5, 1.5, 0), Eigen::Quaterniond::Identity());
   aquavis::v1::PlanResponse resp;
   const grpc::Status st = client->Plan(req, &resp);
   if (!st.ok()) {
