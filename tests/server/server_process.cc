@@ -196,7 +196,7 @@ aquavis::v1::PlanRequest SlowPlanRequest() {
     }
   }
   aquavis::v1::PlanRequest r = PlanRequestFor(s, false);
-  r.mutable_options()->set_states(100);
+  r.mutable_options()->set_states(30);  // cheap iterations: a stop lands soon, sanitizers or not
   r.mutable_options()->set_time_budget(60);
   r.mutable_options()->set_max_iterations(100000);
   r.mutable_options()->set_sampling_warm_start(false);

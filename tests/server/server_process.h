@@ -55,8 +55,8 @@ double Metric(const std::map<std::string, double>& m, const std::string& key);
 
 /// A Plan request for a built-in scene (features = the scene's feature cloud).
 aquavis::v1::PlanRequest PlanRequestFor(const BuiltinScene& scene, bool aquanav = false);
-/// A plan that runs until its 60 s budget unless stopped: the narrow passage in AquaNav mode from
-/// the straight line only, 400 states, no iteration limit to speak of.
+/// A plan that runs until its 60 s budget unless stopped: Pillars over a fine voxel floor, from the
+/// straight line only, no iteration limit to speak of (server_process.cc says why it cycles).
 aquavis::v1::PlanRequest SlowPlanRequest();
 
 }  // namespace aquavis::testing

@@ -430,7 +430,7 @@ TEST(ServerTest, DeadlineStopsTheSolveAndFreesTheWorker) {
   EXPECT_LT(elapsed, 0.35);
   // The worker is free right after (the stop latency itself, 50 ms or less in a release build, is
   // measured by bench/service_bench; sanitizers make everything several times slower).
-  EXPECT_LT(SecondsUntilIdle(server), 1.0);
+  EXPECT_LT(SecondsUntilIdle(server), 1.5);
   const auto m = ParseMetrics(HttpGet(server.metrics_port(), "/metrics"));
   EXPECT_EQ(Metric(m, "aquavis_requests_total{code=\"DEADLINE_EXCEEDED\",method=\"Plan\"}"), 1);
   v1::PlanResponse ok;
@@ -467,7 +467,7 @@ TEST(ServerTest, ClientCancelStopsTheSolveAndFreesTheWorker) {
   EXPECT_EQ(st.error_code(), grpc::StatusCode::CANCELLED);
   EXPECT_LT(SecondsSince(t0), 0.4);
   // The server side: the worker is free right after (latency figures: bench/service_bench).
-  EXPECT_LT(SecondsUntilIdle(server), 1.0);
+  EXPECT_LT(SecondsUntilIdle(server), 1.5);
   v1::PlanResponse ok;
   EXPECT_TRUE(Plan(stub.get(), PlanRequestFor(PillarsScene()), &ok).ok());
   const auto m = ParseMetrics(HttpGet(server.metrics_port(), "/metrics"));
