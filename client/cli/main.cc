@@ -8,6 +8,9 @@
 //   aquavis extract  [connection] (--request FILE.json | --features F.pcd|F.ply) [--out FILE.json]
 //   aquavis evaluate [connection] --request FILE.json [--out FILE.json]
 //   aquavis health   [connection]
+//   aquavis follow   [connection] --replay ODOMETRY.jsonl [--sink udp:H:P|tcp:H:P|stdout]
+//                    [--replan-period S] [--replan-distance M] [plan flags: --goal, --request, ...]
+//                    (client/cli/follow.h: file format, messages, exit status)
 // connection: --server HOST:PORT (repeatable: round-robin), --deadline SECONDS (default 30),
 //             --tls-ca F [--tls-cert F --tls-key F] [--tls-server-name NAME]
 //
@@ -27,6 +30,7 @@
 #include "aquavis/client/client.h"
 #include "aquavis/v1/eigen_conversions.h"
 #include "cloud_files.h"
+#include "follow.h"
 #include "svg.h"
 
 namespace {
@@ -48,11 +52,29 @@ struct Args {
   }
 };
 
-const char* kFlags[] = {
-    "--server",          "--deadline",   "--tls-ca", "--tls-cert", "--tls-key",
-    "--tls-server-name", "--request",    "--start",  "--goal",     "--obstacles",
-    "--features",        "--voxel-size", "--robot",  "--states",   "--budget",
-    "--memory",          "--out",        "--csv",    "--svg"};
+const char* kFlags[] = {"--server",
+                        "--deadline",
+                        "--tls-ca",
+                        "--tls-cert",
+                        "--tls-key",
+                        "--tls-server-name",
+                        "--request",
+                        "--start",
+                        "--goal",
+                        "--obstacles",
+                        "--features",
+                        "--voxel-size",
+                        "--robot",
+                        "--states",
+                        "--budget",
+                        "--memory",
+                        "--out",
+                        "--csv",
+                        "--svg",
+                        "--replay",
+                        "--sink",
+                        "--replan-period",
+                        "--replan-distance"};
 const char* kSwitches[] = {"--aquanav"};
 
 [[noreturn]] void Usage(const std::string& error) {
@@ -294,6 +316,24 @@ int EvaluateCommand(const Args& a) {
   return 0;
 }
 
+int FollowCommand(const Args& a) {
+  const v1::PlanRequest base = PlanRequestFromFlags(a);
+  aquavis::cli::FollowOptions o;
+  if (!a.Has("--replay")) Usage("follow: --replay FILE is needed");
+  o.replay = a.Get("--replay");
+  o.sink = a.Get("--sink", "stdout");
+  if (a.Has("--replan-period"))
+    o.period = Numbers("--replan-period", a.Get("--replan-period"), 1, 1)[0];
+  if (a.Has("--replan-distance")) {
+    o.distance = Numbers("--replan-distance", a.Get("--replan-distance"), 1, 1)[0];
+  }
+  auto client = Connect(a);
+  std::string error;
+  const int code = aquavis::cli::Follow(client.get(), base, o, &error);
+  if (code == 2) Usage(error);
+  return code;
+}
+
 int HealthCommand(const Args& a) {
   auto client = Connect(a);
   std::string status;
@@ -311,5 +351,6 @@ int main(int argc, char** argv) {
   if (a.command == "extract") return ExtractCommand(a);
   if (a.command == "evaluate") return EvaluateCommand(a);
   if (a.command == "health") return HealthCommand(a);
-  Usage("unknown command '" + a.command + "' (plan, extract, evaluate, health)");
+  if (a.command == "follow") return FollowCommand(a);
+  Usage("unknown command '" + a.command + "' (plan, extract, evaluate, health, follow)");
 }

@@ -13,3 +13,11 @@ target_compile_definitions(cli_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aq
 add_dependencies(cli_test aquavis-server aquavis)
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS client TIMEOUT 300 RUN_SERIAL TRUE)
+
+add_executable(follow_test follow_test.cc)
+target_link_libraries(follow_test PRIVATE aquavis_server_testing GTest::gtest_main aquavis_warnings)
+target_compile_definitions(follow_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>"
+  AQUAVIS_RECEIVER_BINARY="$<TARGET_FILE:aquavis-follower-receiver>")
+add_dependencies(follow_test aquavis-server aquavis aquavis-follower-receiver)
+gtest_discover_tests(follow_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS client TIMEOUT 300 RUN_SERIAL TRUE)
