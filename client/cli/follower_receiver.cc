@@ -114,7 +114,13 @@ int main(int argc, char** argv) {
       const std::string line = buffer.substr(0, nl);
       buffer.erase(0, nl + 1);
       std::string why;
-      if (!Valid(line, &seq, &why)) return Fail("malformed message: " + why + ": " + line);
+      if (!Valid(line, &seq, &why)) {
+        std::string m = "malformed message: ";
+        m += why;
+        m += ": ";
+        m += line;
+        return Fail(m);
+      }
       std::printf("%s\n", line.c_str());
       std::fflush(stdout);
       ++got;
