@@ -4,13 +4,7 @@
 # with find_package(AquaVis CONFIG REQUIRED COMPONENTS client).
 set -euo pipefail
 build=$1 src=$2 work=$3 sanitize=${4:-}
-rm -rf "$work"
-cmake --install "$build" --prefix "$work/prefix" >/dev/null
-flags=""
-if [ -n "$sanitize" ]; then flags="-fsanitize=$sanitize"; fi
-cmake -S "$src/tests/consumer_client" -B "$work/build" -G Ninja -DCMAKE_PREFIX_PATH="$work/prefix" \
-  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" >/dev/null
-cmake --build "$work/build" >/dev/null
+"$(dirname "$0")/consumer_build.sh" "$build" "$src/tests/consumer_client" "$work" "$sanitize"
 "$work/prefix/bin/aquavis-server" --listen 127.0.0.1:0 --metrics-address off --workers 1 \
   --port-file "$work/ports" 2>"$work/server.log" &
 server=$!

@@ -23,3 +23,8 @@ add_test(NAME server.python_client
           --work ${CMAKE_CURRENT_BINARY_DIR}/python)
 set_tests_properties(server.python_client PROPERTIES LABELS server TIMEOUT 300 RUN_SERIAL TRUE
   PASS_REGULAR_EXPRESSION "python client: ok")
+
+# The TLS tests also drive the client library and the CLI.
+target_link_libraries(tls_test PRIVATE aquavis::client)
+target_compile_definitions(tls_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>")
+add_dependencies(tls_test aquavis)

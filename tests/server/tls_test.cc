@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "aquavis/client/client.h"
 #include "server_process.h"
 
 namespace aquavis::testing {
@@ -93,6 +94,42 @@ TEST_F(TlsTest, MutualTlsNeedsAClientCertificateFromTheTrustedCa) {
   EXPECT_NE(Call(server, Tls()), grpc::StatusCode::OK);            // no client certificate
   EXPECT_NE(Call(server, Tls("stranger")), grpc::StatusCode::OK);  // signed by another CA
   EXPECT_NE(Call(server, grpc::InsecureChannelCredentials()), grpc::StatusCode::OK);
+}
+
+// The client library and the CLI over mTLS (ClientOptions' ca/cert/key/server_name and the CLI's
+// --tls-* flags).
+TEST_F(TlsTest, TheClientLibraryAndTheCliSpeakMutualTls) {
+  ServerProcess server({"--workers", "1", "--tls-cert", File("server.pem"), "--tls-key",
+                        File("server.key"), "--tls-client-ca", File("ca.pem")});
+  client::ClientOptions o;
+  o.servers = {server.address()};
+  o.ca_file = File("ca.pem");
+  o.cert_file = File("client.pem");
+  o.key_file = File("client.key");
+  o.server_name = "localhost";
+  o.deadline = 60;
+  std::string error;
+  auto c = client::Client::Create(o, &error);
+  ASSERT_TRUE(c) << error;
+  std::string health;
+  ASSERT_TRUE(c->Health(&health).ok());
+  EXPECT_EQ(health, "SERVING");
+  v1::PlanResponse r;
+  EXPECT_TRUE(c->Plan(PlanRequestFor(PillarsScene()), &r).ok());
+  o.cert_file = o.key_file = "";  // TLS without a client certificate: refused
+  auto anonymous = client::Client::Create(o, &error);
+  ASSERT_TRUE(anonymous);
+  EXPECT_FALSE(anonymous->Health(&health, "", 10).ok());
+
+  const std::string cli = std::string(AQUAVIS_CLI_BINARY) + " health --server " + server.address() +
+                          " --tls-ca " + File("ca.pem") + " --tls-cert " + File("client.pem") +
+                          " --tls-key " + File("client.key") + " --tls-server-name localhost 2>&1";
+  FILE* p = ::popen(cli.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[256] = {0};
+  const std::string out = std::fgets(buf, sizeof buf, p) ? buf : "";
+  EXPECT_EQ(::pclose(p), 0);
+  EXPECT_EQ(out, "SERVING\n");
 }
 
 }  // namespace
