@@ -8,3 +8,9 @@ target_link_libraries(plan_probe PRIVATE aquavis::planner aquavis_warnings)
 add_executable(aquavis-scene aquavis_scene.cc)
 target_link_libraries(aquavis-scene PRIVATE aquavis::service aquavis_warnings)
 install(TARGETS aquavis-scene RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# aquavis::sim — the simulator's models: the lidar standing in for VIO features, the vehicle.
+add_library(aquavis_sim STATIC src/lidar.cc src/vehicle.cc)
+add_library(aquavis::sim ALIAS aquavis_sim)
+target_include_directories(aquavis_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(aquavis_sim PUBLIC aquavis::planner PRIVATE aquavis_warnings)

@@ -38,3 +38,4 @@ endif()
 
 add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(sim)

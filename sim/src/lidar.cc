@@ -1,0 +1,121 @@
+#include "aquavis/sim/lidar.h"
+
+#include <cmath>
+#include <limits>
+#include <utility>
+
+namespace aquavis::sim {
+namespace {
+
+constexpr double kNoHit = -1.0;
+
+// Slab method in the box's frame.
+double RayBox(const Eigen::Vector3d& half, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  double t0 = -std::numeric_limits<double>::infinity(),
+         t1 = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-15) {
+      if (std::abs(o[a]) > half[a]) return kNoHit;
+      continue;
+    }
+    double ta = (-half[a] - o[a]) / d[a], tb = (half[a] - o[a]) / d[a];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return kNoHit;
+  }
+  if (t1 < 0) return kNoHit;
+  return t0 >= 0 ? t0 : 0.0;  // a ray starting inside hits at once
+}
+
+double RaySphere(double r, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  const double b = o.dot(d), c = o.squaredNorm() - r * r, disc = b * b - c;
+  if (disc < 0) return kNoHit;
+  const double s = std::sqrt(disc);
+  if (-b + s < 0) return kNoHit;
+  return -b - s >= 0 ? -b - s : 0.0;
+}
+
+// Finite cylinder along z, centred: side (quadratic in x, y) and the two caps.
+double RayCylinder(double r, double len, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  double best = std::numeric_limits<double>::infinity();
+  const double h = 0.5 * len;
+  const double a = d.x() * d.x() + d.y() * d.y();
+  if (a > 1e-15) {
+    const double b = o.x() * d.x() + o.y() * d.y(), c = o.x() * o.x() + o.y() * o.y() - r * r;
+    const double disc = b * b - a * c;
+    if (disc >= 0) {
+      for (double t : {(-b - std::sqrt(disc)) / a, (-b + std::sqrt(disc)) / a}) {
+        if (t >= 0 && std::abs(o.z() + t * d.z()) <= h) best = std::min(best, t);
+      }
+    }
+  }
+  if (std::abs(d.z()) > 1e-15) {
+    for (double z : {-h, h}) {
+      const double t = (z - o.z()) / d.z();
+      const Eigen::Vector3d p = o + t * d;
+      if (t >= 0 && p.x() * p.x() + p.y() * p.y() <= r * r) best = std::min(best, t);
+    }
+  }
+  if (o.x() * o.x() + o.y() * o.y() <= r * r && std::abs(o.z()) <= h) return 0.0;  // inside
+  return std::isfinite(best) ? best : kNoHit;
+}
+
+}  // namespace
+
+double RayHit(const Obstacle& o, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) {
+  const Eigen::Isometry3d inv = o.pose.inverse();
+  const Eigen::Vector3d lo = inv * origin, ld = inv.linear() * dir;
+  switch (o.type) {
+    case ShapeType::kBox:
+    case ShapeType::kVoxel:
+      return RayBox(0.5 * o.size, lo, ld);
+    case ShapeType::kSphere:
+      return RaySphere(o.radius, lo, ld);
+    case ShapeType::kCylinder:
+      return RayCylinder(o.radius, o.length, lo, ld);
+    case ShapeType::kMesh:
+      return kNoHit;
+  }
+  return kNoHit;
+}
+
+Lidar::Lidar(LidarOptions options) : options_(std::move(options)) {
+  const int nh = options_.horizontal_rays, nv = options_.vertical_rays;
+  for (int v = 0; v < nv; ++v) {
+    const double el = nv == 1 ? 0 : options_.vfov * (0.5 - double(v) / (nv - 1));
+    for (int h = 0; h < nh; ++h) {
+      const double az = nh == 1 ? 0 : options_.hfov * (0.5 - double(h) / (nh - 1));
+      // Azimuth about z, elevation towards +z (the camera frustum of robot_model.h).
+      directions_.push_back(
+          Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)));
+    }
+  }
+}
+
+PointCloud Lidar::Scan(const SimScene& scene, const Pose& body) const {
+  PointCloud out;
+  const Eigen::Isometry3d sensor = body.ToIsometry() * options_.mount;
+  const Eigen::Vector3d origin = sensor.translation();
+  for (const Eigen::Vector3d& d_sensor : directions_) {
+    const Eigen::Vector3d d = sensor.linear() * d_sensor;
+    double best = options_.range;
+    int hit = -1;
+    for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
+      const double t = RayHit(scene.obstacles[i], origin, d);
+      if (t >= 0 && t <= best) best = t, hit = static_cast<int>(i);
+    }
+    if (hit < 0) continue;
+    const Eigen::Vector3d p = origin + best * d;
+    const Eigen::Vector3d local = scene.obstacles[hit].pose.inverse() * p;
+    for (const FeatureRegion& f : scene.features) {
+      if (f.obstacle == static_cast<std::size_t>(hit) && f.box.exteriorDistance(local) < 1e-9) {
+        out.push_back(p.cast<float>());
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace aquavis::sim

@@ -1,0 +1,106 @@
+#include "aquavis/sim/lidar.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace aquavis::sim {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+Obstacle Wall(double x, double thickness = 0.2) {
+  return Obstacle::Box(Eigen::Isometry3d(Eigen::Translation3d(x, 0, 0)),
+                       Eigen::Vector3d(thickness, 20, 20));
+}
+
+FeatureRegion Everywhere(std::size_t obstacle) {
+  return {obstacle,
+          Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-100), Eigen::Vector3d::Constant(100))};
+}
+
+TEST(LidarTest, HasTheAqua2FieldOfViewAndResolution) {
+  const Lidar lidar;
+  ASSERT_EQ(lidar.rays(), 100 * 75);
+  double max_az = 0, max_el = 0;
+  for (const Eigen::Vector3d& d : lidar.directions()) {
+    EXPECT_NEAR(d.norm(), 1.0, 1e-12);
+    max_az = std::max(max_az, std::abs(std::atan2(d.y(), d.x())));
+    max_el = std::max(max_el, std::abs(std::asin(d.z())));
+  }
+  EXPECT_NEAR(max_az, 60 * kDeg, 1e-9);
+  EXPECT_NEAR(max_el, 45 * kDeg, 1e-9);
+}
+
+TEST(LidarTest, AFeatureWallAheadReturnsPointsOnItsFaceWithinRange) {
+  SimScene scene;
+  scene.obstacles = {Wall(3.0)};
+  scene.features = {Everywhere(0)};
+  const Pose body;  // at the origin, facing +x; the sensor looks 40 degrees down
+  const PointCloud pts = Lidar().Scan(scene, body);
+  ASSERT_GT(pts.size(), 1000u);
+  for (const Eigen::Vector3f& p : pts) {
+    EXPECT_NEAR(p.x(), 2.9, 1e-4);  // the near face of the 0.2 m thick wall
+    EXPECT_LE(p.cast<double>().norm(), 6.0 + 1e-6);
+  }
+  // The 40-degree tilt: the top corner rays of the frustum rise 0.314 per 0.726 forward (the
+  // sensor-frame corner (cos45 cos60, cos45 sin60, sin45) pitched down 40 degrees), so on the
+  // face at x = 2.9 the highest point is at z = 2.9 * 0.314 / 0.726 = 1.25; the lowest rays look
+  // steeply down and end on the wall's lower part.
+  float lo = 1e9f, hi = -1e9f;
+  for (const Eigen::Vector3f& p : pts) lo = std::min(lo, p.z()), hi = std::max(hi, p.z());
+  const double top_x = std::cos(40 * kDeg) * std::cos(45 * kDeg) * std::cos(60 * kDeg) +
+                       std::sin(40 * kDeg) * std::sin(45 * kDeg);
+  const double top_z = -std::sin(40 * kDeg) * std::cos(45 * kDeg) * std::cos(60 * kDeg) +
+                       std::cos(40 * kDeg) * std::sin(45 * kDeg);
+  EXPECT_NEAR(hi, 2.9 * top_z / top_x, 0.05);
+  EXPECT_LT(lo, -3.0f);
+}
+
+TEST(LidarTest, NothingBeyondTheRangeOrOutsideTheFieldOfView) {
+  SimScene far;
+  far.obstacles = {Wall(6.5)};
+  far.features = {Everywhere(0)};
+  EXPECT_TRUE(Lidar().Scan(far, Pose()).empty());
+  SimScene behind;
+  behind.obstacles = {Wall(-2.0)};
+  behind.features = {Everywhere(0)};
+  EXPECT_TRUE(Lidar().Scan(behind, Pose()).empty());
+}
+
+TEST(LidarTest, OnlyFeatureRichRegionsReturnPoints) {
+  SimScene scene;
+  // A featureless wall in front and, beside it, one with features only on a 1 m patch.
+  scene.obstacles = {
+      Obstacle::Box(Eigen::Isometry3d(Eigen::Translation3d(3, -3, 0)), Eigen::Vector3d(0.2, 6, 20)),
+      Obstacle::Box(Eigen::Isometry3d(Eigen::Translation3d(3, 3, 0)), Eigen::Vector3d(0.2, 6, 20))};
+  scene.features = {
+      {1, Eigen::AlignedBox3d(Eigen::Vector3d(-1, -0.5, -1.5), Eigen::Vector3d(1, 0.5, -0.5))}};
+  const PointCloud pts = Lidar().Scan(scene, Pose());
+  ASSERT_FALSE(pts.empty());
+  for (const Eigen::Vector3f& p : pts) {
+    EXPECT_GE(p.y(), 2.5f - 1e-5f);
+    EXPECT_LE(p.y(), 3.5f + 1e-5f);
+    EXPECT_GE(p.z(), -1.5f - 1e-5f);
+    EXPECT_LE(p.z(), -0.5f + 1e-5f);
+  }
+  // Occlusion: the first hit counts. A featureless box in front of the feature wall hides it.
+  SimScene hidden = scene;
+  hidden.obstacles[0] = Obstacle::Box(Eigen::Isometry3d(Eigen::Translation3d(1.5, 0, 0)),
+                                      Eigen::Vector3d(0.2, 20, 20));
+  EXPECT_TRUE(Lidar().Scan(hidden, Pose()).empty());
+}
+
+TEST(LidarTest, RayPrimitiveDistancesAreExact) {
+  const Eigen::Vector3d o = Eigen::Vector3d::Zero(), x = Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(RayHit(Obstacle::Sphere({5, 0, 0}, 1), o, x), 4.0, 1e-12);
+  EXPECT_LT(RayHit(Obstacle::Sphere({5, 3, 0}, 1), o, x), 0);
+  const Obstacle cyl = Obstacle::Cylinder(Eigen::Isometry3d(Eigen::Translation3d(4, 0, 0)), 0.5, 2);
+  EXPECT_NEAR(RayHit(cyl, o, x), 3.5, 1e-12);
+  EXPECT_NEAR(RayHit(cyl, {4, 0, 5}, -Eigen::Vector3d::UnitZ()), 4.0, 1e-12);  // the top cap
+  EXPECT_NEAR(RayHit(Wall(3.0), o, x), 2.9, 1e-12);
+  EXPECT_LT(RayHit(Wall(3.0), o, -x), 0);
+}
+
+}  // namespace
+}  // namespace aquavis::sim
