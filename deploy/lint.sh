@@ -9,7 +9,7 @@ files=$(git ls-files '*.h' '*.cc')
 clang-format --dry-run --Werror $files
 # clang-tidy one file per process, as many at once as there are cores.
 out=$(git ls-files 'planner/src/*.cc' 'proto/src/*.cc' 'server/*.cc' 'client/src/*.cc' \
-        'client/cli/*.cc' 'sim/*.cc' 'bench/*.cc' |
+        'client/cli/*.cc' 'sim/*.cc' 'sim/src/*.cc' 'bench/*.cc' |
       xargs -P "$(nproc)" -n 1 clang-tidy -p "$build" --quiet 2>/dev/null |
       grep -E '^/.*(warning|error):' | grep -v '^/usr/' | sort -u || true)
 if [ -n "$out" ]; then echo "$out"; exit 1; fi
