@@ -17,6 +17,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -80,7 +81,11 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   std::vector<std::string> args(argv + 1, argv + argc);
-  if (!args.empty() && args[0] == "--worker") return aquavis::service::RunWorker(0, 1);
+  if (!args.empty() && args[0] == "--worker") {
+    // The front end has closed our pipe: exit at once (frames are written unbuffered), so that a
+    // draining server is not kept waiting by static destructors or a sanitizer's exit checks.
+    std::_Exit(aquavis::service::RunWorker(0, 1));
+  }
   if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
     std::fputs(aquavis::service::ServerOptions::Usage().c_str(), stdout);
     return 0;

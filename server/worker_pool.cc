@@ -304,6 +304,12 @@ void WorkerPool::Stop() {
   for (auto& s : slots_) {
     if (s->thread.joinable()) s->thread.join();
   }
+  // Close every worker's stdin first, so that they all exit together, then reap them.
+  for (auto& s : slots_) {
+    std::lock_guard<std::mutex> lock(s->write_mu);
+    if (s->to_worker >= 0) ::close(s->to_worker);
+    s->to_worker = -1;
+  }
   for (auto& s : slots_) {
     std::string how;
     if (s->pid > 0) Reap(s.get(), &how);

@@ -38,7 +38,10 @@ void Vehicle::Step(double dt) {
   const double roll = std::clamp(droll, -options_.max_roll_rate * dt, options_.max_roll_rate * dt);
   r = Eigen::AngleAxisd(roll, r.col(0)).toRotationMatrix() * r;
   pose_.orientation = Eigen::Quaterniond(r).normalized();
-  const double step = std::min(options_.speed * dt, to.norm());
+  // Slow down while the heading is off, as a waypoint follower does (no orbiting a waypoint
+  // closer than the turning radius).
+  const double cos_off = std::max(0.0, pose_.orientation.toRotationMatrix().col(0).dot(want));
+  const double step = std::min(options_.speed * dt * cos_off * cos_off, to.norm());
   pose_.position += step * pose_.orientation.toRotationMatrix().col(0);
   travelled_ += step;
   if ((target.position - pose_.position).norm() < options_.reach_radius) ++next_;

@@ -5,3 +5,4 @@ foreach(name lidar vehicle)
   target_link_libraries(${name}_test PRIVATE aquavis::sim GTest::gtest_main aquavis_warnings)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS sim)
 endforeach()
+
