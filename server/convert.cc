@@ -323,6 +323,7 @@ StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits)
   if (o.has_seed()) r.planner.seed = o.seed();
   if (o.has_sampling_warm_start()) r.planner.sampling_warm_start = o.sampling_warm_start();
   if (o.has_detours()) r.planner.detours = o.detours();
+  if (o.has_objectives_ahead_only()) r.planner.objectives_ahead_only = o.objectives_ahead_only();
   switch (o.collision()) {
     case v1::PlanOptions::COLLISION_FORM_UNSPECIFIED:
     case v1::PlanOptions::CONSTRAINT:

@@ -10,7 +10,20 @@ target_link_libraries(aquavis-scene PRIVATE aquavis::service aquavis_warnings)
 install(TARGETS aquavis-scene RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # aquavis::sim — the simulator's models: the lidar standing in for VIO features, the vehicle.
-add_library(aquavis_sim STATIC src/lidar.cc src/vehicle.cc)
+add_library(aquavis_sim STATIC src/lidar.cc src/regression.cc src/vehicle.cc src/worlds.cc)
 add_library(aquavis::sim ALIAS aquavis_sim)
 target_include_directories(aquavis_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(aquavis_sim PUBLIC aquavis::planner PRIVATE aquavis_warnings)
+
+# aquavis::sim_loop — the closed loop and the sensitivity runs, through the client library against
+# a real aquavis-server (the service's converters build the requests from built-in scenes).
+add_library(aquavis_sim_loop STATIC src/closed_loop.cc src/sensitivity.cc)
+add_library(aquavis::sim_loop ALIAS aquavis_sim_loop)
+target_link_libraries(aquavis_sim_loop PUBLIC aquavis::sim aquavis::client PRIVATE aquavis::service
+                      aquavis_warnings)
+
+# aquavis-experiments: the paper's experiments end to end; deploy/experiments.sh runs it against a
+# server it starts and writes docs/experiments.md and its pictures.
+add_executable(aquavis-experiments aquavis_experiments.cc experiment_report.cc)
+target_link_libraries(aquavis-experiments PRIVATE aquavis::sim_loop aquavis_warnings)
+install(TARGETS aquavis-experiments RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

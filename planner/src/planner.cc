@@ -201,6 +201,16 @@ PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop)
   StatusOr<std::vector<Eigen::Vector3d>> objectives =
       CombineObjectives(*memory, req.user_objectives);
   if (!objectives.ok()) return invalid(objectives.status());
+  if (req.planner.objectives_ahead_only) {
+    const Eigen::Vector3d ahead = req.goal - req.start.position;
+    std::vector<Eigen::Vector3d> kept;
+    for (const Eigen::Vector3d& v : *objectives) {
+      const double t = (v - req.start.position).dot(ahead) / ahead.squaredNorm();
+      const double off = (v - (req.start.position + t * ahead)).norm();
+      if (t > 0 && t <= 1 && off <= ahead.norm()) kept.push_back(v);
+    }
+    *objectives = std::move(kept);
+  }
   out.extraction = *extracted;
   out.memory = memory->stored();
   out.objectives = *objectives;

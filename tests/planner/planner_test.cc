@@ -366,6 +366,34 @@ TEST(PlannerTest, ObjectiveMemoryComesBackUpdated) {
   EXPECT_GE(blind.metrics.m, 0.5);
 }
 
+TEST(PlannerTest, AheadOnlyLeavesPassedObjectivesToTheMemory) {
+  // Replanning from beside the second pillar: the first two pillars' objectives are behind.
+  PlanRequest req = RequestFor(PillarsScene());
+  req.start = Pose::FromXyzRpy(6.5, 0, 0, 0, 0, 0);
+  req.goal = Eigen::Vector3d(10.5, 0, 0);
+  const PlanResult all = Planner::Plan(req);
+  ASSERT_EQ(all.objectives.size(), 3u);
+  req.planner.objectives_ahead_only = true;
+  const PlanResult ahead = Planner::Plan(req);
+  ASSERT_TRUE(IsSafe(ahead.outcome)) << ahead.reason;
+  EXPECT_EQ(ahead.memory.size(), 3u);      // remembered, all of them
+  ASSERT_EQ(ahead.objectives.size(), 1u);  // planned against: the third pillar's only
+  EXPECT_GT(ahead.objectives[0].x(), 8.0);
+  // A goal short of the third pillar: its objective is beyond the goal and left out too.
+  req.goal = Eigen::Vector3d(8.4, 0, 0);
+  const PlanResult short_of = Planner::Plan(req);
+  ASSERT_TRUE(IsSafe(short_of.outcome)) << short_of.reason;
+  EXPECT_TRUE(short_of.objectives.empty());
+  EXPECT_EQ(short_of.memory.size(), 3u);
+  // Approaching a goal from the side: the third pillar lies within the half-space ahead but far
+  // off the short straight path, so it does not pull the vehicle away from the goal.
+  req.start = Pose::FromXyzRpy(4.7, 1.1, 1.1, 0, 0, 0);
+  req.goal = Eigen::Vector3d(5, 0, 0);
+  const PlanResult sideways = Planner::Plan(req);
+  ASSERT_TRUE(IsSafe(sideways.outcome)) << sideways.reason;
+  EXPECT_TRUE(sideways.objectives.empty());
+}
+
 TEST(PlannerTest, OutcomeNames) {
   EXPECT_STREQ(ToString(PlanOutcome::kConvergedAfterRetry), "CONVERGED_AFTER_RETRY");
   EXPECT_STREQ(ToString(PlanOutcome::kNoSafeTrajectory), "NO_SAFE_TRAJECTORY");

@@ -43,6 +43,14 @@ struct PlannerOptions {
   bool sampling_warm_start = true;  ///< RRT-Connect initialization when the straight line fails
   bool detours = true;              ///< lateral and vertical detour initializations
   double detour_amplitude = 2.0;    ///< metres, > 0
+  /// Plan only against objectives on the way: with a = goal - p_start and
+  /// t = (v - p_start) . a / |a|^2, those with 0 < t <= 1 (ahead of the start, not beyond the
+  /// goal) and |v - (p_start + t a)| <= |a| (no farther from the straight path than its length,
+  /// so a vehicle approaching the goal from the side is not sent to a far objective); the
+  /// others stay in the memory. For receding-horizon replanning: without it the greedy visibility
+  /// cost (Eq. gen_vis) keeps pulling the vehicle back to an objective it has passed (or past the
+  /// goal to one beyond it), and a plan near the end of a mission lingers there.
+  bool objectives_ahead_only = false;
   RrtOptions rrt;
   /// Reported-safe trajectories clear every obstacle by at least d_safe - this, metres, >= 0.
   double acceptance_tolerance = 0.005;

@@ -1,0 +1,395 @@
+// aquavis-experiments: the paper's experiments end to end against a running aquavis-server.
+//   aquavis-experiments --server HOST:PORT --out DIR [--part all|closed-loop|sensitivity]
+//                       [--seed N] [--sets N] [--v-w W] [--dump DIR]
+// --dump writes every closed-loop plan request as JSON under DIR/<world>_<mode>/ (replayable with
+// `aquavis plan --request FILE`).
+// Writes DIR/experiments.md, its pictures under DIR/experiments/ and the raw runs as CSV there.
+// deploy/experiments.sh starts a server on loopback and runs this with --out docs.
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "aquavis/client/client.h"
+#include "aquavis/sim/closed_loop.h"
+#include "aquavis/sim/regression.h"
+#include "aquavis/sim/sensitivity.h"
+#include "experiment_report.h"
+
+namespace aquavis::sim {
+namespace {
+
+struct Args {
+  std::string server, out, part = "all", dump;
+  std::uint64_t seed = 2021;
+  int sets = 10;
+  double v_w = ClosedLoopOptions().v_w;
+};
+
+std::string Fixed(double v, int digits = 2) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+bool WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  return bool(f);
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// ---------------------------------------------------------------- closed loop
+
+struct LoopRun {
+  std::string world, mode;
+  ClosedLoopResult result;
+};
+
+std::string ClosedLoopSection(client::Client* client, const Args& args, const std::string& pics,
+                              bool* ok) {
+  std::vector<LoopRun> runs;
+  {
+    ProgressBar bar("closed-loop runs", 4);
+    for (const std::string world : {"pillars", "shipwreck"}) {
+      SimWorld w;
+      MakeWorld(world, &w);
+      for (const bool aquanav : {true, false}) {
+        ClosedLoopOptions o;
+        o.aquanav = aquanav;
+        o.v_w = args.v_w;
+        if (!args.dump.empty()) {
+          o.dump_dir = args.dump + "/" + world + (aquanav ? "_aquanav" : "_aquavis");
+          ::mkdir(args.dump.c_str(), 0755);
+          ::mkdir(o.dump_dir.c_str(), 0755);
+        }
+        runs.push_back({world, aquanav ? "AquaNav" : "AquaVis", RunClosedLoop(client, w, o)});
+        bar.Tick(world + (aquanav ? " AquaNav" : " AquaVis"));
+      }
+    }
+  }
+  std::ostringstream md;
+  const double clearance = 0.6;
+  md << "## Closed loop: Pillars and Shipwreck, AquaNav versus AquaVis\n\n"
+     << "The simulated Aqua2 (0.4 m/s, bounded turn and roll rates) starts at (0, 0, 0) facing "
+        "the goal (12, 0, 0). Every 0.5 s the lidar (120 x 90 degrees, tilted down 40 degrees, "
+        "100 x 75 rays, 6 m) scans; hits on feature-rich surfaces enter a voxel map (0.05 m, at "
+        "most 60000 points). Every 2 s the map goes to the server through a `ReplanningSession` "
+        "(DBSCAN 0.2 m / 5 points, 15 objectives, 0.5 m merge; the memory travels in the "
+        "messages), and the vehicle follows the new plan if the server reports it safe. "
+        "Obstacles are known to the planner (the prior map); features only as sensed.\n\n"
+        "*Feature M*: the fraction of scans that return at least 5 feature points (a trackable "
+        "cluster). *Driven M*: the server's evaluator on the driven path (one state per scan) "
+        "against the true centres of the feature regions, the paper's M. *Driven clearance*: the "
+        "evaluator's continuous swept-hull clearance of the driven path.\n\n"
+        "| world | mode | reached | time s | travelled m | replans | not followed | feature M "
+        "| driven M | driven clearance m | min planned clearance m | replan round trip median / "
+        "max ms |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const LoopRun& r : runs) {
+    const ClosedLoopResult& c = r.result;
+    std::vector<double> rt;
+    double min_planned = std::numeric_limits<double>::infinity();
+    for (const ReplanRecord& p : c.replans) {
+      rt.push_back(1e3 * p.round_trip);
+      if (p.followed) min_planned = std::min(min_planned, p.plan_clearance);
+    }
+    md << "| " << r.world << " | " << r.mode << " | " << (c.reached ? "yes" : "**no**") << " | "
+       << Fixed(c.time, 1) << " | " << Fixed(c.travelled) << " | " << c.replans.size() << " | "
+       << c.failed_replans << " | " << Fixed(c.feature_m) << " | " << Fixed(c.driven.m()) << " | "
+       << Fixed(c.driven.min_segment_clearance(), 3) << " | " << Fixed(min_planned, 3) << " | "
+       << Fixed(Median(rt), 1) << " / "
+       << Fixed(rt.empty() ? 0 : *std::max_element(rt.begin(), rt.end()), 1) << " |\n";
+    if (!c.error.empty()) {
+      std::fprintf(stderr, "aquavis-experiments: %s %s: %s\n", r.world.c_str(), r.mode.c_str(),
+                   c.error.c_str());
+      *ok = false;
+    }
+  }
+  md << "\n";
+  for (std::size_t i = 0; i + 1 < runs.size(); i += 2) {
+    const LoopRun &nav = runs[i], &vis = runs[i + 1];
+    md << "- **" << nav.world << "**: feature M " << Fixed(vis.result.feature_m) << " (AquaVis) "
+       << "versus " << Fixed(nav.result.feature_m) << " (AquaNav); driven M "
+       << Fixed(vis.result.driven.m()) << " versus " << Fixed(nav.result.driven.m())
+       << "; driven clearance " << Fixed(vis.result.driven.min_segment_clearance(), 3) << " / "
+       << Fixed(nav.result.driven.min_segment_clearance(), 3) << " m (requested " << clearance
+       << " m).\n";
+  }
+  md << "\n";
+  for (const std::string world : {"pillars", "shipwreck"}) {
+    SimWorld w;
+    MakeWorld(world, &w);
+    std::vector<NamedRun> named;
+    for (const LoopRun& r : runs) {
+      if (r.world == world) named.push_back({r.mode, &r.result});
+    }
+    const std::string top = world + "_top.svg", feat = world + "_features.svg";
+    if (!WriteFile(pics + "/" + top, TopViewSvg(w, named, 5)) ||
+        !WriteFile(pics + "/" + feat, FeaturesOverTimeSvg(named))) {
+      *ok = false;
+    }
+    md << "### " << world << "\n\nTop view (obstacles red, feature regions blue, a dot per scan, "
+       << "filled when the scan observed features):\n\n![" << world << " top view](experiments/"
+       << top << ")\n\nFeatures observed per scan over time (the paper's Figure 7"
+       << (world == "pillars" ? "c" : "f") << "):\n\n![" << world << " features](experiments/"
+       << feat << ")\n\n";
+    for (const LoopRun& r : runs) {
+      if (r.world != world) continue;
+      md << "<details><summary>" << r.mode
+         << " replans</summary>\n\n| t s | code | outcome | "
+            "followed | objectives | map points | plan M | round trip ms | server ms |\n"
+            "|---|---|---|---|---|---|---|---|---|\n";
+      for (const ReplanRecord& p : r.result.replans) {
+        md << "| " << Fixed(p.time, 1) << " | " << p.code << " | " << p.outcome << " | "
+           << (p.followed ? "yes" : "no") << " | " << p.objectives << " | " << p.map_points << " | "
+           << Fixed(p.plan_m) << " | " << Fixed(1e3 * p.round_trip, 1) << " | "
+           << Fixed(1e3 * p.server_total, 1) << " |\n";
+      }
+      md << "\n</details>\n\n";
+    }
+  }
+  return md.str();
+}
+
+// ---------------------------------------------------------------- sensitivity
+
+// Why a coefficient of ours may disagree in sign with Table I, by weight; printed for each
+// disagreement next to its statistics.
+const std::map<std::string, std::string>& Explanations() {
+  static const std::map<std::string, std::string> e = {
+      {"t_w",
+       "t_w weighs the squared translation steps. Our alignment term projects av(S) - epsilon "
+       "ahead, so a shorter path also shortens the projection and t_w and a_w pull together; "
+       "with the trajectory pinned at 12 m the effect on d_obj and d_align is small and its sign "
+       "follows the noise of the other weights."},
+      {"r_w",
+       "r_w weighs rotation changes; the paper's coefficients for it are the smallest in every "
+       "row (|q| <= 0.32), i.e. barely distinguishable from zero there as well."},
+      {"o_w",
+       "o_w acts only in the l1 penalty form and only while a segment is closer than d_safe: "
+       "where every segment keeps its clearance (always in `open`, which has no obstacles, and "
+       "in most converged plans elsewhere) the penalty is zero and o_w changes nothing, so its "
+       "coefficient stays near zero with either sign."},
+      {"d_w",
+       "d_w evens the waypoint spacing. In our formulation it is a squared deviation from the "
+       "mean step, which does not resist a uniform lengthening of all steps, so its pull on the "
+       "path length is weaker than in the paper."},
+      {"a_w",
+       "a_w aligns each state's heading with the next waypoint. The visibility term pulls the "
+       "camera off the direction of motion; when a stronger a_w forbids turning the camera "
+       "alone, the cheaper way to keep an objective in view is to bend the path itself towards "
+       "it, which can lengthen the path instead of shortening it."},
+      {"v_w",
+       "v_w pulls the projected camera points to the objectives: the paper's main effect. A "
+       "disagreement here would be a defect, not noise."},
+  };
+  return e;
+}
+
+std::string SensitivitySection(client::Client* client, const Args& args, const std::string& pics,
+                               bool* ok, bool* v_w_signs) {
+  SensitivityResult res;
+  {
+    ProgressBar bar("sensitivity plans", int(SensitivityEnvironments().size()) * args.sets);
+    res = RunSensitivity(client, args.seed, args.sets,
+                         [&](const std::string& env) { bar.Tick(env); });
+  }
+  const std::vector<SensitivityRun>& runs = res.runs;
+  for (const SensitivityRun& r : runs) {
+    if (r.code != "OK") {
+      std::fprintf(stderr, "aquavis-experiments: %s set %d: %s %s\n", r.env.c_str(), r.set,
+                   r.code.c_str(), r.message.c_str());
+    }
+  }
+  std::ostringstream csv;
+  csv << "env,set,t_w,r_w,o_w,d_w,a_w,v_w,code,outcome,safe,d_obj,length,d_align,m\n";
+  for (const SensitivityRun& r : runs) {
+    csv << r.env << "," << r.set;
+    for (double w : r.w) csv << "," << w;
+    csv << "," << r.code << "," << r.outcome << "," << r.safe << "," << r.d_obj << "," << r.length
+        << "," << r.d_align << "," << r.m << "\n";
+  }
+  if (!WriteFile(pics + "/sensitivity_runs.csv", csv.str())) *ok = false;
+
+  std::ostringstream md;
+  md << "## Sensitivity analysis (Table I)\n\n"
+     << "Five environments (`blocks`: objectives 3 m to the left of the line with two boxes by "
+        "it; `open`: the same objectives, no obstacles; `pillars`; `shipwreck`; `clutter`, seed "
+        "3), each from the 12 m straight line only (no detours, no sampling), the penalty "
+        "collision form so that o_w acts, objectives extracted by the server from each scene's "
+        "feature cloud. "
+     << args.sets << " weight sets (seed " << args.seed
+     << "): the service defaults (t_w r_w o_w d_w a_w v_w = 1 1 20 1 1 1), then the defaults "
+        "times 10^u, u uniform in [-1, 1] per weight. "
+     << res.used << " of " << runs.size()
+     << " plans came back safe and enter the pooled least-squares fit K = Q^T W + b, W = "
+        "log10 of the weights. Raw runs: [sensitivity_runs.csv](experiments/"
+        "sensitivity_runs.csv).\n\n";
+  int disagreements = 0;
+  std::ostringstream notes;
+  md << "| K | source | t_w | r_w | o_w | d_w | a_w | v_w | b | R^2 |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
+  const char* row_names[] = {"Vis. Obj. (d_obj)", "Traj. Len.", "Align Dis. (d_align)"};
+  *v_w_signs = true;
+  for (int k = 0; k < 3; ++k) {
+    const LinearFit& fit = res.fits[k];
+    if (!fit.error.empty()) {
+      md << "| " << row_names[k] << " | ours | " << fit.error << " |||||||\n";
+      *ok = false;
+      *v_w_signs = false;
+      continue;
+    }
+    md << "| " << row_names[k] << " | paper |";
+    for (int j = 0; j < 7; ++j) md << " " << Fixed(kPaperTable[k][j]) << " |";
+    md << " |\n| | ours |";
+    for (int j = 0; j < 6; ++j) md << " " << Fixed(fit.q(j)) << " ± " << Fixed(fit.q_se(j)) << " |";
+    md << " " << Fixed(fit.b) << " | " << Fixed(fit.r2) << " |\n| | sign agrees |";
+    for (int j = 0; j < 6; ++j) {
+      const bool agree = (fit.q(j) > 0) == (kPaperTable[k][j] > 0);
+      md << " " << (agree ? "yes" : "**no**") << " |";
+      if (j == 5 && !agree) *v_w_signs = false;
+      if (!agree) {
+        ++disagreements;
+        const double t = fit.q(j) / fit.q_se(j);
+        notes << "- **" << kWeightNames[j] << " on " << kResponseNames[k] << "**: ours "
+              << Fixed(fit.q(j)) << " ± " << Fixed(fit.q_se(j)) << " (t = " << Fixed(t, 1)
+              << (std::abs(t) < 2 ? ", within two standard errors of zero" : ", significant")
+              << "), paper " << Fixed(kPaperTable[k][j]) << ". "
+              << Explanations().at(kWeightNames[j]) << "\n";
+      }
+    }
+    md << " |\n";
+  }
+  md << "\n± is one standard error of the coefficient. The v_w column "
+     << (*v_w_signs ? "has the paper's signs in every row"
+                    : "does **not** have the paper's signs in every row")
+     << " (negative for d_obj, positive for length and d_align).\n\n";
+  md << "### Disagreements with Table I (" << disagreements << ")\n\n";
+  if (disagreements == 0) {
+    md << "None: every coefficient has the paper's sign.\n\n";
+  } else {
+    md << notes.str() << "\n";
+  }
+  // Per environment, the default weights, for orientation.
+  md << "Per environment with the default weights (set 0):\n\n| env | outcome | M | d_obj m | "
+        "length m | d_align m |\n|---|---|---|---|---|---|\n";
+  for (const SensitivityRun& r : runs) {
+    if (r.set != 0) continue;
+    md << "| " << r.env << " | " << r.outcome << " | " << Fixed(r.m) << " | " << Fixed(r.d_obj)
+       << " | " << Fixed(r.length) << " | " << Fixed(r.d_align) << " |\n";
+  }
+  md << "\n";
+  return md.str();
+}
+
+int Run(const Args& args) {
+  client::ClientOptions co;
+  co.servers = {args.server};
+  co.deadline = 60;
+  std::string error;
+  auto client = client::Client::Create(co, &error);
+  if (!client) {
+    std::fprintf(stderr, "aquavis-experiments: %s\n", error.c_str());
+    return 2;
+  }
+  std::string health;
+  const grpc::Status hs = client->Health(&health);
+  if (!hs.ok() || health != "SERVING") {
+    std::fprintf(stderr, "aquavis-experiments: --server %s: not serving (%s)\n",
+                 args.server.c_str(), hs.ok() ? health.c_str() : hs.error_message().c_str());
+    return 1;
+  }
+  const std::string pics = args.out + "/experiments";
+  ::mkdir(args.out.c_str(), 0755);
+  ::mkdir(pics.c_str(), 0755);
+  bool ok = true, v_w_signs = true;
+  std::ostringstream md;
+  md << "# Experiments\n\nThe paper's experiments (\"Experimental Results\") end to end through a "
+        "real `aquavis-server` on loopback. Produced by `deploy/experiments.sh` (which builds, "
+        "starts the server and runs `aquavis-experiments --server ADDRESS --out docs`); every "
+        "run is seeded and repeatable: only the times change between runs.\n\n";
+  if (args.part == "all" || args.part == "closed-loop")
+    md << ClosedLoopSection(client.get(), args, pics, &ok);
+  if (args.part == "all" || args.part == "sensitivity") {
+    md << SensitivitySection(client.get(), args, pics, &ok, &v_w_signs);
+  }
+  if (!WriteFile(args.out + "/experiments.md", md.str())) {
+    std::fprintf(stderr, "aquavis-experiments: --out %s: cannot write\n", args.out.c_str());
+    return 1;
+  }
+  std::printf("wrote %s/experiments.md%s\n", args.out.c_str(),
+              args.part != "closed-loop"
+                  ? (v_w_signs ? " (v_w signs: paper's)" : " (v_w signs: DIFFER from paper)")
+                  : "");
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace aquavis::sim
+
+int main(int argc, char** argv) {
+  aquavis::sim::Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string f = argv[i];
+    auto value = [&](const char* name) -> std::string {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "aquavis-experiments: %s: needs a value\n", name);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    try {
+      if (f == "--server") {
+        a.server = value("--server");
+      } else if (f == "--out") {
+        a.out = value("--out");
+      } else if (f == "--part") {
+        a.part = value("--part");
+      } else if (f == "--v-w") {
+        a.v_w = std::stod(value("--v-w"));
+      } else if (f == "--dump") {
+        a.dump = value("--dump");
+      } else if (f == "--seed") {
+        a.seed = std::stoull(value("--seed"));
+      } else if (f == "--sets") {
+        a.sets = std::stoi(value("--sets"));
+      } else {
+        std::fprintf(stderr, "aquavis-experiments: %s: unknown flag\n", f.c_str());
+        return 2;
+      }
+    } catch (const std::exception&) {
+      std::fprintf(stderr, "aquavis-experiments: %s: not a number\n", f.c_str());
+      return 2;
+    }
+  }
+  if (a.server.empty() || a.out.empty()) {
+    std::fprintf(
+        stderr,
+        "usage: aquavis-experiments --server HOST:PORT --out DIR "
+        "[--part all|closed-loop|sensitivity] [--seed N] [--sets N] [--v-w W] [--dump DIR]\n");
+    return 2;
+  }
+  if (a.part != "all" && a.part != "closed-loop" && a.part != "sensitivity") {
+    std::fprintf(stderr, "aquavis-experiments: --part: must be all, closed-loop or sensitivity\n");
+    return 2;
+  }
+  if (a.sets < 8 || a.sets > 1000) {
+    std::fprintf(stderr, "aquavis-experiments: --sets: must be in [8, 1000] (7 coefficients)\n");
+    return 2;
+  }
+  return aquavis::sim::Run(a);
+}

@@ -1,0 +1,108 @@
+// The paper's planning cycle in simulation, against a real aquavis-server through the client
+// library: sense (lidar scan every scan_period), accumulate a bounded voxel-filtered feature map,
+// replan every replan_period through a ReplanningSession (the objective memory travels in the
+// requests and responses), follow the newest safe plan, repeat until the goal or the timeout.
+//
+// Time: simulated seconds. Planning is assumed instantaneous in simulated time (the vehicle keeps
+// following the previous plan in reality; at 0.4 m/s a 50 ms plan is 2 cm); wall-clock round-trip
+// times are recorded per replan.
+// Obstacles: known to the planner from the world's prior map (SimWorld::plan: primitives and the
+// floor cloud); features: only what the lidar has sensed.
+// A plan that is not safe, or a failed call, is never followed: the vehicle keeps the last safe
+// plan (or holds still before the first).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "aquavis/client/client.h"
+#include "aquavis/planner/pose.h"
+#include "aquavis/sim/lidar.h"
+#include "aquavis/sim/vehicle.h"
+#include "aquavis/sim/worlds.h"
+
+namespace aquavis::sim {
+
+struct ClosedLoopOptions {
+  bool aquanav = false;  ///< plan in AquaNav mode (v_w = 0)
+  /// The visibility weight of AquaVis plans (ignored in AquaNav mode); the service's default.
+  double v_w = 1.0;
+  /// PlanOptions.objectives_ahead_only: objectives the vehicle has passed stay in the memory but
+  /// no longer pull the plan back (without it the greedy plan lingers at the last objective).
+  bool objectives_ahead_only = true;
+  double replan_period = 2.0;          ///< simulated seconds between plans, > 0
+  double scan_period = 0.5;            ///< simulated seconds between lidar scans, > 0
+  double dt = 0.05;                    ///< integration step, seconds, > 0
+  double timeout = 120.0;              ///< simulated seconds
+  double goal_radius = 0.3;            ///< metres: the goal is reached within this
+  double final_approach = 1.0;         ///< metres: no replanning this close to the goal
+  double map_voxel = 0.05;             ///< feature map voxel edge, metres
+  std::size_t max_map_points = 60000;  ///< the map's bound: the oldest voxels go first
+  double plan_deadline = 10.0;         ///< seconds per Plan call
+  int min_features = 5;                ///< a scan with this many points "observes features"
+  /// The clearance the run must keep (d_safe, metres); plans are requested with d_safe plus
+  /// tracking_margin, since the vehicle cuts corners and lags a new plan by its turn rate.
+  double clearance = 0.6;
+  double tracking_margin = 0.15;  ///< metres, >= 0
+  /// Waypoints handed to the vehicle are at least this far apart along the plan (the last one
+  /// always kept): states the optimizer bunches up where it lingers in view of an objective
+  /// become one waypoint, so the follower makes progress instead of circling them.
+  double waypoint_spacing = 0.3;
+  /// When set, every plan request is written there as plan_NNN.json (protobuf's JSON mapping),
+  /// replayable with `aquavis plan --request FILE`.
+  std::string dump_dir;
+  VehicleOptions vehicle;
+  LidarOptions lidar;
+};
+
+struct ClosedLoopSample {
+  double time = 0;  ///< simulated seconds
+  Pose pose;
+  int features = 0;  ///< feature points in this scan
+};
+
+struct ReplanRecord {
+  double time = 0;                  ///< simulated seconds
+  std::string code;                 ///< gRPC status code name, "OK" for an answer
+  std::string outcome;              ///< PlanResponse.Outcome name ("" when the call failed)
+  bool followed = false;            ///< safe, and handed to the vehicle
+  double round_trip = 0;            ///< wall seconds of the call
+  double server_total = 0;          ///< the plan's time in the worker, seconds
+  double plan_m = 0;                ///< M of the plan as planned
+  double plan_clearance = 0;        ///< min segment clearance of the plan, metres
+  int objectives = 0;               ///< objectives planned against
+  int map_points = 0;               ///< feature points sent
+  Pose start;                       ///< the vehicle's pose the plan started from
+  std::vector<Waypoint> waypoints;  ///< the plan's waypoints (empty without a trajectory)
+};
+
+struct ClosedLoopResult {
+  std::string error;  ///< "" unless the loop could not run (e.g. the evaluation call failed)
+  bool reached = false;
+  double time = 0;                        ///< simulated seconds until the goal or the timeout
+  double travelled = 0;                   ///< metres
+  std::vector<ClosedLoopSample> samples;  ///< one per scan
+  std::vector<ReplanRecord> replans;
+  int failed_replans = 0;  ///< calls that failed or came back without a safe plan
+  /// Fraction of scans with at least min_features points (the paper's Figure 7c/f, as a number).
+  double feature_m = 0;
+  /// The driven path (every scan pose) scored by the server's evaluator against the world's
+  /// ground-truth feature centres: M, clearance over the swept segments, length.
+  v1::TrajectoryMetrics driven;
+  /// The objective memory at the end.
+  v1::ObjectiveMemory memory;
+};
+
+/// The fixed part of the plan requests for `world`: robot preset aqua2 with clearance d_safe +
+/// tracking margin, v_w, objectives_ahead_only, the obstacles and floor cloud, the paper's
+/// extraction (DBSCAN 0.2 m / 5 points, 15 objectives, 0.5 m merge), AquaNav mode when asked.
+v1::PlanRequest BaseRequest(const SimWorld& world, const ClosedLoopOptions& options);
+
+/// Waypoints at least `spacing` apart, walking from the first; the last is always kept.
+std::vector<Waypoint> SpaceWaypoints(const std::vector<Waypoint>& in, double spacing);
+
+/// Runs one closed loop. `client` must be connected to a running server.
+ClosedLoopResult RunClosedLoop(client::Client* client, const SimWorld& world,
+                               const ClosedLoopOptions& options = {});
+
+}  // namespace aquavis::sim

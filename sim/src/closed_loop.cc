@@ -1,0 +1,232 @@
+#include "aquavis/sim/closed_loop.h"
+
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <unordered_map>
+
+#include <google/protobuf/util/json_util.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "aquavis/client/replanning_session.h"
+#include "aquavis/v1/eigen_conversions.h"
+#include "convert.h"
+
+namespace aquavis::sim {
+namespace {
+
+// The feature map: one point per voxel (the first seen), oldest voxels evicted beyond the bound,
+// so the request size stays bounded however long the mission.
+class FeatureMap {
+ public:
+  FeatureMap(double voxel, std::size_t max_points) : voxel_(voxel), max_(max_points) {}
+  void Add(const PointCloud& scan) {
+    for (const Eigen::Vector3f& p : scan) {
+      const Key k = KeyOf(p);
+      if (!cells_.emplace(k, p).second) continue;
+      order_.push_back(k);
+      if (order_.size() > max_) {
+        cells_.erase(order_.front());
+        order_.pop_front();
+      }
+    }
+  }
+  std::vector<Eigen::Vector3f> Points() const {
+    std::vector<Eigen::Vector3f> out;
+    out.reserve(order_.size());
+    for (const Key& k : order_) out.push_back(cells_.at(k));
+    return out;
+  }
+
+ private:
+  struct Key {
+    long x, y, z;
+    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+  };
+  struct Hash {
+    std::size_t operator()(const Key& k) const {
+      return std::size_t(k.x) * 73856093u ^ std::size_t(k.y) * 19349663u ^
+             std::size_t(k.z) * 83492791u;
+    }
+  };
+  Key KeyOf(const Eigen::Vector3f& p) const {
+    return {long(std::floor(p.x() / voxel_)), long(std::floor(p.y() / voxel_)),
+            long(std::floor(p.z() / voxel_))};
+  }
+  double voxel_;
+  std::size_t max_;
+  std::unordered_map<Key, Eigen::Vector3f, Hash> cells_;
+  std::deque<Key> order_;
+};
+
+std::string CodeName(grpc::StatusCode c) {
+  switch (c) {
+    case grpc::OK:
+      return "OK";
+    case grpc::CANCELLED:
+      return "CANCELLED";
+    case grpc::INVALID_ARGUMENT:
+      return "INVALID_ARGUMENT";
+    case grpc::DEADLINE_EXCEEDED:
+      return "DEADLINE_EXCEEDED";
+    case grpc::FAILED_PRECONDITION:
+      return "FAILED_PRECONDITION";
+    case grpc::RESOURCE_EXHAUSTED:
+      return "RESOURCE_EXHAUSTED";
+    case grpc::UNAVAILABLE:
+      return "UNAVAILABLE";
+    case grpc::INTERNAL:
+      return "INTERNAL";
+    default:
+      return "CODE_" + std::to_string(int(c));
+  }
+}
+
+}  // namespace
+
+std::vector<Waypoint> SpaceWaypoints(const std::vector<Waypoint>& in, double spacing) {
+  std::vector<Waypoint> out;
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const bool last = i + 1 == in.size();
+    if (out.empty() || last || (in[i].position - out.back().position).norm() >= spacing) {
+      // A last waypoint too close to the previous kept one replaces it (the goal matters).
+      if (last && !out.empty() && (in[i].position - out.back().position).norm() < spacing &&
+          out.size() > 1) {
+        out.back() = in[i];
+      } else {
+        out.push_back(in[i]);
+      }
+    }
+  }
+  return out;
+}
+
+v1::PlanRequest BaseRequest(const SimWorld& world, const ClosedLoopOptions& options) {
+  v1::PlanRequest r = service::ToPlanRequest(world.plan);
+  r.mutable_robot()->set_preset("aqua2");
+  r.mutable_robot()->set_clearance(options.clearance + options.tracking_margin);
+  v1::ExtractionOptions* e = r.mutable_extraction();
+  e->set_eps(0.2);
+  e->set_min_points(5);
+  e->set_memory_capacity(15);
+  e->set_merge_radius(0.5);
+  r.mutable_options()->set_aquanav_mode(options.aquanav);
+  r.mutable_options()->set_objectives_ahead_only(options.objectives_ahead_only);
+  r.mutable_weights()->set_v_w(options.v_w);
+  return r;
+}
+
+ClosedLoopResult RunClosedLoop(client::Client* client, const SimWorld& world,
+                               const ClosedLoopOptions& options) {
+  ClosedLoopResult result;
+  const v1::PlanRequest base = BaseRequest(world, options);
+  std::vector<Eigen::Vector3f> floor_cloud(world.plan.scene.obstacle_cloud.begin(),
+                                           world.plan.scene.obstacle_cloud.end());
+  client::ReplanningSession session(client, base);
+  const Lidar lidar(options.lidar);
+  Vehicle vehicle(world.plan.start, options.vehicle);
+  FeatureMap map(options.map_voxel, options.max_map_points);
+  const Eigen::Vector3d goal = world.plan.goal;
+
+  const int steps_per_scan = std::max(1, int(std::lround(options.scan_period / options.dt)));
+  const int steps_per_plan = std::max(1, int(std::lround(options.replan_period / options.dt)));
+  const int max_steps = int(std::ceil(options.timeout / options.dt));
+  bool have_plan = false;
+  int seeing = 0;
+  for (int step = 0;; ++step) {
+    const double t = step * options.dt;
+    const Pose& pose = vehicle.pose();
+    const double to_goal = (pose.position - goal).norm();
+    const bool reached = to_goal < options.goal_radius;
+    if (step % steps_per_scan == 0 || reached) {
+      const PointCloud scan = lidar.Scan(world.sim, pose);
+      map.Add(scan);
+      result.samples.push_back({t, pose, int(scan.size())});
+      if (int(scan.size()) >= options.min_features) ++seeing;
+    }
+    if (reached || step >= max_steps) {
+      result.reached = reached;
+      result.time = t;
+      break;
+    }
+    const bool due = step % steps_per_plan == 0 || (!have_plan && vehicle.done());
+    if (due && to_goal > options.final_approach) {
+      const std::vector<Eigen::Vector3f> features = map.Points();
+      if (!options.dump_dir.empty()) {
+        v1::PlanRequest req = base;
+        *req.mutable_start() = v1::ToProto(pose.position, pose.orientation);
+        *req.mutable_goal() = v1::ToProto(goal);
+        req.mutable_scene()->mutable_obstacle_cloud()->set_xyz(v1::PackCloud(floor_cloud));
+        req.mutable_scene()->mutable_feature_cloud()->set_xyz(v1::PackCloud(features));
+        *req.mutable_memory() = session.memory();
+        std::string json;
+        (void)google::protobuf::util::MessageToJsonString(req, &json);
+        char name[32];
+        std::snprintf(name, sizeof name, "/plan_%03zu.json", result.replans.size());
+        std::ofstream(options.dump_dir + name) << json;
+      }
+      v1::PlanResponse response;
+      const auto t0 = std::chrono::steady_clock::now();
+      const grpc::Status st =
+          session.Plan(pose.position, pose.orientation, goal, floor_cloud, &features, &response);
+      ReplanRecord rec;
+      rec.time = t;
+      rec.start = pose;
+      rec.round_trip = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      rec.code = CodeName(st.error_code());
+      rec.map_points = int(features.size());
+      if (st.ok()) {
+        const client::Plan plan = client::Client::Decode(response);
+        rec.outcome = plan.outcome;
+        rec.server_total = response.timings().total();
+        rec.plan_m = response.metrics().m();
+        rec.plan_clearance = response.metrics().min_segment_clearance();
+        rec.objectives = response.objectives_size();
+        for (const auto& w : plan.waypoints) rec.waypoints.push_back({w.position, w.roll});
+        // Only a plan the evaluator passed is followed (nothing unsafe is ever executed).
+        if (plan.safe && response.metrics().collision_free() && plan.waypoints.size() >= 2) {
+          std::vector<Waypoint> wps;
+          for (std::size_t i = 1; i < plan.waypoints.size(); ++i) {
+            wps.push_back({plan.waypoints[i].position, plan.waypoints[i].roll});
+          }
+          vehicle.Follow(SpaceWaypoints(wps, options.waypoint_spacing));
+          have_plan = true;
+          rec.followed = true;
+        }
+      }
+      if (!rec.followed) ++result.failed_replans;
+      result.replans.push_back(rec);
+    }
+    vehicle.Step(options.dt);
+  }
+  result.travelled = vehicle.travelled();
+  result.feature_m = result.samples.empty() ? 0.0 : double(seeing) / result.samples.size();
+  result.memory = session.memory();
+
+  // The driven path, scored by the server against the ground-truth feature centres.
+  v1::EvaluateTrajectoryRequest eval;
+  *eval.mutable_robot() = base.robot();
+  eval.mutable_robot()->set_clearance(options.clearance);  // judged at d_safe itself
+  *eval.mutable_scene() = base.scene();
+  eval.mutable_scene()->clear_feature_cloud();
+  for (const ClosedLoopSample& s : result.samples) {
+    *eval.add_trajectory() = v1::ToProto(s.pose.position, s.pose.orientation);
+  }
+  for (const Eigen::Vector3d& c : world.feature_centres) *eval.add_objectives() = v1::ToProto(c);
+  if (eval.trajectory_size() < 2) {
+    const v1::Pose only = eval.trajectory(0);
+    *eval.add_trajectory() = only;
+  }
+  v1::EvaluateTrajectoryResponse er;
+  const grpc::Status st = client->EvaluateTrajectory(eval, &er);
+  if (!st.ok()) {
+    result.error = "EvaluateTrajectory: " + CodeName(st.error_code()) + ": " + st.error_message();
+  } else {
+    result.driven = er.metrics();
+  }
+  return result;
+}
+
+}  // namespace aquavis::sim

@@ -1,0 +1,111 @@
+#include "aquavis/sim/sensitivity.h"
+
+#include <cmath>
+#include <random>
+
+#include <Eigen/Core>
+
+#include "convert.h"
+
+namespace aquavis::sim {
+
+std::vector<BuiltinScene> SensitivityEnvironments() {
+  std::vector<BuiltinScene> envs;
+  BuiltinScene blocks = OpenWaterScene();
+  blocks.name = "blocks";
+  blocks.description = "objectives 3 m to the left; two 0.8 m boxes beside the line";
+  for (const Eigen::Vector3d& c : {Eigen::Vector3d(4.5, 1.4, 0.0), Eigen::Vector3d(7.5, -1.4, 0)}) {
+    blocks.scene.obstacles.push_back(
+        Obstacle::Box(Eigen::Isometry3d(Eigen::Translation3d(c)), Eigen::Vector3d(0.8, 0.8, 0.8)));
+  }
+  envs.push_back(blocks);
+  BuiltinScene open = OpenWaterScene();
+  open.name = "open";
+  envs.push_back(open);
+  envs.push_back(PillarsScene());
+  envs.push_back(ShipwreckScene());
+  BuiltinScene clutter = ClutterScene(3);
+  clutter.name = "clutter";
+  envs.push_back(clutter);
+  return envs;
+}
+
+std::vector<Weights6> SensitivityWeightSets(std::uint64_t seed, int count) {
+  std::vector<Weights6> sets;
+  std::mt19937_64 rng(seed);  // the engine's sequence is fixed by the standard
+  for (int s = 0; s < count; ++s) {
+    Weights6 w = kDefaultWeights;
+    if (s > 0) {
+      for (double& x : w) {
+        // 53 random bits to [0, 1): portable, unlike uniform_real_distribution.
+        const double u01 = double(rng() >> 11) * 0x1.0p-53;
+        x *= std::pow(10.0, -1.0 + 2.0 * u01);
+      }
+    }
+    sets.push_back(w);
+  }
+  return sets;
+}
+
+SensitivityResult RunSensitivity(client::Client* client, std::uint64_t seed, int sets,
+                                 const std::function<void(const std::string&)>& progress) {
+  SensitivityResult out;
+  const std::vector<BuiltinScene> envs = SensitivityEnvironments();
+  const std::vector<Weights6> weight_sets = SensitivityWeightSets(seed, sets);
+  for (const BuiltinScene& env : envs) {
+    for (std::size_t s = 0; s < weight_sets.size(); ++s) {
+      SensitivityRun r;
+      r.env = env.name;
+      r.set = int(s);
+      r.w = weight_sets[s];
+      v1::PlanResponse resp;
+      const grpc::Status st = client->Plan(SensitivityRequest(env, weight_sets[s]), &resp);
+      r.code = st.ok() ? "OK" : "CODE_" + std::to_string(int(st.error_code()));
+      r.message = st.error_message();
+      if (st.ok()) {
+        const client::Plan p = client::Client::Decode(resp);
+        r.outcome = p.outcome;
+        r.safe = p.safe;
+        r.d_obj = resp.metrics().mean_d_obj();
+        r.length = resp.metrics().path_length();
+        r.d_align = resp.metrics().mean_d_align();
+        r.m = resp.metrics().m();
+      }
+      out.runs.push_back(r);
+      if (progress) progress(env.name);
+    }
+  }
+  std::vector<const SensitivityRun*> used;
+  for (const SensitivityRun& r : out.runs) {
+    if (r.safe && std::isfinite(r.d_obj) && std::isfinite(r.d_align)) used.push_back(&r);
+  }
+  out.used = int(used.size());
+  Eigen::MatrixXd w(used.size(), 6), k(used.size(), 3);
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    for (int j = 0; j < 6; ++j) w(i, j) = std::log10(used[i]->w[j]);
+    k(i, 0) = used[i]->d_obj;
+    k(i, 1) = used[i]->length;
+    k(i, 2) = used[i]->d_align;
+  }
+  for (int r = 0; r < 3; ++r) out.fits[r] = FitLinear(w, k.col(r));
+  return out;
+}
+
+v1::PlanRequest SensitivityRequest(const BuiltinScene& env, const Weights6& weights) {
+  v1::PlanRequest r = service::ToPlanRequest(env);
+  r.mutable_robot()->set_preset("aqua2");
+  v1::Weights* w = r.mutable_weights();
+  w->set_t_w(weights[0]);
+  w->set_r_w(weights[1]);
+  w->set_o_w(weights[2]);
+  w->set_d_w(weights[3]);
+  w->set_a_w(weights[4]);
+  w->set_v_w(weights[5]);
+  v1::PlanOptions* o = r.mutable_options();
+  o->set_collision(v1::PlanOptions::PENALTY);
+  o->set_sampling_warm_start(false);
+  o->set_detours(false);
+  return r;
+}
+
+}  // namespace aquavis::sim

@@ -1,0 +1,101 @@
+// The closed loop against the real aquavis-server on loopback: sense, map, replan through the
+// client library's session, follow.
+#include "aquavis/sim/closed_loop.h"
+
+#include <gtest/gtest.h>
+
+#include "server_process.h"
+
+namespace aquavis::sim {
+namespace {
+
+std::unique_ptr<client::Client> Connect(const testing::ServerProcess& server) {
+  client::ClientOptions o;
+  o.servers = {server.address()};
+  o.deadline = 60;
+  std::string error;
+  auto c = client::Client::Create(o, &error);
+  EXPECT_NE(c, nullptr) << error;
+  return c;
+}
+
+// Pillars cut short: the goal 5 m along the line, past the first pillar.
+SimWorld ShortPillars() {
+  SimWorld w = PillarsWorld();
+  w.plan.goal = Eigen::Vector3d(5, 0, 0);
+  return w;
+}
+
+TEST(ClosedLoopTest, AShortRunReachesItsGoalSafelyAndSensesObjectives) {
+  testing::ServerProcess server({"--workers", "1"});
+  auto client = Connect(server);
+  ASSERT_NE(client, nullptr);
+  ClosedLoopOptions o;
+  o.timeout = 60;
+  const ClosedLoopResult r = RunClosedLoop(client.get(), ShortPillars(), o);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_TRUE(r.reached) << "at t = " << r.time << " s, travelled " << r.travelled << " m";
+  EXPECT_LT(r.time, 40.0);      // 5 m at 0.4 m/s is 12.5 s; detours and turns cost some more
+  EXPECT_GE(r.travelled, 4.6);  // at least the straight distance less the goal radius
+  ASSERT_GE(r.replans.size(), 3u);
+  EXPECT_EQ(r.failed_replans, 0);
+  for (const ReplanRecord& p : r.replans) {
+    EXPECT_EQ(p.code, "OK");
+    if (p.followed) {  // followed plans are safe at d_safe plus the tracking margin
+      EXPECT_GE(p.plan_clearance, o.clearance + o.tracking_margin - 0.01);
+    }
+  }
+  // The driven path, scored by the server: clear of the pillars at the requested clearance d_safe
+  // (the plans keep d_safe plus the tracking margin) and in view of the features at some states.
+  EXPECT_TRUE(r.driven.collision_free()) << r.driven.min_segment_clearance();
+  for (int i = 0; i < r.driven.segment_clearance_size(); ++i) {
+    if (r.driven.segment_clearance(i) < o.clearance) {
+      ADD_FAILURE() << "t = " << r.samples[i].time << " s: segment " << i << " clears "
+                    << r.driven.segment_clearance(i) << " m at "
+                    << r.samples[i].pose.position.transpose() << " roll "
+                    << r.samples[i].pose.Roll();
+    }
+  }
+  for (const ReplanRecord& p : r.replans) {
+    if (p.code != "OK")
+      ADD_FAILURE() << "t = " << p.time << " " << p.code << " at " << p.start.position.transpose();
+  }
+  EXPECT_GE(r.driven.min_segment_clearance(), o.clearance - 1e-9);
+  EXPECT_GT(r.driven.m(), 0.0);
+  // The lidar saw the first pillar's patch and the session carried the objectives it found.
+  EXPECT_GT(r.feature_m, 0.0);
+  EXPECT_GE(r.memory.objectives_size(), 1);
+  ASSERT_FALSE(r.samples.empty());
+  EXPECT_LT((r.samples.back().pose.position - Eigen::Vector3d(5, 0, 0)).norm(), 0.3 + 1e-9);
+}
+
+TEST(ClosedLoopTest, AnUnreachableServerIsNeverFollowedAndTheVehicleHolds) {
+  // A server that is started and stopped again: its port refuses connections.
+  std::string address;
+  {
+    testing::ServerProcess server;
+    address = server.address();
+  }
+  client::ClientOptions o;
+  o.servers = {address};
+  o.deadline = 2;
+  o.max_attempts = 1;
+  std::string error;
+  auto client = client::Client::Create(o, &error);
+  ASSERT_NE(client, nullptr) << error;
+  ClosedLoopOptions lo;
+  lo.timeout = 6;
+  const ClosedLoopResult r = RunClosedLoop(client.get(), ShortPillars(), lo);
+  EXPECT_FALSE(r.reached);
+  EXPECT_EQ(r.travelled, 0.0);  // no plan, no motion
+  ASSERT_FALSE(r.replans.empty());
+  EXPECT_EQ(r.failed_replans, int(r.replans.size()));
+  for (const ReplanRecord& p : r.replans) {
+    EXPECT_EQ(p.code, "UNAVAILABLE");
+    EXPECT_FALSE(p.followed);
+  }
+  EXPECT_FALSE(r.error.empty());  // the final evaluation could not be made either
+}
+
+}  // namespace
+}  // namespace aquavis::sim
