@@ -129,7 +129,21 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
        << Fixed(nav.result.driven.min_segment_clearance(), 3) << " m (requested " << clearance
        << " m).\n";
   }
-  md << "\n";
+  md << "\nWhere this differs from the paper's setup, and why:\n\n"
+        "- Plans use `objectives_ahead_only`. With the paper's formulation alone (every remembered "
+        "objective pulls every state), the replanning vehicle lingered at the last pillar until "
+        "the 120 s timeout: the greedy visibility cost outweighs the few metres back, so each new "
+        "plan turned towards the objective just passed (reproduce with `--dump` and the CLI).\n"
+        "- Plans keep d_safe plus a 0.15 m tracking margin (0.75 m): the vehicle cuts corners and "
+        "lags a new plan by its turn rate, and the driven path is what must keep 0.6 m.\n"
+        "- Waypoints closer than 0.3 m along a plan are merged before the vehicle gets them: the "
+        "optimizer bunches states where it lingers in view of an objective, and a follower "
+        "circles bunched waypoints.\n"
+        "- The Shipwreck world's side features sit on the upper strip of the hull (0.1 to 0.6 m "
+        "above the path): with features lower on the side the straight AquaNav pass sees them too "
+        "and the comparison says little (the built-in planner scene keeps them there).\n"
+        "- Planning takes no simulated time; obstacles come from a prior map, features only from "
+        "the lidar.\n\n";
   for (const std::string world : {"pillars", "shipwreck"}) {
     SimWorld w;
     MakeWorld(world, &w);
@@ -138,8 +152,9 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
       if (r.world == world) named.push_back({r.mode, &r.result});
     }
     const std::string top = world + "_top.svg", feat = world + "_features.svg";
-    if (!WriteFile(pics + "/" + top, TopViewSvg(w, named, 5)) ||
-        !WriteFile(pics + "/" + feat, FeaturesOverTimeSvg(named))) {
+    const std::string dir = pics + "/";
+    if (!WriteFile(dir + top, TopViewSvg(w, named, 5)) ||
+        !WriteFile(dir + feat, FeaturesOverTimeSvg(named))) {
       *ok = false;
     }
     md << "### " << world << "\n\nTop view (obstacles red, feature regions blue, a dot per scan, "

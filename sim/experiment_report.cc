@@ -113,9 +113,11 @@ std::string FeaturesOverTimeSvg(const std::vector<NamedRun>& runs) {
     << "\" stroke=\"black\"/>\n<line x1=\"" << left << "\" y1=\"" << Y(0) << "\" x2=\"" << left
     << "\" y2=\"" << top << "\" stroke=\"black\"/>\n";
   o << "<text x=\"" << w / 2 << "\" y=\"" << h - 8
-    << "\" font-family=\"sans-serif\" font-size=\"12\">time (s)</text>\n<text x=\"4\" y=\""
-    << top + 10 << "\" font-family=\"sans-serif\" font-size=\"12\">features</text>\n";
-  for (double t = 0; t <= t_max; t += 10) {
+    << "\" font-family=\"sans-serif\" font-size=\"12\">time (s)</text>\n<text x=\"" << left + 8
+    << "\" y=\"" << top + 10
+    << "\" font-family=\"sans-serif\" font-size=\"12\">feature points per scan</text>\n";
+  for (int k = 0; 10.0 * k <= t_max; ++k) {
+    const double t = 10.0 * k;
     o << "<text x=\"" << X(t) - 6 << "\" y=\"" << Y(0) + 14
       << "\" font-family=\"sans-serif\" font-size=\"10\">" << t << "</text>\n";
   }
