@@ -1,6 +1,8 @@
 // aquavis-experiments: the paper's experiments end to end against a running aquavis-server.
 //   aquavis-experiments --server HOST:PORT --out DIR [--part all|closed-loop|sensitivity]
-//                       [--seed N] [--sets N] [--v-w W] [--dump DIR]
+//                       [--seed N] [--sets N] [--v-w W] [--all-objectives] [--dump DIR]
+// --all-objectives plans the closed loop against every remembered objective (no
+// objectives_ahead_only), the paper's formulation as written.
 // --dump writes every closed-loop plan request as JSON under DIR/<world>_<mode>/ (replayable with
 // `aquavis plan --request FILE`).
 // Writes DIR/experiments.md, its pictures under DIR/experiments/ and the raw runs as CSV there.
@@ -12,6 +14,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -31,6 +34,7 @@ struct Args {
   std::uint64_t seed = 2021;
   int sets = 10;
   double v_w = ClosedLoopOptions().v_w;
+  bool all_objectives = false;  // --all-objectives: the paper's formulation, no ahead-only filter
 };
 
 std::string Fixed(double v, int digits = 2) {
@@ -72,6 +76,7 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
         ClosedLoopOptions o;
         o.aquanav = aquanav;
         o.v_w = args.v_w;
+        o.objectives_ahead_only = !args.all_objectives;
         if (!args.dump.empty()) {
           o.dump_dir = args.dump + "/" + world + (aquanav ? "_aquanav" : "_aquavis");
           ::mkdir(args.dump.c_str(), 0755);
@@ -97,12 +102,15 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
         "against the true centres of the feature regions, the paper's M. *Driven clearance*: the "
         "evaluator's continuous swept-hull clearance of the driven path.\n\n"
         "| world | mode | reached | time s | travelled m | replans | not followed | feature M "
-        "| driven M | driven clearance m | min planned clearance m | replan round trip median / "
-        "max ms |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "| driven M | driven clearance m | min planned clearance m | max roll deg | replan round "
+        "trip median / max ms |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const LoopRun& r : runs) {
     const ClosedLoopResult& c = r.result;
     std::vector<double> rt;
-    double min_planned = std::numeric_limits<double>::infinity();
+    double min_planned = std::numeric_limits<double>::infinity(), max_roll = 0;
+    for (const ClosedLoopSample& s : c.samples) {
+      max_roll = std::max(max_roll, std::abs(s.pose.Roll()) * 180.0 / 3.14159265358979323846);
+    }
     for (const ReplanRecord& p : c.replans) {
       rt.push_back(1e3 * p.round_trip);
       if (p.followed) min_planned = std::min(min_planned, p.plan_clearance);
@@ -111,7 +119,7 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
        << Fixed(c.time, 1) << " | " << Fixed(c.travelled) << " | " << c.replans.size() << " | "
        << c.failed_replans << " | " << Fixed(c.feature_m) << " | " << Fixed(c.driven.m()) << " | "
        << Fixed(c.driven.min_segment_clearance(), 3) << " | " << Fixed(min_planned, 3) << " | "
-       << Fixed(Median(rt), 1) << " / "
+       << Fixed(max_roll, 0) << " | " << Fixed(Median(rt), 1) << " / "
        << Fixed(rt.empty() ? 0 : *std::max_element(rt.begin(), rt.end()), 1) << " |\n";
     if (!c.error.empty()) {
       std::fprintf(stderr, "aquavis-experiments: %s %s: %s\n", r.world.c_str(), r.mode.c_str(),
@@ -133,7 +141,8 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
         "- Plans use `objectives_ahead_only`. With the paper's formulation alone (every remembered "
         "objective pulls every state), the replanning vehicle lingered at the last pillar until "
         "the 120 s timeout: the greedy visibility cost outweighs the few metres back, so each new "
-        "plan turned towards the objective just passed (reproduce with `--dump` and the CLI).\n"
+        "plan turned towards the objective just passed (`aquavis-experiments --all-objectives` "
+        "reproduces it).\n"
         "- Plans keep d_safe plus a 0.15 m tracking margin (0.75 m): the vehicle cuts corners and "
         "lags a new plan by its turn rate, and the driven path is what must keep 0.6 m.\n"
         "- Waypoints closer than 0.3 m along a plan are merged before the vehicle gets them: the "
@@ -376,6 +385,8 @@ int main(int argc, char** argv) {
         a.part = value("--part");
       } else if (f == "--v-w") {
         a.v_w = std::stod(value("--v-w"));
+      } else if (f == "--all-objectives") {
+        a.all_objectives = true;
       } else if (f == "--dump") {
         a.dump = value("--dump");
       } else if (f == "--seed") {
@@ -392,10 +403,10 @@ int main(int argc, char** argv) {
     }
   }
   if (a.server.empty() || a.out.empty()) {
-    std::fprintf(
-        stderr,
-        "usage: aquavis-experiments --server HOST:PORT --out DIR "
-        "[--part all|closed-loop|sensitivity] [--seed N] [--sets N] [--v-w W] [--dump DIR]\n");
+    std::fprintf(stderr,
+                 "usage: aquavis-experiments --server HOST:PORT --out DIR "
+                 "[--part all|closed-loop|sensitivity] [--seed N] [--sets N] [--v-w W] "
+                 "[--all-objectives] [--dump DIR]\n");
     return 2;
   }
   if (a.part != "all" && a.part != "closed-loop" && a.part != "sensitivity") {

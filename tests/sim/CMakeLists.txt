@@ -15,3 +15,10 @@ foreach(name closed_loop sensitivity)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS sim TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
+
+# The experiments command end to end on built binaries (deploy/experiments.sh without the build).
+add_test(NAME sim.experiments
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/experiments_test.sh $<TARGET_FILE:aquavis-server>
+          $<TARGET_FILE:aquavis-experiments> ${CMAKE_CURRENT_BINARY_DIR}/experiments)
+set_tests_properties(sim.experiments PROPERTIES LABELS sim TIMEOUT 600 RUN_SERIAL TRUE
+  PASS_REGULAR_EXPRESSION "experiments test: ok")

@@ -69,6 +69,23 @@ TEST(ClosedLoopTest, AShortRunReachesItsGoalSafelyAndSensesObjectives) {
   EXPECT_LT((r.samples.back().pose.position - Eigen::Vector3d(5, 0, 0)).norm(), 0.3 + 1e-9);
 }
 
+TEST(ClosedLoopTest, RunsAreRepeatable) {
+  testing::ServerProcess server({"--workers", "1"});
+  auto client = Connect(server);
+  ASSERT_NE(client, nullptr);
+  ClosedLoopOptions o;
+  o.timeout = 12;  // a part of the run is enough: every plan of it must repeat
+  const ClosedLoopResult a = RunClosedLoop(client.get(), ShortPillars(), o);
+  const ClosedLoopResult b = RunClosedLoop(client.get(), ShortPillars(), o);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    EXPECT_EQ(a.samples[i].pose.position, b.samples[i].pose.position) << i;
+    EXPECT_EQ(a.samples[i].features, b.samples[i].features) << i;
+  }
+  ASSERT_EQ(a.replans.size(), b.replans.size());
+  EXPECT_EQ(a.memory.SerializeAsString(), b.memory.SerializeAsString());
+}
+
 TEST(ClosedLoopTest, AnUnreachableServerIsNeverFollowedAndTheVehicleHolds) {
   // A server that is started and stopped again: its port refuses connections.
   std::string address;
