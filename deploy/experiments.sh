@@ -13,11 +13,8 @@ build="$root/build/release"
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
   -DAQUAVIS_BUILD_TESTS=OFF -DAQUAVIS_BUILD_BENCH=OFF >/dev/null
 cmake --build "$build" --target aquavis-server aquavis-experiments
-work=$(mktemp -d)
-"$build/server/aquavis-server" --listen 127.0.0.1:0 --metrics-address off --port-file "$work/ports" \
-  2>"$work/server.log" &
-server=$!
-trap 'kill -TERM $server 2>/dev/null || true; wait $server 2>/dev/null || true; rm -rf "$work"' EXIT
-for _ in $(seq 600); do grep -q '"serving:' "$work/server.log" 2>/dev/null && break; sleep 0.1; done
-port=$(awk '/grpc_port/ {print $2}' "$work/ports")
+work="$build/experiments-server"
+mkdir -p "$work"
+. "$root/deploy/server-lib.sh"
+start_server "$build/server/aquavis-server" "$work"
 "$build/sim/aquavis-experiments" --server "127.0.0.1:$port" --out "$out" "$@"

@@ -7,12 +7,8 @@ set -euo pipefail
 build=$1 out=$2 scene=${3:-pillars}
 mkdir -p "$out"
 "$build/sim/aquavis-scene" "$scene" --out "$out/$scene.request.json"
-"$build/server/aquavis-server" --listen 127.0.0.1:0 --metrics-address off --port-file "$out/ports" \
-  2>"$out/server.log" &
-server=$!
-trap 'kill -TERM $server 2>/dev/null || true; wait $server 2>/dev/null || true' EXIT
-for _ in $(seq 600); do grep -q '"serving:' "$out/server.log" 2>/dev/null && break; sleep 0.1; done
-port=$(awk '/grpc_port/ {print $2}' "$out/ports")
+. "$(dirname "$0")/server-lib.sh"
+start_server "$build/server/aquavis-server" "$out"
 for mode in aquavis aquanav; do
   flag=""
   if [ "$mode" = aquanav ]; then flag=--aquanav; fi

@@ -5,11 +5,8 @@
 set -euo pipefail
 server_bin=$1 experiments_bin=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
-"$server_bin" --listen 127.0.0.1:0 --metrics-address off --port-file "$work/ports" 2>"$work/server.log" &
-server=$!
-trap 'kill -TERM $server 2>/dev/null || true; wait $server 2>/dev/null || true' EXIT
-for _ in $(seq 600); do grep -q '"serving:' "$work/server.log" 2>/dev/null && break; sleep 0.1; done
-port=$(awk '/grpc_port/ {print $2}' "$work/ports")
+. "$(dirname "$0")/../../deploy/server-lib.sh"
+start_server "$server_bin" "$work"
 fail() { echo "experiments test: $*" >&2; exit 1; }
 # Bad flags are named and exit 2.
 set +e
