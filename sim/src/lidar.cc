@@ -61,6 +61,27 @@ double RayCylinder(double r, double len, const Eigen::Vector3d& o, const Eigen::
   return std::isfinite(best) ? best : kNoHit;
 }
 
+// Nearest triangle hit (Moller-Trumbore), both faces.
+double RayMesh(const Obstacle& m, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3i& t : m.triangles) {
+    const Eigen::Vector3d &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+    const Eigen::Vector3d e1 = b - a, e2 = c - a, p = d.cross(e2);
+    const double det = e1.dot(p);
+    if (std::abs(det) < 1e-14) continue;  // parallel to the triangle
+    const double inv = 1.0 / det;
+    const Eigen::Vector3d s = o - a;
+    const double u = s.dot(p) * inv;
+    if (u < 0 || u > 1) continue;
+    const Eigen::Vector3d q = s.cross(e1);
+    const double v = d.dot(q) * inv;
+    if (v < 0 || u + v > 1) continue;
+    const double dist = e2.dot(q) * inv;
+    if (dist >= 0) best = std::min(best, dist);
+  }
+  return std::isfinite(best) ? best : kNoHit;
+}
+
 }  // namespace
 
 double RayHit(const Obstacle& o, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) {
@@ -75,7 +96,7 @@ double RayHit(const Obstacle& o, const Eigen::Vector3d& origin, const Eigen::Vec
     case ShapeType::kCylinder:
       return RayCylinder(o.radius, o.length, lo, ld);
     case ShapeType::kMesh:
-      return kNoHit;
+      return RayMesh(o, lo, ld);
   }
   return kNoHit;
 }

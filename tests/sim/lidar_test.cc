@@ -102,5 +102,32 @@ TEST(LidarTest, RayPrimitiveDistancesAreExact) {
   EXPECT_LT(RayHit(Wall(3.0), o, -x), 0);
 }
 
+TEST(LidarTest, MeshesAreRayCastWithTheirFeatureRegions) {
+  // A 2 x 2 m square of two triangles in the shape's y-z plane, placed 4 m ahead and turned 30
+  // degrees about z: the ray along x meets it at 4 m, in either winding.
+  Eigen::Isometry3d pose(Eigen::Translation3d(4, 0, 0));
+  pose.rotate(Eigen::AngleAxisd(0.5235987755982988, Eigen::Vector3d::UnitZ()));
+  const std::vector<Eigen::Vector3d> v = {{0, -1, -1}, {0, 1, -1}, {0, 1, 1}, {0, -1, 1}};
+  const Obstacle mesh = Obstacle::Mesh(pose, v, {{0, 1, 2}, {0, 3, 2}});
+  const Eigen::Vector3d o = Eigen::Vector3d::Zero(), x = Eigen::Vector3d::UnitX();
+  EXPECT_NEAR(RayHit(mesh, o, x), 4.0, 1e-12);
+  EXPECT_LT(RayHit(mesh, o, -x), 0);           // behind the ray
+  EXPECT_LT(RayHit(mesh, {0, 0, 1.5}, x), 0);  // above the square
+  // Features only on the square's upper half (shape frame z > 0): a scan returns points there.
+  SimScene scene;
+  scene.obstacles = {mesh};
+  scene.features = {
+      {0, Eigen::AlignedBox3d(Eigen::Vector3d(-0.1, -1, 0), Eigen::Vector3d(0.1, 1, 1))}};
+  LidarOptions level;
+  level.mount = Eigen::Isometry3d::Identity();  // looking straight ahead
+  const PointCloud pts = Lidar(level).Scan(scene, Pose());
+  ASSERT_GT(pts.size(), 50u);
+  for (const Eigen::Vector3f& p : pts) {
+    const Eigen::Vector3d local = pose.inverse() * p.cast<double>();
+    EXPECT_NEAR(local.x(), 0.0, 1e-6);
+    EXPECT_GE(local.z(), -1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace aquavis::sim

@@ -20,8 +20,7 @@ struct FeatureRegion {
   Eigen::AlignedBox3d box;
 };
 
-/// Obstacles (boxes, spheres, cylinders; meshes and voxels are not ray-cast) and their
-/// feature-rich regions.
+/// Obstacles (boxes, spheres, cylinders, triangle meshes, voxels) and their feature-rich regions.
 struct SimScene {
   std::vector<Obstacle> obstacles;
   std::vector<FeatureRegion> features;
