@@ -59,6 +59,14 @@ double Median(std::vector<double> v) {
 
 // ---------------------------------------------------------------- closed loop
 
+double MaxRollDeg(const ClosedLoopResult& r) {
+  double m = 0;
+  for (const ClosedLoopSample& s : r.samples) {
+    m = std::max(m, std::abs(s.pose.Roll()) * 180.0 / 3.14159265358979323846);
+  }
+  return m;
+}
+
 struct LoopRun {
   std::string world, mode;
   ClosedLoopResult result;
@@ -107,10 +115,8 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
   for (const LoopRun& r : runs) {
     const ClosedLoopResult& c = r.result;
     std::vector<double> rt;
-    double min_planned = std::numeric_limits<double>::infinity(), max_roll = 0;
-    for (const ClosedLoopSample& s : c.samples) {
-      max_roll = std::max(max_roll, std::abs(s.pose.Roll()) * 180.0 / 3.14159265358979323846);
-    }
+    double min_planned = std::numeric_limits<double>::infinity();
+    const double max_roll = MaxRollDeg(c);
     for (const ReplanRecord& p : c.replans) {
       rt.push_back(1e3 * p.round_trip);
       if (p.followed) min_planned = std::min(min_planned, p.plan_clearance);
@@ -135,7 +141,10 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
        << Fixed(vis.result.driven.m()) << " versus " << Fixed(nav.result.driven.m())
        << "; driven clearance " << Fixed(vis.result.driven.min_segment_clearance(), 3) << " / "
        << Fixed(nav.result.driven.min_segment_clearance(), 3) << " m (requested " << clearance
-       << " m).\n";
+       << " m); AquaVis rolls up to " << Fixed(MaxRollDeg(vis.result), 0)
+       << " degrees to bring the features into the down-tilted camera's view (the paper's "
+          "90-degree roll), AquaNav "
+       << Fixed(MaxRollDeg(nav.result), 0) << ".\n";
   }
   md << "\nWhere this differs from the paper's setup, and why:\n\n"
         "- Plans use `objectives_ahead_only`. With the paper's formulation alone (every remembered "
