@@ -40,7 +40,7 @@ aquavis_generate(${AQUAVIS_PROTO_SRC} aquavis/v1/types.proto OFF)
 aquavis_generate(${AQUAVIS_PROTO_SRC} aquavis/v1/planner_service.proto ON)
 aquavis_generate(${HEALTH_PROTO_ROOT} grpc/health/v1/health.proto ON)
 
-add_library(aquavis_proto SHARED ${GEN_SRCS} src/eigen_conversions.cc)
+add_library(aquavis_proto SHARED ${GEN_SRCS} src/eigen_conversions.cc src/status_names.cc)
 add_library(aquavis::proto ALIAS aquavis_proto)
 set_target_properties(aquavis_proto PROPERTIES
   EXPORT_NAME proto

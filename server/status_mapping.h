@@ -8,6 +8,7 @@
 
 #include "aquavis/planner/planner.h"
 #include "aquavis/planner/status.h"
+#include "aquavis/v1/status_names.h"
 
 namespace aquavis::service {
 
@@ -25,6 +26,6 @@ grpc::Status ToGrpc(const Status& status);
 grpc::Status PlanCallStatus(const PlanResult& result, bool deadline_binding);
 
 /// Upper-case code name ("OK", "INVALID_ARGUMENT", ...), for logs and metric labels.
-const char* CodeName(grpc::StatusCode code);
+using v1::CodeName;
 
 }  // namespace aquavis::service

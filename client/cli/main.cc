@@ -29,6 +29,7 @@
 
 #include "aquavis/client/client.h"
 #include "aquavis/v1/eigen_conversions.h"
+#include "aquavis/v1/status_names.h"
 #include "cloud_files.h"
 #include "follow.h"
 #include "svg.h"
@@ -168,36 +169,8 @@ std::unique_ptr<aquavis::client::Client> Connect(const Args& a) {
 }
 
 int Fail(const grpc::Status& st) {
-  std::string code;
-  switch (st.error_code()) {
-    case grpc::StatusCode::CANCELLED:
-      code = "CANCELLED";
-      break;
-    case grpc::StatusCode::INVALID_ARGUMENT:
-      code = "INVALID_ARGUMENT";
-      break;
-    case grpc::StatusCode::DEADLINE_EXCEEDED:
-      code = "DEADLINE_EXCEEDED";
-      break;
-    case grpc::StatusCode::RESOURCE_EXHAUSTED:
-      code = "RESOURCE_EXHAUSTED";
-      break;
-    case grpc::StatusCode::FAILED_PRECONDITION:
-      code = "FAILED_PRECONDITION";
-      break;
-    case grpc::StatusCode::UNAVAILABLE:
-      code = "UNAVAILABLE";
-      break;
-    case grpc::StatusCode::INTERNAL:
-      code = "INTERNAL";
-      break;
-    case grpc::StatusCode::UNAUTHENTICATED:
-      code = "UNAUTHENTICATED";
-      break;
-    default:
-      code = "CODE_" + std::to_string(static_cast<int>(st.error_code()));
-  }
-  std::fprintf(stderr, "aquavis: %s: %s\n", code.c_str(), st.error_message().c_str());
+  const char* code = aquavis::v1::CodeName(st.error_code());
+  std::fprintf(stderr, "aquavis: %s: %s\n", code, st.error_message().c_str());
   return 1;
 }
 

@@ -12,6 +12,7 @@
 
 #include "aquavis/client/replanning_session.h"
 #include "aquavis/v1/eigen_conversions.h"
+#include "aquavis/v1/status_names.h"
 #include "convert.h"
 
 namespace aquavis::sim {
@@ -60,29 +61,6 @@ class FeatureMap {
   std::unordered_map<Key, Eigen::Vector3f, Hash> cells_;
   std::deque<Key> order_;
 };
-
-std::string CodeName(grpc::StatusCode c) {
-  switch (c) {
-    case grpc::OK:
-      return "OK";
-    case grpc::CANCELLED:
-      return "CANCELLED";
-    case grpc::INVALID_ARGUMENT:
-      return "INVALID_ARGUMENT";
-    case grpc::DEADLINE_EXCEEDED:
-      return "DEADLINE_EXCEEDED";
-    case grpc::FAILED_PRECONDITION:
-      return "FAILED_PRECONDITION";
-    case grpc::RESOURCE_EXHAUSTED:
-      return "RESOURCE_EXHAUSTED";
-    case grpc::UNAVAILABLE:
-      return "UNAVAILABLE";
-    case grpc::INTERNAL:
-      return "INTERNAL";
-    default:
-      return "CODE_" + std::to_string(int(c));
-  }
-}
 
 }  // namespace
 
@@ -175,7 +153,7 @@ ClosedLoopResult RunClosedLoop(client::Client* client, const SimWorld& world,
       rec.time = t;
       rec.start = pose;
       rec.round_trip = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      rec.code = CodeName(st.error_code());
+      rec.code = v1::CodeName(st.error_code());
       rec.map_points = int(features.size());
       if (st.ok()) {
         const client::Plan plan = client::Client::Decode(response);
@@ -222,7 +200,8 @@ ClosedLoopResult RunClosedLoop(client::Client* client, const SimWorld& world,
   v1::EvaluateTrajectoryResponse er;
   const grpc::Status st = client->EvaluateTrajectory(eval, &er);
   if (!st.ok()) {
-    result.error = "EvaluateTrajectory: " + CodeName(st.error_code()) + ": " + st.error_message();
+    result.error = std::string("EvaluateTrajectory: ") + v1::CodeName(st.error_code()) + ": " +
+                   st.error_message();
   } else {
     result.driven = er.metrics();
   }

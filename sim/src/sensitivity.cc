@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "aquavis/v1/status_names.h"
 #include "convert.h"
 
 namespace aquavis::sim {
@@ -60,7 +61,7 @@ SensitivityResult RunSensitivity(client::Client* client, std::uint64_t seed, int
       r.w = weight_sets[s];
       v1::PlanResponse resp;
       const grpc::Status st = client->Plan(SensitivityRequest(env, weight_sets[s]), &resp);
-      r.code = st.ok() ? "OK" : "CODE_" + std::to_string(int(st.error_code()));
+      r.code = v1::CodeName(st.error_code());
       r.message = st.error_message();
       if (st.ok()) {
         const client::Plan p = client::Client::Decode(resp);
