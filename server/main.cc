@@ -5,16 +5,20 @@
 // 1.51 aborts if Server::Shutdown runs in a signal handler). On the first one: health goes
 // NOT_SERVING, new calls are refused, in-flight calls get --grace seconds to finish, the rest are
 // cancelled (their solves stop within an Ipopt iteration), the workers are closed, exit 0.
+#include <arpa/inet.h>
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <malloc.h>
+#include <netinet/in.h>
 #include <prometheus/exposer.h>
 #include <signal.h>
+#include <sys/socket.h>
 
 #include <unistd.h>
 #include <csignal>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -71,6 +75,42 @@ std::shared_ptr<grpc::ServerCredentials> Credentials(const aquavis::service::Ser
     return nullptr;
   }
   return grpc::SslServerCredentials(ssl);
+}
+
+}  // namespace
+
+namespace {
+
+// prometheus-cpp's Exposer destructor stops civetweb, whose listener thread only sees the stop
+// flag when its poll() times out: up to about 2 s, longer than a prompt shutdown allows. A
+// connection to the listening port wakes it at once, so destroy the exposer on a thread and
+// knock on the port until it is gone. `address` is the --metrics-address the exposer listens on.
+void StopExposer(std::unique_ptr<prometheus::Exposer> exposer, const std::string& address,
+                 int port) {
+  if (!exposer) return;
+  std::string host = address.substr(0, address.rfind(':'));
+  if (host.empty() || host == "0.0.0.0" || host == "*") host = "127.0.0.1";
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<std::uint16_t>(port));
+  if (port <= 0 || inet_pton(AF_INET, host.c_str(), &to.sin_addr) != 1) {
+    exposer.reset();  // not an IPv4 listener we can reach: wait for civetweb's own timeout
+    return;
+  }
+  std::atomic<bool> done{false};
+  std::thread stopper([&] {
+    exposer.reset();
+    done = true;
+  });
+  while (!done) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (fd >= 0) {
+      (void)::connect(fd, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+      ::close(fd);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  stopper.join();
 }
 
 }  // namespace
@@ -197,6 +237,7 @@ int main(int argc, char** argv) {
   server->Wait();
   signals.join();
   pool.Stop();
+  StopExposer(std::move(exposer), opt.metrics_address, metrics_port);
   Log(LogLevel::kInfo, "stopped");
   return 0;
 }
