@@ -20,6 +20,7 @@ add_library(aquavis_planner SHARED
   src/stop_condition.cc
   src/trajectory_evaluator.cc
   src/trajectory_problem.cc
+  src/voxel_boxes.cc
 )
 add_library(aquavis::planner ALIAS aquavis_planner)
 set_target_properties(aquavis_planner PROPERTIES

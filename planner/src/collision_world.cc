@@ -16,9 +16,12 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <optional>
-#include <type_traits>
+#include <tuple>
 #include <unordered_set>
+
+#include "voxel_boxes.h"
 
 namespace aquavis {
 namespace {
@@ -199,6 +202,7 @@ struct CollisionWorld::Impl {
   std::vector<std::unique_ptr<CollisionObjectd>> objects;
   fcl::DynamicAABBTreeCollisionManagerd manager;
   std::size_t num_voxels = 0;
+  std::size_t num_cloud_boxes = 0;
   Eigen::Vector3d scene_min = Eigen::Vector3d::Zero(), scene_max = Eigen::Vector3d::Zero();
 
   QueryVolume BodyVolume(const Eigen::Vector3d& size, const Pose& pose) const {
@@ -424,6 +428,16 @@ struct CollisionWorld::Impl {
   }
 };
 
+const char* ToString(CloudRepresentation r) {
+  switch (r) {
+    case CloudRepresentation::kMergedBoxes:
+      return "MERGED_BOXES";
+    case CloudRepresentation::kVoxelBoxes:
+      return "VOXEL_BOXES";
+  }
+  return "UNKNOWN";
+}
+
 CollisionWorld::CollisionWorld(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
 CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
@@ -437,45 +451,44 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
   impl->obstacles = scene.obstacles;
 
   if (!scene.obstacle_cloud.empty()) {
-    // Occupied voxels, in sorted key order so that obstacle indices are deterministic.
     const double v = scene.voxel_size;
-    std::vector<std::array<std::int64_t, 3>> keys;
-    keys.reserve(scene.obstacle_cloud.size());
-    for (std::size_t i = 0; i < scene.obstacle_cloud.size(); ++i) {
-      const Eigen::Vector3d p = scene.obstacle_cloud[i].cast<double>() / v;
-      if (p.cwiseAbs().maxCoeff() > 4e18) {
-        return Status::InvalidArgument("scene.voxel_size",
-                                       "too small for the extent of obstacle_cloud (point " +
-                                           std::to_string(i) + " overflows the voxel grid)");
-      }
-      keys.push_back({static_cast<std::int64_t>(std::floor(p.x())),
-                      static_cast<std::int64_t>(std::floor(p.y())),
-                      static_cast<std::int64_t>(std::floor(p.z()))});
-    }
-    std::sort(keys.begin(), keys.end());
-    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-    impl->num_voxels = keys.size();
-    impl->obstacles.reserve(impl->obstacles.size() + keys.size());
-    for (const auto& k : keys) {
+    StatusOr<internal::VoxelBoxes> cells = internal::VoxelizeCloud(
+        scene.obstacle_cloud, v, options.cloud == CloudRepresentation::kMergedBoxes);
+    if (!cells.ok()) return cells.status();
+    impl->num_voxels = cells->num_voxels;
+    impl->num_cloud_boxes = cells->boxes.size();
+    impl->obstacles.reserve(impl->obstacles.size() + cells->boxes.size());
+    for (const internal::VoxelBox& b : cells->boxes) {
       Obstacle o;
       o.type = ShapeType::kVoxel;
-      o.size = Eigen::Vector3d::Constant(v);
-      o.pose.translation() = Eigen::Vector3d((k[0] + 0.5) * v, (k[1] + 0.5) * v, (k[2] + 0.5) * v);
+      Eigen::Vector3d lo, hi;
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = double(b.lo[a]) * v;
+        hi[a] = double(b.hi[a] + 1) * v;
+      }
+      o.size = hi - lo;
+      o.pose.translation() = 0.5 * (lo + hi);
       impl->obstacles.push_back(o);
     }
   }
 
   std::vector<CollisionObjectd*> raw;
   raw.reserve(impl->obstacles.size());
-  GeometryPtr voxel_geometry;
+  // Boxes of equal extents share one geometry (thousands of single voxels; saves an allocation
+  // each).
+  std::map<std::tuple<double, double, double>, GeometryPtr> box_geometry;
   bool first = true;
   for (std::size_t i = 0; i < impl->obstacles.size(); ++i) {
     const Obstacle& o = impl->obstacles[i];
-    // All voxels share one box geometry (thousands of them; saves an allocation each).
-    static_assert(std::is_same_v<decltype(MakeGeometry(o)), GeometryPtr>);
-    if (o.type == ShapeType::kVoxel && !voxel_geometry) voxel_geometry = MakeGeometry(o);
-    auto obj = std::make_unique<CollisionObjectd>(
-        o.type == ShapeType::kVoxel ? voxel_geometry : MakeGeometry(o), ToFcl(o.pose));
+    GeometryPtr geometry;
+    if (o.type == ShapeType::kVoxel) {
+      GeometryPtr& shared = box_geometry[{o.size.x(), o.size.y(), o.size.z()}];
+      if (!shared) shared = MakeGeometry(o);
+      geometry = shared;
+    } else {
+      geometry = MakeGeometry(o);
+    }
+    auto obj = std::make_unique<CollisionObjectd>(geometry, ToFcl(o.pose));
     obj->setUserData(reinterpret_cast<void*>(static_cast<std::uintptr_t>(i)));
     obj->computeAABB();
     const fcl::AABBd& box = obj->getAABB();
@@ -492,6 +505,7 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
 
 const std::vector<Obstacle>& CollisionWorld::obstacles() const { return impl_->obstacles; }
 std::size_t CollisionWorld::num_voxels() const { return impl_->num_voxels; }
+std::size_t CollisionWorld::num_cloud_boxes() const { return impl_->num_cloud_boxes; }
 
 DistanceResult CollisionWorld::BodyDistance(const Eigen::Vector3d& body_size, const Pose& pose,
                                             const DistanceQuery& query) const {

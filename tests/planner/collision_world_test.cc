@@ -11,8 +11,8 @@ namespace {
 
 const Eigen::Vector3d kBody(0.65, 0.45, 0.13);
 
-CollisionWorld MakeWorld(const Scene& s) {
-  auto w = CollisionWorld::Create(s);
+CollisionWorld MakeWorld(const Scene& s, const CollisionWorldOptions& options = {}) {
+  auto w = CollisionWorld::Create(s, options);
   EXPECT_TRUE(w.ok()) << w.status().ToString();
   return std::move(w).value();
 }
@@ -103,7 +103,10 @@ TEST(CollisionWorldTest, NearestContactsPruneADenseVoxelFloor) {
   for (int i = 0; i < 100; ++i) {
     for (int j = 0; j < 100; ++j) s.obstacle_cloud.emplace_back(0.1f * i, 0.1f * j, 0.0f);
   }
-  const CollisionWorld w = MakeWorld(s);
+  // One cube per voxel (merged, the floor is one box).
+  CollisionWorldOptions single;
+  single.cloud = CloudRepresentation::kVoxelBoxes;
+  const CollisionWorld w = MakeWorld(s, single);
   const Pose a = Pose::FromXyzRpy(3, 5, 0.8, 0.3, 0, 0),
              b = Pose::FromXyzRpy(3.4, 5.1, 0.7, 0, 0, 0.2);
   DistanceQuery all;
@@ -329,7 +332,9 @@ TEST(CollisionWorldTest, VoxelizesCloudsIntoOccupiedCells) {
   s.voxel_size = 0.5;
   s.obstacle_cloud = {
       {0.1f, 0.1f, 0.1f}, {0.2f, 0.3f, 0.4f}, {0.6f, 0.1f, 0.1f}, {-0.1f, 0.1f, 0.1f}};
-  const CollisionWorld w = MakeWorld(s);
+  CollisionWorldOptions single;
+  single.cloud = CloudRepresentation::kVoxelBoxes;
+  const CollisionWorld w = std::move(CollisionWorld::Create(s, single)).value();
   ASSERT_EQ(w.num_voxels(), 3u);  // the first two share a cell
   ASSERT_EQ(w.obstacles().size(), 3u);
   EXPECT_EQ(w.obstacles()[0].type, ShapeType::kVoxel);
@@ -337,6 +342,91 @@ TEST(CollisionWorldTest, VoxelizesCloudsIntoOccupiedCells) {
   // 3 - 0.325 - 0.5 = 2.175.
   EXPECT_NEAR(w.BodyDistance(kBody, Pose::FromXyzRpy(-3, 0.25, 0.25, 0, 0, 0)).min_distance(),
               2.175, 1e-6);
+  // Merged (the default): the three cells in a row along x are one box [-0.5, 1) x [0, 0.5)^2.
+  const CollisionWorld merged = MakeWorld(s);
+  EXPECT_EQ(merged.num_voxels(), 3u);
+  ASSERT_EQ(merged.num_cloud_boxes(), 1u);
+  EXPECT_TRUE(merged.obstacles()[0].size.isApprox(Eigen::Vector3d(1.5, 0.5, 0.5)));
+  EXPECT_NEAR(
+      merged.BodyDistance(kBody, Pose::FromXyzRpy(-3, 0.25, 0.25, 0, 0, 0)).min_distance(), 2.175,
+      1e-6);
+}
+
+// Clouds that compress badly and well: rough terrain (a height field with noise), blobs, thin
+// columns. Points every `step` metres.
+Scene RandomCloudScene(unsigned seed, double voxel) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scene s;
+  s.voxel_size = voxel;
+  const double step = 0.05;
+  for (double x = -2; x <= 2; x += step)
+    for (double y = -2; y <= 2; y += step) {
+      const double h = -1.0 + 0.3 * std::sin(1.3 * x + seed) * std::cos(0.7 * y) + 0.05 * u(rng);
+      s.obstacle_cloud.emplace_back(float(x), float(y), float(h));
+    }
+  for (int b = 0; b < 4; ++b) {
+    const Eigen::Vector3d c(4 * u(rng) - 2, 4 * u(rng) - 2, 2 * u(rng) - 0.5);
+    for (int i = 0; i < 400; ++i) {
+      const Eigen::Vector3d p = c + 0.4 * Eigen::Vector3d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+      s.obstacle_cloud.push_back(p.cast<float>());
+    }
+  }
+  const Eigen::Vector2d col(4 * u(rng) - 2, 4 * u(rng) - 2);
+  for (double z = -1; z <= 1.5; z += step) s.obstacle_cloud.emplace_back(col.x(), col.y(), z);
+  return s;
+}
+
+// Conformance: merged boxes and single-voxel boxes model the same occupancy, so they give the
+// same verdicts, and the same distances for every separated query (exact: the distance to a union
+// is the minimum over its parts). Penetration depths may differ (a box is deeper than the voxel
+// inside it) but both say "penetrating".
+TEST(CollisionWorldTest, MergedBoxesConformToSingleVoxelBoxes) {
+  CollisionWorldOptions single;
+  single.cloud = CloudRepresentation::kVoxelBoxes;
+  int separated = 0, penetrating = 0;
+  for (unsigned seed = 1; seed <= 6; ++seed) {
+    const Scene s = RandomCloudScene(seed, seed % 2 ? 0.1 : 0.05);
+    const CollisionWorld merged = MakeWorld(s);
+    const CollisionWorld voxels = std::move(CollisionWorld::Create(s, single)).value();
+    ASSERT_EQ(merged.num_voxels(), voxels.num_voxels());
+    EXPECT_LT(merged.num_cloud_boxes(), voxels.num_cloud_boxes());
+    std::mt19937 rng(seed);
+    for (int k = 0; k < 40; ++k) {
+      const Pose a = testing::RandomRobotPose(rng, 2.0);
+      const Pose b = testing::RandomRobotPose(rng, 2.0);
+      DistanceQuery q;
+      q.reach = 0.9;
+      q.all_within_reach = true;
+      q.max_contacts = 16;
+      for (bool swept : {false, true}) {
+        const DistanceResult m = swept ? merged.SweptDistance(kBody, a, b)
+                                       : merged.BodyDistance(kBody, a);
+        const DistanceResult v = swept ? voxels.SweptDistance(kBody, a, b)
+                                       : voxels.BodyDistance(kBody, a);
+        ASSERT_EQ(m.empty(), v.empty());
+        const bool pen = v.min_distance() < 1e-9;
+        EXPECT_EQ(m.min_distance() < 1e-9, pen) << seed << " " << k;
+        if (pen) {
+          ++penetrating;
+        } else {
+          ++separated;
+          EXPECT_NEAR(m.min_distance(), v.min_distance(), 1e-6) << seed << " " << k;
+        }
+        // Within a reach: the nearest contact is the same distance (when separated).
+        const DistanceResult mr = swept ? merged.SweptDistance(kBody, a, b, q)
+                                        : merged.BodyDistance(kBody, a, q);
+        const DistanceResult vr = swept ? voxels.SweptDistance(kBody, a, b, q)
+                                        : voxels.BodyDistance(kBody, a, q);
+        ASSERT_EQ(mr.empty(), vr.empty());
+        if (!pen && !vr.empty()) {
+          EXPECT_NEAR(mr.min_distance(), vr.min_distance(), 1e-6);
+        }
+      }
+    }
+  }
+  EXPECT_GT(separated, 100);
+  EXPECT_GT(penetrating, 10);
 }
 
 Scene Floor(int cells) {
@@ -349,9 +439,12 @@ Scene Floor(int cells) {
 }
 
 TEST(CollisionWorldTest, BroadphaseExaminesOnlyNearbyObstacles) {
-  // Floors of 50x50 and 200x200 voxels (16x more): a query 0.7 m above the middle examines the
-  // same handful of voxels under it in both, bounded or not.
-  const CollisionWorld small = MakeWorld(Floor(50)), large = MakeWorld(Floor(200));
+  // Floors of 50x50 and 200x200 voxels (16x more), one cube each: a query 0.7 m above the middle
+  // examines the same handful of voxels under it in both, bounded or not.
+  CollisionWorldOptions single;
+  single.cloud = CloudRepresentation::kVoxelBoxes;
+  const CollisionWorld small = MakeWorld(Floor(50), single),
+                       large = MakeWorld(Floor(200), single);
   ASSERT_EQ(large.num_voxels(), 40000u);
   DistanceQuery q;
   q.reach = 0.6;

@@ -75,7 +75,23 @@ struct DistanceResult {
   }
 };
 
+/// How the obstacle cloud's occupied voxels become collision objects.
+enum class CloudRepresentation {
+  /// Default. Occupied voxels merged into disjoint axis-aligned boxes whose union is exactly the
+  /// voxelized occupancy (runs along x, rectangles in x-y, boxes in z). Separated distances are
+  /// the same as with kVoxelBoxes (distance to a union is the minimum over its parts); a flat
+  /// seabed of 100k voxels is a handful of boxes. Chosen by measurement over a Euclidean distance
+  /// field and fcl::OcTree (docs/benchmarks.md): exact, conservative by construction, one witness
+  /// per box for gradients.
+  kMergedBoxes,
+  /// Every occupied voxel its own cube: the reference the merged boxes are tested against.
+  kVoxelBoxes,
+};
+const char* ToString(CloudRepresentation representation);
+
 struct CollisionWorldOptions {
+  /// Obstacle cloud representation (see CloudRepresentation).
+  CloudRepresentation cloud = CloudRepresentation::kMergedBoxes;
   /// Distances closer than this to zero are computed with the penetration solver as well, so the
   /// sign is right at touching contact. Metres.
   double contact_tolerance = 1e-9;
@@ -84,7 +100,8 @@ struct CollisionWorldOptions {
 class CollisionWorld {
  public:
   /// Validates the scene (errors name fields under "scene.") and builds the index: primitives as
-  /// FCL shapes, meshes as FCL BVH models, each occupied voxel of the obstacle cloud as a cube.
+  /// FCL shapes, meshes as FCL BVH models, the obstacle cloud's occupied voxels as boxes
+  /// (options.cloud).
   static StatusOr<CollisionWorld> Create(const Scene& scene,
                                          const CollisionWorldOptions& options = {});
 
@@ -94,9 +111,13 @@ class CollisionWorld {
   CollisionWorld& operator=(const CollisionWorld&) = delete;
   ~CollisionWorld();
 
-  /// Obstacles in index order: the scene's primitives first, then the voxels.
+  /// Obstacles in index order: the scene's primitives first, then the cloud's boxes (type kVoxel:
+  /// single voxels or merged boxes of voxels, see CloudRepresentation).
   const std::vector<Obstacle>& obstacles() const;
+  /// Distinct occupied voxels of the obstacle cloud.
   std::size_t num_voxels() const;
+  /// Collision objects made from them (== num_voxels() for kVoxelBoxes).
+  std::size_t num_cloud_boxes() const;
 
   /// Signed distance from the body box (extents `body_size`) at `pose` to the scene.
   DistanceResult BodyDistance(const Eigen::Vector3d& body_size, const Pose& pose,

@@ -17,7 +17,7 @@ enum class ShapeType {
   /// entirely inside a closed mesh touches no triangle and is not in collision. Use primitives
   /// for solid volumes.
   kMesh,
-  kVoxel,  ///< axis-aligned cube from an obstacle cloud, edge `size.x()`
+  kVoxel,  ///< axis-aligned box of occupied voxels from an obstacle cloud, extents `size`
 };
 
 const char* ToString(ShapeType type);

@@ -1,0 +1,183 @@
+#include "voxel_boxes.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace aquavis::internal {
+namespace {
+
+using Key = std::array<std::int64_t, 3>;  // x, y, z voxel indices
+
+int BitsFor(std::uint64_t span) {
+  int b = 0;
+  while (b < 64 && (span >> b) != 0) ++b;
+  return b;
+}
+
+// LSD radix sort of 64-bit keys whose significant bits are `bits`, 11-bit digits (2048 counters,
+// cache resident), then duplicates removed. Why not std::sort: at 400k points it is ~10x slower,
+// and the build must cost about what reading the cloud costs.
+void RadixSortUnique(std::vector<std::uint64_t>* keys, int bits) {
+  constexpr int kDigit = 11;
+  constexpr std::size_t kBuckets = std::size_t{1} << kDigit;
+  std::vector<std::uint64_t> tmp(keys->size());
+  for (int shift = 0; shift < bits; shift += kDigit) {
+    std::vector<std::size_t> count(kBuckets + 1, 0);
+    for (std::uint64_t k : *keys) ++count[((k >> shift) & (kBuckets - 1)) + 1];
+    for (std::size_t i = 1; i <= kBuckets; ++i) count[i] += count[i - 1];
+    for (std::uint64_t k : *keys) tmp[count[(k >> shift) & (kBuckets - 1)]++] = k;
+    keys->swap(tmp);
+  }
+  keys->erase(std::unique(keys->begin(), keys->end()), keys->end());
+}
+
+// Occupied voxels, distinct, in (z, y, x) lexicographic order.
+StatusOr<std::vector<Key>> SortedVoxels(const PointCloud& cloud, double v) {
+  std::vector<Key> raw(cloud.size());
+  Key lo{0, 0, 0}, hi{0, 0, 0};
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d p = cloud[i].cast<double>() / v;
+    if (p.cwiseAbs().maxCoeff() > 4e18) {
+      return Status::InvalidArgument("scene.voxel_size",
+                                     "too small for the extent of obstacle_cloud (point " +
+                                         std::to_string(i) + " overflows the voxel grid)");
+    }
+    for (int a = 0; a < 3; ++a) {
+      raw[i][a] = static_cast<std::int64_t>(std::floor(p[a]));
+      lo[a] = i == 0 ? raw[i][a] : std::min(lo[a], raw[i][a]);
+      hi[a] = i == 0 ? raw[i][a] : std::max(hi[a], raw[i][a]);
+    }
+  }
+  std::array<int, 3> bits{};
+  for (int a = 0; a < 3; ++a) {
+    // hi - lo < 2^63 since |index| <= 4e18.
+    bits[a] = BitsFor(static_cast<std::uint64_t>(hi[a] - lo[a]));
+  }
+  if (bits[0] + bits[1] + bits[2] > 63) {  // an absurdly sparse cloud: the general path
+    std::sort(raw.begin(), raw.end(), [](const Key& a, const Key& b) {
+      return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]);
+    });
+    raw.erase(std::unique(raw.begin(), raw.end()), raw.end());
+    return raw;
+  }
+  std::vector<std::uint64_t> packed(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const auto u = [&](int a) { return static_cast<std::uint64_t>(raw[i][a] - lo[a]); };
+    packed[i] = (((u(2) << bits[1]) | u(1)) << bits[0]) | u(0);
+  }
+  RadixSortUnique(&packed, bits[0] + bits[1] + bits[2]);
+  std::vector<Key> out(packed.size());
+  const std::uint64_t mx = (std::uint64_t{1} << bits[0]) - 1, my = (std::uint64_t{1} << bits[1]) - 1;
+  for (std::size_t i = 0; i < packed.size(); ++i) {
+    const std::uint64_t k = packed[i];
+    out[i] = {lo[0] + static_cast<std::int64_t>(k & mx),
+              lo[1] + static_cast<std::int64_t>((k >> bits[0]) & my),
+              lo[2] + static_cast<std::int64_t>(k >> (bits[0] + bits[1]))};
+  }
+  return out;
+}
+
+struct Rect {
+  std::int64_t x0, x1, y0, y1;
+};
+
+// Rectangles of one z layer from its runs (given in (y, x0) order): a run extends the rectangle
+// of the previous row with the same x extent, else starts one. Two-pointer sweep, O(runs).
+std::vector<Rect> LayerRectangles(const std::vector<Rect>& runs) {
+  std::vector<Rect> closed, open, next;
+  std::size_t i = 0;
+  while (i < runs.size()) {
+    const std::int64_t y = runs[i].y0;
+    std::size_t end = i;
+    while (end < runs.size() && runs[end].y0 == y) ++end;
+    if (!open.empty() && open.front().y1 != y - 1) {
+      closed.insert(closed.end(), open.begin(), open.end());
+      open.clear();
+    }
+    next.clear();
+    std::size_t j = 0;
+    for (std::size_t r = i; r < end; ++r) {
+      while (j < open.size() && open[j].x0 < runs[r].x0) closed.push_back(open[j++]);
+      if (j < open.size() && open[j].x0 == runs[r].x0 && open[j].x1 == runs[r].x1) {
+        Rect e = open[j++];
+        e.y1 = y;
+        next.push_back(e);
+      } else {
+        next.push_back(runs[r]);
+      }
+    }
+    closed.insert(closed.end(), open.begin() + static_cast<std::ptrdiff_t>(j), open.end());
+    open.swap(next);
+    i = end;
+  }
+  closed.insert(closed.end(), open.begin(), open.end());
+  std::sort(closed.begin(), closed.end(), [](const Rect& a, const Rect& b) {
+    return std::tie(a.x0, a.y0, a.x1, a.y1) < std::tie(b.x0, b.y0, b.x1, b.y1);
+  });
+  return closed;
+}
+
+std::vector<VoxelBox> MergeVoxels(const std::vector<Key>& voxels) {
+  std::vector<VoxelBox> done, open, next;
+  auto key = [](const VoxelBox& b) { return std::tie(b.lo[0], b.lo[1], b.hi[0], b.hi[1]); };
+  std::size_t i = 0;
+  while (i < voxels.size()) {
+    const std::int64_t z = voxels[i][2];
+    // Runs along x of this layer, in (y, x0) order.
+    std::vector<Rect> runs;
+    while (i < voxels.size() && voxels[i][2] == z) {
+      Rect r{voxels[i][0], voxels[i][0], voxels[i][1], voxels[i][1]};
+      ++i;
+      while (i < voxels.size() && voxels[i][2] == z && voxels[i][1] == r.y0 &&
+             voxels[i][0] == r.x1 + 1) {
+        r.x1 = voxels[i++][0];
+      }
+      runs.push_back(r);
+    }
+    const std::vector<Rect> rects = LayerRectangles(runs);
+    if (!open.empty() && open.front().hi[2] != z - 1) {
+      done.insert(done.end(), open.begin(), open.end());
+      open.clear();
+    }
+    // Stack onto the previous layer's boxes with the same x-y extent (both lists in key order).
+    next.clear();
+    std::size_t j = 0;
+    for (const Rect& r : rects) {
+      const VoxelBox b{{r.x0, r.y0, z}, {r.x1, r.y1, z}};
+      while (j < open.size() && key(open[j]) < key(b)) done.push_back(open[j++]);
+      if (j < open.size() && key(open[j]) == key(b)) {
+        VoxelBox e = open[j++];
+        e.hi[2] = z;
+        next.push_back(e);
+      } else {
+        next.push_back(b);
+      }
+    }
+    done.insert(done.end(), open.begin() + static_cast<std::ptrdiff_t>(j), open.end());
+    open.swap(next);
+  }
+  done.insert(done.end(), open.begin(), open.end());
+  std::sort(done.begin(), done.end(), [](const VoxelBox& a, const VoxelBox& b) {
+    return std::tie(a.lo[2], a.lo[1], a.lo[0]) < std::tie(b.lo[2], b.lo[1], b.lo[0]);
+  });
+  return done;
+}
+
+}  // namespace
+
+StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, bool merge) {
+  StatusOr<std::vector<Key>> voxels = SortedVoxels(cloud, voxel_size);
+  if (!voxels.ok()) return voxels.status();
+  VoxelBoxes out;
+  out.num_voxels = voxels->size();
+  if (merge) {
+    out.boxes = MergeVoxels(*voxels);
+  } else {
+    out.boxes.reserve(voxels->size());
+    for (const Key& k : *voxels) out.boxes.push_back({k, k});
+  }
+  return out;
+}
+
+}  // namespace aquavis::internal

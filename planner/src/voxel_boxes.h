@@ -1,0 +1,42 @@
+// Voxelization of an obstacle cloud and occupancy-exact compression of the occupied voxels into
+// axis-aligned boxes (internal to CollisionWorld).
+//
+// Voxel (i, j, k) of edge v is the cell [i v, (i+1) v) x [j v, (j+1) v) x [k v, (k+1) v); it is
+// occupied when a point of the cloud falls in it. Merging is greedy and exact: runs of occupied
+// voxels along x, then runs with equal x-extent stacked along y into rectangles, then rectangles
+// with equal x-y extent stacked along z into boxes. The boxes are disjoint and their union is
+// exactly the union of the occupied voxels, so the signed distance from any separated body to the
+// union of the boxes equals the distance to the union of the voxels (the minimum over either
+// family). A flat seabed becomes a few boxes; a rough surface compresses less.
+//
+// Cost: O(P) for P points (a 3-pass radix sort on packed 64-bit keys when every axis spans fewer
+// than 2^21 voxels, std::sort otherwise) plus O(V log V) on the V occupied voxels for the rectangle
+// and box passes. The output order is a pure function of the cloud's set of occupied voxels, so
+// obstacle indices are deterministic.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "aquavis/planner/point_cloud.h"
+#include "aquavis/planner/status.h"
+
+namespace aquavis::internal {
+
+/// A box of voxels: inclusive integer voxel index ranges lo..hi along each axis.
+struct VoxelBox {
+  std::array<std::int64_t, 3> lo{}, hi{};
+};
+
+struct VoxelBoxes {
+  std::size_t num_voxels = 0;  ///< distinct occupied voxels
+  std::vector<VoxelBox> boxes;
+};
+
+/// Voxelizes `cloud` at edge `voxel_size` (> 0, validated by the caller). With `merge`, the
+/// occupied voxels are merged into boxes as described above; without, each voxel is its own box
+/// (in z, y, x order). Errors (field "scene.voxel_size") when the grid index overflows.
+StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, bool merge);
+
+}  // namespace aquavis::internal
