@@ -1,6 +1,8 @@
 # aquavis::planner — the pure planning library: Eigen, FCL, PCL, Ipopt only. It must never link
 # gRPC, protobuf or prometheus; the link line below is the enforcement.
 add_library(aquavis_planner SHARED
+  src/attempt_runner.cc
+  src/answer_choice.cc
   src/builtin_scenes.cc
   src/collision_world.cc
   src/dbscan.cc
@@ -13,6 +15,7 @@ add_library(aquavis_planner SHARED
   src/planner.cc
   src/point_cloud.cc
   src/pose.cc
+  src/motion_clearance.cc
   src/robot_model.cc
   src/rrt_connect.cc
   src/scene.cc
@@ -21,6 +24,7 @@ add_library(aquavis_planner SHARED
   src/trajectory_evaluator.cc
   src/trajectory_problem.cc
   src/voxel_boxes.cc
+  src/warm_starts.cc
 )
 add_library(aquavis::planner ALIAS aquavis_planner)
 set_target_properties(aquavis_planner PROPERTIES

@@ -26,13 +26,14 @@ add_test(NAME sim.demo COMMAND aquavis-demo --robot aqua2_dual)
 set_tests_properties(sim.demo PROPERTIES LABELS sim
   PASS_REGULAR_EXPRESSION "straight +0\\.[0-9]+ +12\\.000.*detour")
 
-# .clang-format and .clang-tidy are used, not just committed: the tree must be clean.
+# .clang-format is used, not just committed: the tree must be formatted. clang-tidy over every
+# module takes ~6.5 minutes of this 2-core machine, a third of CI's 20-minute budget, so it runs
+# from deploy/lint.sh (without --format-only) before a submission rather than in every ctest.
 find_program(CLANG_FORMAT clang-format)
-find_program(CLANG_TIDY clang-tidy)
-if(CLANG_FORMAT AND CLANG_TIDY)
-  add_test(NAME lint.clang_format_and_tidy
-    COMMAND ${CMAKE_SOURCE_DIR}/deploy/lint.sh ${CMAKE_BINARY_DIR})
-  set_tests_properties(lint.clang_format_and_tidy PROPERTIES LABELS lint TIMEOUT 900
+if(CLANG_FORMAT)
+  add_test(NAME lint.clang_format
+    COMMAND ${CMAKE_SOURCE_DIR}/deploy/lint.sh --format-only)
+  set_tests_properties(lint.clang_format PROPERTIES LABELS lint TIMEOUT 120
     PASS_REGULAR_EXPRESSION "lint: clean")
 endif()
 

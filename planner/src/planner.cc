@@ -7,8 +7,11 @@
 #include <optional>
 #include <sstream>
 
-#include "aquavis/planner/builtin_scenes.h"
+#include "answer_choice.h"
 #include "aquavis/planner/collision_world.h"
+#include "aquavis/planner/motion_clearance.h"
+#include "aquavis/planner/warm_starts.h"
+#include "attempt_runner.h"
 #include "validation.h"
 
 namespace aquavis {
@@ -17,49 +20,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
-}
-
-// n states at equal arc length along a polyline; each faces the next state, the first keeps the
-// start orientation.
-Trajectory Resample(const std::vector<Eigen::Vector3d>& path, const Pose& start, int n) {
-  std::vector<double> cum(path.size(), 0.0);
-  for (std::size_t i = 1; i < path.size(); ++i)
-    cum[i] = cum[i - 1] + (path[i] - path[i - 1]).norm();
-  std::vector<Eigen::Vector3d> p(n);
-  std::size_t seg = 0;
-  for (int k = 0; k < n; ++k) {
-    const double s = cum.back() * double(k) / double(n - 1);
-    while (seg + 2 < path.size() && cum[seg + 1] < s) ++seg;
-    const double l = cum[seg + 1] - cum[seg];
-    const double t = l > 1e-12 ? std::clamp((s - cum[seg]) / l, 0.0, 1.0) : 0.0;
-    p[k] = path[seg] + t * (path[seg + 1] - path[seg]);
-  }
-  p.front() = path.front();
-  p.back() = path.back();
-  Trajectory traj(n);
-  for (int k = 0; k < n; ++k) {
-    const Eigen::Vector3d d = k + 1 < n ? p[k + 1] - p[k] : p[k] - p[k - 1];
-    traj[k] = Pose(p[k], d.norm() > 1e-9 ? FacingAlong(d) : start.orientation);
-  }
-  traj.front() = start;
-  return traj;
-}
-
-// A detour bulging by `amplitude` along `offset` (unit), sin-shaped.
-Trajectory Detour(const Pose& start, const Eigen::Vector3d& goal, const Eigen::Vector3d& offset,
-                  double amplitude, int n) {
-  std::vector<Eigen::Vector3d> p(n);
-  for (int k = 0; k < n; ++k) {
-    const double s = double(k) / double(n - 1);
-    p[k] = start.position + s * (goal - start.position) + amplitude * std::sin(M_PI * s) * offset;
-  }
-  return Resample(p, start, n);
-}
-
-double MaxRotationIncrement(const TrajectoryProblem& problem, const Eigen::VectorXd& x) {
-  const int n = problem.states();
-  const int first = 3 * (n - 2);
-  return x.segment(first, 3 * (n - 1)).cwiseAbs().maxCoeff();
 }
 
 Status ValidatePose(const std::string& field, const Pose& p) {
@@ -157,265 +117,290 @@ Status PlanRequest::Validate() const {
   return ObjectiveMemory::FromStored(memory, memory_options).status();
 }
 
-PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& user_stop) {
-  const Clock::time_point t0 = Clock::now();
-  PlanResult out;
-  auto invalid = [&](const Status& s) {
-    out.outcome = PlanOutcome::kInvalidInput;
-    out.status = s;
-    out.reason = s.message();
-    out.timings.total = Seconds(t0, Clock::now());
-    return out;
-  };
-  // ---- validation: every field named ---------------------------------------------------------
-  if (Status s = req.Validate(); !s.ok()) return invalid(s);
-  CostWeights weights = req.weights;
-  if (req.aquanav_mode) weights.v_w = 0.0;
-  // The stop condition covers the preparation too: a deadline or cancel that comes while the
-  // collision index is built or DBSCAN runs ends the plan right after that step.
-  const StopCondition stop =
-      user_stop ||
-      StopCondition::Deadline(t0 + std::chrono::duration_cast<Clock::duration>(
-                                       std::chrono::duration<double>(req.planner.time_budget)));
-  auto stopped_early = [&](const char* stage) {
-    out.stop = stop.Check();
-    if (out.stop == StopReason::kNone) return false;
-    out.outcome = PlanOutcome::kNoSafeTrajectory;
-    out.reason = std::string("stopped (") + ToString(out.stop) + ") " + stage +
-                 "; no trajectory was optimized";
-    out.timings.total = Seconds(t0, Clock::now());
-    return true;
-  };
-  StatusOr<CollisionWorld> world = CollisionWorld::Create(req.scene);
-  if (!world.ok()) return invalid(world.status());
-  if (stopped_early("after building the collision index")) return out;
+namespace {
 
-  // ---- objectives ----------------------------------------------------------------------------
-  StatusOr<ObjectiveMemory> memory = ObjectiveMemory::FromStored(req.memory, req.memory_options);
-  if (!memory.ok()) return invalid(memory.status());
-  StatusOr<ExtractionResult> extracted =
-      ExtractObjectives(req.scene.feature_cloud, req.extraction, &*memory);
-  if (!extracted.ok()) {
-    return invalid(Status::InvalidArgument("extraction", extracted.status().message()));
+// Share of the remaining budget one attempt may use when other initializations follow it, so that
+// one stalled solve cannot eat the whole budget.
+constexpr double kAttemptShare = 0.5;
+
+// One plan in progress: the shape of OMPL's Planner::solve(ptc), in small steps.
+class PlanRun {
+ public:
+  PlanRun(const PlanRequest& req, const StopCondition& user_stop) : req_(req), t0_(Clock::now()) {
+    deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(
+                          std::chrono::duration<double>(req.planner.time_budget));
+    stop_ = user_stop || StopCondition::Deadline(deadline_);
   }
-  StatusOr<std::vector<Eigen::Vector3d>> objectives =
-      CombineObjectives(*memory, req.user_objectives);
-  if (!objectives.ok()) return invalid(objectives.status());
-  if (req.planner.objectives_ahead_only) {
-    const Eigen::Vector3d ahead = req.goal - req.start.position;
+
+  PlanResult Run() {
+    if (!Prepare() || !EndsClear()) return Done();
+    BaselinePhase();
+    if (RefinementApplies() && Baseline(safe_)) RefinePhase();
+    Answer();
+    return Done();
+  }
+
+ private:
+  // Validation, the collision index, objectives. False when the plan ends here.
+  bool Prepare() {
+    if (Status s = req_.Validate(); !s.ok()) return Invalid(s);
+    StatusOr<CollisionWorld> world = CollisionWorld::Create(req_.scene);
+    if (!world.ok()) return Invalid(world.status());
+    world_.emplace(std::move(world).value());
+    if (StoppedEarly("after building the collision index")) return false;
+    StatusOr<ObjectiveMemory> memory =
+        ObjectiveMemory::FromStored(req_.memory, req_.memory_options);
+    if (!memory.ok()) return Invalid(memory.status());
+    StatusOr<ExtractionResult> extracted =
+        ExtractObjectives(req_.scene.feature_cloud, req_.extraction, &*memory);
+    if (!extracted.ok()) {
+      return Invalid(Status::InvalidArgument("extraction", extracted.status().message()));
+    }
+    StatusOr<std::vector<Eigen::Vector3d>> objectives =
+        CombineObjectives(*memory, req_.user_objectives);
+    if (!objectives.ok()) return Invalid(objectives.status());
+    objectives_ = *objectives;
+    if (req_.planner.objectives_ahead_only) KeepObjectivesAhead();
+    out_.extraction = *extracted;
+    out_.memory = memory->stored();
+    out_.objectives = objectives_;
+    out_.timings.objectives = Seconds(t0_, Clock::now());
+    return !StoppedEarly("after objective extraction");
+  }
+
+  void KeepObjectivesAhead() {
+    const Eigen::Vector3d ahead = req_.goal - req_.start.position;
     std::vector<Eigen::Vector3d> kept;
-    for (const Eigen::Vector3d& v : *objectives) {
-      const double t = (v - req.start.position).dot(ahead) / ahead.squaredNorm();
-      const double off = (v - (req.start.position + t * ahead)).norm();
+    for (const Eigen::Vector3d& v : objectives_) {
+      const double t = (v - req_.start.position).dot(ahead) / ahead.squaredNorm();
+      const double off = (v - (req_.start.position + t * ahead)).norm();
       if (t > 0 && t <= 1 && off <= ahead.norm()) kept.push_back(v);
     }
-    *objectives = std::move(kept);
+    objectives_ = std::move(kept);
   }
-  out.extraction = *extracted;
-  out.memory = memory->stored();
-  out.objectives = *objectives;
-  const Clock::time_point t1 = Clock::now();
-  out.timings.objectives = Seconds(t0, t1);
-  if (stopped_early("after objective extraction")) return out;
 
-  // ---- start and goal ------------------------------------------------------------------------
-  const RobotModel& robot = req.robot;
-  const int n = req.optimizer.states;
-  auto too_close = [&](const Pose& p, const char* what, PlanOutcome outcome) -> bool {
+  // Start and goal bodies clear of obstacles by the clearance.
+  bool EndsClear() {
+    const Trajectory straight = StraightWarmStart(req_.start, req_.goal, req_.optimizer.states);
+    return Clear(req_.start, "start", PlanOutcome::kStartInCollision) &&
+           Clear(straight.back(), "goal", PlanOutcome::kGoalInCollision);
+  }
+
+  bool Clear(const Pose& p, const char* what, PlanOutcome outcome) {
+    const RobotModel& robot = req_.robot;
     DistanceQuery q;
     q.reach = robot.clearance;
-    const DistanceResult r = world->BodyDistance(robot.body_size, p, q);
-    if (r.empty() || r.min_distance() >= robot.clearance) return false;
+    const DistanceResult r = world_->BodyDistance(robot.body_size, p, q);
+    if (r.empty() || r.min_distance() >= robot.clearance) return true;
     std::ostringstream os;
     os.precision(3);
     os << what << " is " << r.min_distance() << " m from obstacle " << r.contacts[0].obstacle
-       << " (" << ToString(world->obstacles()[r.contacts[0].obstacle].type)
+       << " (" << ToString(world_->obstacles()[r.contacts[0].obstacle].type)
        << "), less than the clearance " << robot.clearance << " m";
-    out.outcome = outcome;
-    out.reason = os.str();
-    return true;
-  };
-  const Trajectory straight = [&] {
-    Trajectory t = StraightLine(req.start, req.goal, n);
-    t.front() = req.start;
-    return t;
-  }();
-  if (too_close(req.start, "start", PlanOutcome::kStartInCollision) ||
-      too_close(straight.back(), "goal", PlanOutcome::kGoalInCollision)) {
-    out.timings.total = Seconds(t0, Clock::now());
-    return out;
+    out_.outcome = outcome;
+    out_.reason = os.str();
+    return false;
   }
 
-  // ---- optimization over initializations -------------------------------------------------------
-  TrajectoryProblem problem(robot, *world, *objectives, weights, req.optimizer, req.start,
-                            req.goal);
-  IpoptSolverOptions sopt;
-  sopt.max_iterations = req.optimizer.max_iterations;
-  sopt.tolerance = req.optimizer.tolerance;
-  sopt.hessian = req.optimizer.hessian;
-  sopt.stall_iterations = req.optimizer.stall_iterations;
-  sopt.stall_improvement = req.optimizer.stall_improvement;
-  sopt.stall_feasibility = req.optimizer.stall_feasibility;
-  const double required = robot.clearance - req.planner.acceptance_tolerance;
-  auto safe = [&](const Trajectory& t, double* min_clear) {
-    DistanceQuery q;
-    q.reach = robot.clearance;
+  bool RefinementApplies() const {
+    return !req_.aquanav_mode && req_.weights.v_w > 0 && !objectives_.empty() &&
+           !req_.robot.cameras.empty();
+  }
+
+  // The AquaNav problem (v_w = 0) over the initializations, in order, until one converges
+  // safely: the straight line, then RRT-Connect, then the detours. Identical in both modes, so the
+  // AquaVis answer starts from exactly the AquaNav answer.
+  void BaselinePhase() {
+    CostWeights w = req_.weights;
+    w.v_w = 0;
+    TrajectoryProblem problem(req_.robot, *world_, objectives_, w, req_.optimizer, req_.start,
+                              req_.goal);
+    std::vector<WarmStart> inits = {
+        {"straight", StraightWarmStart(req_.start, req_.goal, req_.optimizer.states)}};
+    // Later initializations are made only when needed (RRT-Connect costs time).
+    bool rrt_tried = !req_.planner.sampling_warm_start && !req_.planner.detours;
+    for (std::size_t i = 0; i < inits.size() && !stop_.ShouldStop(); ++i) {
+      const bool last = i + 1 == inits.size() && rrt_tried;
+      Attempt(&problem, inits[i], "aquanav", false, last);
+      if (Baseline(safe_) && safe_[*Baseline(safe_)].converged) return;
+      if (!rrt_tried) {
+        rrt_tried = true;
+        MoreInitializations(&inits);
+      }
+    }
+  }
+
+  void MoreInitializations(std::vector<WarmStart>* inits) {
+    const Clock::time_point w0 = Clock::now();
+    if (req_.planner.sampling_warm_start && !stop_.ShouldStop()) {
+      auto path =
+          RrtConnect(*world_, req_.robot.body_size, req_.robot.clearance, req_.start.position,
+                     req_.goal, req_.planner.rrt, req_.planner.seed, stop_);
+      if (path) {
+        inits->push_back({"rrt_connect", ResamplePath(*path, req_.start, req_.optimizer.states)});
+      }
+    }
+    if (req_.planner.detours) {
+      for (WarmStart& d : DetourWarmStarts(req_.start, req_.goal, req_.planner.detour_amplitude,
+                                           req_.optimizer.states)) {
+        inits->push_back(std::move(d));
+      }
+    }
+    out_.timings.warm_start += Seconds(w0, Clock::now());
+  }
+
+  // The AquaVis problem from the baseline answer, for visibility.
+  void RefinePhase() {
+    TrajectoryProblem problem(req_.robot, *world_, objectives_, req_.weights, req_.optimizer,
+                              req_.start, req_.goal);
+    const Candidate base = safe_[*Baseline(safe_)];
+    safe_[*Baseline(safe_)].cost = CostOf(&problem, base.trajectory);
+    if (stop_.ShouldStop()) return;
+    Attempt(&problem, {base.initialization, base.trajectory}, "aquavis", true, true);
+  }
+
+  static double CostOf(TrajectoryProblem* problem, const Trajectory& t) {
+    problem->SetReference(t);
+    const Eigen::VectorXd x = problem->ReferencePoint();
+    return problem->Cost(x.data(), nullptr);
+  }
+
+  // One attempt under its share of the remaining budget; safe results become candidates.
+  void Attempt(TrajectoryProblem* problem, const WarmStart& init, const char* phase, bool refined,
+               bool last) {
+    const double remaining = Seconds(Clock::now(), deadline_);
+    const double share = last ? remaining : kAttemptShare * remaining;
+    const StopCondition slice =
+        stop_ || StopCondition::Deadline(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                            std::chrono::duration<double>(share)));
+    const internal::AttemptResult r =
+        internal::RunAttempt(problem, init.trajectory, req_.optimizer, last, slice);
+    out_.timings.optimization += r.seconds;
+    out_.iterations += r.iterations;
+    const Clock::time_point e0 = Clock::now();
+    AttemptReport rep;
+    rep.initialization = init.name;
+    rep.phase = phase;
+    rep.solve = r.solve.status;
+    rep.iterations = r.iterations;
+    rep.cost = r.solve.cost;
+    rep.safe = Safe(r.trajectory, &rep.min_clearance);
+    if (rep.safe) {
+      Candidate c{r.trajectory, init.name, r.solved(), refined, r.solve.cost, 0.0};
+      c.m = M(c.trajectory);
+      safe_.push_back(std::move(c));
+    }
+    out_.timings.evaluation += Seconds(e0, Clock::now());
+    out_.attempts.push_back(rep);
+  }
+
+  // The continuous motion of every segment clears d_safe - acceptance_tolerance.
+  bool Safe(const Trajectory& t, double* min_clear) const {
+    const RobotModel& robot = req_.robot;
     double lo = std::numeric_limits<double>::infinity();
-    for (int k = 0; k + 1 < n; ++k) {
-      const DistanceResult r = world->SweptDistance(robot.body_size, t[k], t[k + 1], q);
-      lo = std::min(lo, r.empty() ? robot.clearance : r.min_distance());
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+      lo = std::min(lo, std::min(robot.clearance, MotionClearance(*world_, robot.body_size, t[k],
+                                                                  t[k + 1], robot.clearance)));
     }
     *min_clear = lo;
-    return lo >= required;
-  };
+    return lo >= robot.clearance - req_.planner.acceptance_tolerance;
+  }
 
-  struct Candidate {
-    Trajectory traj;
-    double cost;
-    std::string init;
-  };
-  std::optional<Candidate> accepted, fallback;
-  int attempt_index = 0;
-  // `last`: no initialization follows, so a stuck solve is not given up early.
-  auto attempt = [&](const std::string& name, const Trajectory& init, bool last) {
-    problem.SetReference(init);
-    Eigen::VectorXd x = problem.ReferencePoint();
-    AttemptReport rep;
-    rep.initialization = name;
-    SolveResult res;
-    for (int outer = 0; outer < req.optimizer.outer_iterations; ++outer) {
-      const Clock::time_point a = Clock::now();
-      SolveResult pre;
-      if (req.optimizer.hessian == HessianMode::kHybrid) {
-        // Gauss-Newton steps first, then L-BFGS from where they got to.
-        IpoptSolverOptions gn = sopt;
-        gn.hessian = HessianMode::kGaussNewton;
-        gn.max_iterations = req.optimizer.gauss_newton_iterations;
-        // Leave Gauss-Newton for L-BFGS as soon as it stops gaining (it cycles near optima where
-        // the visibility or clearance curvature it lacks matters).
-        if (gn.stall_iterations > 0) gn.stall_iterations = std::min(gn.stall_iterations, 3);
-        if (!last) gn.infeasible_stall_iterations = req.optimizer.infeasible_stall_iterations;
-        gn.infeasible_stall_ratio = req.optimizer.infeasible_stall_ratio;
-        pre = IpoptSolver::Solve(problem, x, gn, stop);
-        rep.iterations += pre.iterations;
-        if (pre.x.allFinite()) x = pre.x;
-        sopt.hessian = HessianMode::kLimitedMemory;
-      }
-      IpoptSolverOptions lb = sopt;
-      if (!last) lb.infeasible_stall_iterations = req.optimizer.infeasible_stall_iterations;
-      lb.infeasible_stall_ratio = req.optimizer.infeasible_stall_ratio;
-      if (pre.gave_up || pre.stop != StopReason::kNone) {
-        res = pre;           // stuck (or stopped) already in the Gauss-Newton phase
-        res.iterations = 0;  // counted above
-      } else {
-        lb.prior_violations = pre.violations;
-        res = IpoptSolver::Solve(problem, x, lb, stop);
-      }
-      out.timings.optimization += Seconds(a, Clock::now());
-      rep.iterations += res.iterations;
-      const bool solved =
-          res.status == SolveStatus::kConverged || res.status == SolveStatus::kAcceptable;
-      if (!solved || outer + 1 == req.optimizer.outer_iterations ||
-          MaxRotationIncrement(problem, res.x) < 0.3) {
-        break;
-      }
-      // Re-anchor the orientations at the solution and polish from there.
-      problem.SetReference(problem.ToTrajectory(res.x.data()));
-      x = problem.ReferencePoint();
-    }
-    out.iterations += rep.iterations;
+  double M(const Trajectory& t) const {
+    if (objectives_.empty() || req_.robot.cameras.empty()) return 0.0;
+    TrajectoryEvaluator evaluator(req_.robot, *world_, EvaluatorFor());
+    int seeing = 0;
+    for (const Pose& p : t) seeing += evaluator.VisibleObjectives(p, objectives_).empty() ? 0 : 1;
+    return double(seeing) / double(t.size());
+  }
+
+  EvaluatorOptions EvaluatorFor() const {
+    EvaluatorOptions eo = req_.planner.evaluator;
+    eo.clearance_tolerance = req_.planner.acceptance_tolerance;
+    return eo;
+  }
+
+  void Answer();
+  PlanResult Done() {
+    out_.timings.total = Seconds(t0_, Clock::now());
+    return std::move(out_);
+  }
+
+  bool Invalid(const Status& s) {
+    out_.outcome = PlanOutcome::kInvalidInput;
+    out_.status = s;
+    out_.reason = s.message();
+    return false;
+  }
+
+  bool StoppedEarly(const char* stage) {
+    out_.stop = stop_.Check();
+    if (out_.stop == StopReason::kNone) return false;
+    out_.outcome = PlanOutcome::kNoSafeTrajectory;
+    out_.reason = std::string("stopped (") + ToString(out_.stop) + ") " + stage +
+                  "; no trajectory was optimized";
+    return true;
+  }
+
+  using Candidate = internal::Candidate;
+  const PlanRequest& req_;
+  Clock::time_point t0_, deadline_;
+  StopCondition stop_;
+  std::optional<CollisionWorld> world_;
+  std::vector<Eigen::Vector3d> objectives_;
+  std::vector<Candidate> safe_;
+  PlanResult out_;
+};
+
+// The chosen candidate, its metrics, outcome and reason; NO_SAFE_TRAJECTORY without one.
+void PlanRun::Answer() {
+  out_.stop = stop_.Check();
+  const std::optional<std::size_t> pick = internal::ChooseAnswer(safe_);
+  if (pick) {
+    const Candidate& c = safe_[*pick];
     const Clock::time_point e0 = Clock::now();
-    const Trajectory traj = problem.ToTrajectory(res.x.data());
-    rep.solve = res.status;
-    rep.cost = res.cost;
-    rep.safe = safe(traj, &rep.min_clearance);
-    out.timings.evaluation += Seconds(e0, Clock::now());
-    out.attempts.push_back(rep);
-    const bool solved =
-        res.status == SolveStatus::kConverged || res.status == SolveStatus::kAcceptable;
-    if (rep.safe && solved) {
-      accepted = Candidate{traj, res.cost, name};
-    } else if (rep.safe && (!fallback || res.cost < fallback->cost)) {
-      fallback = Candidate{traj, res.cost, name};
-    }
-    if (res.stop != StopReason::kNone) out.stop = res.stop;
-    ++attempt_index;
-  };
-
-  attempt("straight", straight, !req.planner.sampling_warm_start && !req.planner.detours);
-  // AquaNav's sampling-based correction, then detours, until one converges safely.
-  std::vector<std::pair<std::string, Trajectory>> more;
-  if (!accepted && req.planner.sampling_warm_start && !stop.ShouldStop()) {
-    const Clock::time_point w0 = Clock::now();
-    auto path = RrtConnect(*world, robot.body_size, robot.clearance, req.start.position, req.goal,
-                           req.planner.rrt, req.planner.seed, stop);
-    if (path) more.emplace_back("rrt_connect", Resample(*path, req.start, n));
-    out.timings.warm_start += Seconds(w0, Clock::now());
-  }
-  if (req.planner.detours) {
-    const Clock::time_point w0 = Clock::now();
-    const Eigen::Vector3d dir = (req.goal - req.start.position).normalized();
-    Eigen::Vector3d left = Eigen::Vector3d::UnitZ().cross(dir);
-    if (left.norm() < 1e-6) left = Eigen::Vector3d::UnitY();  // vertical travel
-    left.normalize();
-    const Eigen::Vector3d up = dir.cross(left).normalized();
-    const double a = req.planner.detour_amplitude;
-    more.emplace_back("detour_left", Detour(req.start, req.goal, left, a, n));
-    more.emplace_back("detour_right", Detour(req.start, req.goal, -left, a, n));
-    more.emplace_back("detour_up", Detour(req.start, req.goal, up, a, n));
-    more.emplace_back("detour_down", Detour(req.start, req.goal, -up, a, n));
-    out.timings.warm_start += Seconds(w0, Clock::now());
-  }
-  for (std::size_t i = 0; i < more.size(); ++i) {
-    if (accepted || stop.ShouldStop()) break;
-    attempt(more[i].first, more[i].second, i + 1 == more.size());
-  }
-  if (out.stop == StopReason::kNone) out.stop = stop.Check();
-
-  // ---- result ----------------------------------------------------------------------------------
-  const std::optional<Candidate>& chosen = accepted ? accepted : fallback;
-  if (chosen) {
-    const Clock::time_point e0 = Clock::now();
-    EvaluatorOptions eo = req.planner.evaluator;
-    eo.clearance_tolerance = req.planner.acceptance_tolerance;
-    TrajectoryEvaluator evaluator(robot, *world, eo);
-    StatusOr<TrajectoryMetrics> m = evaluator.Evaluate(chosen->traj, *objectives);
-    out.timings.evaluation += Seconds(e0, Clock::now());
+    TrajectoryEvaluator evaluator(req_.robot, *world_, EvaluatorFor());
+    StatusOr<TrajectoryMetrics> m = evaluator.Evaluate(c.trajectory, objectives_);
+    out_.timings.evaluation += Seconds(e0, Clock::now());
     if (m.ok() && m->collision_free) {
-      out.metrics = *m;
-      out.trajectory = chosen->traj;
-      out.initialization = chosen->init;
-      if (accepted) {
-        out.outcome = chosen->init == "straight" ? PlanOutcome::kConverged
-                                                 : PlanOutcome::kConvergedAfterRetry;
-        out.reason = "converged from the " + chosen->init + " initialization";
-      } else if (out.stop != StopReason::kNone) {
-        out.outcome = PlanOutcome::kTimeLimitSafe;
-        out.reason = std::string("stopped (") + ToString(out.stop) +
-                     "); best safe trajectory so far, from " + chosen->init;
+      out_.metrics = *m;
+      out_.trajectory = c.trajectory;
+      out_.initialization = c.initialization;
+      const bool cut = out_.stop != StopReason::kNone;
+      if (c.converged && !cut) {
+        out_.outcome = c.initialization == "straight" ? PlanOutcome::kConverged
+                                                      : PlanOutcome::kConvergedAfterRetry;
+        out_.reason = "converged from the " + c.initialization + " initialization";
+      } else if (cut) {
+        out_.outcome = PlanOutcome::kTimeLimitSafe;
+        out_.reason = std::string("stopped (") + ToString(out_.stop) +
+                      "); best safe trajectory so far, from " + c.initialization;
       } else {
-        out.outcome = PlanOutcome::kIterationLimitSafe;
-        out.reason = "no initialization converged; best safe iterate, from " + chosen->init;
+        out_.outcome = PlanOutcome::kIterationLimitSafe;
+        out_.reason = "no initialization converged; best safe iterate, from " + c.initialization;
       }
       double t = 0;
-      out.timestamps.push_back(0);
-      for (std::size_t i = 1; i < out.trajectory.size(); ++i) {
-        t += (out.trajectory[i].position - out.trajectory[i - 1].position).norm() / robot.speed;
-        out.timestamps.push_back(t);
+      out_.timestamps.push_back(0);
+      for (std::size_t i = 1; i < c.trajectory.size(); ++i) {
+        t += (c.trajectory[i].position - c.trajectory[i - 1].position).norm() / req_.robot.speed;
+        out_.timestamps.push_back(t);
       }
-      for (const Pose& p : out.trajectory) out.waypoints.push_back({p.position, p.Roll()});
+      for (const Pose& p : c.trajectory) out_.waypoints.push_back({p.position, p.Roll()});
+      return;
     }
   }
-  if (!IsSafe(out.outcome) || out.trajectory.empty()) {
-    out.outcome = PlanOutcome::kNoSafeTrajectory;
-    std::ostringstream os;
-    os << "no safe trajectory after " << out.attempts.size() << " initialization(s)";
-    if (out.stop != StopReason::kNone) os << " (stopped: " << ToString(out.stop) << ")";
-    out.reason = os.str();
-    out.trajectory.clear();
-  }
-  out.timings.total = Seconds(t0, Clock::now());
-  return out;
+  out_.outcome = PlanOutcome::kNoSafeTrajectory;
+  std::ostringstream os;
+  os << "no safe trajectory after " << out_.attempts.size() << " attempt(s)";
+  if (out_.stop != StopReason::kNone) os << " (stopped: " << ToString(out_.stop) << ")";
+  out_.reason = os.str();
+  out_.trajectory.clear();
+}
+
+}  // namespace
+
+PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& stop) {
+  return PlanRun(req, stop).Run();
 }
 
 }  // namespace aquavis

@@ -1,5 +1,7 @@
 #include "aquavis/planner/trajectory_evaluator.h"
 
+#include "aquavis/planner/motion_clearance.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -102,7 +104,9 @@ StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
   m.segment_clearance.resize(n - 1);
   const double required = robot_.clearance - options_.clearance_tolerance;
   for (std::size_t i = 0; i + 1 < n; ++i) {
-    const double d = world_->SweptDistance(robot_.body_size, traj[i], traj[i + 1]).min_distance();
+    // The follower's motion (position linear, orientation slerp), not only the two-pose hull.
+    const double d = MotionClearance(*world_, robot_.body_size, traj[i], traj[i + 1],
+                                     std::numeric_limits<double>::infinity());
     m.segment_clearance[i] = d;
     m.min_segment_clearance = std::min(m.min_segment_clearance, d);
     if (!(d >= required) && m.first_unsafe_segment < 0)

@@ -18,6 +18,9 @@ constexpr double kVisibilitySmoothing = 0.1;
 constexpr double kRotationBound = 2.0;    // |w| components, radians
 constexpr double kInf = 2e19;             // beyond Ipopt's 1e19 "infinity"
 constexpr std::size_t kMaxContacts = 16;  // nearest obstacles per segment in the soft minimum
+// Floor of cos(theta / 2) in the sweep bound's slope (theta near pi: the bound is r, its slope
+// finite).
+constexpr double kMinSweepRoot = 1e-3;
 // Soft minimum -tau log sum exp(-d_j / tau), computed from the smallest value for stability; fills
 // `weight` with its gradient d smin / d d_j (non-negative, summing to one). Below min d_j by at
 // most tau log(count).
@@ -62,6 +65,13 @@ struct TrajectoryProblem::Impl {
   mutable std::vector<std::vector<ObstacleDistance>> contacts;  // per segment, within reach
   mutable std::vector<double> clearance;                        // per segment, soft minimum
   mutable std::vector<std::vector<double>> weight;              // per contact, d g / d sd
+  // Rotation sweep bound per segment (motion_clearance.h), with r = half the body diagonal:
+  // delta = r (1 - sqrt(1 - chord / 8)), chord = |R_{k+1} - R_k|_F^2 = 8 sin^2(theta / 2).
+  mutable std::vector<double> sweep;                // delta_k, metres
+  mutable std::vector<double> sweep_slope;          // d delta_k / d chord_k
+  mutable std::vector<Eigen::Vector3d> sweep_axis;  // vee(M - M^T), M = R_k^T R_{k+1}
+  mutable std::vector<double> cap_weight;           // soft-min weight of the cap
+  double sweep_radius = 0;
 
   int PosIdx(int i) const { return (i >= 1 && i <= n - 2) ? 3 * (i - 1) : -1; }
   int RotIdx(int i) const { return (i >= 1 && i <= n - 1) ? 3 * (n - 2) + 3 * (i - 1) : -1; }
@@ -139,21 +149,34 @@ struct TrajectoryProblem::Impl {
     contacts.assign(n - 1, {});
     clearance.assign(n - 1, cap);
     weight.assign(n - 1, {});
+    sweep.assign(n - 1, 0.0);
+    sweep_slope.assign(n - 1, 0.0);
+    sweep_axis.assign(n - 1, Eigen::Vector3d::Zero());
+    cap_weight.assign(n - 1, 1.0);
     DistanceQuery q;
-    q.reach = cap;
     q.all_within_reach = true;
     q.max_contacts = kMaxContacts;
     q.exact_split = true;
     const double beta = opt.collision_temperature;
     for (int k = 0; k + 1 < n; ++k) {
+      // The motion between the states rotates; its clearance is at least sd(L_k) - delta_k.
+      const Eigen::Matrix3d mm = s.r[k].transpose() * s.r[k + 1];
+      const double chord = std::max(0.0, 6.0 - 2.0 * mm.trace());
+      const double root = std::sqrt(std::max(kMinSweepRoot, 1.0 - chord / 8.0));
+      sweep[k] = sweep_radius * (1.0 - root);
+      sweep_slope[k] = sweep_radius / (16.0 * root);
+      sweep_axis[k] = Vee(mm - mm.transpose());
+      q.reach = cap + sweep[k];
       DistanceResult r = world->SweptDistance(robot.body_size, PoseOf(s, k), PoseOf(s, k + 1), q);
       // Soft minimum over the contacts and the cap: smooth where the nearest obstacle changes,
-      // and never above the true minimum, so satisfying it satisfies the hard clearance.
-      std::vector<double> d = {cap};
+      // and never above the true minimum, so satisfying it satisfies the hard clearance. The cap
+      // moves with delta_k so that open water stays at c_k = cap.
+      std::vector<double> d = {cap + sweep[k]};
       for (const ObstacleDistance& c : r.contacts) d.push_back(c.distance);
       std::vector<double> w;
-      clearance[k] = SoftMin(d, beta, &w);
-      weight[k].assign(w.begin() + 1, w.end());  // the cap's weight carries no gradient
+      clearance[k] = SoftMin(d, beta, &w) - sweep[k];
+      cap_weight[k] = w[0];
+      weight[k].assign(w.begin() + 1, w.end());
       contacts[k] = std::move(r.contacts);
     }
   }
@@ -177,6 +200,7 @@ TrajectoryProblem::TrajectoryProblem(const RobotModel& robot, const CollisionWor
   m.n = options.states;
   m.penalty = options.collision == CollisionForm::kPenalty;
   m.cap = robot.clearance + options.collision_margin;
+  m.sweep_radius = 0.5 * robot.body_size.norm();
   for (const Camera& c : robot.cameras) {
     m.camera_points.push_back(c.extrinsic * Eigen::Vector3d(robot.d_vis, 0, 0));
   }
@@ -415,6 +439,9 @@ void TrajectoryProblem::JacobianValues(const double* x, double* values) const {
         const Eigen::Vector3d b = s.r[i].transpose() * (on_body - s.p[i]);
         gd += share * b.cross(s.r[i].transpose() * c.normal);
       }
+      // - (1 - cap weight) d delta / d chord * d chord / d d_i, d chord / d d_k = -2 v,
+      // d chord / d d_{k+1} = 2 v (as in the rotation cost).
+      gd += (side == 0 ? 2.0 : -2.0) * (1.0 - m.cap_weight[k]) * m.sweep_slope[k] * m.sweep_axis[k];
       if (m.PosIdx(i) >= 0) {
         for (int a = 0; a < 3; ++a) values[e++] = gp[a];
       }

@@ -68,7 +68,8 @@ StatusOr<std::vector<Key>> SortedVoxels(const PointCloud& cloud, double v) {
   }
   RadixSortUnique(&packed, bits[0] + bits[1] + bits[2]);
   std::vector<Key> out(packed.size());
-  const std::uint64_t mx = (std::uint64_t{1} << bits[0]) - 1, my = (std::uint64_t{1} << bits[1]) - 1;
+  const std::uint64_t mx = (std::uint64_t{1} << bits[0]) - 1,
+                      my = (std::uint64_t{1} << bits[1]) - 1;
   for (std::size_t i = 0; i < packed.size(); ++i) {
     const std::uint64_t k = packed[i];
     out[i] = {lo[0] + static_cast<std::int64_t>(k & mx),

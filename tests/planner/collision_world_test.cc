@@ -347,9 +347,8 @@ TEST(CollisionWorldTest, VoxelizesCloudsIntoOccupiedCells) {
   EXPECT_EQ(merged.num_voxels(), 3u);
   ASSERT_EQ(merged.num_cloud_boxes(), 1u);
   EXPECT_TRUE(merged.obstacles()[0].size.isApprox(Eigen::Vector3d(1.5, 0.5, 0.5)));
-  EXPECT_NEAR(
-      merged.BodyDistance(kBody, Pose::FromXyzRpy(-3, 0.25, 0.25, 0, 0, 0)).min_distance(), 2.175,
-      1e-6);
+  EXPECT_NEAR(merged.BodyDistance(kBody, Pose::FromXyzRpy(-3, 0.25, 0.25, 0, 0, 0)).min_distance(),
+              2.175, 1e-6);
 }
 
 // Clouds that compress badly and well: rough terrain (a height field with noise), blobs, thin
@@ -400,10 +399,10 @@ TEST(CollisionWorldTest, MergedBoxesConformToSingleVoxelBoxes) {
       q.all_within_reach = true;
       q.max_contacts = 16;
       for (bool swept : {false, true}) {
-        const DistanceResult m = swept ? merged.SweptDistance(kBody, a, b)
-                                       : merged.BodyDistance(kBody, a);
-        const DistanceResult v = swept ? voxels.SweptDistance(kBody, a, b)
-                                       : voxels.BodyDistance(kBody, a);
+        const DistanceResult m =
+            swept ? merged.SweptDistance(kBody, a, b) : merged.BodyDistance(kBody, a);
+        const DistanceResult v =
+            swept ? voxels.SweptDistance(kBody, a, b) : voxels.BodyDistance(kBody, a);
         ASSERT_EQ(m.empty(), v.empty());
         const bool pen = v.min_distance() < 1e-9;
         EXPECT_EQ(m.min_distance() < 1e-9, pen) << seed << " " << k;
@@ -414,10 +413,10 @@ TEST(CollisionWorldTest, MergedBoxesConformToSingleVoxelBoxes) {
           EXPECT_NEAR(m.min_distance(), v.min_distance(), 1e-6) << seed << " " << k;
         }
         // Within a reach: the nearest contact is the same distance (when separated).
-        const DistanceResult mr = swept ? merged.SweptDistance(kBody, a, b, q)
-                                        : merged.BodyDistance(kBody, a, q);
-        const DistanceResult vr = swept ? voxels.SweptDistance(kBody, a, b, q)
-                                        : voxels.BodyDistance(kBody, a, q);
+        const DistanceResult mr =
+            swept ? merged.SweptDistance(kBody, a, b, q) : merged.BodyDistance(kBody, a, q);
+        const DistanceResult vr =
+            swept ? voxels.SweptDistance(kBody, a, b, q) : voxels.BodyDistance(kBody, a, q);
         ASSERT_EQ(mr.empty(), vr.empty());
         if (!pen && !vr.empty()) {
           EXPECT_NEAR(mr.min_distance(), vr.min_distance(), 1e-6);
@@ -443,8 +442,7 @@ TEST(CollisionWorldTest, BroadphaseExaminesOnlyNearbyObstacles) {
   // examines the same handful of voxels under it in both, bounded or not.
   CollisionWorldOptions single;
   single.cloud = CloudRepresentation::kVoxelBoxes;
-  const CollisionWorld small = MakeWorld(Floor(50), single),
-                       large = MakeWorld(Floor(200), single);
+  const CollisionWorld small = MakeWorld(Floor(50), single), large = MakeWorld(Floor(200), single);
   ASSERT_EQ(large.num_voxels(), 40000u);
   DistanceQuery q;
   q.reach = 0.6;

@@ -182,17 +182,19 @@ aquavis::v1::PlanRequest PlanRequestFor(const BuiltinScene& s, bool aquanav) {
 }
 
 aquavis::v1::PlanRequest SlowPlanRequest() {
-  // Pillars over a fine voxel floor under the whole route (14 x 6 m of 0.1 m voxels, 8400): the
-  // solve cycles without converging (docs/benchmarks.md, "Growth"), and with the warm starts off
-  // and no iteration limit to speak of it runs until the budget or a stop. The preparation
-  // (collision index, DBSCAN) stays short, so stops land in Ipopt iterations.
+  // Pillars over a rough voxel floor under the whole route (14 x 6 m of 0.1 m voxels, 8400, whose
+  // heights step by a voxel in a pseudo-random pattern, so that they do not merge into a few
+  // boxes): the solve cycles without converging, and with the warm starts off and no iteration
+  // limit to speak of it runs until the budget or a stop. The preparation (collision index,
+  // DBSCAN) stays short, so stops land in Ipopt iterations.
   BuiltinScene s = PillarsScene();
   s.scene.obstacle_cloud.clear();
   s.scene.voxel_size = 0.1;
   for (int i = 0; i < 140; ++i) {
     for (int j = 0; j < 60; ++j) {
+      const float step = ((i * 7 + j * 13 + (i * j) % 5) % 3) * 0.1f;
       s.scene.obstacle_cloud.emplace_back(float(6.0 + (i - 69.5) * 0.1), float((j - 29.5) * 0.1),
-                                          -0.85f);
+                                          -0.95f + step);
     }
   }
   aquavis::v1::PlanRequest r = PlanRequestFor(s, false);

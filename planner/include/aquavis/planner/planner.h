@@ -93,6 +93,9 @@ struct StageTimings {  ///< seconds
 
 struct AttemptReport {
   std::string initialization;  ///< "straight", "rrt_connect", "detour_left", ...
+  /// "aquanav": the AquaNav problem (v_w = 0) from the initialization; "aquavis": the full
+  /// problem from the AquaNav answer (AquaVis mode only).
+  std::string phase;
   SolveStatus solve = SolveStatus::kFailed;
   int iterations = 0;
   bool safe = false;

@@ -10,8 +10,11 @@
 //              | T_w^s T_r^c [d_vis 0 0 1]^T - v |.
 //   d_align(s_i) (Eq. spec_align, i = 1..n-1) = | T_w^{s_i} [av(S) - eps 0 0 1]^T - p_{i+1} |,
 //              av(S) = path length / (n - 1) (Eq. ave_length).
-//   clearance: signed distance body-to-scene at every state, and of the swept hull of every
-//              segment (Eq. HH_s). collision_free = min segment clearance >= d_safe - tolerance.
+//   clearance: signed distance body-to-scene at every state, and for every segment a lower bound
+//              on the clearance of the follower's continuous motion (position linear, orientation
+//              slerp): the swept hull of Eq. HH_s, subdivided and reduced by the rotation sweep
+//              bound where the orientation changes (motion_clearance.h). collision_free = min
+//              segment clearance >= d_safe - tolerance.
 #pragma once
 
 #include <Eigen/Core>
@@ -44,7 +47,8 @@ struct TrajectoryMetrics {
   int states_seeing = 0;
   double path_length = 0.0;  ///< metres
   double min_state_clearance = std::numeric_limits<double>::infinity();
-  double min_segment_clearance = std::numeric_limits<double>::infinity();  ///< swept hulls
+  /// Continuous motion between states (motion_clearance.h), metres.
+  double min_segment_clearance = std::numeric_limits<double>::infinity();
   int first_unsafe_segment = -1;  ///< lowest segment index below d_safe - tolerance, or -1
   bool collision_free = true;
   double mean_d_obj = std::numeric_limits<double>::quiet_NaN();  ///< NaN without objectives

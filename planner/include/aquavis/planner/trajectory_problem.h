@@ -18,8 +18,12 @@
 //   v_w sum_{i>=1} smin_tau { |p_i + R_i q_c - v| : c in C, v in V }  visibility (Eqs. gen_vis,
 //        spec_vis), q_c = T_r^c [d_vis 0 0 1]^T, smin_tau = -tau log sum exp(-d / tau)
 //   o_w sum_k t_k                                                   obstacle (penalty form)
-// Constraints, one per segment k (the swept hull L_k of states k and k+1, Eq. HH_s):
-//   c_k = smin_beta({ sd(L_k, o) : o within d_safe + margin } U { d_safe + margin })
+// Constraints, one per segment k (the swept hull L_k of states k and k+1, Eq. HH_s, less the
+// rotation sweep bound delta_k of motion_clearance.h, so that the follower's continuous motion
+// clears d_safe and not only the hull; r = half the body diagonal):
+//   delta_k = r (1 - sqrt(1 - |R_{k+1} - R_k|_F^2 / 8)) = r (1 - cos(theta_k / 2))
+//   c_k = smin_beta({ sd(L_k, o) : o within d_safe + margin + delta_k }
+//                   U { d_safe + margin + delta_k }) - delta_k
 //   constraint form: c_k >= d_safe;  penalty form: c_k + t_k >= d_safe
 // smin_beta is the soft minimum (below the true minimum, so conservative); each sd's gradient is
 // alpha n at state k and (1 - alpha) n at state k + 1, with rotation parts from the hull's support
