@@ -18,3 +18,7 @@ if(AQUAVIS_BUILD_TESTS)
   target_link_libraries(service_bench PRIVATE aquavis_server_testing aquavis_warnings)
   add_dependencies(service_bench aquavis-server)
 endif()
+
+# Clouds at real scale (issue 10): the hard scenes as primitives and as dense surface clouds.
+add_executable(cloud_bench cloud_bench.cc)
+target_link_libraries(cloud_bench PRIVATE aquavis::planner aquavis_warnings)

@@ -6,6 +6,7 @@ add_library(aquavis_planner SHARED
   src/builtin_scenes.cc
   src/collision_world.cc
   src/dbscan.cc
+  src/hard_scenes.cc
   src/ipopt_solver.cc
   src/objective_extractor.cc
   src/objective_memory.cc

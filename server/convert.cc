@@ -464,6 +464,7 @@ void ToProto(const PlanResult& r, double time_budget, v1::PlanResponse* out) {
     p->set_safe(a.safe);
     p->set_min_clearance(a.min_clearance);
     p->set_cost(a.cost);
+    p->set_phase(a.phase);
   }
   out->set_time_budget(time_budget);
   out->set_stop_reason(r.stop == StopReason::kNone ? "" : ToString(r.stop));

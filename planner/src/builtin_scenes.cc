@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "aquavis/planner/hard_scenes.h"
 #include "rng.h"
 
 namespace aquavis {
@@ -185,25 +186,49 @@ BuiltinScene NarrowPassageScene() {
   return b;
 }
 
+namespace {
+// "prefix:N" with N decimal (at most 18 digits): N, else nullopt.
+std::optional<std::uint64_t> SeedAfter(std::string_view name, std::string_view prefix) {
+  if (name.substr(0, prefix.size()) != prefix) return std::nullopt;
+  const std::string digits(name.substr(prefix.size()));
+  if (digits.empty() || digits.size() > 18 ||
+      digits.find_first_not_of("0123456789") != std::string::npos) {
+    return std::nullopt;
+  }
+  return std::stoull(digits);
+}
+}  // namespace
+
 std::optional<BuiltinScene> MakeBuiltinScene(std::string_view name) {
+  constexpr std::string_view kCloud = ".cloud";
+  if (name.size() > kCloud.size() && name.substr(name.size() - kCloud.size()) == kCloud) {
+    std::optional<BuiltinScene> base =
+        MakeBuiltinScene(name.substr(0, name.size() - kCloud.size()));
+    if (!base) return std::nullopt;
+    return SurfaceCloudForm(*base, 0.05, 0.1);
+  }
+  if (name == "seabed_pillars") return SeabedPillarsScene();
+  if (name == "seabed_hull") return SeabedHullScene();
+  if (name == "ledge") return LedgeScene();
+  if (name == "wall_gap") return WallGapScene();
+  if (name == "column_forest") return ColumnForestScene(1);
+  if (name == "dense_clutter") return DenseClutterScene(1);
+  if (auto seed = SeedAfter(name, "column_forest:")) return ColumnForestScene(*seed);
+  if (auto seed = SeedAfter(name, "dense_clutter:")) return DenseClutterScene(*seed);
   if (name == "pillars") return PillarsScene();
   if (name == "open_water") return OpenWaterScene();
   if (name == "shipwreck") return ShipwreckScene();
   if (name == "narrow_passage") return NarrowPassageScene();
   if (name == "clutter") return ClutterScene(1);
-  if (name.substr(0, 8) == "clutter:") {
-    const std::string digits(name.substr(8));
-    if (digits.empty() || digits.size() > 18 ||
-        digits.find_first_not_of("0123456789") != std::string::npos) {
-      return std::nullopt;
-    }
-    return ClutterScene(std::stoull(digits));
-  }
+  if (auto seed = SeedAfter(name, "clutter:")) return ClutterScene(*seed);
   return std::nullopt;
 }
 
 std::vector<std::string> BuiltinSceneNames() {
-  return {"pillars", "open_water", "shipwreck", "clutter", "narrow_passage"};
+  std::vector<std::string> names = {"pillars", "open_water", "shipwreck", "clutter",
+                                    "narrow_passage"};
+  for (const std::string& h : HardSceneNames()) names.push_back(h);
+  return names;
 }
 
 Trajectory StraightLine(const Pose& start, const Eigen::Vector3d& goal, int n) {

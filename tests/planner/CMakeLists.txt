@@ -2,7 +2,7 @@
 include(GoogleTest)
 foreach(name collision_world dbscan objective_memory objective_extractor trajectory_evaluator
              trajectory_problem planner rrt_connect
-             robot_model pose builtin_scenes)
+             robot_model pose builtin_scenes hard_scenes)
   add_executable(${name}_test ${name}_test.cc)
   target_link_libraries(${name}_test PRIVATE aquavis::planner GTest::gtest_main aquavis_warnings)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS planner)

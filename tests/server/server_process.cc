@@ -182,19 +182,21 @@ aquavis::v1::PlanRequest PlanRequestFor(const BuiltinScene& s, bool aquanav) {
 }
 
 aquavis::v1::PlanRequest SlowPlanRequest() {
-  // Pillars over a rough voxel floor under the whole route (14 x 6 m of 0.1 m voxels, 8400, whose
-  // heights step by a voxel in a pseudo-random pattern, so that they do not merge into a few
-  // boxes): the solve cycles without converging, and with the warm starts off and no iteration
-  // limit to speak of it runs until the budget or a stop. The preparation (collision index,
-  // DBSCAN) stays short, so stops land in Ipopt iterations.
+  // Pillars with the goal shut inside a closed hollow box (walls 0.2 m, 3 m inside, the body at
+  // the goal 1.2 m clear of them): no trajectory exists, and with the warm starts off and no
+  // iteration limit to speak of the one solve iterates (about 4 ms an iteration in a release
+  // build) until the budget or a stop, whatever the collision representation does. The
+  // preparation (collision index, DBSCAN) stays short, so stops land in Ipopt iterations.
   BuiltinScene s = PillarsScene();
-  s.scene.obstacle_cloud.clear();
-  s.scene.voxel_size = 0.1;
-  for (int i = 0; i < 140; ++i) {
-    for (int j = 0; j < 60; ++j) {
-      const float step = ((i * 7 + j * 13 + (i * j) % 5) % 3) * 0.1f;
-      s.scene.obstacle_cloud.emplace_back(float(6.0 + (i - 69.5) * 0.1), float((j - 29.5) * 0.1),
-                                          -0.95f + step);
+  constexpr double kHalf = 1.6, kWall = 0.2;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (double side : {-1.0, 1.0}) {
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      pose.translation() = s.goal;
+      pose.translation()[axis] += side * kHalf;
+      Eigen::Vector3d size = Eigen::Vector3d::Constant(2 * kHalf + kWall);
+      size[axis] = kWall;
+      s.scene.obstacles.push_back(aquavis::Obstacle::Box(pose, size));
     }
   }
   aquavis::v1::PlanRequest r = PlanRequestFor(s, false);

@@ -46,7 +46,8 @@ BuiltinScene ClutterScene(std::uint64_t seed);
 /// towards the start: a straight-line initialization is trapped in the cup.
 BuiltinScene NarrowPassageScene();
 
-/// Scene by name ("clutter" is seed 1, "clutter:N" seed N); nullopt when unknown.
+/// Scene by name ("clutter" is seed 1, "clutter:N" seed N; the hard scenes of hard_scenes.h; any
+/// name + ".cloud": its surface-cloud form, 5 cm samples, voxel 0.1 m); nullopt when unknown.
 std::optional<BuiltinScene> MakeBuiltinScene(std::string_view name);
 std::vector<std::string> BuiltinSceneNames();
 

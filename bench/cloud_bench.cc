@@ -1,0 +1,208 @@
+// Clouds at real scale (docs/benchmarks.md, "Clouds"): the hard scenes of hard_scenes.h planned as
+// primitives and as their surfaces sampled every 5 cm (voxel 0.1 and 0.05 m), both modes, with
+// plan time p50/p95/max and each stage; the cloud index's build time and plan time over cloud
+// sizes from 10k to 1M points; merged boxes against one box per voxel side by side.
+//
+//   cloud_bench [--runs 30] [--sections scenes,sizes,representation] [--scenes a,b,...]
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "aquavis/planner/collision_world.h"
+#include "aquavis/planner/hard_scenes.h"
+#include "bench_util.h"
+
+namespace {
+
+using namespace aquavis;
+using bench::Summarize;
+using Clock = std::chrono::steady_clock;
+
+double Ms(Clock::time_point a) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - a).count();
+}
+
+struct Row {
+  std::vector<double> total, objectives, warm, opt, eval;
+  int safe = 0, runs = 0, iterations = 0;
+  double m = 0, clearance = 0;
+  std::string outcome;
+};
+
+Row Measure(const BuiltinScene& s, bool aquanav, int runs) {
+  Row row;
+  PlanRequest req = bench::Request(s);
+  req.aquanav_mode = aquanav;
+  for (int r = 0; r < runs; ++r) {
+    const PlanResult p = Planner::Plan(req);
+    row.total.push_back(p.timings.total * 1e3);
+    row.objectives.push_back(p.timings.objectives * 1e3);
+    row.warm.push_back(p.timings.warm_start * 1e3);
+    row.opt.push_back(p.timings.optimization * 1e3);
+    row.eval.push_back(p.timings.evaluation * 1e3);
+    row.safe += IsSafe(p.outcome);
+    ++row.runs;
+    row.iterations = p.iterations;
+    row.m = p.metrics.m;
+    row.clearance = p.metrics.min_segment_clearance;
+    row.outcome = ToString(p.outcome);
+  }
+  return row;
+}
+
+void Scenes(int runs, const std::vector<std::string>& names) {
+  std::printf(
+      "\n## Hard scenes, primitives and clouds (n = 30 states, 15 objectives, %d runs each, one "
+      "core)\n\n| scene | form | points | boxes | mode | p50 ms | p95 ms | max ms | objectives "
+      "| warm start | optimization | evaluation | iterations | outcome | safe | M | clearance "
+      "|\n|---|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|\n",
+      runs);
+  for (const std::string& name : names) {
+    const BuiltinScene prim = *MakeBuiltinScene(name);
+    struct Form {
+      const char* label;
+      BuiltinScene scene;
+    };
+    const std::vector<Form> forms = {{"primitives", prim},
+                                     {"cloud 0.1", SurfaceCloudForm(prim, 0.05, 0.1)},
+                                     {"cloud 0.05", SurfaceCloudForm(prim, 0.05, 0.05)}};
+    for (const Form& f : forms) {
+      const auto world = CollisionWorld::Create(f.scene.scene);
+      for (bool nav : {false, true}) {
+        const Row r = Measure(f.scene, nav, runs);
+        const auto st = [&](const std::vector<double>& v) { return Summarize(v).median; };
+        std::printf(
+            "| %s | %s | %zu | %zu | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %d | %s "
+            "| %d/%d | %.3f | %.3f |\n",
+            name.c_str(), f.label, f.scene.scene.obstacle_cloud.size(),
+            world.ok() ? world->num_cloud_boxes() : 0, nav ? "AquaNav" : "AquaVis",
+            Summarize(r.total).median, Summarize(r.total).p95, Summarize(r.total).max,
+            st(r.objectives), st(r.warm), st(r.opt), st(r.eval), r.iterations, r.outcome.c_str(),
+            r.safe, r.runs, r.m, r.clearance);
+        std::fflush(stdout);
+      }
+    }
+  }
+}
+
+// The seabed-pillars scene with its surfaces sampled at the spacing that gives ~`points` points.
+BuiltinScene AtSize(double spacing, double voxel) {
+  return SurfaceCloudForm(SeabedPillarsScene(), spacing, voxel);
+}
+
+void Sizes(int runs) {
+  std::printf(
+      "\n## Cloud size (seabed_pillars surfaces at decreasing spacing; AquaVis, %d runs)\n\n"
+      "| spacing m | voxel m | points | voxels | boxes | index build ms (p50) | plan p50 ms | plan "
+      "p95 ms | outcome |\n|---:|---:|---:|---:|---:|---:|---:|---:|---|\n",
+      runs);
+  for (double voxel : {0.1, 0.05}) {
+    for (double spacing : {0.25, 0.1, 0.05, 0.035, 0.025}) {
+      const BuiltinScene s = AtSize(spacing, voxel);
+      std::vector<double> build;
+      std::size_t voxels = 0, boxes = 0;
+      for (int r = 0; r < std::max(5, runs); ++r) {
+        const auto t0 = Clock::now();
+        const auto w = CollisionWorld::Create(s.scene);
+        build.push_back(Ms(t0));
+        voxels = w->num_voxels();
+        boxes = w->num_cloud_boxes();
+      }
+      const Row row = Measure(s, false, runs);
+      std::printf("| %.3f | %.2f | %zu | %zu | %zu | %.2f | %.1f | %.1f | %s |\n", spacing, voxel,
+                  s.scene.obstacle_cloud.size(), voxels, boxes, Summarize(build).median,
+                  Summarize(row.total).median, Summarize(row.total).p95, row.outcome.c_str());
+      std::fflush(stdout);
+    }
+  }
+}
+
+void Representation(int runs) {
+  std::printf(
+      "\n## Merged boxes against one box per voxel (same runs, side by side)\n\n| scene | "
+      "representation | objects | build ms | swept query us (p50) | plan p50 ms | outcome | M "
+      "|\n|---|---|---:|---:|---:|---:|---|---:|\n");
+  for (const char* name : {"seabed_pillars.cloud", "ledge.cloud", "dense_clutter:1.cloud"}) {
+    const BuiltinScene s = *MakeBuiltinScene(name);
+    for (CloudRepresentation rep :
+         {CloudRepresentation::kMergedBoxes, CloudRepresentation::kVoxelBoxes}) {
+      CollisionWorldOptions o;
+      o.cloud = rep;
+      const auto t0 = Clock::now();
+      const auto w = CollisionWorld::Create(s.scene, o);
+      const double build = Ms(t0);
+      // The optimizer's query: 16 nearest within d_safe + margin of a segment's hull, near the
+      // route.
+      std::vector<double> q;
+      DistanceQuery dq;
+      dq.reach = 0.9;
+      dq.all_within_reach = true;
+      dq.max_contacts = 16;
+      dq.exact_split = true;
+      for (int k = 0; k < 200; ++k) {
+        const double x = 0.5 + 15.0 * k / 200.0;
+        const Pose a = Pose::FromXyzRpy(x, 0.3 * std::sin(x), -0.2, 0.3 * std::cos(x), 0, 0);
+        const Pose b = Pose::FromXyzRpy(x + 0.5, 0.3 * std::sin(x + 0.5), -0.2, 0, 0, 0.1);
+        const auto t1 = Clock::now();
+        (void)w->SweptDistance(Eigen::Vector3d(0.65, 0.45, 0.13), a, b, dq);
+        q.push_back(Ms(t1) * 1e3);
+      }
+      // The planner always uses the default (merged); the voxel-box plan is timed through a
+      // scene whose cloud cannot merge: not available, so only the queries are compared here.
+      std::printf("| %s | %s | %zu | %.1f | %.1f |", name, ToString(rep), w->num_cloud_boxes(),
+                  build, Summarize(q).median);
+      if (rep == CloudRepresentation::kMergedBoxes) {
+        const Row r = Measure(s, false, runs);
+        std::printf(" %.1f | %s | %.3f |\n", Summarize(r.total).median, r.outcome.c_str(), r.m);
+      } else {
+        std::printf(" - | - | - |\n");
+      }
+      std::fflush(stdout);
+    }
+  }
+}
+
+std::vector<std::string> Split(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t a = 0;
+  while (a <= s.size()) {
+    const std::size_t b = s.find(',', a);
+    out.push_back(s.substr(a, b == std::string::npos ? std::string::npos : b - a));
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int runs = 30;
+  std::string sections = "scenes,sizes,representation";
+  std::vector<std::string> scenes = HardSceneNames();
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--runs")) {
+      runs = std::max(1, std::atoi(argv[i + 1]));
+    } else if (!std::strcmp(argv[i], "--sections")) {
+      sections = argv[i + 1];
+    } else if (!std::strcmp(argv[i], "--scenes")) {
+      scenes = Split(argv[i + 1]);
+    } else {
+      std::fprintf(stderr, "cloud_bench: unknown flag %s\n", argv[i]);
+      return 2;
+    }
+  }
+  for (const std::string& s : scenes) {
+    if (!MakeBuiltinScene(s)) {
+      std::fprintf(stderr, "cloud_bench: unknown scene %s\n", s.c_str());
+      return 2;
+    }
+  }
+  auto has = [&](const char* s) { return sections.find(s) != std::string::npos; };
+  if (has("scenes")) Scenes(runs, scenes);
+  if (has("sizes")) Sizes(runs);
+  if (has("representation")) Representation(runs);
+  return 0;
+}
