@@ -2,14 +2,14 @@
 include(GoogleTest)
 foreach(name collision_world dbscan objective_memory objective_extractor trajectory_evaluator
              trajectory_problem planner rrt_connect
-             robot_model pose builtin_scenes hard_scenes)
+             robot_model pose builtin_scenes hard_scenes motion_clearance warm_starts)
   add_executable(${name}_test ${name}_test.cc)
   target_link_libraries(${name}_test PRIVATE aquavis::planner GTest::gtest_main aquavis_warnings)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS planner)
 endforeach()
 
 # Internal units of the planner (headers under planner/src).
-foreach(name voxel_boxes)
+foreach(name voxel_boxes answer_choice)
   add_executable(${name}_test ${name}_test.cc)
   target_include_directories(${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
   target_link_libraries(${name}_test PRIVATE aquavis::planner GTest::gtest_main aquavis_warnings)
