@@ -7,8 +7,10 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/deploy/install-deps.sh"
 sanitize=${AQUAVIS_SANITIZE-address,undefined}
 build="$root/build/test${sanitize:+-sanitized}"
+# Benchmarks are programs, not tests (docs/benchmarks.md); leaving them out keeps CI within its
+# 20 minutes on 2 cores. AQUAVIS_BUILD_BENCH=ON deploy/run-tests.sh builds them too.
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DAQUAVIS_SANITIZE="$sanitize" >/dev/null
+  -DAQUAVIS_SANITIZE="$sanitize" -DAQUAVIS_BUILD_BENCH="${AQUAVIS_BUILD_BENCH:-OFF}" >/dev/null
 cmake --build "$build" -j "$(nproc)"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

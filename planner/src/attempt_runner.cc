@@ -54,7 +54,7 @@ SolveResult SolveOnce(const TrajectoryProblem& problem, const Eigen::VectorXd& x
 
 double MaxRotationIncrement(const TrajectoryProblem& problem, const Eigen::VectorXd& x) {
   const int n = problem.states();
-  return x.segment(3 * (n - 2), 3 * (n - 1)).cwiseAbs().maxCoeff();
+  return x.segment(3 * Eigen::Index{n - 2}, 3 * Eigen::Index{n - 1}).cwiseAbs().maxCoeff();
 }
 
 AttemptResult RunAttempt(TrajectoryProblem* problem, const Trajectory& initial,

@@ -203,6 +203,7 @@ struct CollisionWorld::Impl {
   fcl::DynamicAABBTreeCollisionManagerd manager;
   std::size_t num_voxels = 0;
   std::size_t num_cloud_boxes = 0;
+  std::size_t num_closed_gaps = 0;
   Eigen::Vector3d scene_min = Eigen::Vector3d::Zero(), scene_max = Eigen::Vector3d::Zero();
 
   QueryVolume BodyVolume(const Eigen::Vector3d& size, const Pose& pose) const {
@@ -453,9 +454,11 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
   if (!scene.obstacle_cloud.empty()) {
     const double v = scene.voxel_size;
     StatusOr<internal::VoxelBoxes> cells = internal::VoxelizeCloud(
-        scene.obstacle_cloud, v, options.cloud == CloudRepresentation::kMergedBoxes);
+        scene.obstacle_cloud, v, options.cloud == CloudRepresentation::kMergedBoxes,
+        options.close_single_voxel_gaps);
     if (!cells.ok()) return cells.status();
     impl->num_voxels = cells->num_voxels;
+    impl->num_closed_gaps = cells->filled;
     impl->num_cloud_boxes = cells->boxes.size();
     impl->obstacles.reserve(impl->obstacles.size() + cells->boxes.size());
     for (const internal::VoxelBox& b : cells->boxes) {
@@ -506,6 +509,7 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
 const std::vector<Obstacle>& CollisionWorld::obstacles() const { return impl_->obstacles; }
 std::size_t CollisionWorld::num_voxels() const { return impl_->num_voxels; }
 std::size_t CollisionWorld::num_cloud_boxes() const { return impl_->num_cloud_boxes; }
+std::size_t CollisionWorld::num_closed_gaps() const { return impl_->num_closed_gaps; }
 
 DistanceResult CollisionWorld::BodyDistance(const Eigen::Vector3d& body_size, const Pose& pose,
                                             const DistanceQuery& query) const {

@@ -37,8 +37,10 @@ void Seabed(Scene* s) {
 // Features on a rectangle centred at c spanned by unit u, v (half sizes hu, hv), 4 cm apart.
 void Features(Scene* s, Rng* rng, const Eigen::Vector3d& c, const Eigen::Vector3d& u,
               const Eigen::Vector3d& v, double hu, double hv) {
-  for (double a = -hu; a <= hu + 1e-9; a += 0.04) {
-    for (double b = -hv; b <= hv + 1e-9; b += 0.04) {
+  const int na = int(std::floor(2 * hu / 0.04 + 1e-9)), nb = int(std::floor(2 * hv / 0.04 + 1e-9));
+  for (int i = 0; i <= na; ++i) {
+    for (int j = 0; j <= nb; ++j) {
+      const double a = -hu + 0.04 * i, b = -hv + 0.04 * j;
       const Eigen::Vector3d p =
           c + (a + rng->Uniform(-0.005, 0.005)) * u + (b + rng->Uniform(-0.005, 0.005)) * v;
       s->feature_cloud.push_back(p.cast<float>());
@@ -119,8 +121,9 @@ BuiltinScene ColumnForestScene(std::uint64_t seed) {
   Rng rng(0xf04e57ULL + 7919 * seed);
   const double r = 0.06, top = 2.0, pitch = 2.4, jitter = 0.2;
   int index = 0;
-  for (double x = 3.0; x <= 13.0 + 1e-9; x += pitch) {
-    for (double y = -4.8; y <= 4.8 + 1e-9; y += pitch) {
+  for (int ix = 0; ix < 5; ++ix) {
+    for (int iy = 0; iy < 5; ++iy) {
+      const double x = 3.0 + pitch * ix, y = -4.8 + pitch * iy;
       const Eigen::Vector3d c(x + rng.Uniform(-jitter, jitter), y + rng.Uniform(-jitter, jitter),
                               0.5 * (kSeabedTop + top));
       b.scene.obstacles.push_back(Obstacle::Cylinder(At(c.x(), c.y(), c.z()), r, top - kSeabedTop));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <string>
 
 namespace aquavis::internal {
@@ -77,6 +78,55 @@ StatusOr<std::vector<Key>> SortedVoxels(const PointCloud& cloud, double v) {
               lo[2] + static_cast<std::int64_t>(k >> (bits[0] + bits[1]))};
   }
   return out;
+}
+
+bool Before(const Key& a, const Key& b) {
+  return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]);
+}
+
+// Voxels v + d (d the unit step along `axis`) that are free while v and v + 2d are occupied, in
+// (z, y, x) order. Shifting every key by the same step keeps the order, so two pointers walking
+// the occupied list find both neighbours in one linear pass.
+std::vector<Key> SingleGaps(const std::vector<Key>& occ, int axis) {
+  std::vector<Key> fills;
+  std::size_t j1 = 0, j2 = 0;
+  for (const Key& v : occ) {
+    Key mid = v, far = v;
+    mid[axis] += 1;
+    far[axis] += 2;
+    while (j2 < occ.size() && Before(occ[j2], far)) ++j2;
+    if (j2 == occ.size() || occ[j2] != far) continue;
+    while (j1 < occ.size() && Before(occ[j1], mid)) ++j1;
+    if (j1 < occ.size() && occ[j1] == mid) continue;
+    fills.push_back(mid);
+  }
+  return fills;
+}
+
+// The occupied voxels plus every single-voxel gap along x, y or z, repeated (up to kClosePasses)
+// while gaps remain: a voxel skipped along x in a row that is itself skipped along y has no
+// occupied pair of neighbours until the first pass fills its neighbours. A gap two voxels wide
+// along every axis is never filled. Sorted and distinct.
+constexpr int kClosePasses = 3;
+std::vector<Key> CloseSingleGaps(std::vector<Key> occ, std::size_t* filled) {
+  const std::size_t before = occ.size();
+  for (int pass = 0; pass < kClosePasses; ++pass) {
+    std::vector<Key> all = occ;
+    for (int axis = 0; axis < 3; ++axis) {
+      const std::vector<Key> fills = SingleGaps(occ, axis);
+      std::vector<Key> merged;
+      merged.reserve(all.size() + fills.size());
+      std::merge(all.begin(), all.end(), fills.begin(), fills.end(), std::back_inserter(merged),
+                 Before);
+      merged.erase(std::unique(merged.begin(), merged.end()), merged.end());
+      all.swap(merged);
+    }
+    const bool changed = all.size() != occ.size();
+    occ.swap(all);
+    if (!changed) break;
+  }
+  *filled = occ.size() - before;
+  return occ;
 }
 
 struct Rect {
@@ -167,10 +217,12 @@ std::vector<VoxelBox> MergeVoxels(const std::vector<Key>& voxels) {
 
 }  // namespace
 
-StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, bool merge) {
+StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, bool merge,
+                                   bool close_gaps) {
   StatusOr<std::vector<Key>> voxels = SortedVoxels(cloud, voxel_size);
   if (!voxels.ok()) return voxels.status();
   VoxelBoxes out;
+  if (close_gaps) *voxels = CloseSingleGaps(std::move(*voxels), &out.filled);
   out.num_voxels = voxels->size();
   if (merge) {
     out.boxes = MergeVoxels(*voxels);

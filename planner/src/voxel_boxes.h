@@ -30,13 +30,19 @@ struct VoxelBox {
 };
 
 struct VoxelBoxes {
-  std::size_t num_voxels = 0;  ///< distinct occupied voxels
+  std::size_t num_voxels = 0;  ///< distinct occupied voxels (gaps closed included)
+  std::size_t filled = 0;      ///< of which single-voxel gaps closed
   std::vector<VoxelBox> boxes;
 };
 
-/// Voxelizes `cloud` at edge `voxel_size` (> 0, validated by the caller). With `merge`, the
-/// occupied voxels are merged into boxes as described above; without, each voxel is its own box
-/// (in z, y, x order). Errors (field "scene.voxel_size") when the grid index overflows.
-StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, bool merge);
+/// Voxelizes `cloud` at edge `voxel_size` (> 0, validated by the caller). With `close_gaps`, every
+/// free voxel whose two neighbours along x, y or z are both occupied becomes occupied too (up to
+/// three passes, for holes skipped along two axes): surfaces sampled about as densely as the voxels
+/// alias into holes and slits one voxel wide, which nothing can pass but which break the merge into
+/// strips; closing only adds occupancy, so it never adds clearance. With `merge`, the occupied
+/// voxels are merged into boxes as described above; without, each voxel is its own box (in z, y, x
+/// order). Errors (field "scene.voxel_size") when the grid index overflows.
+StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, bool merge,
+                                   bool close_gaps);
 
 }  // namespace aquavis::internal

@@ -437,6 +437,31 @@ Scene Floor(int cells) {
   return s;
 }
 
+// Closing single-voxel gaps only adds occupancy: never more clearance than the cloud's own voxels.
+TEST(CollisionWorldTest, ClosingGapsNeverAddsClearance) {
+  CollisionWorldOptions open;
+  open.close_single_voxel_gaps = false;
+  std::size_t closed_total = 0;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    Scene s = RandomCloudScene(seed, 0.05);
+    const CollisionWorld closed = MakeWorld(s);
+    const CollisionWorld raw = MakeWorld(s, open);
+    closed_total += closed.num_closed_gaps();
+    EXPECT_EQ(raw.num_closed_gaps(), 0u);
+    EXPECT_EQ(closed.num_voxels(), raw.num_voxels() + closed.num_closed_gaps());
+    std::mt19937 rng(seed);
+    for (int k = 0; k < 40; ++k) {
+      const Pose a = testing::RandomRobotPose(rng, 2.0);
+      const double dc = closed.BodyDistance(kBody, a).min_distance();
+      const double dr = raw.BodyDistance(kBody, a).min_distance();
+      if (dr > 1e-9) {
+        EXPECT_LE(dc, dr + 1e-9);
+      }
+    }
+  }
+  EXPECT_GT(closed_total, 0u);
+}
+
 TEST(CollisionWorldTest, BroadphaseExaminesOnlyNearbyObstacles) {
   // Floors of 50x50 and 200x200 voxels (16x more), one cube each: a query 0.7 m above the middle
   // examines the same handful of voxels under it in both, bounded or not.

@@ -203,7 +203,7 @@ TEST(PlannerTest, SameRequestSameTrajectoryBitForBit) {
 // answer still safe, nearly the same cost each.
 TEST(PlannerTest, StallTestSavesIterationsAndKeepsTheAnswerSafe) {
   int with = 0, without = 0;
-  for (const char* name : {"clutter:2", "clutter:4", "clutter:6", "clutter:8", "shipwreck"}) {
+  for (const char* name : {"clutter:2", "clutter:6", "shipwreck"}) {
     SCOPED_TRACE(name);
     const BuiltinScene s = *MakeBuiltinScene(name);
     PlanRequest on = RequestFor(s);

@@ -92,6 +92,12 @@ const char* ToString(CloudRepresentation representation);
 struct CollisionWorldOptions {
   /// Obstacle cloud representation (see CloudRepresentation).
   CloudRepresentation cloud = CloudRepresentation::kMergedBoxes;
+  /// Occupy every free voxel whose two neighbours along x, y or z are occupied (repeated up to
+  /// three passes; a hole two voxels wide along every axis stays open), before
+  /// either representation. Surfaces sampled about as densely as the voxels (5 cm samples in 5 cm
+  /// voxels) alias into one-voxel holes and slits that nothing can pass but that shred a surface
+  /// into thousands of strips; closing them only adds occupancy, so it never adds clearance.
+  bool close_single_voxel_gaps = true;
   /// Distances closer than this to zero are computed with the penetration solver as well, so the
   /// sign is right at touching contact. Metres.
   double contact_tolerance = 1e-9;
@@ -114,8 +120,10 @@ class CollisionWorld {
   /// Obstacles in index order: the scene's primitives first, then the cloud's boxes (type kVoxel:
   /// single voxels or merged boxes of voxels, see CloudRepresentation).
   const std::vector<Obstacle>& obstacles() const;
-  /// Distinct occupied voxels of the obstacle cloud.
+  /// Distinct occupied voxels of the obstacle cloud (closed gaps included).
   std::size_t num_voxels() const;
+  /// Of these, single-voxel gaps closed (CollisionWorldOptions::close_single_voxel_gaps).
+  std::size_t num_closed_gaps() const;
   /// Collision objects made from them (== num_voxels() for kVoxelBoxes).
   std::size_t num_cloud_boxes() const;
 
