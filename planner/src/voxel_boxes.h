@@ -36,8 +36,8 @@ struct VoxelBoxes {
 };
 
 /// Voxelizes `cloud` at edge `voxel_size` (> 0, validated by the caller). With `close_gaps`, every
-/// free voxel whose two neighbours along x, y or z are both occupied becomes occupied too (up to
-/// three passes, for holes skipped along two axes): surfaces sampled about as densely as the voxels
+/// free voxel whose two neighbours along x, y or z are both occupied becomes occupied too (two
+/// passes, for holes skipped along two axes): surfaces sampled about as densely as the voxels
 /// alias into holes and slits one voxel wide, which nothing can pass but which break the merge into
 /// strips; closing only adds occupancy, so it never adds clearance. With `merge`, the occupied
 /// voxels are merged into boxes as described above; without, each voxel is its own box (in z, y, x

@@ -103,7 +103,7 @@ TEST(VoxelBoxesTest, ClosingFillsSingleVoxelGapsOnly) {
   const double v = 0.1;
   const std::set<Cell> occ = Occupied(c, v);
   std::set<Cell> expected = occ;
-  for (int pass = 0; pass < 3; ++pass) {  // the documented passes, each from the last result
+  for (int pass = 0; pass < 2; ++pass) {  // the documented passes, each from the last result
     const std::set<Cell> now = expected;
     for (const Cell& k : now) {
       for (int a = 0; a < 3; ++a) {

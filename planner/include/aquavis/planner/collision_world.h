@@ -92,8 +92,8 @@ const char* ToString(CloudRepresentation representation);
 struct CollisionWorldOptions {
   /// Obstacle cloud representation (see CloudRepresentation).
   CloudRepresentation cloud = CloudRepresentation::kMergedBoxes;
-  /// Occupy every free voxel whose two neighbours along x, y or z are occupied (repeated up to
-  /// three passes; a hole two voxels wide along every axis stays open), before
+  /// Occupy every free voxel whose two neighbours along x, y or z are occupied (two passes,
+  /// for holes skipped along two axes; a hole two voxels wide along every axis stays open), before
   /// either representation. Surfaces sampled about as densely as the voxels (5 cm samples in 5 cm
   /// voxels) alias into one-voxel holes and slits that nothing can pass but that shred a surface
   /// into thousands of strips; closing them only adds occupancy, so it never adds clearance.
