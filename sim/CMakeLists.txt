@@ -2,8 +2,10 @@
 add_executable(aquavis-demo aquavis_demo.cc)
 target_link_libraries(aquavis-demo PRIVATE aquavis::planner aquavis_warnings)
 install(TARGETS aquavis-demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-add_executable(plan_probe plan_probe.cc)
-target_link_libraries(plan_probe PRIVATE aquavis::planner aquavis_warnings)
+if(AQUAVIS_BUILD_BENCH)  # a development probe, built with the benchmarks
+  add_executable(plan_probe plan_probe.cc)
+  target_link_libraries(plan_probe PRIVATE aquavis::planner aquavis_warnings)
+endif()
 # Built-in scenes as JSON plan requests for the CLI (the demo script uses it).
 add_executable(aquavis-scene aquavis_scene.cc)
 target_link_libraries(aquavis-scene PRIVATE aquavis::service aquavis_warnings)

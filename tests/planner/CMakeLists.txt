@@ -9,7 +9,7 @@ foreach(name collision_world dbscan objective_memory objective_extractor traject
 endforeach()
 
 # Internal units of the planner (headers under planner/src).
-foreach(name voxel_boxes answer_choice)
+foreach(name voxel_boxes answer_choice attempt_runner)
   add_executable(${name}_test ${name}_test.cc)
   target_include_directories(${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
   target_link_libraries(${name}_test PRIVATE aquavis::planner GTest::gtest_main aquavis_warnings)

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -9,6 +10,8 @@
 #include <thread>
 
 #include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/planner/hard_scenes.h"
+#include "aquavis/planner/motion_clearance.h"
 
 namespace aquavis {
 namespace {
@@ -27,8 +30,10 @@ PlanRequest RequestFor(const BuiltinScene& s, bool aquanav = false) {
 }
 
 // The safety contract, checked independently of the planner: a reported-safe trajectory passes
-// the evaluator's continuous clearance check at d_safe - 1 cm, starts at the start and ends at the
-// goal; anything else carries no trajectory.
+// the evaluator's continuous clearance check at d_safe - 1 cm, clears d_safe - 5 mm along the
+// follower's motion sampled densely (position linear, orientation slerp, 16 samples a segment)
+// against the scene's obstacles, starts at the start and ends at the goal; anything else carries
+// no trajectory.
 void ExpectHonest(const PlanRequest& req, const PlanResult& res) {
   if (!IsSafe(res.outcome)) {
     EXPECT_TRUE(res.trajectory.empty()) << ToString(res.outcome);
@@ -44,6 +49,14 @@ void ExpectHonest(const PlanRequest& req, const PlanResult& res) {
   ASSERT_TRUE(m.ok());
   EXPECT_TRUE(m->collision_free) << "min swept clearance " << m->min_segment_clearance;
   EXPECT_GE(m->min_segment_clearance, req.robot.clearance - 0.01);
+  double dense = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k + 1 < res.trajectory.size(); ++k) {
+    for (int j = 0; j <= 16; ++j) {
+      const Pose p = InterpolateMotion(res.trajectory[k], res.trajectory[k + 1], j / 16.0);
+      dense = std::min(dense, world->BodyDistance(req.robot.body_size, p).min_distance());
+    }
+  }
+  EXPECT_GE(dense, req.robot.clearance - 0.005);
   EXPECT_LT((res.trajectory.front().position - req.start.position).norm(), 1e-12);
   EXPECT_LT((res.trajectory.back().position - req.goal).norm(), 1e-12);
   ASSERT_EQ(res.timestamps.size(), res.trajectory.size());
@@ -53,7 +66,9 @@ void ExpectHonest(const PlanRequest& req, const PlanResult& res) {
 }
 
 TEST(PlannerTest, EveryBuiltinSceneIsSafeInBothModes) {
+  const std::vector<std::string> hard = HardSceneNames();  // hard_scenes_test covers these
   for (const std::string& name : BuiltinSceneNames()) {
+    if (std::find(hard.begin(), hard.end(), name) != hard.end()) continue;
     for (bool nav : {false, true}) {
       const PlanRequest req = RequestFor(*MakeBuiltinScene(name), nav);
       const PlanResult res = Planner::Plan(req);
@@ -203,7 +218,7 @@ TEST(PlannerTest, SameRequestSameTrajectoryBitForBit) {
 // answer still safe, nearly the same cost each.
 TEST(PlannerTest, StallTestSavesIterationsAndKeepsTheAnswerSafe) {
   int with = 0, without = 0;
-  for (const char* name : {"clutter:2", "clutter:6", "shipwreck"}) {
+  for (const char* name : {"clutter:6", "clutter:8", "shipwreck"}) {
     SCOPED_TRACE(name);
     const BuiltinScene s = *MakeBuiltinScene(name);
     PlanRequest on = RequestFor(s);
