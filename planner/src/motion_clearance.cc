@@ -46,7 +46,6 @@ double MotionClearance(const CollisionWorld& world, const Eigen::Vector3d& body_
          RotationSweepBound(body_size, a, InterpolateMotion(a, b, 1.0 / pieces)) > tolerance) {
     ++pieces;
   }
-  if (delta <= tolerance) pieces = 1;
   double lo = std::numeric_limits<double>::infinity();
   Pose from = a;
   for (int j = 1; j <= pieces; ++j) {

@@ -253,16 +253,11 @@ class PlanRun {
   void RefinePhase() {
     TrajectoryProblem problem(req_.robot, *world_, objectives_, req_.weights, req_.optimizer,
                               req_.start, req_.goal);
+    // A copy: Attempt() appends to safe_. The baseline keeps its AquaNav cost, which ranks it
+    // among the AquaNav candidates only (answer_choice.h).
     const Candidate base = safe_[*Baseline(safe_)];
-    safe_[*Baseline(safe_)].cost = CostOf(&problem, base.trajectory);
     if (stop_.ShouldStop()) return;
     Attempt(&problem, {base.initialization, base.trajectory}, "aquavis", true, true);
-  }
-
-  static double CostOf(TrajectoryProblem* problem, const Trajectory& t) {
-    problem->SetReference(t);
-    const Eigen::VectorXd x = problem->ReferencePoint();
-    return problem->Cost(x.data(), nullptr);
   }
 
   // One attempt under its share of the remaining budget; safe results become candidates.

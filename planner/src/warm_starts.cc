@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "aquavis/planner/builtin_scenes.h"
+
 namespace aquavis {
 
 Trajectory ResamplePath(const std::vector<Eigen::Vector3d>& path, const Pose& start, int n) {
@@ -30,12 +32,7 @@ Trajectory ResamplePath(const std::vector<Eigen::Vector3d>& path, const Pose& st
 }
 
 Trajectory StraightWarmStart(const Pose& start, const Eigen::Vector3d& goal, int n) {
-  const Eigen::Vector3d d = goal - start.position;
-  const Eigen::Quaterniond facing = FacingAlong(d);
-  Trajectory t;
-  for (int i = 0; i < n; ++i) {
-    t.push_back(Pose(start.position + (double(i) / double(n - 1)) * d, facing));
-  }
+  Trajectory t = StraightLine(start, goal, n);
   t.front() = start;
   return t;
 }

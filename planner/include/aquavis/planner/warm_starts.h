@@ -22,7 +22,8 @@ struct WarmStart {
 /// the first is `start` (its position should be path.front()).
 Trajectory ResamplePath(const std::vector<Eigen::Vector3d>& path, const Pose& start, int n);
 
-/// The straight line from start to goal, states facing the goal; the first state is `start`.
+/// StraightLine (builtin_scenes.h) from start to goal, states facing the goal, with the first
+/// state replaced by `start` (its own orientation).
 Trajectory StraightWarmStart(const Pose& start, const Eigen::Vector3d& goal, int n);
 
 /// Detours bulging by `amplitude` metres (sin-shaped, largest halfway) to the left, right, up and
