@@ -3,15 +3,19 @@
 // plan time p50/p95/max and each stage; the cloud index's build time and plan time over cloud
 // sizes from 10k to 1M points; merged boxes against one box per voxel side by side.
 //
-//   cloud_bench [--runs 30] [--sections scenes,sizes,representation] [--scenes a,b,...]
+//   cloud_bench [--runs 30] [--sections scenes,sizes,representation,odd] [--scenes a,b,...]
+// (default sections: scenes, sizes, representation)
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
 #include "aquavis/planner/collision_world.h"
 #include "aquavis/planner/hard_scenes.h"
+#include "aquavis/planner/motion_clearance.h"
 #include "bench_util.h"
 
 namespace {
@@ -164,6 +168,68 @@ void Representation(int runs) {
   }
 }
 
+// Cases the tests do not contain (section "odd", not in the default set): thinner obstacles,
+// denser clouds, odd but valid requests. Each plan's motion is sampled at 33 points a segment
+// against the exact primitives ("dense-exact", metres; d_safe = 0.6).
+void OddOne(const char* label, const BuiltinScene& prim, const BuiltinScene& form) {
+  const auto exact = CollisionWorld::Create(prim.scene);
+  for (bool nav : {false, true}) {
+    PlanRequest r;
+    r.start = form.start;
+    r.goal = form.goal;
+    r.scene = form.scene;
+    r.aquanav_mode = nav;
+    r.planner.time_budget = 5;
+    const PlanResult res = Planner::Plan(r);
+    double worst = std::numeric_limits<double>::infinity(), roll = 0;
+    for (std::size_t i = 0; IsSafe(res.outcome) && i + 1 < res.trajectory.size(); ++i) {
+      for (int j = 0; j <= 32; ++j) {
+        const Pose p = InterpolateMotion(res.trajectory[i], res.trajectory[i + 1], j / 32.0);
+        worst = std::min(worst, exact->BodyDistance(r.robot.body_size, p).min_distance());
+      }
+    }
+    for (const Waypoint& w : res.waypoints) roll = std::max(roll, std::abs(w.roll));
+    std::printf("| %s | %zu | %s | %s | %.2f | %.1f | %.3f | %.0f |\n", label,
+                form.scene.obstacle_cloud.size(), nav ? "AquaNav" : "AquaVis",
+                ToString(res.outcome), res.metrics.m, res.timings.total * 1e3, worst,
+                roll * 180 / M_PI);
+    std::fflush(stdout);
+  }
+}
+
+void Odd() {
+  std::printf(
+      "\n## Cases outside the tests (one plan each, 5 s budget)\n\n| case | points | mode | "
+      "outcome "
+      "| M | plan ms | dense-exact clearance m | max roll deg "
+      "|\n|---|---:|---|---|---:|---:|---:|---:|\n");
+  BuiltinScene thin = ColumnForestScene(3);
+  for (Obstacle& o : thin.scene.obstacles) {
+    if (o.type == ShapeType::kCylinder && o.radius < 0.1) o.radius = 0.02;
+  }
+  OddOne("columns r = 2 cm, primitives", thin, thin);
+  OddOne("columns r = 2 cm, 1 cm samples, voxel 0.05", thin, SurfaceCloudForm(thin, 0.01, 0.05));
+  BuiltinScene plate = WallGapScene();
+  for (Obstacle& o : plate.scene.obstacles) {
+    if (o.size.x() < 0.5) o.size.x() = 0.02;
+  }
+  OddOne("2 cm plate wall with a gap, primitives", plate, plate);
+  OddOne("2 cm plate wall, 2 cm samples, voxel 0.05", plate, SurfaceCloudForm(plate, 0.02, 0.05));
+  const BuiltinScene sp = SeabedPillarsScene();
+  OddOne("seabed_pillars, 1.8 cm samples", sp, SurfaceCloudForm(sp, 0.018, 0.1));
+  BuiltinScene ledge = LedgeScene();
+  ledge.start = Pose::FromXyzRpy(0, 0, 0, M_PI, 0, M_PI);  // upside down, facing away
+  OddOne("ledge cloud, start upside down and backwards", ledge, SurfaceCloudForm(ledge, 0.05, 0.1));
+  BuiltinScene up = SeabedHullScene();
+  up.start = Pose::FromXyzRpy(8, 0, -0.2, 0, 0, 0);
+  up.goal = Eigen::Vector3d(8, 0.5, 4.5);
+  OddOne("seabed_hull cloud, vertical ascent", up, SurfaceCloudForm(up, 0.05, 0.1));
+  BuiltinScene off = DenseClutterScene(21);
+  off.goal = Eigen::Vector3d(16, 2, 1);
+  OddOne("dense_clutter:21 cloud (3 cm, 0.05), off-axis goal", off,
+         SurfaceCloudForm(off, 0.03, 0.05));
+}
+
 std::vector<std::string> Split(const std::string& s) {
   std::vector<std::string> out;
   std::size_t a = 0;
@@ -204,5 +270,6 @@ int main(int argc, char** argv) {
   if (has("scenes")) Scenes(runs, scenes);
   if (has("sizes")) Sizes(runs);
   if (has("representation")) Representation(runs);
+  if (has("odd")) Odd();
   return 0;
 }
