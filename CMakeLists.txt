@@ -44,8 +44,8 @@ find_package(prometheus-cpp CONFIG REQUIRED)
 
 add_subdirectory(planner)
 add_subdirectory(proto)
-add_subdirectory(server)
 add_subdirectory(client)
+add_subdirectory(server)
 add_subdirectory(sim)
 
 if(AQUAVIS_BUILD_BENCH)

@@ -5,6 +5,7 @@
 //
 //   cloud_bench [--runs 30] [--sections scenes,sizes,representation,odd] [--scenes a,b,...]
 // (default sections: scenes, sizes, representation)
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include "aquavis/planner/collision_world.h"
 #include "aquavis/planner/hard_scenes.h"
 #include "aquavis/planner/motion_clearance.h"
+#include "aquavis/program/flag_table.h"
 #include "bench_util.h"
 
 namespace {
@@ -230,43 +232,27 @@ void Odd() {
          SurfaceCloudForm(off, 0.03, 0.05));
 }
 
-std::vector<std::string> Split(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t a = 0;
-  while (a <= s.size()) {
-    const std::size_t b = s.find(',', a);
-    out.push_back(s.substr(a, b == std::string::npos ? std::string::npos : b - a));
-    if (b == std::string::npos) break;
-    a = b + 1;
-  }
-  return out;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   int runs = 30;
-  std::string sections = "scenes,sizes,representation";
+  std::vector<std::string> sections = {"scenes", "sizes", "representation"};
   std::vector<std::string> scenes = HardSceneNames();
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--runs")) {
-      runs = std::max(1, std::atoi(argv[i + 1]));
-    } else if (!std::strcmp(argv[i], "--sections")) {
-      sections = argv[i + 1];
-    } else if (!std::strcmp(argv[i], "--scenes")) {
-      scenes = Split(argv[i + 1]);
-    } else {
-      std::fprintf(stderr, "cloud_bench: unknown flag %s\n", argv[i]);
-      return 2;
-    }
-  }
+  aquavis::program::FlagTable t("cloud_bench",
+                                "Clouds at real scale: the hard scenes as primitives and as dense "
+                                "surface clouds (docs/benchmarks.md).");
+  t.Int("--runs", &runs, 1, 100000, "N", "repetitions per measured case");
+  t.List("--sections", &sections, {"scenes", "sizes", "representation", "odd"}, "LIST",
+         "what to measure");
+  t.List("--scenes", &scenes, {}, "LIST", "the hard scenes of the scenes section");
+  t.ExitCode(0, "the tables were printed");
+  t.ParseOrExit(argc, argv);
   for (const std::string& s : scenes) {
-    if (!MakeBuiltinScene(s)) {
-      std::fprintf(stderr, "cloud_bench: unknown scene %s\n", s.c_str());
-      return 2;
-    }
+    if (!MakeBuiltinScene(s)) t.Fail("--scenes: unknown scene '" + s + "'");
   }
-  auto has = [&](const char* s) { return sections.find(s) != std::string::npos; };
+  auto has = [&](const char* s) {
+    return std::find(sections.begin(), sections.end(), s) != sections.end();
+  };
   if (has("scenes")) Scenes(runs, scenes);
   if (has("sizes")) Sizes(runs);
   if (has("representation")) Representation(runs);

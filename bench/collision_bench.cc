@@ -20,6 +20,7 @@
 #include <memory>
 
 #include "aquavis/planner/collision_world.h"
+#include "aquavis/program/flag_table.h"
 
 namespace {
 
@@ -133,4 +134,29 @@ BENCHMARK(BM_OcTree)->Arg(100)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicros
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// Google Benchmark's own flags, passed through: the table names them, so that --help lists them
+// and a typo is caught here rather than ignored.
+int main(int argc, char** argv) {
+  aquavis::program::FlagTable t(
+      "collision_bench",
+      "Swept-segment distance queries: the planner's index beside brute "
+      "force and FCL's octree, at 100 to 100k points (Google Benchmark).");
+  std::vector<std::string> passed = {argv[0]};
+  for (const char* name : {"--benchmark_filter", "--benchmark_repetitions", "--benchmark_min_time",
+                           "--benchmark_format", "--benchmark_out", "--benchmark_out_format"}) {
+    t.Custom(name, "VALUE", "", "Google Benchmark's flag of this name",
+             [&passed, name](const std::string& v) {
+               passed.push_back(std::string(name) + "=" + v);
+               return std::string();
+             });
+  }
+  t.ExitCode(0, "the benchmarks ran");
+  t.ParseOrExit(argc, argv);
+  std::vector<char*> args;
+  for (std::string& a : passed) args.push_back(a.data());
+  int n = static_cast<int>(args.size());
+  benchmark::Initialize(&n, args.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
 #include <sstream>
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "aquavis/planner/dbscan.h"
+#include "aquavis/program/flag_table.h"
 
 namespace {
 
@@ -126,24 +128,27 @@ std::size_t Compare(const PointCloud& p, double eps, const aquavis::DbscanResult
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::size_t> sizes = {7500, 100000, 1000000};
+  std::vector<std::string> size_list = {"7500", "100000", "1000000"};
   std::string sklearn = "bench/sklearn_dbscan.py";
-  std::size_t pcl_limit = 1000000;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string a = argv[i];
-    if (a == "--sizes") {
-      sizes.clear();
-      std::stringstream ss(argv[i + 1]);
-      std::string tok;
-      while (std::getline(ss, tok, ',')) sizes.push_back(std::stoul(tok));
-    } else if (a == "--sklearn") {
-      sklearn = argv[i + 1];
-    } else if (a == "--no-pcl-above") {
-      pcl_limit = std::stoul(argv[i + 1]);
-    } else {
-      std::fprintf(stderr, "dbscan_bench: unknown flag %s\n", a.c_str());
-      return 2;
+  long pcl_limit = 1000000;
+  aquavis::program::FlagTable t("dbscan_bench",
+                                "DBSCAN at lidar-frame and map sizes: the planner's grid DBSCAN "
+                                "beside PCL's k-d tree and scikit-learn, with agreement checks.");
+  t.List("--sizes", &size_list, {}, "N,N,...", "cloud sizes (7500 is a lidar frame)");
+  t.String("--sklearn", &sklearn, "FILE", "the scikit-learn script (run with /usr/bin/python3)");
+  t.Int("--no-pcl-above", &pcl_limit, 0, std::numeric_limits<long>::max(), "N",
+        "skip PCL's k-d tree above this many points");
+  t.ExitCode(0, "every size agreed with the references");
+  t.ExitCode(1, "a clustering disagreed");
+  t.ParseOrExit(argc, argv);
+  std::vector<std::size_t> sizes;
+  for (const std::string& s : size_list) {
+    char* end = nullptr;
+    const long n = std::strtol(s.c_str(), &end, 10);
+    if (*end != '\0' || n < 10 || n > 100000000) {
+      t.Fail("--sizes: '" + s + "' is not an integer in [10, 100000000]");
     }
+    sizes.push_back(static_cast<std::size_t>(n));
   }
   const aquavis::DbscanParams params{0.2, 5};
   std::printf("DBSCAN eps %.2f m, min_points %d; median wall time of repeated runs\n", params.eps,
@@ -157,7 +162,7 @@ int main(int argc, char** argv) {
     aquavis::DbscanResult ours;
     const double grid = MedianSeconds(reps, [&] { ours = *aquavis::Dbscan(p, params); });
     double pcl = NAN;
-    if (n <= pcl_limit) {
+    if (static_cast<long>(n) <= pcl_limit) {
       pcl = MedianSeconds(std::max(1, reps / 2), [&] {
         auto r = aquavis::Dbscan(p, params, aquavis::NeighborIndex::kPclKdTree);
         if (r->labels != ours.labels) ++failures;

@@ -20,6 +20,7 @@
 
 #include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/planner.h"
+#include "aquavis/program/flag_table.h"
 #include "bench_util.h"
 
 namespace {
@@ -269,19 +270,20 @@ void Forms() {
 
 int main(int argc, char** argv) {
   int runs = 50;
-  std::string sections = "distribution,ompl,states,voxels,forms";
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--runs"))
-      runs = std::max(1, std::atoi(argv[i + 1]));
-    else if (!std::strcmp(argv[i], "--sections"))
-      sections = argv[i + 1];
-    else {
-      std::fprintf(stderr, "plan_bench: unknown flag %s\n", argv[i]);
-      return 2;
-    }
-  }
+  std::vector<std::string> sections = {"distribution", "ompl", "states", "voxels", "forms"};
+  aquavis::program::FlagTable t("plan_bench",
+                                "Planning on the built-in scenes: distributions over random "
+                                "problems, OMPL side by side, states, voxels, scene forms "
+                                "(docs/benchmarks.md).");
+  t.Int("--runs", &runs, 1, 100000, "N", "problems per distribution");
+  t.List("--sections", &sections, {"distribution", "ompl", "states", "voxels", "forms"}, "LIST",
+         "what to measure (ompl: beside distribution)");
+  t.ExitCode(0, "the tables were printed");
+  t.ParseOrExit(argc, argv);
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
-  auto has = [&](const char* s) { return sections.find(s) != std::string::npos; };
+  auto has = [&](const char* s) {
+    return std::find(sections.begin(), sections.end(), s) != sections.end();
+  };
   if (has("distribution")) Distribution(runs, has("ompl"));
   if (has("states")) States();
   if (has("voxels")) Voxels();

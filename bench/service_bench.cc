@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "aquavis/program/flag_table.h"
 #include "convert.h"
 #include "server_process.h"
 
@@ -190,15 +191,22 @@ void Throughput(int calls) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string sections = "overhead,stop,throughput";
+  std::vector<std::string> sections = {"overhead", "stop", "throughput"};
   int calls = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--sections" && i + 1 < argc) sections = argv[++i];
-    if (a == "--calls" && i + 1 < argc) calls = std::atoi(argv[++i]);
-  }
-  if (sections.find("overhead") != std::string::npos) Overhead(calls > 0 ? calls : 5);
-  if (sections.find("stop") != std::string::npos) StopLatency(calls > 0 ? calls : 5);
-  if (sections.find("throughput") != std::string::npos) Throughput(calls > 0 ? calls : 100);
+  aquavis::program::FlagTable t(
+      "service_bench",
+      "The service end to end against real servers on loopback: "
+      "overhead per call, stop latency, throughput with 1 and 2 workers.");
+  t.List("--sections", &sections, {"overhead", "stop", "throughput"}, "LIST", "what to measure");
+  t.Int("--calls", &calls, 0, 1000000, "N",
+        "calls per measurement (0: 5 for overhead and stop, 100 for throughput)");
+  t.ExitCode(0, "the tables were printed");
+  t.ParseOrExit(argc, argv);
+  auto has = [&](const char* s) {
+    return std::find(sections.begin(), sections.end(), s) != sections.end();
+  };
+  if (has("overhead")) Overhead(calls > 0 ? calls : 5);
+  if (has("stop")) StopLatency(calls > 0 ? calls : 5);
+  if (has("throughput")) Throughput(calls > 0 ? calls : 100);
   return 0;
 }

@@ -1,3 +1,6 @@
+# The conventions every program shares (flag tables, --help, --version): aquavis::program.
+add_subdirectory(program)
+
 # aquavis::client — the thin client: gRPC stubs (aquavis::proto), a small C++ API, the replanning
 # session. The `aquavis` CLI and the follower bridge are built on it (cli/).
 add_library(aquavis_client SHARED
@@ -23,14 +26,15 @@ install(EXPORT AquaVisclientTargets NAMESPACE AquaVis::
 
 # The `aquavis` CLI. PCL's readers (PCD, PLY) stay in cloud_files.cc, the one PCL translation unit.
 find_package(PCL 1.12 REQUIRED COMPONENTS io)
-add_executable(aquavis cli/main.cc cli/cloud_files.cc cli/follow.cc cli/svg.cc)
-target_link_libraries(aquavis PRIVATE aquavis::client ${PCL_IO_LIBRARIES} ${PCL_COMMON_LIBRARIES}
-                      aquavis_warnings)
+add_executable(aquavis cli/main.cc cli/cloud_files.cc cli/completion.cc cli/follow.cc cli/svg.cc)
+target_link_libraries(aquavis PRIVATE aquavis::client aquavis::program ${PCL_IO_LIBRARIES}
+                      ${PCL_COMMON_LIBRARIES} aquavis_warnings)
 target_include_directories(aquavis SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(aquavis PRIVATE ${PCL_DEFINITIONS})
 install(TARGETS aquavis RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The reference receiver of `aquavis follow` messages (stands in for the waypoint follower).
 add_executable(aquavis-follower-receiver cli/follower_receiver.cc)
-target_link_libraries(aquavis-follower-receiver PRIVATE protobuf::libprotobuf aquavis_warnings)
+target_link_libraries(aquavis-follower-receiver PRIVATE aquavis::program protobuf::libprotobuf
+                      aquavis_warnings)
 install(TARGETS aquavis-follower-receiver RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -17,12 +17,13 @@ for mode in aquavis aquanav; do
     2>"$out/$mode.summary"
 done
 echo
-echo "Scene $scene, planned through aquavis-server (127.0.0.1:$port) with the aquavis CLI:"
+version=$(sed -nE 's/.*\(aquavis-server ([^)]*)\)$/\1/p' "$out/aquavis.summary")
+echo "Scene $scene, planned through aquavis-server $version (127.0.0.1:$port) with the aquavis CLI:"
 echo
 printf '%-8s  %-22s  %6s  %9s  %18s  %12s\n' mode outcome M "length m" "min clearance m" "planning ms"
 for mode in aquavis aquanav; do
-  # "aquavis: CONVERGED, M 0.900, length 12.84 m, min clearance 0.735 m, 71.9 ms"
-  sed -E 's/^aquavis: ([A-Z_]+), M ([0-9.]+), length ([0-9.]+) m, min clearance ([0-9.]+) m, ([0-9.]+) ms$/\1 \2 \3 \4 \5/' \
+  # "aquavis: CONVERGED, M 0.900, length 12.84 m, min clearance 0.735 m, 71.9 ms (aquavis-server V)"
+  sed -E 's/^aquavis: ([A-Z_]+), M ([0-9.]+), length ([0-9.]+) m, min clearance ([0-9.]+) m, ([0-9.]+) ms.*$/\1 \2 \3 \4 \5/' \
     "$out/$mode.summary" | while read -r outcome m len clr ms; do
       printf '%-8s  %-22s  %6s  %9s  %18s  %12s\n' "$mode" "$outcome" "$m" "$len" "$clr" "$ms"
     done

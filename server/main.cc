@@ -30,14 +30,13 @@
 #include <thread>
 #include <vector>
 
+#include "aquavis/program/build_info.h"
 #include "metrics.h"
 #include "planner_service.h"
 #include "request_log.h"
 #include "server_options.h"
 #include "worker.h"
 #include "worker_pool.h"
-
-extern char** environ;
 
 namespace {
 
@@ -126,10 +125,10 @@ int main(int argc, char** argv) {
     // draining server is not kept waiting by static destructors or a sanitizer's exit checks.
     std::_Exit(aquavis::service::RunWorker(0, 1));
   }
-  if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-    std::fputs(aquavis::service::ServerOptions::Usage().c_str(), stdout);
-    return 0;
-  }
+  aquavis::service::ServerOptions opt;
+  const aquavis::program::FlagTable flags = aquavis::service::ServerOptions::Flags(&opt);
+  flags.ParseOrExit(argc, argv);  // --help, --version and bad flags exit here
+  if (aquavis::Status s = opt.Finish(); !s.ok()) flags.Fail(s.message());
 
   // Before any thread exists, so that every thread inherits the mask.
   sigset_t stop_signals;
@@ -139,18 +138,13 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
 
-  std::map<std::string, std::string> env;
-  for (char** e = environ; *e != nullptr; ++e) {
-    const std::string kv(*e);
-    const std::size_t eq = kv.find('=');
-    if (eq != std::string::npos && kv.rfind("AQUAVIS_", 0) == 0) {
-      env[kv.substr(0, eq)] = kv.substr(eq + 1);
-    }
-  }
-  auto parsed = aquavis::service::ServerOptions::Parse(args, env);
-  if (!parsed.ok()) return Fail(parsed.status().message() + " (see --help)");
-  const aquavis::service::ServerOptions opt = *parsed;
   aquavis::service::SetLogLevel(opt.log_level);
+  {
+    const aquavis::program::BuildInfo& b = aquavis::program::GetBuildInfo();
+    Log(LogLevel::kInfo, "aquavis-server " + aquavis::program::VersionTag() + " starting (gRPC " +
+                             b.grpc + ", protobuf " + b.protobuf + ", Ipopt " + b.ipopt + ", FCL " +
+                             b.fcl + ", PCL " + b.pcl + ")");
+  }
 
   aquavis::service::Metrics metrics;
   std::unique_ptr<prometheus::Exposer> exposer;

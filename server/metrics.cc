@@ -1,5 +1,7 @@
 #include "metrics.h"
 
+#include "aquavis/program/build_info.h"
+
 namespace aquavis::service {
 namespace {
 
@@ -56,7 +58,7 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                      .Register(r)
                      .Add({});
   m_ = &prometheus::BuildHistogram()
-            .Name("aquavis_visibility_m")
+            .Name("aquavis_visibility_ratio")
             .Help("M (fraction of states seeing an objective) of answered plans and evaluations")
             .Register(r)
             .Add({}, prometheus::Histogram::BucketBoundaries{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8,
@@ -76,6 +78,13 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                    .Help("Solver worker processes that died and were replaced")
                    .Register(r)
                    .Add({});
+  const program::BuildInfo& b = program::GetBuildInfo();
+  prometheus::BuildGauge()
+      .Name("aquavis_build_info")
+      .Help("Always 1; the labels say which build this server is")
+      .Register(r)
+      .Add({{"version", b.version}, {"revision", b.revision}, {"grpc", b.grpc}, {"ipopt", b.ipopt}})
+      .Set(1);
   workers_ = &prometheus::BuildGauge()
                   .Name("aquavis_workers")
                   .Help("Configured solver worker processes")

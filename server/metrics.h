@@ -12,12 +12,15 @@
 //   aquavis_points_received_total                    points over all clouds of accepted calls
 //   aquavis_received_bytes_total                     request bytes of every call
 //   aquavis_objectives_extracted_total               DBSCAN centroids (Plan, ExtractObjectives)
-//   aquavis_visibility_m                             histogram of M of answered plans/evaluations
+//   aquavis_visibility_ratio                         histogram of M of answered plans/evaluations
+//                                                    (a ratio in [0, 1]; was aquavis_visibility_m
+//                                                    before 0.1.0, which read as metres)
 //   aquavis_solver_iterations                        histogram of Ipopt iterations per plan
 //   aquavis_rejected_requests_total{reason}          capacity, too_large, invalid, shutting_down,
 //                                                    not_ready
 //   aquavis_worker_restarts_total                    solver workers that died and were replaced
 //   aquavis_workers                                  gauge, configured solver workers
+//   aquavis_build_info{version,revision,grpc,ipopt}  always 1 (Prometheus's build-info idiom)
 #pragma once
 
 #include <prometheus/counter.h>

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <memory>
 
+#include "aquavis/program/build_info.h"
+#include "aquavis/v1/metadata.h"
 #include "request_log.h"
 #include "status_mapping.h"
 
@@ -101,6 +103,9 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(internal::WorkerRequest::Me
                                                      const grpc::ByteBuffer* request,
                                                      grpc::ByteBuffer* response) {
   const Clock::time_point t0 = Clock::now();
+  // Before anything can fail: every answer, errors too, says which build gave it.
+  static const std::string version = program::VersionTag();
+  context->AddInitialMetadata(v1::kServerVersionHeader, version);
   const std::uint64_t id = next_id_++;
   auto* reactor = new CallReactor(pool_, id);
   const std::string name = MethodName(method);

@@ -6,228 +6,125 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <functional>
 #include <thread>
 
 namespace aquavis::service {
 namespace {
 
-struct Flag {
-  const char* name;
-  const char* help;
-  std::function<Status(const std::string& value, ServerOptions* o)> set;
-  bool boolean = false;
-};
+using program::FlagTable;
 
-Status Bad(const std::string& flag, const std::string& reason) {
-  return Status::InvalidArgument("--" + flag, reason);
-}
-
-Status ParseInt(const std::string& flag, const std::string& v, long lo, long hi, long* out) {
-  char* end = nullptr;
-  errno = 0;
-  const long x = std::strtol(v.c_str(), &end, 10);
-  if (v.empty() || *end != '\0' || errno != 0) return Bad(flag, "not an integer: '" + v + "'");
-  if (x < lo || x > hi) {
-    return Bad(flag, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                         std::to_string(x));
-  }
-  *out = x;
-  return Status::Ok();
-}
-
-Status ParseSeconds(const std::string& flag, const std::string& v, double* out) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0') return Bad(flag, "not a number: '" + v + "'");
-  if (!(std::isfinite(x) && x > 0 && x <= 3600)) {
-    return Bad(flag, "must be in (0, 3600] seconds, got " + v);
-  }
-  *out = x;
-  return Status::Ok();
-}
-
-Status ParseBool(const std::string& flag, const std::string& v, bool* out) {
-  if (v == "1" || v == "true" || v == "yes" || v == "on") {
-    *out = true;
-  } else if (v == "0" || v == "false" || v == "no" || v == "off") {
-    *out = false;
-  } else {
-    return Bad(flag, "must be true or false, got '" + v + "'");
-  }
-  return Status::Ok();
-}
-
-const std::vector<Flag>& Flags() {
-  static const std::vector<Flag> flags = {
-      {"listen", "gRPC listen address host:port (port 0: any free port) [0.0.0.0:50051]",
-       [](const std::string& v, ServerOptions* o) {
-         if (v.find(':') == std::string::npos)
-           return Bad("listen", "expected host:port, got '" + v + "'");
-         o->listen = v;
-         return Status::Ok();
-       }},
-      {"metrics-address", "Prometheus /metrics host:port, or off [0.0.0.0:9464]",
-       [](const std::string& v, ServerOptions* o) {
-         if (v != "off" && v.find(':') == std::string::npos) {
-           return Bad("metrics-address", "expected host:port or off, got '" + v + "'");
-         }
-         o->metrics_address = v;
-         return Status::Ok();
-       }},
-      {"port-file", "write 'grpc_port N' and 'metrics_port M' lines here once listening",
-       [](const std::string& v, ServerOptions* o) {
-         o->port_file = v;
-         return Status::Ok();
-       }},
-      {"workers", "solver worker processes [CPU count]",
-       [](const std::string& v, ServerOptions* o) {
-         long x = 0;
-         AQUAVIS_RETURN_IF_ERROR(ParseInt("workers", v, 1, 256, &x));
-         o->workers = static_cast<int>(x);
-         return Status::Ok();
-       }},
-      {"queue", "calls that may wait for a worker; beyond, RESOURCE_EXHAUSTED [2 x workers]",
-       [](const std::string& v, ServerOptions* o) {
-         long x = 0;
-         AQUAVIS_RETURN_IF_ERROR(ParseInt("queue", v, 0, 100000, &x));
-         o->queue = static_cast<int>(x);
-         return Status::Ok();
-       }},
-      {"max-message-bytes", "largest request accepted, bytes [67108864 = 64 MiB]",
-       [](const std::string& v, ServerOptions* o) {
-         long x = 0;
-         AQUAVIS_RETURN_IF_ERROR(ParseInt("max-message-bytes", v, 1024, 1L << 30, &x));
-         o->max_message_bytes = static_cast<int>(x);
-         return Status::Ok();
-       }},
-      {"max-points", "points over all clouds of one request [4000000]",
-       [](const std::string& v, ServerOptions* o) {
-         return ParseInt("max-points", v, 1, 100000000, &o->max_points);
-       }},
-      {"default-budget", "planning seconds for requests that set no time_budget [2]",
-       [](const std::string& v, ServerOptions* o) {
-         return ParseSeconds("default-budget", v, &o->default_budget);
-       }},
-      {"max-budget", "cap on every request's planning seconds [30]",
-       [](const std::string& v, ServerOptions* o) {
-         return ParseSeconds("max-budget", v, &o->max_budget);
-       }},
-      {"grace", "seconds in-flight calls may finish after SIGTERM/SIGINT [10]",
-       [](const std::string& v, ServerOptions* o) { return ParseSeconds("grace", v, &o->grace); }},
-      {"reflection", "serve gRPC server reflection (grpc.reflection.v1alpha) [true]",
-       [](const std::string& v, ServerOptions* o) {
-         return ParseBool("reflection", v, &o->reflection);
-       },
-       true},
-      {"tls-cert", "PEM certificate chain: serve TLS",
-       [](const std::string& v, ServerOptions* o) {
-         o->tls_cert = v;
-         return Status::Ok();
-       }},
-      {"tls-key", "PEM private key of --tls-cert",
-       [](const std::string& v, ServerOptions* o) {
-         o->tls_key = v;
-         return Status::Ok();
-       }},
-      {"tls-client-ca", "PEM CA bundle: require client certificates signed by it (mTLS)",
-       [](const std::string& v, ServerOptions* o) {
-         o->tls_client_ca = v;
-         return Status::Ok();
-       }},
-      {"log-level", "error, warn, info (one line per request) or debug [info]",
-       [](const std::string& v, ServerOptions* o) {
-         if (v != "error" && v != "warn" && v != "info" && v != "debug") {
-           return Bad("log-level", "must be error, warn, info or debug, got '" + v + "'");
-         }
-         o->log_level = v;
-         return Status::Ok();
-       }},
-  };
-  return flags;
-}
-
+// The variable of a flag: AQUAVIS_ plus its name in upper case, '-' as '_'.
 std::string EnvName(const std::string& flag) {
   std::string e = "AQUAVIS_";
-  for (char c : flag) e += c == '-' ? '_' : static_cast<char>(std::toupper(c));
+  for (char c : flag.substr(2)) e += c == '-' ? '_' : static_cast<char>(std::toupper(c));
   return e;
+}
+
+program::Setter Address(std::string* out, bool may_be_off) {
+  return [out, may_be_off](const std::string& v) {
+    if (may_be_off && v == "off") return *out = v, std::string();
+    if (v.find(':') == std::string::npos) {
+      return std::string("expected host:port") + (may_be_off ? " or off" : "") + ", got '" + v +
+             "'";
+    }
+    *out = v;
+    return std::string();
+  };
 }
 
 }  // namespace
 
-StatusOr<ServerOptions> ServerOptions::Parse(const std::vector<std::string>& args,
-                                             const std::map<std::string, std::string>& env) {
-  ServerOptions o;
-  for (const Flag& f : Flags()) {
-    auto it = env.find(EnvName(f.name));
-    if (it == env.end()) continue;
-    if (Status s = f.set(it->second, &o); !s.ok()) {
-      return Status::InvalidArgument(EnvName(f.name), s.message());
-    }
+FlagTable ServerOptions::Flags(ServerOptions* o) {
+  FlagTable t("aquavis-server",
+              "Perception-aware trajectory planning over gRPC (aquavis.v1.PlannerService), with "
+              "a pool of solver worker processes, Prometheus metrics, health and reflection.");
+  t.Custom("--listen", "HOST:PORT", "", "gRPC listen address (port 0: any free port)",
+           Address(&o->listen, false))
+      .Default(o->listen);
+  t.Custom("--metrics-address", "HOST:PORT|off", "", "Prometheus /metrics listen address",
+           Address(&o->metrics_address, true))
+      .Default(o->metrics_address);
+  t.String("--port-file", &o->port_file, "FILE",
+           "once listening, write the lines 'grpc_port N' and 'metrics_port M' here");
+  t.Int("--workers", &o->workers, 1, 256, "N", "solver worker processes").Default("the CPU count");
+  t.Int("--queue", &o->queue, 0, 100000, "N",
+        "calls that may wait for a worker; beyond, RESOURCE_EXHAUSTED")
+      .Default("2 x workers");
+  t.Int("--max-message-bytes", &o->max_message_bytes, 1024, 1L << 30, "BYTES",
+        "largest request accepted");
+  t.Int("--max-points", &o->max_points, 1, 100000000, "N", "points over all clouds of a request");
+  t.Number("--default-budget", &o->default_budget, 0, 3600, true, "SECONDS",
+           "planning time of a request that sets no time_budget (at most --max-budget)");
+  t.Number("--max-budget", &o->max_budget, 0, 3600, true, "SECONDS",
+           "cap on every request's planning time");
+  t.Number("--grace", &o->grace, 0, 3600, true, "SECONDS",
+           "time in-flight calls get to finish after SIGTERM or SIGINT");
+  t.Bool("--reflection", &o->reflection, "serve gRPC server reflection (grpc.reflection.v1alpha)");
+  t.String("--tls-cert", &o->tls_cert, "FILE", "PEM certificate chain: serve TLS (with --tls-key)");
+  t.String("--tls-key", &o->tls_key, "FILE", "PEM private key of --tls-cert");
+  t.String("--tls-client-ca", &o->tls_client_ca, "FILE",
+           "PEM CA bundle: require client certificates signed by it (mTLS)");
+  t.Custom("--log-level", "LEVEL", "error, warn, info or debug",
+           "log verbosity on stderr (info: one line per request)",
+           [o](const std::string& v) {
+             if (v != "error" && v != "warn" && v != "info" && v != "debug") {
+               return "must be error, warn, info or debug, got '" + v + "'";
+             }
+             o->log_level = v;
+             return std::string();
+           })
+      .Default(o->log_level);
+  std::vector<program::Flag> flags = t.flags();
+  for (const program::Flag& f : flags) {
+    if (f.name != "--help" && f.name != "--version") t.SetEnv(f.name, EnvName(f.name));
   }
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a.rfind("--", 0) != 0) return Status::InvalidArgument(a, "unexpected argument");
-    std::string name = a.substr(2), value;
-    bool has_value = false;
-    if (const std::size_t eq = name.find('='); eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      has_value = true;
-    }
-    const Flag* flag = nullptr;
-    bool negated = false;
-    for (const Flag& f : Flags()) {
-      if (name == f.name) flag = &f;
-      if (f.boolean && name == std::string("no-") + f.name) flag = &f, negated = true;
-    }
-    if (flag == nullptr) return Status::InvalidArgument("--" + name, "unknown flag (see --help)");
-    if (!has_value) {
-      if (flag->boolean) {
-        value = negated ? "false" : "true";
-      } else if (i + 1 < args.size()) {
-        value = args[++i];
-      } else {
-        return Status::InvalidArgument("--" + name, "needs a value");
-      }
-    }
-    AQUAVIS_RETURN_IF_ERROR(flag->set(value, &o));
-  }
-  if (o.workers == 0) {
-    o.workers = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  }
-  if (o.queue < 0) o.queue = 2 * o.workers;
-  if (o.default_budget > o.max_budget) {
+  t.Section("Signals",
+            "SIGTERM or SIGINT: health goes NOT_SERVING, new calls are refused, in-flight calls\n"
+            "get --grace seconds, the rest are cancelled, the workers stop, exit 0.");
+  t.ExitCode(0, "stopped by SIGTERM or SIGINT after draining");
+  t.ExitCode(1, "the solver workers could not be started");
+  t.ExitCode(program::kUsageError,
+             "a bad flag or variable, an unreadable TLS file, or an address that cannot listen");
+  return t;
+}
+
+Status ServerOptions::Finish() {
+  if (workers == 0) workers = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (queue < 0) queue = 2 * workers;
+  if (default_budget > max_budget) {
     return Status::InvalidArgument("--default-budget", "must not exceed --max-budget");
   }
-  if (o.tls_cert.empty() != o.tls_key.empty()) {
-    return Status::InvalidArgument(o.tls_cert.empty() ? "--tls-cert" : "--tls-key",
+  if (tls_cert.empty() != tls_key.empty()) {
+    return Status::InvalidArgument(tls_cert.empty() ? "--tls-cert" : "--tls-key",
                                    "--tls-cert and --tls-key go together");
   }
-  if (!o.tls_client_ca.empty() && o.tls_cert.empty()) {
+  if (!tls_client_ca.empty() && tls_cert.empty()) {
     return Status::InvalidArgument("--tls-client-ca", "needs --tls-cert and --tls-key");
   }
-  for (const std::string* f : {&o.tls_cert, &o.tls_key, &o.tls_client_ca}) {
+  for (const std::string* f : {&tls_cert, &tls_key, &tls_client_ca}) {
     if (!f->empty() && ::access(f->c_str(), R_OK) != 0) {
-      const char* which = f == &o.tls_cert  ? "--tls-cert"
-                          : f == &o.tls_key ? "--tls-key"
-                                            : "--tls-client-ca";
+      const char* which = f == &tls_cert  ? "--tls-cert"
+                          : f == &tls_key ? "--tls-key"
+                                          : "--tls-client-ca";
       return Status::InvalidArgument(which, "cannot read '" + *f + "'");
     }
   }
-  return o;
+  return Status::Ok();
 }
 
-std::string ServerOptions::Usage() {
-  std::string u =
-      "usage: aquavis-server [flags]\n"
-      "Perception-aware trajectory planning over gRPC (aquavis.v1.PlannerService).\n"
-      "Every flag may also be set by its environment variable (in brackets); flags win.\n\n";
-  for (const Flag& f : Flags()) {
-    u += "  --" + std::string(f.name) + (f.boolean ? "" : " VALUE") + "  (" + EnvName(f.name) +
-         ")\n      " + f.help + "\n";
+StatusOr<ServerOptions> ServerOptions::Parse(const std::vector<std::string>& args,
+                                             const std::map<std::string, std::string>& env) {
+  ServerOptions o;
+  const FlagTable t = Flags(&o);
+  const FlagTable::Result r = t.Parse(args, program::MapEnvironment(env));
+  if (r.action == FlagTable::Action::kError) {
+    return Status(StatusCode::kInvalidArgument, r.error);
   }
-  return u;
+  if (r.action != FlagTable::Action::kRun) {
+    return Status(StatusCode::kInvalidArgument, "--help, --version: not options to run with");
+  }
+  AQUAVIS_RETURN_IF_ERROR(o.Finish());
+  return o;
 }
 
 }  // namespace aquavis::service

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "aquavis/planner/status.h"
+#include "aquavis/program/flag_table.h"
 
 namespace aquavis::service {
 
@@ -28,11 +29,16 @@ struct ServerOptions {
   std::string tls_client_ca;         ///< --tls-client-ca: PEM CA; requires client certs (mTLS)
   std::string log_level = "info";    ///< --log-level: error, warn, info or debug
 
-  /// Parses flags (--name=value or --name value; booleans also --name / --no-name) over the
-  /// environment. Errors name the flag: "--workers: must be in [1, 256], got 0".
+  /// The flag table bound to *o: the one source of parsing, --help, the man page. Every flag has
+  /// its variable. Values are range-checked as they are parsed; errors name the flag or the
+  /// variable: "--workers: must be an integer in [1, 256], got 0".
+  static program::FlagTable Flags(ServerOptions* o);
+  /// The checks across flags, after parsing: fills workers and queue defaults, default-budget
+  /// <= max-budget, TLS files go together and are readable.
+  Status Finish();
+  /// Flags(), Parse() over `env` and Finish(), for tests and embedders.
   static StatusOr<ServerOptions> Parse(const std::vector<std::string>& args,
                                        const std::map<std::string, std::string>& env);
-  static std::string Usage();
 };
 
 }  // namespace aquavis::service

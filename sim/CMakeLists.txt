@@ -1,14 +1,14 @@
 # The main job for now: objectives and trajectory metrics on a built-in scene.
 add_executable(aquavis-demo aquavis_demo.cc)
-target_link_libraries(aquavis-demo PRIVATE aquavis::planner aquavis_warnings)
+target_link_libraries(aquavis-demo PRIVATE aquavis::planner aquavis::program aquavis_warnings)
 install(TARGETS aquavis-demo RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(AQUAVIS_BUILD_BENCH)  # a development probe, built with the benchmarks
   add_executable(plan_probe plan_probe.cc)
-  target_link_libraries(plan_probe PRIVATE aquavis::planner aquavis_warnings)
+  target_link_libraries(plan_probe PRIVATE aquavis::planner aquavis::program aquavis_warnings)
 endif()
 # Built-in scenes as JSON plan requests for the CLI (the demo script uses it).
 add_executable(aquavis-scene aquavis_scene.cc)
-target_link_libraries(aquavis-scene PRIVATE aquavis::service aquavis_warnings)
+target_link_libraries(aquavis-scene PRIVATE aquavis::service aquavis::program aquavis_warnings)
 install(TARGETS aquavis-scene RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # aquavis::sim — the simulator's models: the lidar standing in for VIO features, the vehicle.
@@ -27,5 +27,5 @@ target_link_libraries(aquavis_sim_loop PUBLIC aquavis::sim aquavis::client PRIVA
 # aquavis-experiments: the paper's experiments end to end; deploy/experiments.sh runs it against a
 # server it starts and writes docs/experiments.md and its pictures.
 add_executable(aquavis-experiments aquavis_experiments.cc experiment_report.cc)
-target_link_libraries(aquavis-experiments PRIVATE aquavis::sim_loop aquavis_warnings)
+target_link_libraries(aquavis-experiments PRIVATE aquavis::sim_loop aquavis::program aquavis_warnings)
 install(TARGETS aquavis-experiments RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -2,8 +2,7 @@
 // Extracts the visual objectives of the scene's feature cloud (DBSCAN + bounded memory), evaluates
 // two hand-made trajectories (the straight line, and a rolled detour), then plans the scene with
 // the optimizer in AquaVis and AquaNav mode and prints them side by side.
-//
-//   aquavis-demo [--scene NAME] [--robot aqua2|aqua2_dual] [--states N]
+// Flags: `aquavis-demo --help` (the table in main()).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +16,7 @@
 #include "aquavis/planner/planner.h"
 #include "aquavis/planner/robot_model.h"
 #include "aquavis/planner/trajectory_evaluator.h"
+#include "aquavis/program/flag_table.h"
 
 namespace {
 
@@ -46,44 +46,29 @@ aquavis::Trajectory Detour(const aquavis::BuiltinScene& s, int n) {
   return t;
 }
 
-int Fail(const std::string& msg) {
-  std::fprintf(stderr, "aquavis-demo: %s\n", msg.c_str());
-  return 2;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string scene_name = "pillars", robot_name = "aqua2";
   int states = 30;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto next = [&]() -> const char* { return i + 1 < argc ? argv[++i] : nullptr; };
-    if (a == "--scene" || a == "--robot" || a == "--states") {
-      const char* v = next();
-      if (!v) return Fail("flag " + a + " needs a value");
-      if (a == "--scene") scene_name = v;
-      if (a == "--robot") robot_name = v;
-      if (a == "--states") {
-        char* end = nullptr;
-        const long k = std::strtol(v, &end, 10);
-        if (*end != '\0' || k < 2 || k > 10000) {
-          return Fail("--states: must be an integer in [2, 10000], got '" + std::string(v) + "'");
-        }
-        states = int(k);
-      }
-    } else if (a == "-h" || a == "--help") {
-      std::printf(
-          "usage: aquavis-demo [--scene pillars] [--robot aqua2|aqua2_dual] [--states N]\n");
-      return 0;
-    } else {
-      return Fail("unknown flag '" + a + "' (see --help)");
-    }
-  }
+  aquavis::program::FlagTable t(
+      "aquavis-demo",
+      "The main job in-process on a built-in scene: extract its visual objectives, score two "
+      "hand-made trajectories, then plan it in AquaVis and AquaNav mode, side by side.");
+  t.String("--scene", &scene_name, "NAME", "a built-in scene (aquavis-scene --help lists them)");
+  t.String("--robot", &robot_name, "PRESET", "aqua2 or aqua2_dual");
+  t.Int("--states", &states, 2, 10000, "N", "states of every trajectory");
+  t.ExitCode(0, "the tables were printed");
+  t.ExitCode(1, "the planner reported an error (printed on stderr)");
+  t.ParseOrExit(argc, argv);
   const auto scene = aquavis::MakeBuiltinScene(scene_name);
-  if (!scene) return Fail("--scene: unknown scene '" + scene_name + "'");
+  if (!scene) t.Fail("--scene: unknown scene '" + scene_name + "'");
   const auto robot = aquavis::RobotPreset(robot_name);
-  if (!robot) return Fail("--robot: unknown preset '" + robot_name + "'");
+  if (!robot) t.Fail("--robot: unknown preset '" + robot_name + "'");
+  auto Fail = [](const std::string& m) {
+    std::fprintf(stderr, "aquavis-demo: %s\n", m.c_str());
+    return 1;
+  };
 
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();

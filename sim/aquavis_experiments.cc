@@ -1,12 +1,6 @@
-// aquavis-experiments: the paper's experiments end to end against a running aquavis-server.
-//   aquavis-experiments --server HOST:PORT --out DIR [--part all|closed-loop|sensitivity]
-//                       [--seed N] [--sets N] [--v-w W] [--all-objectives] [--dump DIR]
-// --all-objectives plans the closed loop against every remembered objective (no
-// objectives_ahead_only), the paper's formulation as written.
-// --dump writes every closed-loop plan request as JSON under DIR/<world>_<mode>/ (replayable with
-// `aquavis plan --request FILE`).
-// Writes DIR/experiments.md, its pictures under DIR/experiments/ and the raw runs as CSV there.
-// deploy/experiments.sh starts a server on loopback and runs this with --out docs.
+// aquavis-experiments: the paper's experiments end to end against a running aquavis-server. Its
+// flags: the table in main() (`aquavis-experiments --help`). deploy/experiments.sh starts a server
+// on loopback and runs this with --out docs.
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -21,6 +15,7 @@
 #include <vector>
 
 #include "aquavis/client/client.h"
+#include "aquavis/program/flag_table.h"
 #include "aquavis/sim/closed_loop.h"
 #include "aquavis/sim/regression.h"
 #include "aquavis/sim/sensitivity.h"
@@ -376,55 +371,43 @@ int Run(const Args& args) {
 
 int main(int argc, char** argv) {
   aquavis::sim::Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string f = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) {
-        std::fprintf(stderr, "aquavis-experiments: %s: needs a value\n", name);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    try {
-      if (f == "--server") {
-        a.server = value("--server");
-      } else if (f == "--out") {
-        a.out = value("--out");
-      } else if (f == "--part") {
-        a.part = value("--part");
-      } else if (f == "--v-w") {
-        a.v_w = std::stod(value("--v-w"));
-      } else if (f == "--all-objectives") {
-        a.all_objectives = true;
-      } else if (f == "--dump") {
-        a.dump = value("--dump");
-      } else if (f == "--seed") {
-        a.seed = std::stoull(value("--seed"));
-      } else if (f == "--sets") {
-        a.sets = std::stoi(value("--sets"));
-      } else {
-        std::fprintf(stderr, "aquavis-experiments: %s: unknown flag\n", f.c_str());
-        return 2;
-      }
-    } catch (const std::exception&) {
-      std::fprintf(stderr, "aquavis-experiments: %s: not a number\n", f.c_str());
-      return 2;
-    }
-  }
-  if (a.server.empty() || a.out.empty()) {
-    std::fprintf(stderr,
-                 "usage: aquavis-experiments --server HOST:PORT --out DIR "
-                 "[--part all|closed-loop|sensitivity] [--seed N] [--sets N] [--v-w W] "
-                 "[--all-objectives] [--dump DIR]\n");
-    return 2;
-  }
-  if (a.part != "all" && a.part != "closed-loop" && a.part != "sensitivity") {
-    std::fprintf(stderr, "aquavis-experiments: --part: must be all, closed-loop or sensitivity\n");
-    return 2;
-  }
-  if (a.sets < 8 || a.sets > 1000) {
-    std::fprintf(stderr, "aquavis-experiments: --sets: must be in [8, 1000] (7 coefficients)\n");
-    return 2;
-  }
+  aquavis::program::FlagTable t(
+      "aquavis-experiments",
+      "The paper's experiments end to end against a running aquavis-server: the closed loop in "
+      "both worlds (AquaVis and AquaNav) and the weight sensitivity analysis (Table I). Writes "
+      "DIR/experiments.md, its pictures and the raw runs as CSV under DIR/experiments/.");
+  t.String("--server", &a.server, "HOST:PORT", "the server that plans (needed)")
+      .Env("AQUAVIS_SERVER");
+  t.String("--out", &a.out, "DIR", "where experiments.md and experiments/ go (needed)");
+  t.Custom("--part", "PART", "all, closed-loop or sensitivity", "which experiments to run",
+           [&a](const std::string& v) {
+             if (v != "all" && v != "closed-loop" && v != "sensitivity") {
+               return "must be all, closed-loop or sensitivity, got '" + v + "'";
+             }
+             a.part = v;
+             return std::string();
+           })
+      .Default(a.part);
+  long seed = static_cast<long>(a.seed);
+  t.Int("--seed", &seed, 0, std::numeric_limits<long>::max(), "N",
+        "seed of the sensitivity analysis' weight sets");
+  t.Int("--sets", &a.sets, 8, 1000, "N",
+        "weight sets of the sensitivity analysis (at least 8: 7 coefficients)");
+  t.Number("--v-w", &a.v_w, -std::numeric_limits<double>::infinity(),
+           std::numeric_limits<double>::infinity(), false, "W",
+           "the closed loop's visibility weight v_w (the server checks its range)");
+  t.Switch("--all-objectives", &a.all_objectives,
+           "plan the closed loop against every remembered objective (the paper's formulation as "
+           "written; no objectives_ahead_only)");
+  t.String("--dump", &a.dump, "DIR",
+           "write every closed-loop plan request as JSON under DIR/<world>_<mode>/ (replayable "
+           "with aquavis plan --request)");
+  t.ExitCode(0, "every experiment ran and its checks passed");
+  t.ExitCode(1, "a check failed or the server failed (the report says which)");
+  t.Section("Examples", "deploy/experiments.sh    (starts a server on loopback, writes docs/)");
+  t.ParseOrExit(argc, argv);
+  if (a.server.empty()) t.Fail("--server: needed (HOST:PORT)");
+  if (a.out.empty()) t.Fail("--out: needed (a directory)");
+  a.seed = static_cast<std::uint64_t>(seed);
   return aquavis::sim::Run(a);
 }

@@ -1,6 +1,6 @@
 // aquavis-scene: writes a built-in scene as an aquavis.v1.PlanRequest in protobuf's JSON mapping,
 // ready for `aquavis plan --request FILE`.
-//   aquavis-scene pillars|open_water|shipwreck|clutter[:SEED]|narrow_passage [--out FILE]
+//   aquavis-scene NAME [--out FILE]      (`aquavis-scene --help` lists the names)
 #include <google/protobuf/util/json_util.h>
 
 #include <cstdio>
@@ -8,29 +8,25 @@
 #include <string>
 
 #include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/program/flag_table.h"
 #include "convert.h"
 
 int main(int argc, char** argv) {
   std::string name, out;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) {
-      out = argv[++i];
-    } else if (name.empty() && a.rfind("--", 0) != 0) {
-      name = a;
-    } else {
-      std::fprintf(stderr, "aquavis-scene: %s: unexpected argument\n", a.c_str());
-      return 2;
-    }
-  }
+  std::string names;
+  for (const std::string& n : aquavis::BuiltinSceneNames())
+    names += (names.empty() ? "" : ", ") + n;
+  aquavis::program::FlagTable t("aquavis-scene",
+                                "Write a built-in scene as an aquavis.v1.PlanRequest in protobuf's "
+                                "JSON mapping, ready for aquavis plan --request FILE.");
+  t.Positional("NAME", &name, "the scene: " + names);
+  t.String("--out", &out, "FILE", "write the request here, not to stdout");
+  t.ExitCode(0, "the request was written");
+  t.ExitCode(1, "the request could not be encoded");
+  t.Section("Examples", "aquavis-scene pillars --out pillars.json\naquavis-scene clutter:7");
+  t.ParseOrExit(argc, argv);
   const auto scene = aquavis::MakeBuiltinScene(name);
-  if (!scene) {
-    std::fprintf(stderr,
-                 "aquavis-scene: unknown scene '%s' (pillars, open_water, shipwreck, "
-                 "clutter[:SEED], narrow_passage)\n",
-                 name.c_str());
-    return 2;
-  }
+  if (!scene) t.Fail("NAME: unknown scene '" + name + "' (" + names + ")");
   std::string json;
   google::protobuf::util::JsonPrintOptions o;
   o.add_whitespace = true;
@@ -45,9 +41,6 @@ int main(int argc, char** argv) {
   }
   std::ofstream f(out);
   f << json;
-  if (!f) {
-    std::fprintf(stderr, "aquavis-scene: --out %s: cannot write\n", out.c_str());
-    return 2;
-  }
+  if (!f) t.Fail("--out " + out + ": cannot write");
   return 0;
 }

@@ -1,36 +1,34 @@
 // Development probe: plans the named built-in scenes in AquaVis and AquaNav mode and prints each
-// outcome and attempt. Flags: --lbfgs, --gn (Hessian mode), --penalty, --gn-its=N. Option
-// overrides for sweeps (environment): AQV_BETA (collision_temperature), AQV_STALL
-// (stall_iterations), AQV_MAXIT (max_iterations), AQV_ISTALL / AQV_IRATIO (infeasible stall).
+// outcome and attempt. Flags and the environment overrides: `plan_probe --help`.
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/planner.h"
+#include "aquavis/program/flag_table.h"
 
 int main(int argc, char** argv) {
   bool lbfgs = false, penalty = false, gn = false;
   int gn_its = 0;
-  for (int a = 1; a < argc; ++a) {
-    if (std::string(argv[a]) == "--gn") {
-      gn = true;
-      continue;
-    }
-    if (std::string(argv[a]).rfind("--gn-its=", 0) == 0) {
-      gn_its = std::atoi(argv[a] + 9);
-      continue;
-    }
-    if (std::string(argv[a]) == "--lbfgs") {
-      lbfgs = true;
-      continue;
-    }
-    if (std::string(argv[a]) == "--penalty") {
-      penalty = true;
-      continue;
-    }
-    const auto s = aquavis::MakeBuiltinScene(argv[a]);
-    if (!s) return 2;
+  std::vector<std::string> scenes;
+  aquavis::program::FlagTable t("plan_probe",
+                                "Development probe: plan built-in scenes in AquaVis and AquaNav "
+                                "mode; print each outcome and attempt.");
+  t.Rest("SCENE", &scenes, "built-in scenes to plan");
+  t.Switch("--lbfgs", &lbfgs, "limited-memory Hessian");
+  t.Switch("--gn", &gn, "Gauss-Newton Hessian");
+  t.Switch("--penalty", &penalty, "collision as a penalty, not a constraint");
+  t.Int("--gn-its", &gn_its, 0, 100000, "N", "Gauss-Newton iterations before L-BFGS");
+  t.Section("Environment",
+            "AQV_BETA (collision_temperature), AQV_STALL (stall_iterations), AQV_MAXIT\n"
+            "(max_iterations), AQV_ISTALL / AQV_IRATIO (infeasible stall): option overrides.");
+  t.ExitCode(0, "every scene was planned");
+  t.ParseOrExit(argc, argv);
+  for (const std::string& name : scenes) {
+    const auto s = aquavis::MakeBuiltinScene(name);
+    if (!s) t.Fail("SCENE: unknown scene '" + name + "'");
     for (bool nav : {false, true}) {
       aquavis::PlanRequest r;
       r.start = s->start;
@@ -54,7 +52,7 @@ int main(int argc, char** argv) {
       std::printf(
           "%-16s %-8s %-22s init=%-12s M=%.3f len=%.2f clr=%.3f roll=%.0f it=%d t=%.0fms "
           "(opt %.0f eval %.0f ws %.0f) obj=%zu %s\n",
-          argv[a], nav ? "aquanav" : "aquavis", aquavis::ToString(p.outcome),
+          name.c_str(), nav ? "aquanav" : "aquavis", aquavis::ToString(p.outcome),
           p.initialization.c_str(), p.metrics.m, p.metrics.path_length,
           p.metrics.min_segment_clearance, max_roll * 57.3, p.iterations, p.timings.total * 1e3,
           p.timings.optimization * 1e3, p.timings.evaluation * 1e3, p.timings.warm_start * 1e3,

@@ -2,10 +2,7 @@
 // the vehicle's waypoint follower. It listens on UDP or TCP, checks every message (a JSON object
 // whose seq goes up by one, with plan_id, stamp and waypoints that each have x, y, z and roll) and
 // prints it to stdout.
-//   aquavis-follower-receiver --listen udp:127.0.0.1:0|tcp:127.0.0.1:0 [--port-file F]
-//                             [--count N] [--timeout S (default 60)]
-// Exit: 0 once --count messages arrived (without --count: at the timeout or when the TCP sender
-// closes); 1 on a malformed message, or a timeout before --count messages.
+// Flags and exit codes: `aquavis-follower-receiver --help` (the table in main()).
 #include <arpa/inet.h>
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
@@ -18,7 +15,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <string>
+
+#include "aquavis/program/flag_table.h"
 
 namespace {
 
@@ -55,27 +55,34 @@ int main(int argc, char** argv) {
   std::string listen = "udp:127.0.0.1:0", port_file;
   long count = 0;
   double timeout = 60;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string k = argv[i], v = argv[i + 1];
-    if (k == "--listen")
-      listen = v;
-    else if (k == "--port-file")
-      port_file = v;
-    else if (k == "--count")
-      count = std::atol(v.c_str());
-    else if (k == "--timeout")
-      timeout = std::atof(v.c_str());
-    else
-      return Fail(k + ": unknown flag");
-  }
+  aquavis::program::FlagTable t(
+      "aquavis-follower-receiver",
+      "The reference receiver of aquavis follow messages, standing in for the vehicle's waypoint "
+      "follower: checks every message (JSON with seq going up by one, plan_id, stamp, waypoints "
+      "of x, y, z, roll) and prints it on stdout.");
+  t.String("--listen", &listen, "udp:HOST:PORT|tcp:HOST:PORT", "where to listen (port 0: any)");
+  t.String("--port-file", &port_file, "FILE", "once listening, write the port number here");
+  t.Int("--count", &count, 0, std::numeric_limits<long>::max(), "N",
+        "exit 0 once N messages arrived (0: run until the timeout or the TCP sender closes)");
+  t.Number("--timeout", &timeout, 0, 86400, true, "SECONDS", "give up after this long");
+  t.ExitCode(0, "--count messages arrived (without --count: the timeout, or the sender closed)");
+  t.ExitCode(1, "a malformed message, a socket error, or the timeout before --count messages");
+  t.ParseOrExit(argc, argv);
   const bool udp = listen.rfind("udp:", 0) == 0;
-  if (!udp && listen.rfind("tcp:", 0) != 0) return Fail("--listen: udp:HOST:PORT or tcp:HOST:PORT");
+  if (!udp && listen.rfind("tcp:", 0) != 0)
+    t.Fail("--listen: expected udp:HOST:PORT or tcp:HOST:PORT");
   const std::size_t colon = listen.rfind(':');
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<uint16_t>(std::atoi(listen.c_str() + colon + 1)));
+  char* port_end = nullptr;
+  const long port = std::strtol(listen.c_str() + colon + 1, &port_end, 10);
+  if (colon == std::string::npos || colon < 4 || *port_end != '\0' ||
+      port_end == listen.c_str() + colon + 1 || port < 0 || port > 65535) {
+    t.Fail("--listen: expected a port in [0, 65535] after the last ':', got '" + listen + "'");
+  }
+  addr.sin_port = htons(static_cast<uint16_t>(port));
   if (::inet_pton(AF_INET, listen.substr(4, colon - 4).c_str(), &addr.sin_addr) != 1) {
-    return Fail("--listen: an IPv4 address is needed");
+    t.Fail("--listen: an IPv4 address is needed, got '" + listen + "'");
   }
   const int fd = ::socket(AF_INET, udp ? SOCK_DGRAM : SOCK_STREAM, 0);
   if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {

@@ -1,111 +1,133 @@
-// aquavis: the command-line client of aquavis-server.
-//
-//   aquavis plan     [connection] (--request FILE.json | --start X,Y,Z[,ROLL,PITCH,YAW] --goal
-//   X,Y,Z
-//                    [--obstacles F.pcd|F.ply] [--features F.pcd|F.ply] [--voxel-size M]
-//                    [--robot PRESET|ROBOT.json] [--aquanav] [--states N] [--budget S]
-//                    [--memory MEMORY.json]) [--out FILE.json] [--csv FILE] [--svg DIR]
-//   aquavis extract  [connection] (--request FILE.json | --features F.pcd|F.ply) [--out FILE.json]
-//   aquavis evaluate [connection] --request FILE.json [--out FILE.json]
-//   aquavis health   [connection]
-//   aquavis follow   [connection] --replay ODOMETRY.jsonl [--sink udp:H:P|tcp:H:P|stdout]
-//                    [--replan-period S] [--replan-distance M] [plan flags: --goal, --request, ...]
-//                    (client/cli/follow.h: file format, messages, exit status)
-// connection: --server HOST:PORT (repeatable: round-robin), --deadline SECONDS (default 30),
-//             --tls-ca F [--tls-cert F --tls-key F] [--tls-server-name NAME]
+// aquavis: the command-line client of aquavis-server. `aquavis --help` lists the commands,
+// `aquavis COMMAND --help` their flags (each command's flag table below is the one source of its
+// parsing, its help, the man page and the bash completion); `aquavis --help-all` prints them all.
 //
 // Requests and responses are protobuf's JSON mapping of proto/aquavis/v1/*.proto. A server error
 // prints "aquavis: CODE: message" on one line and exits 1; bad flags or files name the flag or
-// file and exit 2.
+// file on one line and exit 2.
 #include <google/protobuf/util/json_util.h>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <map>
+#include <limits>
+#include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "aquavis/client/client.h"
+#include "aquavis/program/flag_table.h"
 #include "aquavis/v1/eigen_conversions.h"
 #include "aquavis/v1/status_names.h"
 #include "cloud_files.h"
+#include "completion.h"
 #include "follow.h"
 #include "svg.h"
 
 namespace {
 
 namespace v1 = aquavis::v1;
+using aquavis::program::FlagTable;
 
-struct Args {
-  std::string command;
-  std::multimap<std::string, std::string> values;
-  bool Has(const std::string& k) const { return values.count(k) > 0; }
-  std::string Get(const std::string& k, const std::string& d = "") const {
-    auto it = values.find(k);
-    return it == values.end() ? d : it->second;
-  }
-  std::vector<std::string> All(const std::string& k) const {
-    std::vector<std::string> out;
-    for (auto [a, b] = values.equal_range(k); a != b; ++a) out.push_back(a->second);
-    return out;
-  }
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The table of the command being run: usage errors found after parsing (an unreadable file, a bad
+// JSON request) are reported through it, in the same one-line form as a bad flag.
+const FlagTable* g_table = nullptr;
+
+[[noreturn]] void Usage(const std::string& error) { g_table->Fail(error); }
+
+struct Connection {
+  std::vector<std::string> servers = aquavis::client::ClientOptions().servers;
+  double deadline = aquavis::client::ClientOptions().deadline;
+  std::string ca, cert, key, server_name;
 };
 
-const char* kFlags[] = {"--server",
-                        "--deadline",
-                        "--tls-ca",
-                        "--tls-cert",
-                        "--tls-key",
-                        "--tls-server-name",
-                        "--request",
-                        "--start",
-                        "--goal",
-                        "--obstacles",
-                        "--features",
-                        "--voxel-size",
-                        "--robot",
-                        "--states",
-                        "--budget",
-                        "--memory",
-                        "--out",
-                        "--csv",
-                        "--svg",
-                        "--replay",
-                        "--sink",
-                        "--replan-period",
-                        "--replan-distance"};
-const char* kSwitches[] = {"--aquanav"};
-
-[[noreturn]] void Usage(const std::string& error) {
-  std::fprintf(stderr,
-               "aquavis: %s\n(usage: see the comment at the top of client/cli/main.cc "
-               "or the README)\n",
-               error.c_str());
-  std::exit(2);
+void AddConnectionFlags(FlagTable* t, Connection* c) {
+  t->Strings("--server", &c->servers, "HOST:PORT",
+             "a server; several: round-robin across them, UNAVAILABLE retried on the next")
+      .Env("AQUAVIS_SERVER");
+  t->Number("--deadline", &c->deadline, 0, 3600, true, "SECONDS", "deadline of each call")
+      .Env("AQUAVIS_DEADLINE");
+  t->String("--tls-ca", &c->ca, "FILE", "PEM CA of the servers' certificates: connect with TLS");
+  t->String("--tls-cert", &c->cert, "FILE", "PEM client certificate (mTLS; needs --tls-key)");
+  t->String("--tls-key", &c->key, "FILE", "PEM private key of --tls-cert");
+  t->String("--tls-server-name", &c->server_name, "NAME",
+            "name checked against the server certificate (e.g. localhost for 127.0.0.1)");
 }
 
-Args Parse(int argc, char** argv) {
-  Args a;
-  if (argc < 2) Usage("a command is needed: plan, extract, evaluate or health");
-  a.command = argv[1];
-  for (int i = 2; i < argc; ++i) {
-    const std::string f = argv[i];
-    bool known = false;
-    for (const char* s : kSwitches) {
-      if (f == s) a.values.emplace(f, "1"), known = true;
+// A flag of 3 (or 3 to 6) comma-separated numbers.
+aquavis::program::Flag& AddPoint(FlagTable* t, const std::string& name, std::size_t most,
+                                 std::optional<std::vector<double>>* out,
+                                 const std::string& value_name, const std::string& help) {
+  const std::string type = most == 3 ? "3 comma-separated numbers, metres"
+                                     : "3 or 6 comma-separated numbers, metres and radians";
+  return t->Custom(name, value_name, type, help, [=](const std::string& v) {
+    std::string error;
+    std::vector<double> x;
+    std::stringstream ss(v);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+      char* end = nullptr;
+      const double d = std::strtod(item.c_str(), &end);
+      if (item.empty() || *end != '\0' || !std::isfinite(d)) return "not a number: '" + item + "'";
+      x.push_back(d);
     }
-    for (const char* k : kFlags) {
-      if (f == k) {
-        if (i + 1 >= argc) Usage(f + ": needs a value");
-        a.values.emplace(f, argv[++i]);
-        known = true;
-      }
-    }
-    if (!known) Usage(f + ": unknown flag");
-  }
-  return a;
+    if (x.size() != 3 && x.size() != most) return "expected " + type + ", got '" + v + "'";
+    *out = x;
+    return std::string();
+  });
+}
+
+struct PlanFlags {
+  std::optional<std::string> request, obstacles, features, robot, memory;
+  std::optional<std::vector<double>> start, goal;
+  std::optional<double> voxel_size, budget;
+  std::optional<long> states;
+  bool aquanav = false;
+};
+
+void AddPlanFlags(FlagTable* t, PlanFlags* p) {
+  t->String("--request", &p->request, "FILE",
+            "a PlanRequest in protobuf JSON; the flags below override its fields");
+  AddPoint(t, "--start", 6, &p->start, "X,Y,Z[,ROLL,PITCH,YAW]",
+           "start pose (world frame; angles applied yaw, pitch, roll)");
+  AddPoint(t, "--goal", 3, &p->goal, "X,Y,Z", "goal position (world frame)");
+  t->String("--obstacles", &p->obstacles, "FILE", "obstacle cloud (.pcd or .ply)");
+  t->String("--features", &p->features, "FILE", "feature cloud (.pcd or .ply)");
+  t->Number("--voxel-size", &p->voxel_size, -kInf, kInf, false, "METRES",
+            "voxel edge of the obstacle cloud; the server checks it (default: the request's, "
+            "else the server's)");
+  t->String("--robot", &p->robot, "PRESET|FILE",
+            "a preset name (aqua2, aqua2_dual) or a RobotConfig in protobuf JSON (*.json)");
+  t->Switch("--aquanav", &p->aquanav, "plan as AquaNav (no visibility cost)");
+  t->Int("--states", &p->states, std::numeric_limits<int>::min(), std::numeric_limits<int>::max(),
+         "N", "states of the trajectory; the server checks it (default: the request's, else 30)");
+  t->Number("--budget", &p->budget, -kInf, kInf, false, "SECONDS",
+            "planning time budget; the server checks it (default: the request's, else the "
+            "server's --default-budget)");
+  t->String("--memory", &p->memory, "FILE",
+            "an ObjectiveMemory in protobuf JSON (from a previous response)");
+}
+
+struct OutputFlags {
+  std::optional<std::string> out, csv, svg;
+};
+
+void AddOutputFlags(FlagTable* t, OutputFlags* o, bool pictures) {
+  t->String("--out", &o->out, "FILE", "write the response (protobuf JSON) here, not to stdout");
+  if (!pictures) return;
+  t->String("--csv", &o->csv, "FILE", "write the waypoints as CSV (index,time,x,y,z,roll)");
+  t->String("--svg", &o->svg, "DIR", "write top and side views and the visibility chart as SVG");
+}
+
+void ServerExitCodes(FlagTable* t) {
+  t->ExitCode(0, "an answer (any planning outcome)");
+  t->ExitCode(1,
+              "the server answered with an error, or could not be reached: "
+              "\"aquavis: CODE: message\" on stderr");
 }
 
 std::string ReadFile(const std::string& flag, const std::string& path) {
@@ -121,31 +143,6 @@ void ParseJson(const std::string& flag, const std::string& path, google::protobu
   if (!st.ok()) Usage(flag + " " + path + ": not a " + m->GetTypeName() + ": " + st.ToString());
 }
 
-std::vector<double> Numbers(const std::string& flag, const std::string& s, std::size_t lo,
-                            std::size_t hi) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(x)) {
-      std::string msg = flag;
-      msg += ": not a number: '";
-      msg += item;
-      msg += "'";
-      Usage(msg);
-    }
-    v.push_back(x);
-  }
-  if (v.size() < lo || v.size() > hi) {
-    Usage(flag + ": expected " + std::to_string(lo) +
-          (lo == hi ? "" : " to " + std::to_string(hi)) + " comma-separated numbers, got '" + s +
-          "'");
-  }
-  return v;
-}
-
 std::string Cloud(const std::string& flag, const std::string& path) {
   std::vector<Eigen::Vector3f> points;
   std::string error;
@@ -153,46 +150,45 @@ std::string Cloud(const std::string& flag, const std::string& path) {
   return v1::PackCloud(points);
 }
 
-std::unique_ptr<aquavis::client::Client> Connect(const Args& a) {
+std::unique_ptr<aquavis::client::Client> Connect(const Connection& c) {
   aquavis::client::ClientOptions o;
-  const auto servers = a.All("--server");
-  if (!servers.empty()) o.servers = servers;
-  if (a.Has("--deadline")) o.deadline = Numbers("--deadline", a.Get("--deadline"), 1, 1)[0];
-  o.ca_file = a.Get("--tls-ca");
-  o.cert_file = a.Get("--tls-cert");
-  o.key_file = a.Get("--tls-key");
-  o.server_name = a.Get("--tls-server-name");
+  o.servers = c.servers;
+  o.deadline = c.deadline;
+  o.ca_file = c.ca;
+  o.cert_file = c.cert;
+  o.key_file = c.key;
+  o.server_name = c.server_name;
   std::string error;
-  auto c = aquavis::client::Client::Create(o, &error);
-  if (!c) Usage(error);
-  return c;
+  auto client = aquavis::client::Client::Create(o, &error);
+  if (!client) Usage(error);
+  return client;
 }
 
 int Fail(const grpc::Status& st) {
-  const char* code = aquavis::v1::CodeName(st.error_code());
-  std::fprintf(stderr, "aquavis: %s: %s\n", code, st.error_message().c_str());
+  std::fprintf(stderr, "aquavis: %s: %s\n", aquavis::v1::CodeName(st.error_code()),
+               st.error_message().c_str());
   return 1;
 }
 
-void Output(const Args& a, const google::protobuf::Message& m) {
+void Output(const OutputFlags& o, const google::protobuf::Message& m) {
   std::string json;
-  google::protobuf::util::JsonPrintOptions o;
-  o.add_whitespace = true;
-  google::protobuf::util::MessageToJsonString(m, &json, o);
-  if (!a.Has("--out")) {
+  google::protobuf::util::JsonPrintOptions p;
+  p.add_whitespace = true;
+  google::protobuf::util::MessageToJsonString(m, &json, p);
+  if (!o.out) {
     std::fputs(json.c_str(), stdout);
     return;
   }
-  std::ofstream f(a.Get("--out"));
+  std::ofstream f(*o.out);
   f << json;
-  if (!f) Usage("--out " + a.Get("--out") + ": cannot write");
+  if (!f) Usage("--out " + *o.out + ": cannot write");
 }
 
-v1::PlanRequest PlanRequestFromFlags(const Args& a) {
+v1::PlanRequest PlanRequestFromFlags(const PlanFlags& p) {
   v1::PlanRequest r;
-  if (a.Has("--request")) ParseJson("--request", a.Get("--request"), &r);
-  if (a.Has("--start")) {
-    const auto s = Numbers("--start", a.Get("--start"), 3, 6);
+  if (p.request) ParseJson("--request", *p.request, &r);
+  if (p.start) {
+    const std::vector<double>& s = *p.start;
     const Eigen::Quaterniond q = s.size() == 6
                                      ? Eigen::AngleAxisd(s[5], Eigen::Vector3d::UnitZ()) *
                                            Eigen::AngleAxisd(s[4], Eigen::Vector3d::UnitY()) *
@@ -200,130 +196,279 @@ v1::PlanRequest PlanRequestFromFlags(const Args& a) {
                                      : Eigen::Quaterniond::Identity();
     *r.mutable_start() = v1::ToProto(Eigen::Vector3d(s[0], s[1], s[2]), q);
   }
-  if (a.Has("--goal")) {
-    const auto g = Numbers("--goal", a.Get("--goal"), 3, 3);
+  if (p.goal) {
+    const std::vector<double>& g = *p.goal;
     *r.mutable_goal() = v1::ToProto(Eigen::Vector3d(g[0], g[1], g[2]));
   }
-  if (a.Has("--obstacles")) {
-    r.mutable_scene()->mutable_obstacle_cloud()->set_xyz(
-        Cloud("--obstacles", a.Get("--obstacles")));
+  if (p.obstacles) {
+    r.mutable_scene()->mutable_obstacle_cloud()->set_xyz(Cloud("--obstacles", *p.obstacles));
   }
-  if (a.Has("--features")) {
-    r.mutable_scene()->mutable_feature_cloud()->set_xyz(Cloud("--features", a.Get("--features")));
+  if (p.features) {
+    r.mutable_scene()->mutable_feature_cloud()->set_xyz(Cloud("--features", *p.features));
   }
-  if (a.Has("--voxel-size")) {
-    r.mutable_scene()->set_voxel_size(Numbers("--voxel-size", a.Get("--voxel-size"), 1, 1)[0]);
-  }
-  if (a.Has("--robot")) {
-    const std::string robot = a.Get("--robot");
+  if (p.voxel_size) r.mutable_scene()->set_voxel_size(*p.voxel_size);
+  if (p.robot) {
+    const std::string& robot = *p.robot;
     if (robot.size() > 5 && robot.compare(robot.size() - 5, 5, ".json") == 0) {
       ParseJson("--robot", robot, r.mutable_robot());
     } else {
       r.mutable_robot()->set_preset(robot);  // the server names unknown presets
     }
   }
-  if (a.Has("--aquanav")) r.mutable_options()->set_aquanav_mode(true);
-  if (a.Has("--states")) {
-    r.mutable_options()->set_states(
-        static_cast<int>(Numbers("--states", a.Get("--states"), 1, 1)[0]));
-  }
-  if (a.Has("--budget")) {
-    r.mutable_options()->set_time_budget(Numbers("--budget", a.Get("--budget"), 1, 1)[0]);
-  }
-  if (a.Has("--memory")) ParseJson("--memory", a.Get("--memory"), r.mutable_memory());
+  if (p.aquanav) r.mutable_options()->set_aquanav_mode(true);
+  if (p.states) r.mutable_options()->set_states(static_cast<int>(*p.states));
+  if (p.budget) r.mutable_options()->set_time_budget(*p.budget);
+  if (p.memory) ParseJson("--memory", *p.memory, r.mutable_memory());
   return r;
 }
 
-int PlanCommand(const Args& a) {
-  const v1::PlanRequest req = PlanRequestFromFlags(a);
-  auto client = Connect(a);
-  v1::PlanResponse resp;
-  const grpc::Status st = client->Plan(req, &resp);
-  if (!st.ok()) return Fail(st);
-  Output(a, resp);
-  if (a.Has("--csv")) {
-    std::ofstream f(a.Get("--csv"));
-    f << "index,time,x,y,z,roll\n";
-    for (int i = 0; i < resp.waypoints_size(); ++i) {
-      const v1::Waypoint& w = resp.waypoints(i);
-      f << i << "," << (i < resp.trajectory_size() ? resp.trajectory(i).time() : 0.0) << ","
-        << w.position().x() << "," << w.position().y() << "," << w.position().z() << "," << w.roll()
-        << "\n";
+void WriteCsv(const std::string& path, const v1::PlanResponse& resp) {
+  std::ofstream f(path);
+  f << "index,time,x,y,z,roll\n";
+  for (int i = 0; i < resp.waypoints_size(); ++i) {
+    const v1::Waypoint& w = resp.waypoints(i);
+    f << i << "," << (i < resp.trajectory_size() ? resp.trajectory(i).time() : 0.0) << ","
+      << w.position().x() << "," << w.position().y() << "," << w.position().z() << "," << w.roll()
+      << "\n";
+  }
+  if (!f) Usage("--csv " + path + ": cannot write");
+}
+
+// A subcommand: its flag table (the one source of its parsing and help) and the values it binds.
+class Command {
+ public:
+  Command(const std::string& name, const std::string& summary)
+      : table("aquavis " + name, summary) {}
+  virtual ~Command() = default;
+  Command(const Command&) = delete;
+  Command& operator=(const Command&) = delete;
+  virtual int Run() = 0;
+  FlagTable table;
+};
+
+class PlanCommand : public Command {
+ public:
+  PlanCommand() : Command("plan", "Plan a trajectory (objectives, memory update, optimization).") {
+    AddConnectionFlags(&table, &c_);
+    AddPlanFlags(&table, &p_);
+    AddOutputFlags(&table, &o_, true);
+    ServerExitCodes(&table);
+    table.Section("Output",
+                  "The PlanResponse on stdout (or --out); one summary line on stderr: "
+                  "outcome, M, length, clearance, time, and the server's version.");
+  }
+  int Run() override {
+    const v1::PlanRequest req = PlanRequestFromFlags(p_);
+    auto client = Connect(c_);
+    v1::PlanResponse resp;
+    aquavis::client::CallInfo info;
+    const grpc::Status st = client->Plan(req, &resp, std::nullopt, &info);
+    if (!st.ok()) return Fail(st);
+    Output(o_, resp);
+    if (o_.csv) WriteCsv(*o_.csv, resp);
+    if (o_.svg) {
+      std::string error;
+      if (!aquavis::cli::WriteSvg(req, resp, *o_.svg, &error)) Usage("--svg " + error);
     }
-    if (!f) Usage("--csv " + a.Get("--csv") + ": cannot write");
+    std::fprintf(stderr,
+                 "aquavis: %s, M %.3f, length %.2f m, min clearance %.3f m, %.1f ms "
+                 "(aquavis-server %s)\n",
+                 v1::PlanResponse::Outcome_Name(resp.outcome()).c_str(), resp.metrics().m(),
+                 resp.metrics().path_length(), resp.metrics().min_segment_clearance(),
+                 resp.timings().total() * 1e3,
+                 info.server_version.empty() ? "version unknown" : info.server_version.c_str());
+    return 0;
   }
-  if (a.Has("--svg")) {
+
+ private:
+  Connection c_;
+  PlanFlags p_;
+  OutputFlags o_;
+};
+
+class ExtractCommand : public Command {
+ public:
+  ExtractCommand()
+      : Command("extract", "Extract visual objectives (DBSCAN and the memory update) only.") {
+    AddConnectionFlags(&table, &c_);
+    table.String("--request", &request_, "FILE", "an ExtractObjectivesRequest in protobuf JSON");
+    table.String("--features", &features_, "FILE",
+                 "feature cloud (.pcd or .ply); overrides the request's");
+    table.String("--memory", &memory_, "FILE", "an ObjectiveMemory in protobuf JSON");
+    AddOutputFlags(&table, &o_, false);
+    ServerExitCodes(&table);
+  }
+  int Run() override {
+    v1::ExtractObjectivesRequest req;
+    if (request_) ParseJson("--request", *request_, &req);
+    if (features_) req.mutable_features()->set_xyz(Cloud("--features", *features_));
+    if (memory_) ParseJson("--memory", *memory_, req.mutable_memory());
+    auto client = Connect(c_);
+    v1::ExtractObjectivesResponse resp;
+    aquavis::client::CallInfo info;
+    const grpc::Status st = client->ExtractObjectives(req, &resp, std::nullopt, &info);
+    if (!st.ok()) return Fail(st);
+    Output(o_, resp);
+    return 0;
+  }
+
+ private:
+  Connection c_;
+  std::optional<std::string> request_, features_, memory_;
+  OutputFlags o_;
+};
+
+class EvaluateCommand : public Command {
+ public:
+  EvaluateCommand()
+      : Command("evaluate", "Score a trajectory you supply: M, visibility, clearance, length.") {
+    AddConnectionFlags(&table, &c_);
+    table.String("--request", &request_, "FILE",
+                 "an EvaluateTrajectoryRequest in protobuf JSON (needed)");
+    AddOutputFlags(&table, &o_, false);
+    ServerExitCodes(&table);
+  }
+  int Run() override {
+    if (request_.empty()) Usage("--request: needed (an EvaluateTrajectoryRequest FILE)");
+    v1::EvaluateTrajectoryRequest req;
+    ParseJson("--request", request_, &req);
+    auto client = Connect(c_);
+    v1::EvaluateTrajectoryResponse resp;
+    aquavis::client::CallInfo info;
+    const grpc::Status st = client->EvaluateTrajectory(req, &resp, std::nullopt, &info);
+    if (!st.ok()) return Fail(st);
+    Output(o_, resp);
+    return 0;
+  }
+
+ private:
+  Connection c_;
+  std::string request_;
+  OutputFlags o_;
+};
+
+class FollowCommand : public Command {
+ public:
+  FollowCommand()
+      : Command("follow",
+                "Replan from replayed odometry and clouds; send each safe plan to the follower.") {
+    AddConnectionFlags(&table, &c_);
+    AddPlanFlags(&table, &p_);
+    table.String("--replay", &f_.replay, "FILE",
+                 "odometry and clouds, one JSON object per line (needed; format: "
+                 "client/cli/follow.h)");
+    table.String("--sink", &f_.sink, "udp:HOST:PORT|tcp:HOST:PORT|stdout", "where plans go");
+    table.Number("--replan-period", &f_.period, 0, kInf, true, "SECONDS",
+                 "replan when this much record time has passed since the last plan");
+    table.Number("--replan-distance", &f_.distance, 0, kInf, true, "METRES",
+                 "replan when the vehicle has moved this far since the last plan");
+    table.ExitCode(0, "every replan succeeded");
+    table.ExitCode(3, "some replans failed, but a safe plan was delivered");
+    table.ExitCode(4, "no safe plan was ever delivered");
+  }
+  int Run() override {
+    if (f_.replay.empty()) Usage("--replay: needed (an odometry FILE)");
+    const v1::PlanRequest base = PlanRequestFromFlags(p_);
+    auto client = Connect(c_);
     std::string error;
-    if (!aquavis::cli::WriteSvg(req, resp, a.Get("--svg"), &error)) Usage("--svg " + error);
+    const int code = aquavis::cli::Follow(client.get(), base, f_, &error);
+    if (code == 2) Usage(error);
+    return code;
   }
-  std::fprintf(stderr, "aquavis: %s, M %.3f, length %.2f m, min clearance %.3f m, %.1f ms\n",
-               v1::PlanResponse::Outcome_Name(resp.outcome()).c_str(), resp.metrics().m(),
-               resp.metrics().path_length(), resp.metrics().min_segment_clearance(),
-               resp.timings().total() * 1e3);
-  return 0;
-}
 
-int ExtractCommand(const Args& a) {
-  v1::ExtractObjectivesRequest req;
-  if (a.Has("--request")) ParseJson("--request", a.Get("--request"), &req);
-  if (a.Has("--features"))
-    req.mutable_features()->set_xyz(Cloud("--features", a.Get("--features")));
-  if (a.Has("--memory")) ParseJson("--memory", a.Get("--memory"), req.mutable_memory());
-  auto client = Connect(a);
-  v1::ExtractObjectivesResponse resp;
-  const grpc::Status st = client->ExtractObjectives(req, &resp);
-  if (!st.ok()) return Fail(st);
-  Output(a, resp);
-  return 0;
-}
+ private:
+  Connection c_;
+  PlanFlags p_;
+  aquavis::cli::FollowOptions f_;
+};
 
-int EvaluateCommand(const Args& a) {
-  if (!a.Has("--request")) Usage("evaluate: --request FILE.json is needed");
-  v1::EvaluateTrajectoryRequest req;
-  ParseJson("--request", a.Get("--request"), &req);
-  auto client = Connect(a);
-  v1::EvaluateTrajectoryResponse resp;
-  const grpc::Status st = client->EvaluateTrajectory(req, &resp);
-  if (!st.ok()) return Fail(st);
-  Output(a, resp);
-  return 0;
-}
-
-int FollowCommand(const Args& a) {
-  const v1::PlanRequest base = PlanRequestFromFlags(a);
-  aquavis::cli::FollowOptions o;
-  if (!a.Has("--replay")) Usage("follow: --replay FILE is needed");
-  o.replay = a.Get("--replay");
-  o.sink = a.Get("--sink", "stdout");
-  if (a.Has("--replan-period"))
-    o.period = Numbers("--replan-period", a.Get("--replan-period"), 1, 1)[0];
-  if (a.Has("--replan-distance")) {
-    o.distance = Numbers("--replan-distance", a.Get("--replan-distance"), 1, 1)[0];
+class HealthCommand : public Command {
+ public:
+  HealthCommand() : Command("health", "Ask a server's grpc.health.v1 service; print its status.") {
+    AddConnectionFlags(&table, &c_);
+    table.ExitCode(0, "SERVING");
+    table.ExitCode(1, "not SERVING, or the server could not be reached");
   }
-  auto client = Connect(a);
-  std::string error;
-  const int code = aquavis::cli::Follow(client.get(), base, o, &error);
-  if (code == 2) Usage(error);
-  return code;
-}
+  int Run() override {
+    auto client = Connect(c_);
+    std::string status;
+    const grpc::Status st = client->Health(&status);
+    if (!st.ok()) return Fail(st);
+    std::printf("%s\n", status.c_str());
+    return status == "SERVING" ? 0 : 1;
+  }
 
-int HealthCommand(const Args& a) {
-  auto client = Connect(a);
-  std::string status;
-  const grpc::Status st = client->Health(&status);
-  if (!st.ok()) return Fail(st);
-  std::printf("%s\n", status.c_str());
-  return status == "SERVING" ? 0 : 1;
+ private:
+  Connection c_;
+};
+
+const std::vector<std::pair<std::string, std::string>> kCommands = {
+    {"plan", "plan a trajectory"},
+    {"extract", "extract visual objectives only"},
+    {"evaluate", "score a trajectory you supply"},
+    {"health", "ask a server whether it is serving"},
+    {"follow", "replan from odometry and feed the waypoint follower"},
+    {"completion", "print the bash completion script: source <(aquavis completion bash)"},
+};
+
+std::unique_ptr<Command> MakeCommand(const std::string& name);
+
+class CompletionCommand : public Command {
+ public:
+  CompletionCommand() : Command("completion", "Print the bash completion script of aquavis.") {
+    table.Positional("SHELL", &shell_, "the shell; only bash");
+    table.ExitCode(0, "the script is on stdout");
+  }
+  int Run() override {
+    if (shell_ != "bash") Usage("SHELL: only bash is supported, got '" + shell_ + "'");
+    std::vector<aquavis::cli::CompletionCommand> commands;
+    for (const auto& [name, summary] : kCommands) {
+      commands.push_back({name, MakeCommand(name)->table.flags()});
+    }
+    std::fputs(aquavis::cli::BashCompletion("aquavis", commands).c_str(), stdout);
+    return 0;
+  }
+
+ private:
+  std::string shell_;
+};
+
+std::unique_ptr<Command> MakeCommand(const std::string& name) {
+  if (name == "plan") return std::make_unique<PlanCommand>();
+  if (name == "extract") return std::make_unique<ExtractCommand>();
+  if (name == "evaluate") return std::make_unique<EvaluateCommand>();
+  if (name == "health") return std::make_unique<HealthCommand>();
+  if (name == "follow") return std::make_unique<FollowCommand>();
+  return std::make_unique<CompletionCommand>();
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Args a = Parse(argc, argv);
-  if (a.command == "plan") return PlanCommand(a);
-  if (a.command == "extract") return ExtractCommand(a);
-  if (a.command == "evaluate") return EvaluateCommand(a);
-  if (a.command == "health") return HealthCommand(a);
-  if (a.command == "follow") return FollowCommand(a);
-  Usage("unknown command '" + a.command + "' (plan, extract, evaluate, health, follow)");
+  FlagTable top("aquavis",
+                "The command-line client of aquavis-server (aquavis.v1.PlannerService).");
+  std::string name;
+  std::vector<std::string> rest;
+  bool help_all = false;
+  top.Commands(kCommands, &name, &rest);
+  top.Switch("--help-all", &help_all, "print this help and every command's, and exit");
+  top.ExitCode(0, "success (each command's exit codes: aquavis COMMAND --help)");
+  top.ExitCode(1, "the server answered with an error, or could not be reached");
+  top.Section("Examples",
+              "aquavis plan --request pillars.json --svg pics/\n"
+              "aquavis plan --start 0,0,0 --goal 12,0,0 --obstacles map.pcd --features f.ply\n"
+              "aquavis health --server a:50051 --server b:50051");
+  g_table = &top;
+  top.ParseOrExit(argc, argv);  // stops at the command: `rest` is the command's
+  if (help_all) {
+    std::fputs(top.Help().c_str(), stdout);
+    for (const auto& c : kCommands) std::printf("\n%s", MakeCommand(c.first)->table.Help().c_str());
+    return 0;
+  }
+  std::unique_ptr<Command> command = MakeCommand(name);
+  g_table = &command->table;
+  std::vector<char*> args = {argv[0]};
+  for (std::string& r : rest) args.push_back(r.data());
+  command->table.ParseOrExit(static_cast<int>(args.size()), args.data());
+  return command->Run();
 }

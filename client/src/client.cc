@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "aquavis/v1/eigen_conversions.h"
+#include "aquavis/v1/metadata.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace aquavis::client {
@@ -36,6 +37,15 @@ std::string Target(const std::vector<std::string>& servers) {
   std::string t = all_ip ? "ipv4:" : "dns:///";
   for (std::size_t i = 0; i < servers.size(); ++i) t += (i ? "," : "") + servers[i];
   return t;
+}
+
+void Fill(const grpc::ClientContext& ctx, CallInfo* info) {
+  if (info == nullptr) return;
+  const auto& headers = ctx.GetServerInitialMetadata();
+  const auto it = headers.find(v1::kServerVersionHeader);
+  info->server_version =
+      it == headers.end() ? "" : std::string(it->second.data(), it->second.size());
+  info->peer = ctx.peer();
 }
 
 std::string Seconds(double s) {
@@ -118,26 +128,32 @@ void Client::SetDeadline(grpc::ClientContext* ctx, std::optional<double> deadlin
 }
 
 grpc::Status Client::Plan(const v1::PlanRequest& request, v1::PlanResponse* response,
-                          std::optional<double> deadline) {
+                          std::optional<double> deadline, CallInfo* info) {
   grpc::ClientContext ctx;
   SetDeadline(&ctx, deadline);
-  return stub_->Plan(&ctx, request, response);
+  grpc::Status st = stub_->Plan(&ctx, request, response);
+  Fill(ctx, info);
+  return st;
 }
 
 grpc::Status Client::ExtractObjectives(const v1::ExtractObjectivesRequest& request,
                                        v1::ExtractObjectivesResponse* response,
-                                       std::optional<double> deadline) {
+                                       std::optional<double> deadline, CallInfo* info) {
   grpc::ClientContext ctx;
   SetDeadline(&ctx, deadline);
-  return stub_->ExtractObjectives(&ctx, request, response);
+  grpc::Status st = stub_->ExtractObjectives(&ctx, request, response);
+  Fill(ctx, info);
+  return st;
 }
 
 grpc::Status Client::EvaluateTrajectory(const v1::EvaluateTrajectoryRequest& request,
                                         v1::EvaluateTrajectoryResponse* response,
-                                        std::optional<double> deadline) {
+                                        std::optional<double> deadline, CallInfo* info) {
   grpc::ClientContext ctx;
   SetDeadline(&ctx, deadline);
-  return stub_->EvaluateTrajectory(&ctx, request, response);
+  grpc::Status st = stub_->EvaluateTrajectory(&ctx, request, response);
+  Fill(ctx, info);
+  return st;
 }
 
 grpc::Status Client::Health(std::string* status, const std::string& service,

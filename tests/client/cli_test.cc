@@ -218,11 +218,12 @@ TEST_F(CliTest, ErrorsNameTheCodeTheFlagOrTheFile) {
   // Bad flags and files: named, exit 2.
   r = Cli("plan --frobnicate 3");
   EXPECT_EQ(r.code, 2);
-  EXPECT_EQ(r.out.rfind("aquavis: --frobnicate: unknown flag", 0), 0u) << r.out;
+  EXPECT_EQ(r.out, "aquavis plan: --frobnicate: unknown flag (see aquavis plan --help)\n");
   r = Cli("plan " + Conn() + " --start 0,0 --goal 1,1,1");
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.out.find("--start: expected 3 to 6 comma-separated numbers, got '0,0'"),
-            std::string::npos)
+  EXPECT_NE(
+      r.out.find("--start: expected 3 or 6 comma-separated numbers, metres and radians, got '0,0'"),
+      std::string::npos)
       << r.out;
   r = Cli("plan " + Conn() + " --request /nonexistent.json");
   EXPECT_EQ(r.code, 2);

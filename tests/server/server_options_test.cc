@@ -34,10 +34,10 @@ TEST(ServerOptionsTest, DefaultsEnvironmentAndFlags) {
 TEST(ServerOptionsTest, BadValuesNameTheFlagOrTheVariable) {
   auto a = ServerOptions::Parse({"--queue", "-1"}, {});
   ASSERT_FALSE(a.ok());
-  EXPECT_EQ(a.status().message(), "--queue: must be in [0, 100000], got -1");
+  EXPECT_EQ(a.status().message(), "--queue: must be an integer in [0, 100000], got -1");
   auto b = ServerOptions::Parse({}, {{"AQUAVIS_WORKERS", "many"}});
   ASSERT_FALSE(b.ok());
-  EXPECT_EQ(b.status().message(), "AQUAVIS_WORKERS: --workers: not an integer: 'many'");
+  EXPECT_EQ(b.status().message(), "AQUAVIS_WORKERS: not an integer: 'many'");
   auto c = ServerOptions::Parse({"--default-budget", "10", "--max-budget", "5"}, {});
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(c.status().message(), "--default-budget: must not exceed --max-budget");

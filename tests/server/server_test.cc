@@ -537,7 +537,7 @@ TEST(ServerTest, MetricsMoveByExactlyTheRequestsMade) {
   EXPECT_EQ(delta("aquavis_request_duration_seconds_count{method=\"Plan\"}"), 4);
   EXPECT_EQ(delta("aquavis_stage_duration_seconds_count{stage=\"optimization\"}"), 3);
   EXPECT_EQ(delta("aquavis_solver_iterations_count"), 3);
-  EXPECT_EQ(delta("aquavis_visibility_m_count"), 3);
+  EXPECT_EQ(delta("aquavis_visibility_ratio_count"), 3);
   EXPECT_EQ(delta("aquavis_points_received_total"), 3 * points);
   EXPECT_EQ(delta("aquavis_rejected_requests_total{reason=\"invalid\"}"), 1);
   EXPECT_GT(delta("aquavis_received_bytes_total"), 4 * points * 12);
@@ -651,8 +651,8 @@ TEST(ServerTest, ATakenMetricsPortIsAClearStartupError) {
 
 TEST(ServerTest, BadFlagsNameTheFlag) {
   for (const auto& [flag, want] : std::vector<std::pair<std::string, std::string>>{
-           {"--workers 0", "--workers: must be in [1, 256], got 0"},
-           {"--max-budget -1", "--max-budget: must be in (0, 3600] seconds, got -1"},
+           {"--workers 0", "--workers: must be an integer in [1, 256], got 0"},
+           {"--max-budget -1", "--max-budget: must be a number in (0, 3600], got -1"},
            {"--tls-cert /nonexistent --tls-key /nonexistent", "--tls-cert: cannot read"},
            {"--frobnicate", "--frobnicate: unknown flag"}}) {
     const std::string cmd = std::string(AQUAVIS_SERVER_BINARY) + " " + flag + " 2>&1";

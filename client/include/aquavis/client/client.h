@@ -53,19 +53,30 @@ struct Plan {
   v1::PlanResponse raw;
 };
 
+/// What a call learnt besides its response: which server answered it.
+struct CallInfo {
+  /// The server's "aquavis-server-version" header (aquavis/v1/metadata.h), e.g.
+  /// "0.1.0+054e5ea1b2c3"; "" when the call never reached a server (or an older one).
+  std::string server_version;
+  std::string peer;  ///< the address that answered, e.g. "ipv4:127.0.0.1:50051"; "" if none
+};
+
 class Client {
  public:
   /// Null with `error` set when the options are invalid or a TLS file cannot be read.
   static std::unique_ptr<Client> Create(const ClientOptions& options, std::string* error);
 
+  /// `info`, when given, is filled in whatever the status.
   grpc::Status Plan(const v1::PlanRequest& request, v1::PlanResponse* response,
-                    std::optional<double> deadline = std::nullopt);
+                    std::optional<double> deadline = std::nullopt, CallInfo* info = nullptr);
   grpc::Status ExtractObjectives(const v1::ExtractObjectivesRequest& request,
                                  v1::ExtractObjectivesResponse* response,
-                                 std::optional<double> deadline = std::nullopt);
+                                 std::optional<double> deadline = std::nullopt,
+                                 CallInfo* info = nullptr);
   grpc::Status EvaluateTrajectory(const v1::EvaluateTrajectoryRequest& request,
                                   v1::EvaluateTrajectoryResponse* response,
-                                  std::optional<double> deadline = std::nullopt);
+                                  std::optional<double> deadline = std::nullopt,
+                                  CallInfo* info = nullptr);
   /// grpc.health.v1 Check: `status` becomes "SERVING", "NOT_SERVING", ...
   grpc::Status Health(std::string* status, const std::string& service = "",
                       std::optional<double> deadline = std::nullopt);
