@@ -47,6 +47,7 @@ add_subdirectory(proto)
 add_subdirectory(client)
 add_subdirectory(server)
 add_subdirectory(sim)
+include(cmake/man_pages.cmake)
 
 if(AQUAVIS_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -20,6 +20,9 @@ PACKAGES=(
   python3-grpcio python3-protobuf openssl
   # looking at the CLI's pictures as PNG (rsvg-convert)
   librsvg2-bin
+  # man pages from --help (help2man), reading them (man-db), the bash completion's test
+  # (bash-completion), `promtool check metrics` on the server's /metrics (prometheus)
+  help2man man-db bash-completion prometheus
 )
 
 SUDO=""

@@ -14,6 +14,13 @@ add_test(NAME consumer.client
 set_tests_properties(consumer.client PROPERTIES LABELS consumer TIMEOUT 300 RUN_SERIAL TRUE
   PASS_REGULAR_EXPRESSION "client consumer: CONVERGED")
 
+# Every installed program's --help, --version, bad-flag line, man page; the bash completion.
+add_test(NAME programs.conventions
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/programs_test.sh ${CMAKE_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/programs)
+set_tests_properties(programs.conventions PROPERTIES LABELS consumer TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "programs: conventions hold")
+
 # The main job of Quick start 1 on this build: server on loopback, AquaVis and AquaNav plans of
 # Pillars through the CLI, the side-by-side table, the pictures.
 add_test(NAME deploy.main_job

@@ -462,9 +462,11 @@ int main(int argc, char** argv) {
   top.ParseOrExit(argc, argv);  // stops at the command: `rest` is the command's
   if (help_all) {
     std::fputs(top.Help().c_str(), stdout);
-    for (const auto& c : kCommands) std::printf("\n%s", MakeCommand(c.first)->table.Help().c_str());
+    for (const auto& c : kCommands)
+      std::printf("\n%s", MakeCommand(c.first)->table.Help(true).c_str());
     return 0;
   }
+  if (name.empty()) top.Fail("a command is needed (plan, extract, evaluate, health, follow, ...)");
   std::unique_ptr<Command> command = MakeCommand(name);
   g_table = &command->table;
   std::vector<char*> args = {argv[0]};

@@ -1,7 +1,7 @@
 # The client library against real servers on loopback (tests/server's helper starts them).
 include(GoogleTest)
 add_executable(client_test client_test.cc)
-target_link_libraries(client_test PRIVATE aquavis::client aquavis_server_testing GTest::gtest_main
+target_link_libraries(client_test PRIVATE aquavis::client aquavis::program aquavis_server_testing GTest::gtest_main
                       aquavis_warnings)
 add_dependencies(client_test aquavis-server)
 gtest_discover_tests(client_test DISCOVERY_TIMEOUT 60
@@ -21,3 +21,8 @@ target_compile_definitions(follow_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE
 add_dependencies(follow_test aquavis-server aquavis aquavis-follower-receiver)
 gtest_discover_tests(follow_test DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS client TIMEOUT 300 RUN_SERIAL TRUE)
+
+# The flag table and build info every program shares (client/program).
+add_executable(flag_table_test flag_table_test.cc)
+target_link_libraries(flag_table_test PRIVATE aquavis::program GTest::gtest_main aquavis_warnings)
+gtest_discover_tests(flag_table_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS client)

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "aquavis/client/replanning_session.h"
+#include "aquavis/program/build_info.h"
 #include "aquavis/v1/eigen_conversions.h"
 #include "server_process.h"
 
@@ -74,9 +75,17 @@ TEST(ClientTest, PlanExtractEvaluateAndHealth) {
   // An error comes back with the server's code and message.
   v1::PlanRequest bad = PlanRequestFor(PillarsScene());
   bad.mutable_options()->set_states(2);
-  const grpc::Status st = c->Plan(bad, &resp);
+  CallInfo info;
+  const grpc::Status st = c->Plan(bad, &resp, std::nullopt, &info);
   EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(st.error_message(), "options.states: must be in [3, 500], got 2");
+  // Which server answered, errors included.
+  EXPECT_EQ(info.server_version, program::VersionTag());
+  EXPECT_NE(info.peer.find(std::to_string(server.port())), std::string::npos) << info.peer;
+  CallInfo nobody;
+  auto unreachable = Connect({"127.0.0.1:1"});
+  EXPECT_FALSE(unreachable->Plan(bad, &resp, 0.5, &nobody).ok());
+  EXPECT_EQ(nobody.server_version, "");
 }
 
 TEST(ClientTest, RoundRobinSpreadsCallsOverBothServers) {

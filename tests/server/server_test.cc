@@ -7,11 +7,15 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <functional>
 #include <thread>
 
 #include "aquavis/planner/collision_world.h"
 #include "aquavis/planner/trajectory_evaluator.h"
+#include "aquavis/program/build_info.h"
+#include "aquavis/v1/metadata.h"
 #include "convert.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server_process.h"
@@ -647,6 +651,64 @@ TEST(ServerTest, ATakenMetricsPortIsAClearStartupError) {
                      ": cannot listen"),
             std::string::npos)
       << out;
+}
+
+// The build the server is: its first log line, the aquavis_build_info gauge, and the
+// aquavis-server-version response header on answers and on errors alike.
+TEST(ServerTest, TheServerSaysWhichBuildItIs) {
+  ServerProcess server({"--workers", "1"});
+  const program::BuildInfo& b = program::GetBuildInfo();
+  const std::string tag = program::VersionTag();
+  const std::string log = server.Log();
+  const std::string first = log.substr(0, log.find('\n'));
+  EXPECT_NE(first.find("aquavis-server " + tag + " starting"), std::string::npos) << log;
+  const auto m = ParseMetrics(HttpGet(server.metrics_port(), "/metrics"));
+  const std::string gauge = std::string("aquavis_build_info{grpc=\"") + b.grpc + "\",ipopt=\"" +
+                            b.ipopt + "\",revision=\"" + b.revision + "\",version=\"" + b.version +
+                            "\"}";
+  EXPECT_EQ(Metric(m, gauge), 1) << gauge;
+  int build_info_series = 0;
+  for (const auto& [key, value] : m) build_info_series += key.rfind("aquavis_build_info", 0) == 0;
+  EXPECT_EQ(build_info_series, 1);
+
+  auto stub = server.Stub();
+  for (int states : {20, 1}) {  // an answer, then INVALID_ARGUMENT
+    v1::PlanRequest req = PlanRequestFor(PillarsScene());
+    req.mutable_options()->set_states(states);
+    grpc::ClientContext ctx;
+    v1::PlanResponse r;
+    const grpc::Status st = stub->Plan(&ctx, req, &r);
+    EXPECT_EQ(st.ok(), states == 20) << st.error_message();
+    const auto& headers = ctx.GetServerInitialMetadata();
+    const auto it = headers.find(v1::kServerVersionHeader);
+    ASSERT_NE(it, headers.end()) << "states " << states;
+    EXPECT_EQ(std::string(it->second.data(), it->second.size()), tag);
+  }
+}
+
+// promtool (Prometheus's own linter) finds nothing to say about a scrape taken after plans, an
+// evaluation and an error, so every family has samples.
+TEST(ServerTest, MetricsLintCleanWithPromtool) {
+  ServerProcess server({"--workers", "1"});
+  auto stub = server.Stub();
+  v1::PlanRequest req = PlanRequestFor(PillarsScene());
+  v1::PlanResponse r;
+  ASSERT_TRUE(Plan(stub.get(), req, &r).ok());
+  req.mutable_options()->set_states(1);
+  EXPECT_FALSE(Plan(stub.get(), req, &r).ok());
+  const std::string scrape = HttpGet(server.metrics_port(), "/metrics");
+  ASSERT_NE(scrape.find("aquavis_visibility_ratio_count"), std::string::npos);
+  const std::string file = ::testing::TempDir() + "/aquavis_metrics.txt";
+  std::ofstream(file) << scrape;
+  FILE* p = ::popen(("promtool check metrics < " + file + " 2>&1").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  const int status = ::pclose(p);
+  ASSERT_NE(WEXITSTATUS(status), 127) << "promtool is not installed (deploy/install-deps.sh)";
+  EXPECT_EQ(WEXITSTATUS(status), 0) << out;
+  EXPECT_EQ(out, "") << "promtool check metrics warns:\n" << out;
 }
 
 TEST(ServerTest, BadFlagsNameTheFlag) {

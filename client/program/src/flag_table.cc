@@ -1,6 +1,7 @@
 #include "aquavis/program/flag_table.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -433,20 +434,24 @@ FlagTable::Result FlagTable::Parse(const std::vector<std::string>& args,
     if (rest_ == nullptr) return Error("'" + positional[k] + "': unexpected argument");
     rest_->assign(positional.begin() + static_cast<long>(k), positional.end());
   }
-  if (command_ != nullptr && command_->empty()) {
-    std::string names;
-    for (const auto& c : commands_) names += (names.empty() ? "" : ", ") + c.first;
-    return Error("a command is needed (" + names + ")");
-  }
   return {};
 }
 
-std::string FlagTable::Help() const {
-  std::string u = "Usage: " + program_ + " [flags]";
+std::string FlagTable::Help(bool nested) const {
+  // Nested (a subcommand inside its parent's --help-all): every heading names the program, so
+  // that help2man makes each its own section of the parent's man page.
+  const std::string prefix = nested ? program_ + " " : "";
+  auto heading = [&](const std::string& title) {
+    std::string t = title;
+    if (nested) t[0] = static_cast<char>(std::tolower(t[0]));
+    return "\n" + prefix + t + ":\n";
+  };
+  std::string u =
+      std::string(nested ? program_ + ":\n  usage: " : "Usage: ") + program_ + " [flags]";
   for (const PositionalArg& p : positionals_) u += p.required ? " " + p.name : " [" + p.name + "]";
   if (rest_ != nullptr) u += " [" + rest_name_ + "...]";
   if (command_ != nullptr) u += " COMMAND [command flags]";
-  u += "\n" + Wrap(summary_, 0);
+  u += "\n" + Wrap(summary_, nested ? 2 : 0);
   // "  left    right", the right column wrapped under itself.
   auto two_columns = [](const std::string& left, const std::string& right, std::size_t width = 20) {
     std::string line = "  " + left;
@@ -455,15 +460,15 @@ std::string FlagTable::Help() const {
     return line + wrapped.substr(std::min(wrapped.size(), line.size()));
   };
   if (!commands_.empty()) {
-    u += "\nCommands:\n";
+    u += heading("Commands");
     for (const auto& c : commands_) u += two_columns(c.first, c.second);
   }
   if (!positionals_.empty() || rest_ != nullptr) {
-    u += "\nArguments:\n";
+    u += heading("Arguments");
     for (const PositionalArg& p : positionals_) u += two_columns(p.name, p.help);
     if (rest_ != nullptr) u += two_columns(rest_name_ + "...", rest_help_);
   }
-  u += "\nOptions:\n";
+  u += heading("Options");
   for (const Flag& f : flags_) {
     std::string head = "  " + std::string(f.name == "--help" ? "-h, " : "") + f.name;
     if (f.negatable) head += ", --no-" + f.name.substr(2);
@@ -480,12 +485,12 @@ std::string FlagTable::Help() const {
     u += head + "\n" + Wrap(detail, 6);
   }
   for (const auto& [title, text] : sections_) {
-    u += "\n" + title + ":\n";
+    u += heading(title);
     std::stringstream paragraphs(text);
     std::string line;
     while (std::getline(paragraphs, line)) u += "  " + line + "\n";  // as written: examples
   }
-  u += "\nExit status:\n";
+  u += heading("Exit status");
   for (const auto& [code, meaning] : exit_codes_)
     u += two_columns(std::to_string(code), meaning, 6);
   return u;

@@ -108,8 +108,9 @@ class FlagTable {
                   bool required = true);
   /// Zero or more trailing arguments (after the single positionals).
   void Rest(const std::string& name, std::vector<std::string>* out, const std::string& help);
-  /// A subcommand program: the first positional must be one of `commands`; it and everything after
-  /// it are returned (not parsed here). Flags before it belong to this table.
+  /// A subcommand program: the first positional must be one of `commands`; it goes to *command and
+  /// everything after it to *rest (not parsed here). Flags before it belong to this table. No
+  /// command leaves *command empty (the caller decides: e.g. --help-all needs none).
   void Commands(std::vector<std::pair<std::string, std::string>> commands, std::string* command,
                 std::vector<std::string>* rest);
 
@@ -129,7 +130,9 @@ class FlagTable {
   /// and exits 0; on an error prints the one line and exits kUsageError. Returns only to run.
   void ParseOrExit(int argc, char** argv, int first = 1) const;
 
-  std::string Help() const;
+  /// The text of --help. `nested`: as a section of a parent program's help (`aquavis --help-all`),
+  /// every heading prefixed with the program ("aquavis plan options:").
+  std::string Help(bool nested = false) const;
   /// Every flag the parser knows, in table order (for completion and tests). `--list-flags`
   /// prints them one per line ("NAME VALUE_NAME"), for scripts; it is the one flag not in --help.
   const std::vector<Flag>& flags() const { return flags_; }

@@ -1,0 +1,54 @@
+# Man pages generated from each installed program's --help and --version (Debian's help2man), and
+# the bash completion of `aquavis` generated from its flag tables: both made at build time from the
+# programs themselves, so that neither can drift from what is parsed. Installed to
+# share/man/man1 and share/bash-completion/completions.
+option(AQUAVIS_BUILD_MAN "Generate and install man pages (needs help2man)" ON)
+
+set(_aquavis_man_pages "")
+# aquavis_man_page(TARGET "one-line description" [HELP_OPTION]): TARGET.1 from TARGET --help.
+function(aquavis_man_page target description)
+  set(help_option --help)
+  if(ARGC GREATER 2)
+    set(help_option ${ARGV2})
+  endif()
+  set(page ${CMAKE_BINARY_DIR}/man/${target}.1)
+  add_custom_command(
+    OUTPUT ${page}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/man
+    COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0
+            ${HELP2MAN} --no-info --no-discard-stderr --section=1 --source=AquaVis
+            "--name=${description}" --help-option=${help_option}
+            --version-string=${PROJECT_VERSION} --output=${page}
+            $<TARGET_FILE:${target}>
+    DEPENDS ${target}
+    COMMENT "help2man ${target}"
+    VERBATIM)
+  set(_aquavis_man_pages ${_aquavis_man_pages} ${page} PARENT_SCOPE)
+endfunction()
+
+if(AQUAVIS_BUILD_MAN)
+  find_program(HELP2MAN help2man)
+  if(NOT HELP2MAN)
+    message(FATAL_ERROR "help2man not found: run deploy/install-deps.sh, or -DAQUAVIS_BUILD_MAN=OFF")
+  endif()
+  aquavis_man_page(aquavis "the command-line client of the AquaVis planning service" --help-all)
+  aquavis_man_page(aquavis-server "perception-aware trajectory planning service over gRPC")
+  aquavis_man_page(aquavis-scene "write a built-in scene as an AquaVis plan request")
+  aquavis_man_page(aquavis-demo "the AquaVis main job in-process on a built-in scene")
+  aquavis_man_page(aquavis-experiments "the AquaVis paper's experiments against a server")
+  aquavis_man_page(aquavis-follower-receiver "reference receiver of aquavis follow messages")
+  add_custom_target(aquavis_man ALL DEPENDS ${_aquavis_man_pages})
+  install(FILES ${_aquavis_man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()
+
+set(_aquavis_completion ${CMAKE_BINARY_DIR}/completion/aquavis)
+add_custom_command(
+  OUTPUT ${_aquavis_completion}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/completion
+  COMMAND sh -c "ASAN_OPTIONS=detect_leaks=0 \"$0\" completion bash > \"$1\""
+          $<TARGET_FILE:aquavis> ${_aquavis_completion}
+  DEPENDS aquavis
+  COMMENT "aquavis completion bash"
+  VERBATIM)
+add_custom_target(aquavis_completion ALL DEPENDS ${_aquavis_completion})
+install(FILES ${_aquavis_completion} DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions)

@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# The command-line conventions of every installed program (README "Command-line programs"):
+# installs the build into a scratch prefix, then for each program in its bin/ (and each `aquavis`
+# command): --help exits 0 and mentions every flag the parser knows (--list-flags), the parser
+# accepts each of them, --version exits 0 and names the libraries, a bad flag exits 2 with one line
+# naming it. Then `man -l` renders every installed man page and the installed bash completion
+# completes commands, flags and file names.
+# Usage: tests/programs_test.sh BUILD_DIR WORK_DIR
+set -euo pipefail
+build=$1 work=$2
+rm -rf "$work" && mkdir -p "$work"
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}:detect_leaks=0
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# check_program NAME CMD...: the conventions for the command line CMD (e.g. "aquavis plan").
+check_program() {
+  local name=$1; shift
+  local help version list err rc
+  help=$("$@" --help) || fail "$name --help: exit $?"
+  [ -n "$help" ] || fail "$name --help: empty"
+  echo "$help" | head -1 | grep -q "^Usage: $name " || fail "$name --help: no 'Usage: $name' line"
+  echo "$help" | grep -q "^Exit status:" || fail "$name --help: no exit status"
+  list=$("$@" --list-flags) || fail "$name --list-flags: exit $?"
+  [ "$(echo "$list" | wc -l)" -ge 2 ] || fail "$name --list-flags: too few flags"
+  while read -r flag value; do
+    echo "$help" | grep -qE -- "(^|[ ,])$flag( |,|$)" || fail "$name --help does not mention $flag"
+    # The parser knows it: with its value (any text) beside --help, the call is still help.
+    if [ -n "$value" ]; then
+      "$@" "$flag" some-value --help >/dev/null 2>&1 || fail "$name: parser refuses $flag VALUE"
+    else
+      "$@" "$flag" --help >/dev/null 2>&1 || fail "$name: parser refuses $flag"
+    fi
+  done <<<"$list"
+  version=$("$@" --version) || fail "$name --version: exit $?"
+  echo "$version" | head -1 | grep -qE "^$name [0-9]+\.[0-9]+\.[0-9]+$" ||
+    fail "$name --version: first line '$(echo "$version" | head -1)'"
+  for lib in gRPC protobuf Ipopt FCL PCL; do
+    echo "$version" | grep -qE "$lib [0-9]" || fail "$name --version: no $lib version"
+  done
+  echo "$version" | grep -qE "^revision: ([0-9a-f]{12}(-dirty)?|unknown)" ||
+    fail "$name --version: no revision line"
+  set +e
+  err=$("$@" --no-such-flag 2>&1 >/dev/null)
+  rc=$?
+  set -e
+  [ "$rc" = 2 ] || fail "$name --no-such-flag: exit $rc, not 2"
+  [ "$(echo "$err" | wc -l)" = 1 ] || fail "$name --no-such-flag: not one line: $err"
+  [ "$err" = "$name: --no-such-flag: unknown flag (see $name --help)" ] ||
+    fail "$name --no-such-flag: '$err'"
+  echo "ok: $name ($(echo "$list" | wc -l) flags)"
+}
+
+programs=0
+for exe in "$work/prefix/bin/"*; do
+  name=$(basename "$exe")
+  check_program "$name" "$exe"
+  programs=$((programs + 1))
+  [ -f "$work/prefix/share/man/man1/$name.1" ] || fail "$name: no man page installed"
+done
+[ "$programs" -ge 6 ] || fail "only $programs programs installed"
+
+# Every command of aquavis, as its --help lists them.
+commands=$("$work/prefix/bin/aquavis" --help | sed -n '/^Commands:/,/^$/p' | awk '/^  [^ ]/ {print $1}')
+[ "$(echo "$commands" | wc -w)" -ge 5 ] || fail "aquavis --help lists too few commands: $commands"
+for c in $commands; do check_program "aquavis $c" "$work/prefix/bin/aquavis" "$c"; done
+
+# Man pages render; aquavis's has every command's options.
+for page in "$work/prefix/share/man/man1/"*.1; do
+  text=$(MANWIDTH=100 man -l "$page" 2>/dev/null) || fail "man -l $page: exit $?"
+  echo "$text" | grep -q "^NAME" || fail "$page: no NAME section"
+done
+aquavis_man=$(MANWIDTH=100 man -l "$work/prefix/share/man/man1/aquavis.1" 2>/dev/null)
+for c in $commands; do
+  echo "$aquavis_man" | grep -q "aquavis $c options:" || fail "man aquavis: no 'aquavis $c options'"
+done
+echo "$aquavis_man" | grep -q -- "--replan-distance" || fail "man aquavis: no --replan-distance"
+echo "ok: man pages ($(ls "$work/prefix/share/man/man1" | wc -l))"
+
+# The installed completion: commands, a command's flags, file names after a FILE flag.
+completion="$work/prefix/share/bash-completion/completions/aquavis"
+touch "$work/pillars.request.json"
+out=$(cd "$work" && bash -c '
+  . "$1"
+  complete_words() { COMP_WORDS=("$@"); COMP_CWORD=$(($# - 1)); COMPREPLY=(); _aquavis; echo "${COMPREPLY[*]}"; }
+  echo "1: $(complete_words aquavis pl)"
+  echo "2: $(complete_words aquavis plan --go)"
+  echo "3: $(complete_words aquavis plan --request pillars.req)"
+  echo "4: $(complete_words aquavis health --tls)"
+  echo "5: $(complete_words aquavis health --go)"' _ "$completion")
+echo "$out" | grep -qx "1: plan" || fail "completion of 'aquavis pl': $out"
+echo "$out" | grep -qx "2: --goal" || fail "completion of 'aquavis plan --go': $out"
+echo "$out" | grep -qx "3: pillars.request.json" || fail "completion of a --request FILE: $out"
+echo "$out" | grep -qx "4: --tls-ca --tls-cert --tls-key --tls-server-name" ||
+  fail "completion of 'aquavis health --tls': $out"
+echo "$out" | grep -qx "5: " || fail "completion offers --goal to health: $out"
+echo "ok: bash completion"
+
+if [ "$failures" -gt 0 ]; then
+  echo "programs: $failures failures"
+  exit 1
+fi
+echo "programs: conventions hold for $programs programs and every aquavis command"
