@@ -153,6 +153,7 @@ int main(int argc, char** argv) {
   t.ExitCode(0, "the benchmarks ran");
   t.ParseOrExit(argc, argv);
   std::vector<char*> args;
+  args.reserve(passed.size());
   for (std::string& a : passed) args.push_back(a.data());
   int n = static_cast<int>(args.size());
   benchmark::Initialize(&n, args.data());

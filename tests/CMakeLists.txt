@@ -15,9 +15,17 @@ set_tests_properties(consumer.client PROPERTIES LABELS consumer TIMEOUT 300 RUN_
   PASS_REGULAR_EXPRESSION "client consumer: CONVERGED")
 
 # Every installed program's --help, --version, bad-flag line, man page; the bash completion.
+set(_uninstalled_programs "")
+if(AQUAVIS_BUILD_BENCH)
+  foreach(p dbscan_bench collision_bench plan_bench cloud_bench plan_probe service_bench)
+    if(TARGET ${p})
+      list(APPEND _uninstalled_programs $<TARGET_FILE:${p}>)
+    endif()
+  endforeach()
+endif()
 add_test(NAME programs.conventions
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/programs_test.sh ${CMAKE_BINARY_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/programs)
+          ${CMAKE_CURRENT_BINARY_DIR}/programs ${_uninstalled_programs})
 set_tests_properties(programs.conventions PROPERTIES LABELS consumer TIMEOUT 300
   PASS_REGULAR_EXPRESSION "programs: conventions hold")
 

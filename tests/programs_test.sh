@@ -5,9 +5,14 @@
 # accepts each of them, --version exits 0 and names the libraries, a bad flag exits 2 with one line
 # naming it. Then `man -l` renders every installed man page and the installed bash completion
 # completes commands, flags and file names.
-# Usage: tests/programs_test.sh BUILD_DIR WORK_DIR
+# Programs that are built but not installed (the benches, plan_probe) are checked from the build
+# tree when given after WORK_DIR.
+# Usage: tests/programs_test.sh BUILD_DIR WORK_DIR [UNINSTALLED_PROGRAM...]
 set -euo pipefail
 build=$1 work=$2
+shift 2
+uninstalled=("$@")
+src=$(cd "$(dirname "$0")/.." && pwd)
 rm -rf "$work" && mkdir -p "$work"
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}:detect_leaks=0
@@ -60,6 +65,17 @@ for exe in "$work/prefix/bin/"*; do
   [ -f "$work/prefix/share/man/man1/$name.1" ] || fail "$name: no man page installed"
 done
 [ "$programs" -ge 6 ] || fail "only $programs programs installed"
+for exe in "${uninstalled[@]}"; do check_program "$(basename "$exe")" "$exe"; done
+
+# The revision: a checkout gives its commit, a tree without .git (a tarball) "unknown".
+mkdir -p "$work/tarball"
+cmake -DSOURCE_DIR="$work/tarball" -DOUT="$work/tarball.cc" -P "$src/cmake/revision.cmake"
+grep -q 'kRevision = "unknown"' "$work/tarball.cc" || fail "revision outside a checkout: $(cat "$work/tarball.cc")"
+if [ -d "$src/.git" ]; then
+  cmake -DSOURCE_DIR="$src" -DOUT="$work/checkout.cc" -P "$src/cmake/revision.cmake"
+  head=$(git -C "$src" rev-parse --short=12 HEAD)
+  grep -qE "kRevision = \"$head(-dirty)?\"" "$work/checkout.cc" || fail "revision of the checkout: $(cat "$work/checkout.cc")"
+fi
 
 # Every command of aquavis, as its --help lists them.
 commands=$("$work/prefix/bin/aquavis" --help | sed -n '/^Commands:/,/^$/p' | awk '/^  [^ ]/ {print $1}')

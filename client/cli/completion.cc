@@ -22,6 +22,7 @@ std::string Join(const std::vector<std::string>& words) {
 std::string BashCompletion(const std::string& program,
                            const std::vector<CompletionCommand>& commands) {
   std::vector<std::string> names;
+  names.reserve(commands.size());
   for (const CompletionCommand& c : commands) names.push_back(c.name);
   std::string s = "# bash completion of " + program + ", generated from its flag tables by `" +
                   program + " completion bash`.\n";

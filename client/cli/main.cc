@@ -422,6 +422,7 @@ class CompletionCommand : public Command {
   int Run() override {
     if (shell_ != "bash") Usage("SHELL: only bash is supported, got '" + shell_ + "'");
     std::vector<aquavis::cli::CompletionCommand> commands;
+    commands.reserve(kCommands.size());
     for (const auto& [name, summary] : kCommands) {
       commands.push_back({name, MakeCommand(name)->table.flags()});
     }
