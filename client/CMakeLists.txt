@@ -38,3 +38,8 @@ add_executable(aquavis-follower-receiver cli/follower_receiver.cc)
 target_link_libraries(aquavis-follower-receiver PRIVATE aquavis::program protobuf::libprotobuf
                       aquavis_warnings)
 install(TARGETS aquavis-follower-receiver RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The health probe of container images and scripts: the client library only (no PCL, no VTK).
+add_executable(aquavis-probe cli/probe.cc)
+target_link_libraries(aquavis-probe PRIVATE aquavis::client aquavis::program aquavis_warnings)
+install(TARGETS aquavis-probe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -23,6 +23,8 @@ PACKAGES=(
   # man pages from --help (help2man), reading them (man-db), the bash completion's test
   # (bash-completion), `promtool check metrics` on the server's /metrics (prometheus)
   help2man man-db bash-completion prometheus
+  # the container image's test (deploy/container/test.sh): podman on a debootstrap base
+  podman runc uidmap debootstrap
 )
 
 SUDO=""

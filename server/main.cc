@@ -123,7 +123,8 @@ int main(int argc, char** argv) {
   if (!args.empty() && args[0] == "--worker") {
     // The front end has closed our pipe: exit at once (frames are written unbuffered), so that a
     // draining server is not kept waiting by static destructors or a sanitizer's exit checks.
-    std::_Exit(aquavis::service::RunWorker(0, 1));
+    const long front_end = args.size() > 1 ? std::strtol(args[1].c_str(), nullptr, 10) : 0;
+    std::_Exit(aquavis::service::RunWorker(0, 1, front_end));
   }
   aquavis::service::ServerOptions opt;
   const aquavis::program::FlagTable flags = aquavis::service::ServerOptions::Flags(&opt);
@@ -165,7 +166,7 @@ int main(int argc, char** argv) {
   pool_options.workers = opt.workers;
   pool_options.queue = opt.queue;
   pool_options.executable = "/proc/self/exe";
-  pool_options.args = {"aquavis-server", "--worker"};
+  pool_options.args = {"aquavis-server", "--worker", std::to_string(::getpid())};
   aquavis::service::WorkerPool pool(pool_options, &metrics);
   aquavis::service::Limits limits;
   limits.max_points = static_cast<std::size_t>(opt.max_points);

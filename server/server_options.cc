@@ -82,8 +82,8 @@ FlagTable ServerOptions::Flags(ServerOptions* o) {
             "SIGTERM or SIGINT: health goes NOT_SERVING, new calls are refused, in-flight calls\n"
             "get --grace seconds, the rest are cancelled, the workers stop, exit 0.");
   t.Section("Workers",
-            "The server starts its solver workers itself, as this binary with --worker as the\n"
-            "first argument (frames on stdin and stdout); that is not for users.");
+            "The server starts its solver workers itself, as this binary with --worker PID as\n"
+            "its arguments (frames on stdin and stdout); that is not for users.");
   t.ExitCode(0, "stopped by SIGTERM or SIGINT after draining");
   t.ExitCode(1, "the solver workers could not be started");
   t.ExitCode(program::kUsageError,

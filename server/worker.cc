@@ -203,9 +203,11 @@ internal::WorkerReply HandleJob(const internal::WorkerRequest& job,
   return reply;
 }
 
-int RunWorker(int in_fd, int out_fd) {
+int RunWorker(int in_fd, int out_fd, long front_end_pid) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (::getppid() == 1) return 1;  // the front end is already gone
+  // The front end died before the death signal was armed: we were re-parented. (Comparing with
+  // the pid it gave us, not with 1: in a container the front end itself is pid 1.)
+  if (front_end_pid > 0 && ::getppid() != front_end_pid) return 1;
   std::signal(SIGINT, SIG_IGN);
   std::signal(SIGTERM, SIG_IGN);
   WarmUp();

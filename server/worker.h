@@ -17,7 +17,9 @@ namespace aquavis::service {
 internal::WorkerReply HandleJob(const internal::WorkerRequest& job,
                                 const std::atomic<bool>* cancel);
 
-/// The worker process main loop; returns the process exit code.
-int RunWorker(int in_fd, int out_fd);
+/// The worker process main loop; returns the process exit code. `front_end_pid`: the process that
+/// spawned this worker (`aquavis-server --worker PID`); if we are no longer its child, it died
+/// before we started, and we exit 1. 0: no such check.
+int RunWorker(int in_fd, int out_fd, long front_end_pid = 0);
 
 }  // namespace aquavis::service

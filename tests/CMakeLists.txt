@@ -29,6 +29,13 @@ add_test(NAME programs.conventions
 set_tests_properties(programs.conventions PROPERTIES LABELS consumer TIMEOUT 300
   PASS_REGULAR_EXPRESSION "programs: conventions hold")
 
+# The container image (deploy/container/test.sh) around this build's binaries: built with podman
+# on a debootstrap base, run on loopback, a plan through it, SIGTERM with a plan in flight.
+add_test(NAME deploy.container
+  COMMAND ${CMAKE_SOURCE_DIR}/deploy/container/test.sh --prebuilt ${CMAKE_BINARY_DIR})
+set_tests_properties(deploy.container PROPERTIES LABELS deploy TIMEOUT 900
+  PASS_REGULAR_EXPRESSION "container: (PASSED|SKIPPED)")
+
 # The main job of Quick start 1 on this build: server on loopback, AquaVis and AquaNav plans of
 # Pillars through the CLI, the side-by-side table, the pictures.
 add_test(NAME deploy.main_job
