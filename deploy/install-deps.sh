@@ -25,6 +25,9 @@ PACKAGES=(
   help2man man-db bash-completion prometheus
   # the container image's test (deploy/container/test.sh): podman on a debootstrap base
   podman runc uidmap debootstrap
+  # the compose stack (deploy/compose.yaml, deploy/compose/test.sh): name resolution between
+  # services on podman's CNI backend
+  podman-compose golang-github-containernetworking-plugin-dnsname
 )
 
 SUDO=""

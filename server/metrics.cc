@@ -69,6 +69,10 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
            .Help("Ipopt iterations per plan, over all initializations")
            .Register(r)
            .Add({}, prometheus::Histogram::BucketBoundaries{5, 10, 20, 50, 100, 200, 500, 1000});
+  outcomes_ = &prometheus::BuildCounter()
+                   .Name("aquavis_plan_outcomes_total")
+                   .Help("Answered plans by outcome (CONVERGED, NO_SAFE_TRAJECTORY, ...)")
+                   .Register(r);
   rejected_ = &prometheus::BuildCounter()
                    .Name("aquavis_rejected_requests_total")
                    .Help("Calls refused before planning, by reason")
@@ -103,6 +107,7 @@ void Metrics::Worked(const std::string& method, const internal::WorkerReply& rep
   objectives_->Increment(reply.objectives());
   if (reply.has_m()) m_->Observe(reply.m());
   if (method == "Plan") {
+    if (!reply.outcome().empty()) outcomes_->Add({{"outcome", reply.outcome()}}).Increment();
     iterations_->Observe(reply.iterations());
     stage_->Add({{"stage", "objectives"}}, TimeBuckets()).Observe(reply.objectives_s());
     stage_->Add({{"stage", "warm_start"}}, TimeBuckets()).Observe(reply.warm_start_s());

@@ -1,6 +1,7 @@
 // Prometheus metrics of the service (prometheus-cpp), exposed on their own port. Names follow the
 // Prometheus conventions (aquavis_ prefix, _total counters, _seconds and _bytes units); every
-// label has a bounded set of values (method: 3, code: gRPC's 17, stage: 4, reason: 5).
+// label has a bounded set of values (method: 3, code: gRPC's 17, stage: 4, reason: 5, outcome: the
+// planner's outcomes).
 //
 //   aquavis_requests_total{method,code}              calls answered
 //   aquavis_request_duration_seconds{method}         histogram, receipt to answer
@@ -16,6 +17,7 @@
 //                                                    (a ratio in [0, 1]; was aquavis_visibility_m
 //                                                    before 0.1.0, which read as metres)
 //   aquavis_solver_iterations                        histogram of Ipopt iterations per plan
+//   aquavis_plan_outcomes_total{outcome}             answered plans by PlanResponse.Outcome
 //   aquavis_rejected_requests_total{reason}          capacity, too_large, invalid, shutting_down,
 //                                                    not_ready
 //   aquavis_worker_restarts_total                    solver workers that died and were replaced
@@ -56,6 +58,7 @@ class Metrics {
   prometheus::Family<prometheus::Counter>* requests_;
   prometheus::Family<prometheus::Histogram>* duration_;
   prometheus::Family<prometheus::Histogram>* stage_;
+  prometheus::Family<prometheus::Counter>* outcomes_;
   prometheus::Histogram* queue_wait_;
   prometheus::Gauge* in_flight_;
   prometheus::Gauge* queued_;

@@ -36,6 +36,13 @@ add_test(NAME deploy.container
 set_tests_properties(deploy.container PROPERTIES LABELS deploy TIMEOUT 900
   PASS_REGULAR_EXPRESSION "container: (PASSED|SKIPPED)")
 
+# The Prometheus rules: valid, and every alert tested firing and not firing.
+add_test(NAME deploy.prometheus_rules
+  COMMAND sh -c "promtool check rules rules.yml && promtool test rules rules_test.yml && echo 'rules: tested'"
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/deploy/prometheus)
+set_tests_properties(deploy.prometheus_rules PROPERTIES LABELS deploy TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "rules: tested")
+
 # The main job of Quick start 1 on this build: server on loopback, AquaVis and AquaNav plans of
 # Pillars through the CLI, the side-by-side table, the pictures.
 add_test(NAME deploy.main_job

@@ -29,15 +29,14 @@ check_program() {
   echo "$help" | grep -q "^Exit status:" || fail "$name --help: no exit status"
   list=$("$@" --list-flags) || fail "$name --list-flags: exit $?"
   [ "$(echo "$list" | wc -l)" -ge 2 ] || fail "$name --list-flags: too few flags"
+  local every=()
   while read -r flag value; do
     echo "$help" | grep -qE -- "(^|[ ,])$flag( |,|$)" || fail "$name --help does not mention $flag"
-    # The parser knows it: with its value (any text) beside --help, the call is still help.
-    if [ -n "$value" ]; then
-      "$@" "$flag" some-value --help >/dev/null 2>&1 || fail "$name: parser refuses $flag VALUE"
-    else
-      "$@" "$flag" --help >/dev/null 2>&1 || fail "$name: parser refuses $flag"
-    fi
+    [ "$flag" = --help ] || [ "$flag" = --version ] || every+=("$flag" ${value:+some-value})
   done <<<"$list"
+  # The parser knows them all: every flag (with a value, any text, where it takes one) beside
+  # --help is still help; an unknown one would be a usage error naming it.
+  err=$("$@" "${every[@]}" --help 2>&1 >/dev/null) || fail "$name: the parser refuses a listed flag: $err"
   version=$("$@" --version) || fail "$name --version: exit $?"
   echo "$version" | head -1 | grep -qE "^$name [0-9]+\.[0-9]+\.[0-9]+$" ||
     fail "$name --version: first line '$(echo "$version" | head -1)'"

@@ -43,8 +43,6 @@ if ! podman "${podman_flags[@]}" info >/dev/null 2>&1; then
   echo "container: SKIPPED: podman cannot run here: $(podman info 2>&1 | tail -1)"
   exit 0
 fi
-"$root/deploy/container/base.sh"
-base=localhost/debian-minbase:bookworm
 
 work=$(mktemp -d /tmp/aquavis-container.XXXXXX)
 name=aquavis-test-$$
@@ -55,31 +53,16 @@ cleanup() {
 trap cleanup EXIT
 
 # ---- 2. build ------------------------------------------------------------------------------------
-build_args=(--build-arg "BASE=$base")
 if [ -n "$prebuilt" ]; then
   image=localhost/aquavis-server:test
-  ctx=$work/context
-  cmake --install "$prebuilt" --prefix "$work/install" >/dev/null
-  mkdir -p "$ctx/prebuilt/bin" "$ctx/prebuilt/lib"
-  cp "$work/install/bin/aquavis-server" "$work/install/bin/aquavis-probe" "$ctx/prebuilt/bin/"
-  cp -a "$work/install/lib/"libaquavis_*.so* "$ctx/prebuilt/lib/"
-  # A sanitized build needs the sanitizer runtimes beside it.
-  if ldd "$ctx/prebuilt/bin/aquavis-server" | grep -q libasan; then
-    build_args+=(--build-arg "EXTRA_PACKAGES=libasan8 libubsan1")
-  fi
-  target=prebuilt
+  line=$("$root/deploy/container/build-image.sh" --prebuilt "$prebuilt" "$image")
 else
   image=localhost/aquavis-server:latest
-  ctx=$root
-  target=runtime
+  line=$("$root/deploy/container/build-image.sh" --full "$image")
 fi
-t0=$(now_ms)
-podman build "${podman_flags[@]}" "${run_limits[@]}" --network host --format docker \
-  "${build_args[@]}" --target "$target" -f "$root/deploy/container/Dockerfile" -t "$image" \
-  "$ctx" >"$work/build.log" 2>&1 || { tail -20 "$work/build.log"; echo "container: FAILED: build"; exit 1; }
-build_s=$(since "$t0")
+echo "container: ${line#build-image: }"
+build_s=$(echo "$line" | sed -E 's/.* in ([0-9.]+) s.*/\1/')
 size=$(podman image inspect --format '{{.Size}}' "$image")
-echo "container: built $image (target $target) in ${build_s} s, $((size / 1000000)) MB"
 
 # ---- 3. what is in it ----------------------------------------------------------------------------
 packages=$(podman run "${podman_flags[@]}" "${run_limits[@]}" --rm --no-healthcheck \
@@ -133,25 +116,7 @@ echo "container: /metrics counts the plan and names the build"
 # ---- 5. SIGTERM with a plan in flight ------------------------------------------------------------
 # Pillars with the goal shut in a hollow box: no trajectory exists, so the plan runs its whole
 # 3 s budget and then answers (NO_SAFE_TRAJECTORY), inside the 10 s grace.
-/usr/bin/python3 - "$work/pillars.json" "$work/slow.json" <<'PY'
-import json, sys
-r = json.load(open(sys.argv[1]))
-g = r["goal"]
-goal = [g.get("x", 0.0), g.get("y", 0.0), g.get("z", 0.0)]
-half, wall = 1.6, 0.2
-for axis in range(3):
-    for side in (-1, 1):
-        c = list(goal)
-        c[axis] += side * half
-        size = [2 * half + wall] * 3
-        size[axis] = wall
-        r["scene"]["obstacles"].append({"type": "BOX",
-            "pose": {"position": dict(zip("xyz", c)), "orientation": {"w": 1}},
-            "size": dict(zip("xyz", size))})
-r["options"] = {"states": 30, "timeBudget": 3, "maxIterations": 100000,
-                "samplingWarmStart": False, "detours": False}
-json.dump(r, open(sys.argv[2], "w"))
-PY
+/usr/bin/python3 "$root/deploy/container/slow_request.py" "$work/pillars.json" "$work/slow.json" 3
 "$tools/client/aquavis" plan --server "127.0.0.1:$port" --request "$work/slow.json" --deadline 30 \
   --out "$work/slow.out.json" 2>"$work/slow.summary" &
 plan_pid=$!

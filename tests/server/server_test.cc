@@ -542,6 +542,7 @@ TEST(ServerTest, MetricsMoveByExactlyTheRequestsMade) {
   EXPECT_EQ(delta("aquavis_stage_duration_seconds_count{stage=\"optimization\"}"), 3);
   EXPECT_EQ(delta("aquavis_solver_iterations_count"), 3);
   EXPECT_EQ(delta("aquavis_visibility_ratio_count"), 3);
+  EXPECT_EQ(delta("aquavis_plan_outcomes_total{outcome=\"CONVERGED\"}"), 3);
   EXPECT_EQ(delta("aquavis_points_received_total"), 3 * points);
   EXPECT_EQ(delta("aquavis_rejected_requests_total{reason=\"invalid\"}"), 1);
   EXPECT_GT(delta("aquavis_received_bytes_total"), 4 * points * 12);
