@@ -43,6 +43,13 @@ add_test(NAME deploy.prometheus_rules
 set_tests_properties(deploy.prometheus_rules PROPERTIES LABELS deploy TIMEOUT 120
   PASS_REGULAR_EXPRESSION "rules: tested")
 
+# The Kubernetes manifests: rendered with kustomize, every object validated against the schema
+# offline, broken copies refused.
+add_test(NAME deploy.k8s
+  COMMAND ${CMAKE_SOURCE_DIR}/deploy/k8s/validate/validate.sh ${CMAKE_CURRENT_BINARY_DIR}/k8s)
+set_tests_properties(deploy.k8s PROPERTIES LABELS deploy TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "k8s: PASSED")
+
 # The main job of Quick start 1 on this build: server on loopback, AquaVis and AquaNav plans of
 # Pillars through the CLI, the side-by-side table, the pictures.
 add_test(NAME deploy.main_job

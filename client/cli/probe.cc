@@ -9,7 +9,7 @@
 #include "aquavis/v1/status_names.h"
 
 int main(int argc, char** argv) {
-  std::string server = "127.0.0.1:50051", service, port_file;
+  std::string server = "127.0.0.1:50051", service, port_file, ca, server_name;
   double timeout = 2;
   bool quiet = false;
   aquavis::program::FlagTable t(
@@ -36,6 +36,9 @@ int main(int argc, char** argv) {
       .Env("AQUAVIS_PORT_FILE");
   t.String("--service", &service, "NAME",
            "the health service name (\"\": the server as a whole; aquavis.v1.PlannerService)");
+  t.String("--tls-ca", &ca, "FILE", "PEM CA of the server's certificate: connect with TLS");
+  t.String("--tls-server-name", &server_name, "NAME",
+           "name checked against the server certificate (e.g. localhost for 127.0.0.1)");
   t.Number("--timeout", &timeout, 0, 3600, true, "SECONDS", "deadline of the check");
   t.Switch("--quiet", &quiet, "print nothing");
   t.ExitCode(0, "SERVING");
@@ -57,6 +60,8 @@ int main(int argc, char** argv) {
   o.servers = {server};
   o.deadline = timeout;
   o.max_attempts = 1;
+  o.ca_file = ca;
+  o.server_name = server_name;
   std::string error;
   auto client = aquavis::client::Client::Create(o, &error);
   if (!client) t.Fail(error);
