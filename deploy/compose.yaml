@@ -48,7 +48,7 @@ services:
     restart: unless-stopped
     depends_on: [aquavis-1, aquavis-2]
     environment:
-      LISTEN: "50050"
+      LISTEN: ":50050"
       UPSTREAMS: aquavis-1:50051 aquavis-2:50051
     ports:
       - 127.0.0.1:${AQUAVIS_BALANCER_PORT:-50050}:50050

@@ -1,5 +1,5 @@
 # The gRPC balancer of deploy/compose.yaml: HAProxy over HTTP/2 (Debian's package), configured
-# from the environment (LISTEN: port, UPSTREAMS: space-separated host:port) by entrypoint-haproxy.sh.
+# from the environment (LISTEN: [address]:port, UPSTREAMS: space-separated host:port) by entrypoint-haproxy.sh.
 ARG BASE=debian:bookworm-slim
 FROM ${BASE}
 RUN apt-get update \

@@ -11,7 +11,10 @@ ARG BASE=debian:bookworm-slim
 
 # ---- build: the -dev packages and the compiler, nothing of which reaches the runtime image -------
 FROM ${BASE} AS build
-RUN apt-get update \
+# Slim bases drop /usr/share/man: the JDK that libpcl-dev pulls in (through VTK) needs man1 to
+# install its alternatives.
+RUN mkdir -p /usr/share/man/man1 \
+ && apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake ninja-build pkg-config git ca-certificates \
       libeigen3-dev libfcl-dev liboctomap-dev libccd-dev libpcl-dev coinor-libipopt-dev \

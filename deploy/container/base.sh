@@ -32,6 +32,6 @@ CFG
 echo 'APT::Keep-Downloaded-Packages "false";' >"$cache/rootfs/etc/apt/apt.conf.d/01-aquavis-slim"
 tar -C "$cache/rootfs" -c --exclude='./var/cache/apt/archives/*.deb' \
   --exclude='./var/lib/apt/lists/*_*' --exclude='./usr/share/locale/*' \
-  --exclude='./usr/share/man/*' --exclude='./usr/share/doc/*/[!c]*' . |
+  --exclude='./usr/share/man/*/*' --exclude='./usr/share/doc/*/[!c]*' . |
   podman import --quiet - "$image" >/dev/null
 echo "base: imported $image"
