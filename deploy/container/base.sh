@@ -7,11 +7,14 @@
 set -euo pipefail
 image=localhost/debian-minbase:bookworm
 cache=${AQUAVIS_CACHE:-/var/cache/aquavis}
+mkdir -p "$cache"
+# One maker at a time (tests run in parallel); the others wait, then find the image.
+exec 9>"$cache/.lock"
+flock 9
 if podman image exists "$image"; then
   echo "base: $image exists"
   exit 0
 fi
-mkdir -p "$cache"
 if [ ! -f "$cache/rootfs/etc/debian_version" ]; then
   echo "base: debootstrap --variant=minbase bookworm (a minute or two)"
   rm -rf "$cache/rootfs.tmp"
