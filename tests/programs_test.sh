@@ -25,7 +25,7 @@ check_program() {
   local help version list err rc
   help=$("$@" --help) || fail "$name --help: exit $?"
   [ -n "$help" ] || fail "$name --help: empty"
-  echo "$help" | head -1 | grep -q "^Usage: $name " || fail "$name --help: no 'Usage: $name' line"
+  grep -q "^Usage: $name " <<<"${help%%$'\n'*}" || fail "$name --help: no 'Usage: $name' line"
   echo "$help" | grep -q "^Exit status:" || fail "$name --help: no exit status"
   list=$("$@" --list-flags) || fail "$name --list-flags: exit $?"
   [ "$(echo "$list" | wc -l)" -ge 2 ] || fail "$name --list-flags: too few flags"
@@ -38,7 +38,7 @@ check_program() {
   # --help is still help; an unknown one would be a usage error naming it.
   err=$("$@" "${every[@]}" --help 2>&1 >/dev/null) || fail "$name: the parser refuses a listed flag: $err"
   version=$("$@" --version) || fail "$name --version: exit $?"
-  echo "$version" | head -1 | grep -qE "^$name [0-9]+\.[0-9]+\.[0-9]+$" ||
+  grep -qE "^$name [0-9]+\.[0-9]+\.[0-9]+$" <<<"${version%%$'\n'*}" ||
     fail "$name --version: first line '$(echo "$version" | head -1)'"
   for lib in gRPC protobuf Ipopt FCL PCL; do
     echo "$version" | grep -qE "$lib [0-9]" || fail "$name --version: no $lib version"

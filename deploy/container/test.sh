@@ -95,7 +95,8 @@ serving_s=$(since "$t0")
 port=$(awk '$1 == "grpc_port" {print $2}' "$work/run/ports")
 metrics_port=$(awk '$1 == "metrics_port" {print $2}' "$work/run/ports")
 echo "container: SERVING on 127.0.0.1:$port after ${serving_s} s (cold start, 1 worker)"
-podman logs "$name" 2>&1 | head -1 | grep -q "aquavis-server .* starting" ||
+log=$(podman logs "$name" 2>&1)
+grep -q "aquavis-server .* starting" <<<"${log%%$'\n'*}" ||
   { echo "container: FAILED: the first log line does not name the build"; exit 1; }
 podman healthcheck run "$name" >/dev/null ||
   { echo "container: FAILED: the image's HEALTHCHECK is not healthy"; exit 1; }
@@ -107,9 +108,9 @@ grep -q "^aquavis: CONVERGED" "$work/plan.summary" ||
   { echo "container: FAILED: plan: $(cat "$work/plan.summary")"; exit 1; }
 echo "container: planned pillars: $(cat "$work/plan.summary")"
 metrics=$(/usr/bin/python3 -c "import urllib.request,sys; print(urllib.request.urlopen('http://127.0.0.1:$metrics_port/metrics', timeout=5).read().decode())")
-echo "$metrics" | grep -q '^aquavis_requests_total{code="OK",method="Plan"} 1$' ||
+grep -q '^aquavis_requests_total{code="OK",method="Plan"} 1$' <<<"$metrics" ||
   { echo "container: FAILED: /metrics does not count the plan"; exit 1; }
-echo "$metrics" | grep -q '^aquavis_build_info{' ||
+grep -q '^aquavis_build_info{' <<<"$metrics" ||
   { echo "container: FAILED: /metrics has no aquavis_build_info"; exit 1; }
 echo "container: /metrics counts the plan and names the build"
 
@@ -122,10 +123,10 @@ echo "container: /metrics counts the plan and names the build"
 plan_pid=$!
 for _ in $(seq 1 100); do
   m=$(/usr/bin/python3 -c "import urllib.request; print(urllib.request.urlopen('http://127.0.0.1:$metrics_port/metrics', timeout=5).read().decode())")
-  if echo "$m" | grep -q '^aquavis_in_flight_requests 1$'; then break; fi
+  if grep -q '^aquavis_in_flight_requests 1$' <<<"$m"; then break; fi
   sleep 0.05
 done
-echo "$m" | grep -q '^aquavis_in_flight_requests 1$' || { echo "container: FAILED: the slow plan never started"; exit 1; }
+grep -q '^aquavis_in_flight_requests 1$' <<<"$m" || { echo "container: FAILED: the slow plan never started"; exit 1; }
 t0=$(now_ms)
 podman stop -t 15 "$name" >/dev/null
 stop_s=$(since "$t0")
@@ -136,7 +137,8 @@ grep -qE "^aquavis: [A-Z_]+, M" "$work/slow.summary" ||
   { echo "container: FAILED: no answer: $(cat "$work/slow.summary")"; exit 1; }
 exit_code=$(podman inspect --format '{{.State.ExitCode}}' "$name")
 [ "$exit_code" = 0 ] || { echo "container: FAILED: the server exited $exit_code"; exit 1; }
-podman logs "$name" 2>&1 | grep -q "received SIGTERM; draining" ||
+log=$(podman logs "$name" 2>&1)
+grep -q "received SIGTERM; draining" <<<"$log" ||
   { echo "container: FAILED: the log shows no drain"; exit 1; }
 echo "container: SIGTERM with a plan in flight: the plan answered ($(sed -E 's/^aquavis: ([A-Z_]+),.*/\1/' "$work/slow.summary")), the server drained and exited 0 in ${stop_s} s"
 echo "container: PASSED: image $((size / 1000000)) MB, build ${build_s} s, cold start to SERVING ${serving_s} s"

@@ -91,7 +91,7 @@ victim=$(docker ps --filter "label=com.docker.swarm.service.name=${stack}_aquavi
 docker kill "$victim" >/dev/null
 for _ in $(seq 1 120); do
   running=$(docker ps --filter "label=com.docker.swarm.service.name=${stack}_aquavis" --filter health=healthy -q)
-  [ "$(echo "$running" | wc -w)" = 2 ] && ! echo "$running" | grep -q "^${victim:0:12}" && break
+  [ "$(echo "$running" | wc -w)" = 2 ] && ! grep -q "^${victim:0:12}" <<<"$running" && break
   sleep 1
 done
 [ "$(echo "$running" | wc -w)" = 2 ] || { echo "swarm: FAILED: the killed task was not replaced"; exit 1; }
