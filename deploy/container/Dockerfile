@@ -30,12 +30,11 @@ RUN cmake -S /src -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release -DAQUAVIS_BUILD_
 # ---- runtime-base: the runtime libraries of aquavis-server and aquavis-probe only ----------------
 # (no PCL io, hence no VTK or Qt: the `aquavis` CLI, which reads PCD/PLY files, stays outside).
 FROM ${BASE} AS runtime-base
-ARG EXTRA_PACKAGES=""
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libgrpc++1.51 libprotobuf32 coinor-libipopt1v5 libfcl0.7 liboctomap1.9 libccd2 \
       libpcl-common1.13 libpcl-filters1.13 libpcl-kdtree1.13 \
-      libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 ${EXTRA_PACKAGES} \
+      libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /nonexistent --shell /usr/sbin/nologin aquavis
 # Every flag comes from its environment variable (aquavis-server --help); these are the defaults
@@ -57,6 +56,19 @@ ENTRYPOINT ["/opt/aquavis/bin/aquavis-server"]
 
 # ---- prebuilt: around an install tree from the host ----------------------------------------------
 FROM runtime-base AS prebuilt
+# Packages the host build needs besides (a sanitized build: its runtimes), one per line in
+# prebuilt/extra-packages (may be empty). A file, not a build argument, so that the layer cache
+# can never hand a sanitized build the layer of a plain one.
+USER root
+COPY prebuilt/extra-packages /tmp/extra-packages
+RUN if [ -s /tmp/extra-packages ]; then \
+      apt-get update \
+      && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
+           $(cat /tmp/extra-packages) \
+      && rm -rf /var/lib/apt/lists/*; \
+    fi \
+ && rm /tmp/extra-packages
+USER 10001:10001
 COPY prebuilt/bin/aquavis-server prebuilt/bin/aquavis-probe /opt/aquavis/bin/
 COPY prebuilt/lib/ /opt/aquavis/lib/
 

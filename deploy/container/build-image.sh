@@ -19,9 +19,15 @@ if [ "$mode" = --prebuilt ]; then
   mkdir -p "$work/context/prebuilt/bin" "$work/context/prebuilt/lib"
   cp "$work/install/bin/aquavis-server" "$work/install/bin/aquavis-probe" "$work/context/prebuilt/bin/"
   cp -a "$work/install/lib/"libaquavis_*.so* "$work/context/prebuilt/lib/"
-  if ldd "$work/context/prebuilt/bin/aquavis-server" | grep -q libasan; then
-    args+=(--build-arg "EXTRA_PACKAGES=libasan8 libubsan1")  # a sanitized build's runtimes
-  fi
+  # The Debian packages of every shared library the host's binaries load (a sanitized or
+  # differently configured build may need more than the runtime stage has); those the stage has
+  # already are no-ops.
+  for exe in "$work/context/prebuilt/bin/"*; do
+    LD_LIBRARY_PATH="$work/context/prebuilt/lib" ldd "$exe" | awk '/=> \// {print $3}'
+  done | grep -v libaquavis_ | sort -u | while read -r lib; do
+    real=$(readlink -f "$lib")
+    dpkg -S "$real" 2>/dev/null || dpkg -S "/usr$real" 2>/dev/null || dpkg -S "${real#/usr}" 2>/dev/null || true
+  done | cut -d: -f1 | sort -u >"$work/context/prebuilt/extra-packages"
   target=prebuilt context=$work/context
 else
   target=runtime context=$root

@@ -12,21 +12,23 @@ work=${1:-$(mktemp -d /tmp/aquavis-k8s.XXXXXX)}
 mkdir -p "$work"
 cp "$here/package.json" "$here/package-lock.json" "$here/validate.mjs" "$work/"
 (cd "$work" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
-for k in base overlays/tls; do
-  kubectl kustomize "$k8s/$k" >"$work/rendered.yaml"
-  if ! node "$work/validate.mjs" <"$work/rendered.yaml" >"$work/report.txt"; then
-    cat "$work/report.txt"; echo "k8s: FAILED: $k"; exit 1
-  fi
-  echo "k8s: $k: $(tail -1 "$work/report.txt")"
+# Both renders in one pass (one tsc run).
+for k in base overlays/tls; do kubectl kustomize "$k8s/$k"; echo "---"; done >"$work/rendered.yaml"
+if ! node "$work/validate.mjs" <"$work/rendered.yaml" >"$work/report.txt"; then
+  cat "$work/report.txt"; echo "k8s: FAILED"; exit 1
+fi
+echo "k8s: base and overlays/tls: $(tail -1 "$work/report.txt")"
+# The validation can fail: a copy with a misspelt field and a wrong type (one pass, both named).
+rm -rf "$work/broken" && cp -r "$k8s" "$work/broken"
+sed -i -e 's/maxSurge: 1/maxSurges: 1/' -e 's/replicas: 2/replicas: "two"/' \
+  "$work/broken/base/deployment.yaml"
+kubectl kustomize "$work/broken/overlays/tls" >"$work/rendered.yaml"
+if node "$work/validate.mjs" <"$work/rendered.yaml" >"$work/report.txt"; then
+  echo "k8s: FAILED: the broken copy validated"; exit 1
+fi
+for want in "maxSurges" "replicas must be integer"; do
+  grep -q "Deployment/aquavis-server: INVALID: .*$want" "$work/report.txt" ||
+    { cat "$work/report.txt"; echo "k8s: FAILED: '$want' not reported"; exit 1; }
 done
-# The validation can fail: a misspelt field and a wrong type, each in a copy.
-for broken in 's/maxSurge: 1/maxSurges: 1/' 's/replicas: 2/replicas: "two"/'; do
-  rm -rf "$work/broken" && cp -r "$k8s" "$work/broken"
-  sed -i "$broken" "$work/broken/base/deployment.yaml"
-  kubectl kustomize "$work/broken/overlays/tls" >"$work/rendered.yaml"
-  if node "$work/validate.mjs" <"$work/rendered.yaml" >"$work/report.txt"; then
-    echo "k8s: FAILED: a copy with '$broken' validated"; exit 1
-  fi
-  echo "k8s: refused ($broken): $(grep -m1 INVALID "$work/report.txt")"
-done
+grep INVALID "$work/report.txt" | sed 's/^/k8s: refused: /'
 echo "k8s: PASSED"
