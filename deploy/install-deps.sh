@@ -28,8 +28,6 @@ PACKAGES=(
   # the compose stack (deploy/compose.yaml, deploy/compose/test.sh): name resolution between
   # services on podman's CNI backend
   podman-compose golang-github-containernetworking-plugin-dnsname
-  # the swarm stack (deploy/swarm-stack.yaml, deploy/swarm/test.sh): Docker's engine
-  docker.io
 )
 
 SUDO=""

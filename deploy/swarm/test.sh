@@ -18,6 +18,9 @@ work=$(mktemp -d /tmp/aquavis-swarm.XXXXXX)
 stack=aquavis-test
 
 if ! docker info >/dev/null 2>&1; then
+  if ! command -v dockerd >/dev/null && [ "$(id -u)" = 0 ]; then
+    DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends docker.io >/dev/null
+  fi
   command -v dockerd >/dev/null || { echo "swarm: SKIPPED: no dockerd (Debian's docker.io)"; exit 0; }
   dockerd --iptables=false --bridge=none >"$work/dockerd.log" 2>&1 &
   for _ in $(seq 1 60); do docker info >/dev/null 2>&1 && break; sleep 0.5; done
