@@ -305,8 +305,7 @@ class ExtractCommand : public Command {
     if (memory_) ParseJson("--memory", *memory_, req.mutable_memory());
     auto client = Connect(c_);
     v1::ExtractObjectivesResponse resp;
-    aquavis::client::CallInfo info;
-    const grpc::Status st = client->ExtractObjectives(req, &resp, std::nullopt, &info);
+    const grpc::Status st = client->ExtractObjectives(req, &resp);
     if (!st.ok()) return Fail(st);
     Output(o_, resp);
     return 0;
@@ -334,8 +333,7 @@ class EvaluateCommand : public Command {
     ParseJson("--request", request_, &req);
     auto client = Connect(c_);
     v1::EvaluateTrajectoryResponse resp;
-    aquavis::client::CallInfo info;
-    const grpc::Status st = client->EvaluateTrajectory(req, &resp, std::nullopt, &info);
+    const grpc::Status st = client->EvaluateTrajectory(req, &resp);
     if (!st.ok()) return Fail(st);
     Output(o_, resp);
     return 0;
