@@ -2,8 +2,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <deque>
-#include <unordered_map>
 
 #include <google/protobuf/util/json_util.h>
 
@@ -11,58 +9,13 @@
 #include <fstream>
 
 #include "aquavis/client/replanning_session.h"
+#include "aquavis/sim/feature_map.h"
 #include "aquavis/v1/eigen_conversions.h"
 #include "aquavis/v1/status_names.h"
 #include "convert.h"
 
 namespace aquavis::sim {
-namespace {
 
-// The feature map: one point per voxel (the first seen), oldest voxels evicted beyond the bound,
-// so the request size stays bounded however long the mission.
-class FeatureMap {
- public:
-  FeatureMap(double voxel, std::size_t max_points) : voxel_(voxel), max_(max_points) {}
-  void Add(const PointCloud& scan) {
-    for (const Eigen::Vector3f& p : scan) {
-      const Key k = KeyOf(p);
-      if (!cells_.emplace(k, p).second) continue;
-      order_.push_back(k);
-      if (order_.size() > max_) {
-        cells_.erase(order_.front());
-        order_.pop_front();
-      }
-    }
-  }
-  std::vector<Eigen::Vector3f> Points() const {
-    std::vector<Eigen::Vector3f> out;
-    out.reserve(order_.size());
-    for (const Key& k : order_) out.push_back(cells_.at(k));
-    return out;
-  }
-
- private:
-  struct Key {
-    long x, y, z;
-    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
-  };
-  struct Hash {
-    std::size_t operator()(const Key& k) const {
-      return std::size_t(k.x) * 73856093u ^ std::size_t(k.y) * 19349663u ^
-             std::size_t(k.z) * 83492791u;
-    }
-  };
-  Key KeyOf(const Eigen::Vector3f& p) const {
-    return {long(std::floor(p.x() / voxel_)), long(std::floor(p.y() / voxel_)),
-            long(std::floor(p.z() / voxel_))};
-  }
-  double voxel_;
-  std::size_t max_;
-  std::unordered_map<Key, Eigen::Vector3f, Hash> cells_;
-  std::deque<Key> order_;
-};
-
-}  // namespace
 
 std::vector<Waypoint> SpaceWaypoints(const std::vector<Waypoint>& in, double spacing) {
   std::vector<Waypoint> out;

@@ -114,18 +114,31 @@ Lidar::Lidar(LidarOptions options) : options_(std::move(options)) {
   }
 }
 
+namespace {
+
+// The first hit of the ray (origin, d) within `range`: the obstacle's index, or -1 for a miss.
+int FirstHit(const SimScene& scene, const Eigen::Vector3d& origin, const Eigen::Vector3d& d,
+             double range, double* t_hit) {
+  double best = range;
+  int hit = -1;
+  for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
+    const double t = RayHit(scene.obstacles[i], origin, d);
+    if (t >= 0 && t <= best) best = t, hit = static_cast<int>(i);
+  }
+  *t_hit = best;
+  return hit;
+}
+
+}  // namespace
+
 PointCloud Lidar::Scan(const SimScene& scene, const Pose& body) const {
   PointCloud out;
   const Eigen::Isometry3d sensor = body.ToIsometry() * options_.mount;
   const Eigen::Vector3d origin = sensor.translation();
   for (const Eigen::Vector3d& d_sensor : directions_) {
     const Eigen::Vector3d d = sensor.linear() * d_sensor;
-    double best = options_.range;
-    int hit = -1;
-    for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
-      const double t = RayHit(scene.obstacles[i], origin, d);
-      if (t >= 0 && t <= best) best = t, hit = static_cast<int>(i);
-    }
+    double best = 0;
+    const int hit = FirstHit(scene, origin, d, options_.range, &best);
     if (hit < 0) continue;
     const Eigen::Vector3d p = origin + best * d;
     const Eigen::Vector3d local = scene.obstacles[hit].pose.inverse() * p;
@@ -134,6 +147,20 @@ PointCloud Lidar::Scan(const SimScene& scene, const Pose& body) const {
         out.push_back(p.cast<float>());
         break;
       }
+    }
+  }
+  return out;
+}
+
+PointCloud Lidar::ScanSurfaces(const SimScene& scene, const Pose& body) const {
+  PointCloud out;
+  const Eigen::Isometry3d sensor = body.ToIsometry() * options_.mount;
+  const Eigen::Vector3d origin = sensor.translation();
+  for (const Eigen::Vector3d& d_sensor : directions_) {
+    const Eigen::Vector3d d = sensor.linear() * d_sensor;
+    double best = 0;
+    if (FirstHit(scene, origin, d, options_.range, &best) >= 0) {
+      out.push_back((origin + best * d).cast<float>());
     }
   }
   return out;

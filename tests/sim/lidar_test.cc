@@ -91,6 +91,32 @@ TEST(LidarTest, OnlyFeatureRichRegionsReturnPoints) {
   EXPECT_TRUE(Lidar().Scan(hidden, Pose()).empty());
 }
 
+TEST(LidarTest, SurfaceScansReturnEveryFirstHitFeaturesOrNot) {
+  SimScene scene;  // the scene above: one featureless wall, one with a feature patch
+  scene.obstacles = {
+      Obstacle::Box(Eigen::Isometry3d(Eigen::Translation3d(3, -3, 0)), Eigen::Vector3d(0.2, 6, 20)),
+      Obstacle::Box(Eigen::Isometry3d(Eigen::Translation3d(3, 3, 0)), Eigen::Vector3d(0.2, 6, 20))};
+  scene.features = {
+      {1, Eigen::AlignedBox3d(Eigen::Vector3d(-1, -0.5, -1.5), Eigen::Vector3d(1, 0.5, -0.5))}};
+  const Lidar lidar;
+  const PointCloud all = lidar.ScanSurfaces(scene, Pose());
+  const PointCloud features = lidar.Scan(scene, Pose());
+  EXPECT_GT(all.size(), 4 * features.size());
+  EXPECT_LE(all.size(), std::size_t(lidar.rays()));
+  bool left = false, right = false;
+  for (const Eigen::Vector3f& p : all) {
+    EXPECT_NEAR(p.x(), 2.9, 1e-4);  // both walls' near faces
+    EXPECT_LE(p.cast<double>().norm(), 6.0 + 1e-6);
+    left = left || p.y() < -0.5f;
+    right = right || p.y() > 0.5f;
+  }
+  EXPECT_TRUE(left && right);
+  // The same rays: a wall beyond the range returns nothing.
+  SimScene far;
+  far.obstacles = {Wall(6.5)};
+  EXPECT_TRUE(lidar.ScanSurfaces(far, Pose()).empty());
+}
+
 TEST(LidarTest, RayPrimitiveDistancesAreExact) {
   const Eigen::Vector3d o = Eigen::Vector3d::Zero(), x = Eigen::Vector3d::UnitX();
   EXPECT_NEAR(RayHit(Obstacle::Sphere({5, 0, 0}, 1), o, x), 4.0, 1e-12);

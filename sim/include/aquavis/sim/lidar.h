@@ -51,6 +51,9 @@ class Lidar {
   /// One scan from the body pose: the first hit of every ray within range, kept when it lies in
   /// a feature region of the obstacle it hits.
   PointCloud Scan(const SimScene& scene, const Pose& body) const;
+  /// One scan of every surface: the first hit of every ray within range, feature-rich or not
+  /// (what a range sensor returns for the obstacle map). At most rays() points.
+  PointCloud ScanSurfaces(const SimScene& scene, const Pose& body) const;
 
  private:
   LidarOptions options_;
