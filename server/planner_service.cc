@@ -7,6 +7,7 @@
 
 #include "aquavis/program/build_info.h"
 #include "aquavis/v1/metadata.h"
+#include "aquavis/v1/planner_service.pb.h"
 #include "request_log.h"
 #include "status_mapping.h"
 
@@ -193,7 +194,16 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(internal::WorkerRequest::Me
     metrics->Answered(name, entry.code.c_str(), entry.total_s);
     LogRequest(entry);
     if (code == grpc::StatusCode::OK) {
-      grpc::Slice slice(reply.response());
+      std::string bytes = reply.response();
+      if (name == "Plan") {
+        // The worker cannot know how long the plan waited for it: the front end adds
+        // timings.queued by appending a fragment, which protobuf's parsing merges into the
+        // worker's message (sub-messages merge, the scalar is set), without re-encoding it.
+        v1::PlanResponse queued;
+        queued.mutable_timings()->set_queued(queued_s);
+        bytes += queued.SerializeAsString();
+      }
+      grpc::Slice slice(bytes);
       *response = grpc::ByteBuffer(&slice, 1);
       reactor->Finish(grpc::Status::OK);
     } else {

@@ -517,6 +517,33 @@ TEST(ServerTest, OverloadRefusesExactlyTheExcessAtOnce) {
   EXPECT_EQ(Metric(m, "aquavis_rejected_requests_total{reason=\"capacity\"}"), 3);
 }
 
+TEST(ServerTest, AQueuedPlanSaysHowLongItWaited) {
+  // 1 worker: of two 0.4 s plans sent together, one waits for the other; its timings.queued says
+  // so (the front end adds it to the worker's answer), the other's is near 0.
+  ServerProcess server({"--workers", "1", "--queue", "2"});
+  v1::PlanRequest slow = SlowPlanRequest();
+  slow.mutable_options()->set_time_budget(0.4);
+  std::vector<v1::PlanResponse> resp(2);
+  std::vector<grpc::Status> status(2);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < 2; ++i) {
+    threads.emplace_back([&, i] {
+      grpc::ClientContext ctx;
+      status[i] = server.Stub()->Plan(&ctx, slow, &resp[i]);
+    });
+  }
+  for (auto& t : threads) t.join();
+  ASSERT_TRUE(status[0].ok() && status[1].ok()) << status[0].error_message();
+  const double q0 = resp[0].timings().queued(), q1 = resp[1].timings().queued();
+  EXPECT_LT(std::min(q0, q1), 0.05);
+  EXPECT_GT(std::max(q0, q1), 0.3);
+  // Everything else of the worker's answer is intact.
+  for (const auto& r : resp) {
+    EXPECT_GT(r.timings().total(), 0.3);
+    EXPECT_NE(r.outcome(), v1::PlanResponse::OUTCOME_UNSPECIFIED);
+  }
+}
+
 // ---- metrics, health, reflection, crashes ------------------------------------------------------
 
 TEST(ServerTest, MetricsMoveByExactlyTheRequestsMade) {
