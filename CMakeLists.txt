@@ -47,6 +47,8 @@ add_subdirectory(proto)
 add_subdirectory(client)
 add_subdirectory(server)
 add_subdirectory(sim)
+# The load tool is an installed program (not a benchmark): built with or without the benchmarks.
+add_subdirectory(bench/load)
 include(cmake/man_pages.cmake)
 
 if(AQUAVIS_BUILD_BENCH)

@@ -16,7 +16,6 @@
 
 namespace aquavis::sim {
 
-
 std::vector<Waypoint> SpaceWaypoints(const std::vector<Waypoint>& in, double spacing) {
   std::vector<Waypoint> out;
   for (std::size_t i = 0; i < in.size(); ++i) {
