@@ -27,6 +27,7 @@ struct Args {
   std::vector<std::string> pids;
   long rss_window = 1000;
   bool quiet = false, list = false;
+  double connect_timeout = 10;
   load::LoadOptions o;
 };
 
@@ -93,6 +94,9 @@ void Flags(aquavis::program::FlagTable* t, Args* a) {
   t->String("--tls-key", &a->key, "FILE", "PEM client key (mTLS)");
   t->String("--tls-server-name", &a->server_name, "NAME",
             "name checked against the server certificate (e.g. localhost for 127.0.0.1)");
+  t->Number("--connect-timeout", &a->connect_timeout, 0, 3600, true, "SECONDS",
+            "how long to wait for a first connection before giving up")
+      .Default("10");
   t->Switch("--quiet", &a->quiet, "no progress line (stderr)");
   t->ExitCode(0, "the run completed (calls that failed are counted in the report, not here)");
   t->ExitCode(1,
@@ -185,10 +189,13 @@ int main(int argc, char** argv) {
   std::string error;
   auto client = aquavis::client::Client::Create(co, &error);
   if (!client) t.Fail(error);
-  if (!client->channel()->WaitForConnected(std::chrono::system_clock::now() +
-                                           std::chrono::seconds(10))) {
-    return Fail(t, aquavis::Status::FailedPrecondition("--server: cannot connect to " +
-                                                       Join(a.servers) + " within 10 s"));
+  const auto connect_by = std::chrono::system_clock::now() +
+                          std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                              std::chrono::duration<double>(a.connect_timeout));
+  if (!client->channel()->WaitForConnected(connect_by)) {
+    return Fail(t, aquavis::Status::FailedPrecondition(
+                       "--server: cannot connect to " + Join(a.servers) + " within " +
+                       aquavis::program::FormatNumber(a.connect_timeout) + " s"));
   }
   load::LoadResult result;
   const aquavis::Status st = load::RunLoad(

@@ -16,7 +16,7 @@ for axis in range(3):
         centre[axis] += side * half
         size = [2 * half + wall] * 3
         size[axis] = wall
-        request["scene"]["obstacles"].append({
+        request.setdefault("scene", {}).setdefault("obstacles", []).append({
             "type": "BOX",
             "pose": {"position": dict(zip("xyz", centre)), "orientation": {"w": 1}},
             "size": dict(zip("xyz", size))})
