@@ -25,7 +25,9 @@ namespace aquavis::sim {
 namespace {
 
 struct Args {
-  std::string server, out, part = "all", dump;
+  std::vector<std::string> servers;
+  std::string out, part = "all", dump;
+  int jobs = 0;  // sensitivity plans in flight; 0: one per server
   std::uint64_t seed = 2021;
   int sets = 10;
   double v_w = ClosedLoopOptions().v_w;
@@ -233,8 +235,9 @@ std::string SensitivitySection(client::Client* client, const Args& args, const s
   SensitivityResult res;
   {
     ProgressBar bar("sensitivity plans", int(SensitivityEnvironments().size()) * args.sets);
-    res = RunSensitivity(client, args.seed, args.sets,
-                         [&](const std::string& env) { bar.Tick(env); });
+    res = RunSensitivity(
+        client, args.seed, args.sets, [&](const std::string& env) { bar.Tick(env); },
+        args.jobs > 0 ? args.jobs : int(args.servers.size()));
   }
   const std::vector<SensitivityRun>& runs = res.runs;
   for (const SensitivityRun& r : runs) {
@@ -324,9 +327,29 @@ std::string SensitivitySection(client::Client* client, const Args& args, const s
   return md.str();
 }
 
+// Every server must be SERVING before the experiments start (a balanced client would hide one
+// that is not until its share of the plans fails).
+bool AllServing(const Args& args) {
+  for (const std::string& server : args.servers) {
+    client::ClientOptions co;
+    co.servers = {server};
+    co.deadline = 10;
+    std::string error, health;
+    auto one = client::Client::Create(co, &error);
+    const grpc::Status hs =
+        one ? one->Health(&health) : grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, error);
+    if (!hs.ok() || health != "SERVING") {
+      std::fprintf(stderr, "aquavis-experiments: --server %s: not serving (%s)\n", server.c_str(),
+                   hs.ok() ? health.c_str() : hs.error_message().c_str());
+      return false;
+    }
+  }
+  return true;
+}
+
 int Run(const Args& args) {
   client::ClientOptions co;
-  co.servers = {args.server};
+  co.servers = args.servers;
   co.deadline = 60;
   std::string error;
   auto client = client::Client::Create(co, &error);
@@ -334,13 +357,7 @@ int Run(const Args& args) {
     std::fprintf(stderr, "aquavis-experiments: %s\n", error.c_str());
     return 2;
   }
-  std::string health;
-  const grpc::Status hs = client->Health(&health);
-  if (!hs.ok() || health != "SERVING") {
-    std::fprintf(stderr, "aquavis-experiments: --server %s: not serving (%s)\n",
-                 args.server.c_str(), hs.ok() ? health.c_str() : hs.error_message().c_str());
-    return 1;
-  }
+  if (!AllServing(args)) return 1;
   const std::string pics = args.out + "/experiments";
   ::mkdir(args.out.c_str(), 0755);
   ::mkdir(pics.c_str(), 0755);
@@ -376,8 +393,14 @@ int main(int argc, char** argv) {
       "The paper's experiments end to end against a running aquavis-server: the closed loop in "
       "both worlds (AquaVis and AquaNav) and the weight sensitivity analysis (Table I). Writes "
       "DIR/experiments.md, its pictures and the raw runs as CSV under DIR/experiments/.");
-  t.String("--server", &a.server, "HOST:PORT", "the server that plans (needed)")
+  t.Strings("--server", &a.servers, "HOST:PORT",
+            "a server that plans (needed); several: the plans are spread across them (the "
+            "client's round robin) and the sensitivity plans run --jobs at a time")
       .Env("AQUAVIS_SERVER");
+  t.Int("--jobs", &a.jobs, 1, 1024, "N",
+        "sensitivity plans in flight at once; each server must admit its share (workers plus "
+        "queue). The results do not depend on it")
+      .Default("one per --server");
   t.String("--out", &a.out, "DIR", "where experiments.md and experiments/ go (needed)");
   t.Custom("--part", "PART", "all, closed-loop or sensitivity", "which experiments to run",
            [&a](const std::string& v) {
@@ -406,7 +429,7 @@ int main(int argc, char** argv) {
   t.ExitCode(1, "a check failed or the server failed (the report says which)");
   t.Section("Examples", "deploy/experiments.sh    (starts a server on loopback, writes docs/)");
   t.ParseOrExit(argc, argv);
-  if (a.server.empty()) t.Fail("--server: needed (HOST:PORT)");
+  if (a.servers.empty()) t.Fail("--server: needed (HOST:PORT)");
   if (a.out.empty()) t.Fail("--out: needed (a directory)");
   a.seed = static_cast<std::uint64_t>(seed);
   return aquavis::sim::Run(a);

@@ -1,7 +1,10 @@
 #include "aquavis/sim/sensitivity.h"
 
+#include <atomic>
 #include <cmath>
+#include <mutex>
 #include <random>
+#include <thread>
 
 #include <Eigen/Core>
 
@@ -48,34 +51,58 @@ std::vector<Weights6> SensitivityWeightSets(std::uint64_t seed, int count) {
   return sets;
 }
 
+namespace {
+
+SensitivityRun PlanOne(client::Client* client, const BuiltinScene& env, int set,
+                       const Weights6& w) {
+  SensitivityRun r;
+  r.env = env.name;
+  r.set = set;
+  r.w = w;
+  v1::PlanResponse resp;
+  const grpc::Status st = client->Plan(SensitivityRequest(env, w), &resp);
+  r.code = v1::CodeName(st.error_code());
+  r.message = st.error_message();
+  if (st.ok()) {
+    const client::Plan p = client::Client::Decode(resp);
+    r.outcome = p.outcome;
+    r.safe = p.safe;
+    r.d_obj = resp.metrics().mean_d_obj();
+    r.length = resp.metrics().path_length();
+    r.d_align = resp.metrics().mean_d_align();
+    r.m = resp.metrics().m();
+  }
+  return r;
+}
+
+}  // namespace
+
 SensitivityResult RunSensitivity(client::Client* client, std::uint64_t seed, int sets,
-                                 const std::function<void(const std::string&)>& progress) {
+                                 const std::function<void(const std::string&)>& progress,
+                                 int jobs) {
   SensitivityResult out;
   const std::vector<BuiltinScene> envs = SensitivityEnvironments();
   const std::vector<Weights6> weight_sets = SensitivityWeightSets(seed, sets);
-  for (const BuiltinScene& env : envs) {
-    for (std::size_t s = 0; s < weight_sets.size(); ++s) {
-      SensitivityRun r;
-      r.env = env.name;
-      r.set = int(s);
-      r.w = weight_sets[s];
-      v1::PlanResponse resp;
-      const grpc::Status st = client->Plan(SensitivityRequest(env, weight_sets[s]), &resp);
-      r.code = v1::CodeName(st.error_code());
-      r.message = st.error_message();
-      if (st.ok()) {
-        const client::Plan p = client::Client::Decode(resp);
-        r.outcome = p.outcome;
-        r.safe = p.safe;
-        r.d_obj = resp.metrics().mean_d_obj();
-        r.length = resp.metrics().path_length();
-        r.d_align = resp.metrics().mean_d_align();
-        r.m = resp.metrics().m();
+  const std::size_t n = envs.size() * weight_sets.size();
+  out.runs.resize(n);
+  // Run i: environment i / sets, weight set i % sets; each thread takes the next index, so the
+  // runs land in their fixed places whatever the order they finish in.
+  std::atomic<std::size_t> next{0};
+  std::mutex progress_mu;
+  auto work = [&] {
+    for (std::size_t i; (i = next++) < n;) {
+      const std::size_t e = i / weight_sets.size(), s = i % weight_sets.size();
+      out.runs[i] = PlanOne(client, envs[e], int(s), weight_sets[s]);
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progress_mu);
+        progress(envs[e].name);
       }
-      out.runs.push_back(r);
-      if (progress) progress(env.name);
     }
-  }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < std::max(1, jobs); ++j) threads.emplace_back(work);
+  work();
+  for (std::thread& t : threads) t.join();
   std::vector<const SensitivityRun*> used;
   for (const SensitivityRun& r : out.runs) {
     if (r.safe && std::isfinite(r.d_obj) && std::isfinite(r.d_align)) used.push_back(&r);

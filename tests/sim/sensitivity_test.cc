@@ -52,5 +52,42 @@ TEST(SensitivityTest, TheVisibilityWeightHasThePapersSigns) {
   }
 }
 
+std::unique_ptr<client::Client> ClientOf(std::vector<std::string> servers) {
+  client::ClientOptions o;
+  o.servers = std::move(servers);
+  o.deadline = 60;
+  std::string error;
+  auto c = client::Client::Create(o, &error);
+  EXPECT_NE(c, nullptr) << error;
+  return c;
+}
+
+TEST(SensitivityTest, FannedOutAcrossTwoServersTheResultsAreTheSame) {
+  // One worker each: with 2 jobs, each server plans about half (the client's round robin).
+  testing::ServerProcess a({"--workers", "1"}), b({"--workers", "1"});
+  const SensitivityResult one = RunSensitivity(ClientOf({a.address()}).get(), 2021, 8);
+  const SensitivityResult two =
+      RunSensitivity(ClientOf({a.address(), b.address()}).get(), 2021, 8, {}, 2);
+  ASSERT_EQ(one.runs.size(), 40u);
+  ASSERT_EQ(two.runs.size(), one.runs.size());
+  for (std::size_t i = 0; i < one.runs.size(); ++i) {
+    const SensitivityRun &x = one.runs[i], &y = two.runs[i];
+    EXPECT_EQ(y.env, x.env);
+    EXPECT_EQ(y.set, x.set);
+    EXPECT_EQ(y.code, "OK") << y.message;
+    EXPECT_EQ(y.outcome, x.outcome) << x.env << " " << x.set;
+    // Deterministic plans: bit for bit.
+    EXPECT_EQ(y.d_obj, x.d_obj) << x.env << " " << x.set;
+    EXPECT_EQ(y.length, x.length) << x.env << " " << x.set;
+    EXPECT_EQ(y.d_align, x.d_align) << x.env << " " << x.set;
+    EXPECT_EQ(y.m, x.m) << x.env << " " << x.set;
+  }
+  EXPECT_EQ(two.used, one.used);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(two.fits[k].q, one.fits[k].q);
+  // Both servers planned: each answered some of the 40 (the second's counter moved).
+  const auto m = testing::ParseMetrics(testing::HttpGet(b.metrics_port(), "/metrics"));
+  EXPECT_GE(testing::Metric(m, "aquavis_requests_total{code=\"OK\",method=\"Plan\"}"), 5);
+}
+
 }  // namespace
 }  // namespace aquavis::sim

@@ -66,8 +66,13 @@ struct SensitivityResult {
 };
 
 /// Plans every environment with every weight set through `client` and fits Table I. `progress`
-/// (may be empty) is called after each plan with the environment's name.
+/// (may be empty) is called after each plan with the environment's name (one call at a time).
+/// `jobs` (>= 1) plans are in flight at once: a client of several servers spreads them with its
+/// round robin. The plans are deterministic and their order in `runs` fixed (environment, then
+/// set), so the result is the same for any `jobs`; only the time differs. A server must admit
+/// `jobs` calls at once (its workers plus queue), or the excess comes back RESOURCE_EXHAUSTED.
 SensitivityResult RunSensitivity(client::Client* client, std::uint64_t seed, int sets,
-                                 const std::function<void(const std::string&)>& progress = {});
+                                 const std::function<void(const std::string&)>& progress = {},
+                                 int jobs = 1);
 
 }  // namespace aquavis::sim
