@@ -78,6 +78,12 @@ grpc::Status Check(const std::string& bytes, const Limits& limits, std::size_t* 
 
 }  // namespace
 
+grpc::Status PlannerServiceImpl::AtCapacity() const {
+  return {grpc::StatusCode::RESOURCE_EXHAUSTED,
+          "the server is at capacity: every solver worker is busy and the queue is full (" +
+              std::to_string(pool_->capacity()) + " calls); retry later"};
+}
+
 PlannerServiceImpl::PlannerServiceImpl(WorkerPool* pool, Metrics* metrics, Limits limits)
     : pool_(pool), metrics_(metrics), limits_(limits) {}
 
@@ -133,6 +139,12 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(internal::WorkerRequest::Me
   if (!ready_) {
     return finish_now({grpc::StatusCode::UNAVAILABLE, "the server is warming up"}, "not_ready");
   }
+
+  // Shed load before any work: at capacity, parsing and validating a request that will be
+  // refused anyway would only slow the refusals (and the answers of the calls being served).
+  // So a request that is both invalid and over capacity is told RESOURCE_EXHAUSTED; retried
+  // later, it gets its INVALID_ARGUMENT.
+  if (pool_->Full()) return finish_now(AtCapacity(), "capacity");
 
   std::string bytes = Flatten(*request);
   std::size_t points = 0;
@@ -214,11 +226,7 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(internal::WorkerRequest::Me
     case WorkerPool::Admit::kAccepted:
       break;
     case WorkerPool::Admit::kFull:
-      return finish_now({grpc::StatusCode::RESOURCE_EXHAUSTED,
-                         "the server is at capacity: every solver worker is busy and the queue "
-                         "is full (" +
-                             std::to_string(pool_->capacity()) + " calls); retry later"},
-                        "capacity");
+      return finish_now(AtCapacity(), "capacity");
     case WorkerPool::Admit::kStopped:
       return finish_now({grpc::StatusCode::UNAVAILABLE, "the server is shutting down"},
                         "shutting_down");

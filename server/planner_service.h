@@ -46,6 +46,7 @@ class PlannerServiceImpl final : public RawPlannerService {
   grpc::ServerUnaryReactor* Handle(internal::WorkerRequest::Method method,
                                    grpc::CallbackServerContext* context,
                                    const grpc::ByteBuffer* request, grpc::ByteBuffer* response);
+  grpc::Status AtCapacity() const;  // the one RESOURCE_EXHAUSTED text for a full pool
 
   WorkerPool* pool_;
   Metrics* metrics_;

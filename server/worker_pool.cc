@@ -321,6 +321,11 @@ int WorkerPool::running() const {
   return running_;
 }
 
+bool WorkerPool::Full() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return running_ + static_cast<int>(queue_.size()) >= capacity();
+}
+
 int WorkerPool::queued() const {
   std::lock_guard<std::mutex> lock(mu_);
   return static_cast<int>(queue_.size());

@@ -70,6 +70,9 @@ class WorkerPool {
 
   int running() const;
   int queued() const;
+  /// Every worker busy and the queue full now: a Submit would answer kFull. (A hint for shedding
+  /// load before the request is parsed; Submit stays the decision.)
+  bool Full() const;
   int capacity() const { return options_.workers + options_.queue; }
   std::vector<pid_t> worker_pids() const;
 
