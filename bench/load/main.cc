@@ -26,7 +26,7 @@ struct Args {
   std::vector<std::string> arrivals = {"poisson"};
   std::vector<std::string> pids;
   long rss_window = 1000;
-  bool quiet = false, list = false;
+  bool quiet = false, list = false, json_calls = false;
   double connect_timeout = 10;
   load::LoadOptions o;
 };
@@ -78,6 +78,8 @@ void Flags(aquavis::program::FlagTable* t, Args* a) {
             })
       .Default("1");
   t->String("--json", &a->json, "FILE", "write the report as JSON (docs/load.md); - for stdout");
+  t->Switch("--json-calls", &a->json_calls,
+            "add every call's record to the JSON report (times, code, outcome, server times)");
   t->String("--svg", &a->svg, "DIR",
             "write latency_histogram.svg and latency_over_time.svg into DIR");
   t->Strings("--sample-pid", &a->pids, "PID",
@@ -206,7 +208,7 @@ int main(int argc, char** argv) {
   const load::Report report = load::Summarize(result, *w, a.o, Join(a.servers), a.rss_window);
   std::fputs(load::SummaryText(report).c_str(), a.json == "-" ? stderr : stdout);
   if (!a.json.empty()) {
-    const std::string json = load::ReportJson(report, result);
+    const std::string json = load::ReportJson(report, result, a.json_calls);
     if (a.json == "-") {
       std::fputs(json.c_str(), stdout);
     } else {

@@ -8,13 +8,15 @@
 #   load70       2 workers, the replan scenario at 0.7 x the calibrated capacity
 #   soak         2 workers, 10,000 replan plans at 0.7 x capacity, server and workers sampled
 #
-#   bench/load/scale_out.sh BUILD_DIR [throughput,overload,load70,soak] [SECONDS]
-# SECONDS: the measured phase of each throughput run (default 30; the open-loop runs take 2x).
+#   bench/load/scale_out.sh BUILD_DIR [throughput,overload,load70,soak] [SECONDS] [REPS]
+# SECONDS: the measured phase of each throughput run (default 30; the open-loop runs take 2x);
+# REPS: repetitions of each throughput setup (default 3).
 # Reports (JSON) and pictures are kept under BUILD_DIR/load-figures/.
 set -euo pipefail
 build=${1:?usage: scale_out.sh BUILD_DIR [SECTIONS] [SECONDS]}
 sections=${2:-throughput,overload,load70}
 seconds=${3:-30}
+reps=${4:-3}
 here=$(cd "$(dirname "$0")" && pwd)
 out=$build/load-figures
 mkdir -p "$out"
@@ -64,26 +66,6 @@ start_haproxy() {  # UPSTREAM... : sets $balancer
   sleep 1.5  # two health checks
 }
 
-# Prints one markdown row from a report: label, then the figures.
-row() {  # LABEL REPORT [BASE_QPS]
-  /usr/bin/python3 - "$@" <<'PY'
-import json, sys
-label, path = sys.argv[1], sys.argv[2]
-r = json.load(open(path))
-l = r["latency"]
-base = float(sys.argv[3]) if len(sys.argv) > 3 else r["ok_qps"]
-codes = ", ".join("%s %d" % kv for kv in sorted(r["codes"].items()))
-print("| %s | %d | %.2f | %.2f | %.0f | %.0f | %.0f | %.0f | %.0f | %s |" % (
-    label, r["calls"], r["ok_qps"], r["ok_qps"] / base, 1e3 * l["p50"], 1e3 * l["p90"],
-    1e3 * l["p99"], 1e3 * l["max"], 1e3 * r["cpu_per_call"], codes))
-PY
-}
-qps() { /usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["ok_qps"])' "$1"; }
-header() {
-  echo "| $1 | calls | OK/s | ratio | p50 ms | p90 ms | p99 ms | max ms | CPU ms/call | status |"
-  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"
-}
-
 closed() {  # REPORT CONCURRENCY SERVER... (sampling $sample_pids)
   local report=$1 conc=$2
   shift 2
@@ -95,27 +77,49 @@ closed() {  # REPORT CONCURRENCY SERVER... (sampling $sample_pids)
     --duration "$seconds" "${samples[@]}" --json "$out/$report.json" >/dev/null
 }
 
+# Throughput: each setup REPS times, the setups in turn within each repetition (so that a slow
+# spell of this shared machine hits all of them), ratios to 1 worker paired by repetition.
 if [[ $sections == *throughput* ]]; then
-  echo "### Throughput: the replan scenario, closed loop, $seconds s measured after 3 s warm-up"
+  for rep in $(seq "$reps"); do
+    start_server one 1
+    sample_pids="$one_pid" closed "w1_$rep" 2 "$one"
+    stop_servers
+    start_server two 2
+    sample_pids="$two_pid" closed "w2_$rep" 4 "$two"
+    stop_servers
+    start_server a 1
+    start_server b 1
+    sample_pids="$a_pid $b_pid" closed "rr_$rep" 4 "$a" "$b"
+    start_haproxy "$a" "$b"
+    sample_pids="$a_pid $b_pid" closed "lb_$rep" 4 "$balancer"
+    stop_servers
+  done
+  echo "### Throughput: the replan scenario, closed loop (2 calls in flight per worker), $reps x $seconds s per setup"
   echo
-  header setup
-  start_server one 1
-  sample_pids="$one_pid" closed w1 2 "$one"
-  base=$(qps "$out/w1.json")
-  row "1 server, 1 worker (2 in flight)" "$out/w1.json" "$base"
-  stop_servers
-  start_server two 2
-  sample_pids="$two_pid" closed w2 4 "$two"
-  row "1 server, 2 workers (4 in flight)" "$out/w2.json" "$base"
-  stop_servers
-  start_server a 1
-  start_server b 1
-  sample_pids="$a_pid $b_pid" closed rr 4 "$a" "$b"
-  row "2 servers x 1 worker, client round robin (4)" "$out/rr.json" "$base"
-  start_haproxy "$a" "$b"
-  sample_pids="$a_pid $b_pid" closed lb 4 "$balancer"
-  row "2 servers x 1 worker, behind HAProxy (4)" "$out/lb.json" "$base"
-  stop_servers
+  /usr/bin/python3 - "$out" "$reps" <<'PY'
+import json, math, statistics as st, sys
+out, reps = sys.argv[1], int(sys.argv[2])
+def load(cfg): return [json.load(open("%s/%s_%d.json" % (out, cfg, i))) for i in range(1, reps + 1)]
+def ms(x): return "%.0f" % (1e3 * x)
+def mean_se(v):
+    m = st.mean(v)
+    return m, (st.stdev(v) / math.sqrt(len(v)) if len(v) > 1 else float("nan"))
+base = load("w1")
+print("| setup | OK/s (mean +- SE) | ratio to 1 worker (paired) | p50 ms | p99 ms | server CPU ms/call | aquavis-load CPU ms/call | refused |")
+print("|---|---:|---:|---:|---:|---:|---:|---:|")
+for cfg, label in [("w1", "1 server, 1 worker"), ("w2", "1 server, 2 workers"),
+                   ("rr", "2 servers x 1 worker, client round robin"),
+                   ("lb", "2 servers x 1 worker, HAProxy (the compose balancer's config)")]:
+    rs = load(cfg)
+    q, qse = mean_se([r["ok_qps"] for r in rs])
+    ratio, rse = mean_se([r["ok_qps"] / b["ok_qps"] for r, b in zip(rs, base)])
+    refused = sum(r["codes"].get("RESOURCE_EXHAUSTED", 0) for r in rs)
+    calls = sum(r["calls"] for r in rs)
+    print("| %s | %.2f +- %.2f | %.3f +- %.3f | %s | %s | %.0f | %.1f | %d of %d |" % (
+        label, q, qse, ratio, rse, ms(st.median(r["latency"]["p50"] for r in rs)),
+        ms(st.median(r["latency"]["p99"] for r in rs)), 1e3 * st.mean(r["cpu_per_call"] for r in rs),
+        1e3 * st.mean(r["client_cpu_per_call"] for r in rs), refused, calls))
+PY
   echo
 fi
 

@@ -133,6 +133,7 @@ Report Summarize(const LoadResult& result, const Workload& workload, const LoadO
   double cpu = 0;
   rep.processes = Processes(result, rss_window, &cpu);
   if (!rep.processes.empty() && rep.calls > 0) rep.cpu_per_call = cpu / double(rep.calls);
+  if (rep.calls > 0) rep.client_cpu_per_call = result.client_cpu / double(rep.calls);
   return rep;
 }
 
@@ -219,6 +220,7 @@ std::string SummaryText(const Report& r) {
     os << "  CPU per measured call: " << Ms(r.cpu_per_call) << " ms (windows of " << r.rss_window
        << " calls)\n";
   }
+  os << "  aquavis-load's own CPU per measured call: " << Ms(r.client_cpu_per_call) << " ms\n";
   return os.str();
 }
 

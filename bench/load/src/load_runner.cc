@@ -1,6 +1,7 @@
 #include "aquavis/load/load_runner.h"
 
 #include <grpcpp/generic/generic_stub.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <atomic>
@@ -226,6 +227,14 @@ class Gate {
   double last_ = 0;
 };
 
+// User plus system CPU seconds of this process so far.
+double OwnCpu() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 double Percentile(std::vector<double>* v, double q) {
   if (v->empty()) return 0;
   const std::size_t k = std::min(v->size() - 1, std::size_t(std::ceil(q * double(v->size()))) - 1);
@@ -389,9 +398,14 @@ Status RunLoad(const std::shared_ptr<grpc::Channel>& channel, const Workload& wo
     ClosedLoop(&e, &gate, options.concurrency);
   }
   bool sampled_start = options.warmup == 0;
+  double cpu_at_start = OwnCpu();
   m.Until(
       [&] {
-        if (!sampled_start && e.Now() >= result->measure_start) m.Sample(), sampled_start = true;
+        if (!sampled_start && e.Now() >= result->measure_start) {
+          m.Sample();
+          sampled_start = true;
+          cpu_at_start = OwnCpu();
+        }
         if (options.duration > 0 && e.Now() >= result->measure_start + options.duration) {
           gate.Close();  // also when every call is in flight (no completion would close it)
         }
@@ -401,6 +415,7 @@ Status RunLoad(const std::shared_ptr<grpc::Channel>& channel, const Workload& wo
   if (scheduler.joinable()) scheduler.join();
   result->issue_end = gate.last_issue();
   result->cancelled_by_client += Drain(&e, &m, options.deadline);
+  result->client_cpu = OwnCpu() - cpu_at_start;
   m.Sample();
   result->calls = e.TakeRecords();
   result->peers = e.peers();

@@ -111,13 +111,34 @@ std::string Samples(const LoadResult& result) {
   return os.str() + "]";
 }
 
+std::string Calls(const LoadResult& result) {
+  std::ostringstream os;
+  os << "[";
+  for (std::size_t i = 0; i < result.calls.size(); ++i) {
+    const CallRecord& c = result.calls[i];
+    os << (i ? "," : "");
+    Object(&os)
+        .Number("intended", c.intended)
+        .Number("sent", c.sent)
+        .Number("done", c.done)
+        .Number("code", c.code)
+        .Number("outcome", c.outcome)
+        .Number("peer", c.peer)
+        .Raw("warmup", c.warmup ? "true" : "false")
+        .Number("server_total", c.server.total)
+        .Number("server_queued", c.server.queued)
+        .End();
+  }
+  return os.str() + "]";
+}
+
 }  // namespace
 
-std::string ReportJson(const Report& r, const LoadResult& result) {
+std::string ReportJson(const Report& r, const LoadResult& result, bool with_calls) {
   std::ostringstream os;
   const auto count = [](long n) { return Num(double(n)); };
-  Object(&os)
-      .Str("target", r.target)
+  Object o(&os);
+  o.Str("target", r.target)
       .Str("workload", r.workload)
       .Str("description", r.description)
       .Str("method", r.method)
@@ -147,8 +168,18 @@ std::string ReportJson(const Report& r, const LoadResult& result) {
       .Number("rss_window", double(r.rss_window))
       .Raw("processes", Processes(r))
       .Number("cpu_per_call", r.cpu_per_call)
-      .Raw("samples", Samples(result))
-      .End();
+      .Number("client_cpu_per_call", r.client_cpu_per_call)
+      .Raw("samples", Samples(result));
+  if (with_calls) {
+    std::ostringstream peers;
+    peers << "[";
+    for (std::size_t i = 0; i < result.peers.size(); ++i) {
+      peers << (i ? "," : "") << Quote(result.peers[i]);
+    }
+    peers << "]";
+    o.Raw("peer_names", peers.str()).Raw("calls", Calls(result));
+  }
+  o.End();
   return os.str() + "\n";
 }
 

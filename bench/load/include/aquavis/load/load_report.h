@@ -50,7 +50,8 @@ struct Report {
   long cancelled_by_client = 0;
   long rss_window = 0;
   std::vector<ProcessSummary> processes;
-  double cpu_per_call = 0;  ///< sampled processes' CPU seconds per measured answer (0: none)
+  double cpu_per_call = 0;         ///< sampled processes' CPU seconds per measured answer (0: none)
+  double client_cpu_per_call = 0;  ///< aquavis-load's own CPU seconds per measured call
 };
 
 /// `target`: what was driven (the --server list or the balancer); `rss_window`: calls per
@@ -60,7 +61,8 @@ Report Summarize(const LoadResult& result, const Workload& workload, const LoadO
 
 /// The summary table a person reads (plain text, fixed-width).
 std::string SummaryText(const Report& report);
-/// The report as one JSON object, with the process samples (time series) of `result`.
-std::string ReportJson(const Report& report, const LoadResult& result);
+/// The report as one JSON object, with the process samples (time series) of `result`, and with
+/// `with_calls` every call's record (docs/load.md, "calls").
+std::string ReportJson(const Report& report, const LoadResult& result, bool with_calls = false);
 
 }  // namespace aquavis::load

@@ -54,6 +54,9 @@ struct LoadResult {
   double capacity = 0;           ///< calibrated OK answers per second (`load` runs), else 0
   double rate = 0;               ///< the open loop's arrival rate, calls/s (0: closed loop)
   long cancelled_by_client = 0;  ///< calls cancelled after deadline + kDrainGrace (should be 0)
+  /// This process's own CPU seconds (user + system) over the measured phase: what the load
+  /// generator took from a host it shares with the servers.
+  double client_cpu = 0;
   std::vector<ProcessSample> samples;
 };
 
