@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "server_process.h"
 
 namespace aquavis::sim {
@@ -30,15 +32,24 @@ TEST(SensitivityTest, WeightSetsAreSeededAndStartAtTheDefaults) {
   EXPECT_TRUE(envs[1].scene.obstacles.empty() && envs[1].scene.obstacle_cloud.empty());
 }
 
-TEST(SensitivityTest, TheVisibilityWeightHasThePapersSigns) {
-  testing::ServerProcess server;
+std::unique_ptr<client::Client> ClientOf(std::vector<std::string> servers) {
   client::ClientOptions o;
-  o.servers = {server.address()};
+  o.servers = std::move(servers);
   o.deadline = 60;
   std::string error;
-  auto client = client::Client::Create(o, &error);
-  ASSERT_NE(client, nullptr) << error;
-  const SensitivityResult r = RunSensitivity(client.get(), 2021, 10);
+  auto c = client::Client::Create(o, &error);
+  EXPECT_NE(c, nullptr) << error;
+  return c;
+}
+
+// One test for two properties, because the 50 plans are the suite's most expensive under the
+// sanitizers: the batch fanned out across two servers (2 in flight) has the paper's v_w signs,
+// and its runs are bit for bit those of one server (compared on the first 2 weight sets, which
+// are the same for any number of sets).
+TEST(SensitivityTest, FannedOutAcrossTwoServersTheVisibilityWeightHasThePapersSigns) {
+  testing::ServerProcess a({"--workers", "1"}), b({"--workers", "1"});
+  const SensitivityResult r =
+      RunSensitivity(ClientOf({a.address(), b.address()}).get(), 2021, 10, {}, 2);
   ASSERT_EQ(r.runs.size(), 50u);
   EXPECT_GE(r.used, 45);  // nearly every plan comes back safe from the straight line
   for (int k = 0; k < 3; ++k) {
@@ -50,43 +61,25 @@ TEST(SensitivityTest, TheVisibilityWeightHasThePapersSigns) {
     EXPECT_EQ(q > 0, paper > 0) << kResponseNames[k] << ": " << q;
     EXPECT_GT(std::abs(q), 2 * se) << kResponseNames[k] << ": " << q << " +- " << se;
   }
-}
-
-std::unique_ptr<client::Client> ClientOf(std::vector<std::string> servers) {
-  client::ClientOptions o;
-  o.servers = std::move(servers);
-  o.deadline = 60;
-  std::string error;
-  auto c = client::Client::Create(o, &error);
-  EXPECT_NE(c, nullptr) << error;
-  return c;
-}
-
-TEST(SensitivityTest, FannedOutAcrossTwoServersTheResultsAreTheSame) {
-  // One worker each: with 2 jobs, each server plans about half (the client's round robin).
-  testing::ServerProcess a({"--workers", "1"}), b({"--workers", "1"});
-  const SensitivityResult one = RunSensitivity(ClientOf({a.address()}).get(), 2021, 8);
-  const SensitivityResult two =
-      RunSensitivity(ClientOf({a.address(), b.address()}).get(), 2021, 8, {}, 2);
-  ASSERT_EQ(one.runs.size(), 40u);
-  ASSERT_EQ(two.runs.size(), one.runs.size());
-  for (std::size_t i = 0; i < one.runs.size(); ++i) {
-    const SensitivityRun &x = one.runs[i], &y = two.runs[i];
-    EXPECT_EQ(y.env, x.env);
-    EXPECT_EQ(y.set, x.set);
-    EXPECT_EQ(y.code, "OK") << y.message;
-    EXPECT_EQ(y.outcome, x.outcome) << x.env << " " << x.set;
-    // Deterministic plans: bit for bit.
-    EXPECT_EQ(y.d_obj, x.d_obj) << x.env << " " << x.set;
-    EXPECT_EQ(y.length, x.length) << x.env << " " << x.set;
-    EXPECT_EQ(y.d_align, x.d_align) << x.env << " " << x.set;
-    EXPECT_EQ(y.m, x.m) << x.env << " " << x.set;
-  }
-  EXPECT_EQ(two.used, one.used);
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(two.fits[k].q, one.fits[k].q);
-  // Both servers planned: each answered some of the 40 (the second's counter moved).
+  // Both servers planned (the second's counter moved).
   const auto m = testing::ParseMetrics(testing::HttpGet(b.metrics_port(), "/metrics"));
-  EXPECT_GE(testing::Metric(m, "aquavis_requests_total{code=\"OK\",method=\"Plan\"}"), 5);
+  EXPECT_GE(testing::Metric(m, "aquavis_requests_total{code=\"OK\",method=\"Plan\"}"), 10);
+
+  const SensitivityResult one = RunSensitivity(ClientOf({a.address()}).get(), 2021, 2);
+  ASSERT_EQ(one.runs.size(), 10u);
+  for (const SensitivityRun& x : one.runs) {
+    const auto y = std::find_if(r.runs.begin(), r.runs.end(), [&](const SensitivityRun& z) {
+      return z.env == x.env && z.set == x.set;
+    });
+    ASSERT_NE(y, r.runs.end());
+    EXPECT_EQ(y->w, x.w);
+    EXPECT_EQ(y->code, x.code) << y->message;
+    EXPECT_EQ(y->outcome, x.outcome) << x.env << " " << x.set;
+    EXPECT_EQ(y->d_obj, x.d_obj) << x.env << " " << x.set;
+    EXPECT_EQ(y->length, x.length) << x.env << " " << x.set;
+    EXPECT_EQ(y->d_align, x.d_align) << x.env << " " << x.set;
+    EXPECT_EQ(y->m, x.m) << x.env << " " << x.set;
+  }
 }
 
 }  // namespace

@@ -16,7 +16,7 @@
 namespace aquavis::load {
 namespace {
 
-constexpr double kW = 760, kH = 420, kLeft = 70, kRight = 160, kTop = 40, kBottom = 50;
+constexpr double kW = 820, kH = 420, kLeft = 70, kRight = 230, kTop = 40, kBottom = 50;
 
 const char* Colour(int code) {
   switch (code) {
