@@ -271,6 +271,7 @@ class Monitor {
     const std::vector<CallRecord> recent = engine_->RecordsFrom(seen_);
     seen_ += recent.size();
     std::vector<double> lat;
+    lat.reserve(recent.size());
     for (const CallRecord& r : recent) lat.push_back(r.latency());
     Progress p;
     p.time = now;

@@ -28,8 +28,10 @@ struct Replan {
 std::vector<Eigen::Vector3f> SensedFeatures(const sim::SimWorld& world, double to, double voxel) {
   const sim::Lidar lidar;
   sim::FeatureMap map(voxel, 60000);
-  for (double x = 0; x <= to + 1e-9; x += 0.2) {
-    map.Add(lidar.Scan(world.sim, Pose(Eigen::Vector3d(x, 0, 0), Eigen::Quaterniond::Identity())));
+  const int scans = int(std::lround(to / 0.2));
+  for (int k = 0; k <= scans; ++k) {
+    const Eigen::Vector3d at(0.2 * k, 0, 0);
+    map.Add(lidar.Scan(world.sim, Pose(at, Eigen::Quaterniond::Identity())));
   }
   return map.Points();
 }
@@ -80,8 +82,8 @@ PointCloud MapCloud(const BuiltinScene& wreck) {
   }
   for (int i = 0; cloud.size() < kMapPoints; ++i) {
     const int per_row = 700;  // 14 m of floor at 2 cm, x in [-1, 13)
-    cloud.emplace_back(-1.0f + 0.02f * float(i % per_row), -3.0f + 0.02f * float(i / per_row),
-                       -1.8f);
+    const int column = i % per_row, row = i / per_row;
+    cloud.emplace_back(-1.0f + 0.02f * float(column), -3.0f + 0.02f * float(row), -1.8f);
   }
   cloud.resize(kMapPoints);
   return cloud;
