@@ -26,12 +26,12 @@ check_program() {
   help=$("$@" --help) || fail "$name --help: exit $?"
   [ -n "$help" ] || fail "$name --help: empty"
   grep -q "^Usage: $name " <<<"${help%%$'\n'*}" || fail "$name --help: no 'Usage: $name' line"
-  echo "$help" | grep -q "^Exit status:" || fail "$name --help: no exit status"
+  grep -q "^Exit status:" <<<"$help" || fail "$name --help: no exit status"
   list=$("$@" --list-flags) || fail "$name --list-flags: exit $?"
   [ "$(echo "$list" | wc -l)" -ge 2 ] || fail "$name --list-flags: too few flags"
   local every=()
   while read -r flag value; do
-    echo "$help" | grep -qE -- "(^|[ ,])$flag( |,|$)" || fail "$name --help does not mention $flag"
+    grep -qE -- "(^|[ ,])$flag( |,|$)" <<<"$help" || fail "$name --help does not mention $flag"
     [ "$flag" = --help ] || [ "$flag" = --version ] || every+=("$flag" ${value:+some-value})
   done <<<"$list"
   # The parser knows them all: every flag (with a value, any text, where it takes one) beside
@@ -41,9 +41,9 @@ check_program() {
   grep -qE "^$name [0-9]+\.[0-9]+\.[0-9]+$" <<<"${version%%$'\n'*}" ||
     fail "$name --version: first line '$(echo "$version" | head -1)'"
   for lib in gRPC protobuf Ipopt FCL PCL; do
-    echo "$version" | grep -qE "$lib [0-9]" || fail "$name --version: no $lib version"
+    grep -qE "$lib [0-9]" <<<"$version" || fail "$name --version: no $lib version"
   done
-  echo "$version" | grep -qE "^revision: ([0-9a-f]{12}(-dirty)?|unknown)" ||
+  grep -qE "^revision: ([0-9a-f]{12}(-dirty)?|unknown)" <<<"$version" ||
     fail "$name --version: no revision line"
   set +e
   err=$("$@" --no-such-flag 2>&1 >/dev/null)
@@ -84,13 +84,13 @@ for c in $commands; do check_program "aquavis $c" "$work/prefix/bin/aquavis" "$c
 # Man pages render; aquavis's has every command's options.
 for page in "$work/prefix/share/man/man1/"*.1; do
   text=$(MANWIDTH=100 man -l "$page" 2>/dev/null) || fail "man -l $page: exit $?"
-  echo "$text" | grep -q "^NAME" || fail "$page: no NAME section"
+  grep -q "^NAME" <<<"$text" || fail "$page: no NAME section"
 done
 aquavis_man=$(MANWIDTH=100 man -l "$work/prefix/share/man/man1/aquavis.1" 2>/dev/null)
 for c in $commands; do
-  echo "$aquavis_man" | grep -q "aquavis $c options:" || fail "man aquavis: no 'aquavis $c options'"
+  grep -q "aquavis $c options:" <<<"$aquavis_man" || fail "man aquavis: no 'aquavis $c options'"
 done
-echo "$aquavis_man" | grep -q -- "--replan-distance" || fail "man aquavis: no --replan-distance"
+grep -q -- "--replan-distance" <<<"$aquavis_man" || fail "man aquavis: no --replan-distance"
 echo "ok: man pages ($(ls "$work/prefix/share/man/man1" | wc -l))"
 
 # The installed completion: commands, a command's flags, file names after a FILE flag.
@@ -104,12 +104,12 @@ out=$(cd "$work" && bash -c '
   echo "3: $(complete_words aquavis plan --request pillars.req)"
   echo "4: $(complete_words aquavis health --tls)"
   echo "5: $(complete_words aquavis health --go)"' _ "$completion")
-echo "$out" | grep -qx "1: plan" || fail "completion of 'aquavis pl': $out"
-echo "$out" | grep -qx "2: --goal" || fail "completion of 'aquavis plan --go': $out"
-echo "$out" | grep -qx "3: pillars.request.json" || fail "completion of a --request FILE: $out"
-echo "$out" | grep -qx "4: --tls-ca --tls-cert --tls-key --tls-server-name" ||
+grep -qx "1: plan" <<<"$out" || fail "completion of 'aquavis pl': $out"
+grep -qx "2: --goal" <<<"$out" || fail "completion of 'aquavis plan --go': $out"
+grep -qx "3: pillars.request.json" <<<"$out" || fail "completion of a --request FILE: $out"
+grep -qx "4: --tls-ca --tls-cert --tls-key --tls-server-name" <<<"$out" ||
   fail "completion of 'aquavis health --tls': $out"
-echo "$out" | grep -qx "5: " || fail "completion offers --goal to health: $out"
+grep -qx "5: " <<<"$out" || fail "completion offers --goal to health: $out"
 echo "ok: bash completion"
 
 if [ "$failures" -gt 0 ]; then
