@@ -13,7 +13,8 @@ set +e
 "$experiments_bin" --server "127.0.0.1:$port" --out "$work/out" --part nope 2>"$work/err"
 [ $? -eq 2 ] && grep -q -- "--part" "$work/err" || fail "a bad --part is not refused by name"
 set -e
-"$experiments_bin" --server "127.0.0.1:$port" --out "$work/out" >"$work/stdout" 2>"$work/progress"
+# Two sensitivity plans in flight (the server has a worker per core): the --jobs path end to end.
+"$experiments_bin" --server "127.0.0.1:$port" --jobs 2 --out "$work/out" >"$work/stdout" 2>"$work/progress"
 grep -q "v_w signs: paper's" "$work/stdout" || fail "v_w signs differ: $(cat "$work/stdout")"
 grep -q "50/50 sensitivity plans" "$work/progress" || fail "no progress bar"
 md="$work/out/experiments.md"
