@@ -2,7 +2,6 @@
 // flags: the table below (`aquavis-load --help`); its report's fields: docs/load.md.
 #include <unistd.h>
 
-#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <limits>
@@ -129,9 +128,9 @@ std::string Join(const std::vector<std::string>& v) {
   return s;
 }
 
-int Fail(const aquavis::program::FlagTable& t, const aquavis::Status& st) {
+// A run that cannot be done (exit 1; usage errors exit 2 through the flag table).
+int Fail(const aquavis::Status& st) {
   std::fprintf(stderr, "aquavis-load: %s\n", st.message().c_str());
-  (void)t;
   return 1;
 }
 
@@ -166,8 +165,8 @@ int main(int argc, char** argv) {
     const auto json = load::WorkloadJson(*w);
     std::ofstream out(a.write_request);
     if (!json.ok() || !(out << *json)) {
-      return Fail(t, aquavis::Status::InvalidArgument("--write-request",
-                                                      "cannot write '" + a.write_request + "'"));
+      return Fail(aquavis::Status::InvalidArgument("--write-request",
+                                                   "cannot write '" + a.write_request + "'"));
     }
     return 0;
   }
@@ -195,16 +194,16 @@ int main(int argc, char** argv) {
                           std::chrono::duration_cast<std::chrono::system_clock::duration>(
                               std::chrono::duration<double>(a.connect_timeout));
   if (!client->channel()->WaitForConnected(connect_by)) {
-    return Fail(t, aquavis::Status::FailedPrecondition(
-                       "--server: cannot connect to " + Join(a.servers) + " within " +
-                       aquavis::program::FormatNumber(a.connect_timeout) + " s"));
+    return Fail(aquavis::Status::FailedPrecondition(
+        "--server: cannot connect to " + Join(a.servers) + " within " +
+        aquavis::program::FormatNumber(a.connect_timeout) + " s"));
   }
   load::LoadResult result;
   const aquavis::Status st = load::RunLoad(
       client->channel(), *w, a.o,
       a.quiet ? std::function<void(const load::Progress&)>() : PrintProgress, &result);
   if (!a.quiet && ::isatty(2) == 1) std::fputc('\n', stderr);
-  if (!st.ok()) return Fail(t, st);
+  if (!st.ok()) return Fail(st);
   const load::Report report = load::Summarize(result, *w, a.o, Join(a.servers), a.rss_window);
   std::fputs(load::SummaryText(report).c_str(), a.json == "-" ? stderr : stdout);
   if (!a.json.empty()) {
@@ -214,13 +213,13 @@ int main(int argc, char** argv) {
     } else {
       std::ofstream out(a.json);
       if (!(out << json)) {
-        return Fail(t, aquavis::Status::InvalidArgument("--json", "cannot write '" + a.json + "'"));
+        return Fail(aquavis::Status::InvalidArgument("--json", "cannot write '" + a.json + "'"));
       }
     }
   }
   if (!a.svg.empty()) {
     if (const aquavis::Status s = load::WriteSvgs("--svg", a.svg, report, result); !s.ok()) {
-      return Fail(t, s);
+      return Fail(s);
     }
   }
   return 0;

@@ -129,40 +129,41 @@ int FirstHit(const SimScene& scene, const Eigen::Vector3d& origin, const Eigen::
   return hit;
 }
 
+// Casts every ray of `directions` (sensor frame) from `sensor` and calls on_hit(obstacle index,
+// world point) for each first hit within `range`.
+template <typename OnHit>
+void CastRays(const SimScene& scene, const Eigen::Isometry3d& sensor,
+              const std::vector<Eigen::Vector3d>& directions, double range, OnHit on_hit) {
+  const Eigen::Vector3d origin = sensor.translation();
+  for (const Eigen::Vector3d& d_sensor : directions) {
+    const Eigen::Vector3d d = sensor.linear() * d_sensor;
+    double t = 0;
+    const int hit = FirstHit(scene, origin, d, range, &t);
+    if (hit >= 0) on_hit(static_cast<std::size_t>(hit), Eigen::Vector3d(origin + t * d));
+  }
+}
+
 }  // namespace
 
 PointCloud Lidar::Scan(const SimScene& scene, const Pose& body) const {
   PointCloud out;
-  const Eigen::Isometry3d sensor = body.ToIsometry() * options_.mount;
-  const Eigen::Vector3d origin = sensor.translation();
-  for (const Eigen::Vector3d& d_sensor : directions_) {
-    const Eigen::Vector3d d = sensor.linear() * d_sensor;
-    double best = 0;
-    const int hit = FirstHit(scene, origin, d, options_.range, &best);
-    if (hit < 0) continue;
-    const Eigen::Vector3d p = origin + best * d;
-    const Eigen::Vector3d local = scene.obstacles[hit].pose.inverse() * p;
-    for (const FeatureRegion& f : scene.features) {
-      if (f.obstacle == static_cast<std::size_t>(hit) && f.box.exteriorDistance(local) < 1e-9) {
-        out.push_back(p.cast<float>());
-        break;
-      }
-    }
-  }
+  CastRays(scene, body.ToIsometry() * options_.mount, directions_, options_.range,
+           [&](std::size_t hit, const Eigen::Vector3d& p) {
+             const Eigen::Vector3d local = scene.obstacles[hit].pose.inverse() * p;
+             for (const FeatureRegion& f : scene.features) {
+               if (f.obstacle == hit && f.box.exteriorDistance(local) < 1e-9) {
+                 out.push_back(p.cast<float>());
+                 return;
+               }
+             }
+           });
   return out;
 }
 
 PointCloud Lidar::ScanSurfaces(const SimScene& scene, const Pose& body) const {
   PointCloud out;
-  const Eigen::Isometry3d sensor = body.ToIsometry() * options_.mount;
-  const Eigen::Vector3d origin = sensor.translation();
-  for (const Eigen::Vector3d& d_sensor : directions_) {
-    const Eigen::Vector3d d = sensor.linear() * d_sensor;
-    double best = 0;
-    if (FirstHit(scene, origin, d, options_.range, &best) >= 0) {
-      out.push_back((origin + best * d).cast<float>());
-    }
-  }
+  CastRays(scene, body.ToIsometry() * options_.mount, directions_, options_.range,
+           [&](std::size_t, const Eigen::Vector3d& p) { out.push_back(p.cast<float>()); });
   return out;
 }
 
