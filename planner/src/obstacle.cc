@@ -57,30 +57,28 @@ Obstacle Obstacle::Mesh(const Eigen::Isometry3d& pose, std::vector<Eigen::Vector
 }
 
 Status Obstacle::Validate(const std::string& prefix) const {
-  using internal::CheckPositive;
+  using internal::CheckDimension;
   AQUAVIS_RETURN_IF_ERROR(internal::CheckRigid(prefix + "pose", pose));
   switch (type) {
     case ShapeType::kBox:
     case ShapeType::kVoxel:
-      AQUAVIS_RETURN_IF_ERROR(CheckPositive(prefix + "size.x", size.x()));
-      AQUAVIS_RETURN_IF_ERROR(CheckPositive(prefix + "size.y", size.y()));
-      AQUAVIS_RETURN_IF_ERROR(CheckPositive(prefix + "size.z", size.z()));
+      AQUAVIS_RETURN_IF_ERROR(CheckDimension(prefix + "size.x", size.x()));
+      AQUAVIS_RETURN_IF_ERROR(CheckDimension(prefix + "size.y", size.y()));
+      AQUAVIS_RETURN_IF_ERROR(CheckDimension(prefix + "size.z", size.z()));
       break;
     case ShapeType::kSphere:
-      AQUAVIS_RETURN_IF_ERROR(CheckPositive(prefix + "radius", radius));
+      AQUAVIS_RETURN_IF_ERROR(CheckDimension(prefix + "radius", radius));
       break;
     case ShapeType::kCylinder:
-      AQUAVIS_RETURN_IF_ERROR(CheckPositive(prefix + "radius", radius));
-      AQUAVIS_RETURN_IF_ERROR(CheckPositive(prefix + "length", length));
+      AQUAVIS_RETURN_IF_ERROR(CheckDimension(prefix + "radius", radius));
+      AQUAVIS_RETURN_IF_ERROR(CheckDimension(prefix + "length", length));
       break;
     case ShapeType::kMesh: {
       if (triangles.empty())
         return Status::InvalidArgument(prefix + "triangles", "must not be empty");
       for (std::size_t i = 0; i < vertices.size(); ++i) {
-        if (!vertices[i].allFinite()) {
-          return Status::InvalidArgument(prefix + "vertices[" + std::to_string(i) + "]",
-                                         "coordinates must be finite");
-        }
+        AQUAVIS_RETURN_IF_ERROR(internal::CheckPosition(
+            prefix + "vertices[" + std::to_string(i) + "]", pose * vertices[i]));
       }
       const int n = static_cast<int>(vertices.size());
       for (std::size_t i = 0; i < triangles.size(); ++i) {

@@ -23,9 +23,7 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 }
 
 Status ValidatePose(const std::string& field, const Pose& p) {
-  if (!p.position.allFinite()) {
-    return Status::InvalidArgument(field + ".position", "coordinates must be finite");
-  }
+  AQUAVIS_RETURN_IF_ERROR(internal::CheckPosition(field + ".position", p.position));
   const double qn = p.orientation.coeffs().norm();
   if (!std::isfinite(qn) || std::abs(qn - 1.0) > 1e-6) {
     return Status::InvalidArgument(field + ".orientation",
@@ -86,7 +84,7 @@ Status PlanRequest::Validate() const {
         memory_options.Validate("memory_options.")}) {
     if (!s.ok()) return s;
   }
-  if (!goal.allFinite()) return Status::InvalidArgument("goal", "coordinates must be finite");
+  AQUAVIS_RETURN_IF_ERROR(internal::CheckPosition("goal", goal));
   if ((goal - start.position).norm() < 1e-3) {
     return Status::InvalidArgument("goal", "must differ from start.position (by >= 1 mm)");
   }
@@ -109,10 +107,8 @@ Status PlanRequest::Validate() const {
         "must be >= 1, got " + std::to_string(extraction.dbscan.min_points));
   }
   for (std::size_t i = 0; i < user_objectives.size(); ++i) {
-    if (!user_objectives[i].allFinite()) {
-      return Status::InvalidArgument("user_objectives[" + std::to_string(i) + "]",
-                                     "coordinates must be finite");
-    }
+    AQUAVIS_RETURN_IF_ERROR(
+        internal::CheckPosition("user_objectives[" + std::to_string(i) + "]", user_objectives[i]));
   }
   return ObjectiveMemory::FromStored(memory, memory_options).status();
 }

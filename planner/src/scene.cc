@@ -13,14 +13,8 @@ Status Scene::Validate(const std::string& prefix) const {
     AQUAVIS_RETURN_IF_ERROR(
         obstacles[i].Validate(prefix + "obstacles[" + std::to_string(i) + "]."));
   }
-  if (const long bad = FirstNonFinitePoint(obstacle_cloud); bad >= 0) {
-    return Status::InvalidArgument(prefix + "obstacle_cloud[" + std::to_string(bad) + "]",
-                                   "coordinates must be finite");
-  }
-  if (const long bad = FirstNonFinitePoint(feature_cloud); bad >= 0) {
-    return Status::InvalidArgument(prefix + "feature_cloud[" + std::to_string(bad) + "]",
-                                   "coordinates must be finite");
-  }
+  AQUAVIS_RETURN_IF_ERROR(internal::CheckCloud(prefix + "obstacle_cloud", obstacle_cloud));
+  AQUAVIS_RETURN_IF_ERROR(internal::CheckCloud(prefix + "feature_cloud", feature_cloud));
   if (!obstacle_cloud.empty()) {
     AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "voxel_size", voxel_size));
   }

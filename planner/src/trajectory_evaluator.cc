@@ -1,6 +1,7 @@
 #include "aquavis/planner/trajectory_evaluator.h"
 
 #include "aquavis/planner/motion_clearance.h"
+#include "validation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -47,9 +48,7 @@ StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
   }
   for (std::size_t i = 0; i < n; ++i) {
     const std::string f = "trajectory[" + std::to_string(i) + "]";
-    if (!traj[i].position.allFinite()) {
-      return Status::InvalidArgument(f + ".position", "coordinates must be finite");
-    }
+    AQUAVIS_RETURN_IF_ERROR(internal::CheckPosition(f + ".position", traj[i].position));
     const double qn = traj[i].orientation.coeffs().norm();
     if (!std::isfinite(qn) || std::abs(qn - 1.0) > 1e-6) {
       return Status::InvalidArgument(f + ".orientation",
@@ -57,10 +56,8 @@ StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
     }
   }
   for (std::size_t v = 0; v < objectives.size(); ++v) {
-    if (!objectives[v].allFinite()) {
-      return Status::InvalidArgument("objectives[" + std::to_string(v) + "]",
-                                     "coordinates must be finite");
-    }
+    AQUAVIS_RETURN_IF_ERROR(
+        internal::CheckPosition("objectives[" + std::to_string(v) + "]", objectives[v]));
   }
 
   TrajectoryMetrics m;

@@ -501,16 +501,32 @@ TEST(CollisionWorldTest, InvalidScenesNameTheField) {
   auto r = CollisionWorld::Create(s);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
-  EXPECT_EQ(r.status().message(), "scene.obstacles[0].radius: must be finite and > 0, got -1");
+  EXPECT_EQ(r.status().message(), "scene.obstacles[0].radius: must be in (0, 100000] m, got -1");
 
   Scene c;
   c.obstacle_cloud = {{0, 0, 0}, {std::nanf(""), 0, 0}};
   EXPECT_EQ(CollisionWorld::Create(c).status().message(),
             "scene.obstacle_cloud[1]: coordinates must be finite");
+  c.obstacle_cloud = {{0, 0, 0}, {0, 2e5f, 0}};
+  EXPECT_EQ(CollisionWorld::Create(c).status().message(),
+            "scene.obstacle_cloud[1]: coordinates must be within +-100000 m of the origin, got "
+            "(0, 200000, 0)");
   c.obstacle_cloud = {{0, 0, 0}};
   c.voxel_size = 0;
   EXPECT_EQ(CollisionWorld::Create(c).status().message(),
             "scene.voxel_size: must be finite and > 0, got 0");
+
+  // The workspace bound (fuzzing found FCL's tree build crashing on a box at y = 1e300).
+  Scene far;
+  Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+  at.translation() = Eigen::Vector3d(0, 1e300, 0);
+  far.obstacles.push_back(Obstacle::Box(at, {1, 1, 1}));
+  EXPECT_EQ(CollisionWorld::Create(far).status().message(),
+            "scene.obstacles[0].pose.position: coordinates must be within +-100000 m of the "
+            "origin, got (0, 1e+300, 0)");
+  far.obstacles[0] = Obstacle::Box(Eigen::Isometry3d::Identity(), {1, 2e5, 1});
+  EXPECT_EQ(CollisionWorld::Create(far).status().message(),
+            "scene.obstacles[0].size.y: must be in (0, 100000] m, got 200000");
 
   Scene m;
   m.obstacles.push_back(testing::Tetra(Eigen::Isometry3d::Identity(), 1.0));
