@@ -7,6 +7,7 @@ option(AQUAVIS_BUILD_TESTS "Build the test suite" ON)
 option(AQUAVIS_BUILD_BENCH "Build benchmarks" ON)
 set(AQUAVIS_SANITIZE "" CACHE STRING
     "Comma-separated sanitizers for every target, e.g. address,undefined (empty: none)")
+option(AQUAVIS_FUZZ "Build the libFuzzer targets (clang only; tests/fuzz/fuzz.sh)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -24,6 +25,13 @@ if(AQUAVIS_SANITIZE)
   message(STATUS "AquaVis: sanitizers ${AQUAVIS_SANITIZE}")
   add_compile_options(-fsanitize=${AQUAVIS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${AQUAVIS_SANITIZE})
+endif()
+if(AQUAVIS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "AQUAVIS_FUZZ needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # Coverage feedback from every library; the targets add -fsanitize=fuzzer (tests/fuzz).
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 include(GNUInstallDirs)

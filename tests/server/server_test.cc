@@ -249,7 +249,7 @@ TEST(ServerTest, BadInputGetsItsCodeAndTheFieldNamed) {
        },
        C::INVALID_ARGUMENT, "scene.voxel_size: must be finite and > 0, got 0"},
       {"negative radius", [](auto& r) { r.mutable_scene()->mutable_obstacles(0)->set_radius(-1); },
-       C::INVALID_ARGUMENT, "scene.obstacles[0].radius: must be finite and > 0, got -1"},
+       C::INVALID_ARGUMENT, "scene.obstacles[0].radius: must be in (0, 100000] m, got -1"},
       {"unspecified obstacle type",
        [](auto& r) {
          r.mutable_scene()->add_obstacles()->set_type(v1::Obstacle::TYPE_UNSPECIFIED);
@@ -660,7 +660,7 @@ TEST(ServerTest, AWorkerCrashFailsOnlyItsRequest) {
   ASSERT_EQ(now.size(), 1u);
   EXPECT_NE(now[0], workers[0]);
   const auto m = ParseMetrics(HttpGet(server.metrics_port(), "/metrics"));
-  EXPECT_EQ(Metric(m, "aquavis_worker_restarts_total"), 1);
+  EXPECT_EQ(Metric(m, "aquavis_worker_restarts_total{reason=\"died_running\"}"), 1);
 }
 
 TEST(ServerTest, ATakenMetricsPortIsAClearStartupError) {
