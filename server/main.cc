@@ -165,6 +165,8 @@ int main(int argc, char** argv) {
   aquavis::service::PoolOptions pool_options;
   pool_options.workers = opt.workers;
   pool_options.queue = opt.queue;
+  pool_options.hang_margin = opt.worker_hang_margin;
+  pool_options.unbudgeted_limit = opt.max_budget;
   pool_options.executable = "/proc/self/exe";
   pool_options.args = {"aquavis-server", "--worker", std::to_string(::getpid())};
   aquavis::service::WorkerPool pool(pool_options, &metrics);

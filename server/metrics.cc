@@ -79,9 +79,21 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
                    .Register(r);
   restarts_ = &prometheus::BuildCounter()
                    .Name("aquavis_worker_restarts_total")
-                   .Help("Solver worker processes that died and were replaced")
-                   .Register(r)
-                   .Add({});
+                   .Help(
+                       "Solver worker processes replaced, by reason: died_running (during a "
+                       "call), died_idle (between calls, or before accepting one), hung "
+                       "(killed past its budget plus the hang margin)")
+                   .Register(r);
+  for (const char* reason : {"died_running", "died_idle", "hung"}) {
+    restarts_->Add({{"reason", reason}});  // exported at 0 from the start
+  }
+  retries_ = &prometheus::BuildCounter()
+                  .Name("aquavis_worker_retries_total")
+                  .Help(
+                      "Calls sent again to a fresh worker because theirs died before "
+                      "accepting them")
+                  .Register(r)
+                  .Add({});
   const program::BuildInfo& b = program::GetBuildInfo();
   prometheus::BuildGauge()
       .Name("aquavis_build_info")
@@ -123,7 +135,10 @@ void Metrics::Received(std::size_t bytes) { bytes_->Increment(static_cast<double
 void Metrics::Points(std::size_t points) { points_->Increment(static_cast<double>(points)); }
 void Metrics::SetInFlight(int n) { in_flight_->Set(n); }
 void Metrics::SetQueued(int n) { queued_->Set(n); }
-void Metrics::WorkerRestarted() { restarts_->Increment(); }
+void Metrics::WorkerRestarted(const char* reason) {
+  restarts_->Add({{"reason", reason}}).Increment();
+}
+void Metrics::WorkerRetry() { retries_->Increment(); }
 void Metrics::SetWorkers(int n) { workers_->Set(n); }
 
 }  // namespace aquavis::service

@@ -1,7 +1,7 @@
 // Prometheus metrics of the service (prometheus-cpp), exposed on their own port. Names follow the
 // Prometheus conventions (aquavis_ prefix, _total counters, _seconds and _bytes units); every
-// label has a bounded set of values (method: 3, code: gRPC's 17, stage: 4, reason: 5, outcome: the
-// planner's outcomes).
+// label has a bounded set of values (method: 3, code: gRPC's 17, stage: 4, reason: 5 rejection and
+// 3 restart reasons, outcome: the planner's outcomes).
 //
 //   aquavis_requests_total{method,code}              calls answered
 //   aquavis_request_duration_seconds{method}         histogram, receipt to answer
@@ -20,7 +20,10 @@
 //   aquavis_plan_outcomes_total{outcome}             answered plans by PlanResponse.Outcome
 //   aquavis_rejected_requests_total{reason}          capacity, too_large, invalid, shutting_down,
 //                                                    not_ready
-//   aquavis_worker_restarts_total                    solver workers that died and were replaced
+//   aquavis_worker_restarts_total{reason}            solver workers replaced: died_running,
+//                                                    died_idle, hung
+//   aquavis_worker_retries_total                     calls re-sent because their worker died
+//                                                    before accepting them
 //   aquavis_workers                                  gauge, configured solver workers
 //   aquavis_build_info{version,revision,grpc,ipopt}  always 1 (Prometheus's build-info idiom)
 #pragma once
@@ -50,7 +53,8 @@ class Metrics {
   void Points(std::size_t points);
   void SetInFlight(int n);
   void SetQueued(int n);
-  void WorkerRestarted();
+  void WorkerRestarted(const char* reason);  ///< died_running, died_idle or hung
+  void WorkerRetry();
   void SetWorkers(int n);
 
  private:
@@ -68,7 +72,8 @@ class Metrics {
   prometheus::Histogram* m_;
   prometheus::Histogram* iterations_;
   prometheus::Family<prometheus::Counter>* rejected_;
-  prometheus::Counter* restarts_;
+  prometheus::Family<prometheus::Counter>* restarts_;
+  prometheus::Counter* retries_;
   prometheus::Gauge* workers_;
 };
 

@@ -59,6 +59,9 @@ FlagTable ServerOptions::Flags(ServerOptions* o) {
            "cap on every request's planning time");
   t.Number("--grace", &o->grace, 0, 3600, true, "SECONDS",
            "time in-flight calls get to finish after SIGTERM or SIGINT");
+  t.Number("--worker-hang-margin", &o->worker_hang_margin, 0, 3600, true, "SECONDS",
+           "a worker still silent this long past its call's budget (or deadline) is killed and "
+           "replaced, the call answered INTERNAL");
   t.Bool("--reflection", &o->reflection, "serve gRPC server reflection (grpc.reflection.v1alpha)");
   t.String("--tls-cert", &o->tls_cert, "FILE", "PEM certificate chain: serve TLS (with --tls-key)");
   t.String("--tls-key", &o->tls_key, "FILE", "PEM private key of --tls-cert");

@@ -23,11 +23,13 @@ struct ServerOptions {
   double default_budget = 2.0;       ///< --default-budget: seconds, when a request sets none
   double max_budget = 30.0;          ///< --max-budget: seconds, caps every request's budget
   double grace = 10.0;               ///< --grace: seconds in-flight calls get at shutdown
-  bool reflection = true;            ///< --reflection: serve grpc.reflection.v1alpha
-  std::string tls_cert;              ///< --tls-cert: PEM certificate chain (enables TLS)
-  std::string tls_key;               ///< --tls-key: PEM private key
-  std::string tls_client_ca;         ///< --tls-client-ca: PEM CA; requires client certs (mTLS)
-  std::string log_level = "info";    ///< --log-level: error, warn, info or debug
+  /// --worker-hang-margin: seconds past a call's budget after which its worker is killed as hung
+  double worker_hang_margin = 10.0;
+  bool reflection = true;          ///< --reflection: serve grpc.reflection.v1alpha
+  std::string tls_cert;            ///< --tls-cert: PEM certificate chain (enables TLS)
+  std::string tls_key;             ///< --tls-key: PEM private key
+  std::string tls_client_ca;       ///< --tls-client-ca: PEM CA; requires client certs (mTLS)
+  std::string log_level = "info";  ///< --log-level: error, warn, info or debug
 
   /// The flag table bound to *o: the one source of parsing, --help, the man page. Every flag has
   /// its variable. Values are range-checked as they are parsed; errors name the flag or the

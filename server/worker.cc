@@ -216,6 +216,7 @@ int RunWorker(int in_fd, int out_fd, long front_end_pid) {
   if (!WriteFrame(out_fd, ready)) return 1;
 
   std::mutex mu;
+  std::mutex out_mu;  // the reader's acceptances and the replies share stdout
   std::condition_variable cv;
   std::deque<internal::WorkerRequest> jobs;
   bool eof = false;
@@ -239,8 +240,15 @@ int RunWorker(int in_fd, int out_fd, long front_end_pid) {
         if (running && msg.id() == current) cancel = true;
         continue;  // a cancel for a job already answered is moot
       }
+      internal::WorkerReply accepted;
+      accepted.set_id(msg.id());
+      accepted.set_accepted(true);
       jobs.push_back(std::move(msg));
       cv.notify_all();
+      // Still under `mu`, so the job cannot be taken (and answered) before its acceptance is
+      // out. A broken pipe ends the main loop at its next write.
+      std::lock_guard<std::mutex> out_lock(out_mu);
+      WriteFrame(out_fd, accepted);
     }
   });
   while (true) {
@@ -260,6 +268,7 @@ int RunWorker(int in_fd, int out_fd, long front_end_pid) {
       std::lock_guard<std::mutex> lock(mu);
       running = false;
     }
+    std::lock_guard<std::mutex> out_lock(out_mu);
     if (!WriteFrame(out_fd, reply)) break;
   }
   // The reader may still be blocked on a pipe the front end keeps open; the process exit ends it.

@@ -82,6 +82,10 @@ bool WorkerPool::Launch(Slot* slot, std::string* error) {
     ::close(out[0]);
     return false;
   }
+  // The front end's ends only (the worker's are other open files): reads and writes wait with
+  // a deadline (framing.h), so a stopped worker cannot block a slot forever.
+  ::fcntl(in[1], F_SETFL, ::fcntl(in[1], F_GETFL) | O_NONBLOCK);
+  ::fcntl(out[0], F_SETFL, ::fcntl(out[0], F_GETFL) | O_NONBLOCK);
   slot->pid = pid;
   slot->to_worker = in[1];
   slot->from_worker = out[0];
@@ -91,14 +95,17 @@ bool WorkerPool::Launch(Slot* slot, std::string* error) {
 bool WorkerPool::Handshake(Slot* slot, std::string* error) {
   const pid_t pid = slot->pid;
   // The worker says ready after its warm-up plan.
-  pollfd p{slot->from_worker, POLLIN, 0};
-  const int ready = ::poll(&p, 1, static_cast<int>(options_.ready_timeout * 1000));
+  const auto deadline =
+      Job::Clock::now() + std::chrono::duration_cast<Job::Clock::duration>(
+                              std::chrono::duration<double>(options_.ready_timeout));
   internal::WorkerReply hello;
-  if (ready <= 0 || !ReadFrame(slot->from_worker, &hello) || !hello.ready()) {
+  bool timed_out = false;
+  if (!ReadFrame(slot->from_worker, &hello, deadline, &timed_out) || !hello.ready()) {
     std::string how;
+    if (timed_out) ::kill(pid, SIGKILL);
     Reap(slot, &how);
     *error = "worker " + std::to_string(pid) + " did not become ready (" +
-             (ready == 0 ? "timed out" : how) + ")";
+             (timed_out ? "timed out" : how) + ")";
     return false;
   }
   Log(LogLevel::kInfo,
@@ -222,61 +229,141 @@ void WorkerPool::Cancel(std::uint64_t id) {
     cancel.set_id(id);
     cancel.set_cancel(true);
     std::lock_guard<std::mutex> lock(target->write_mu);
-    if (target->to_worker >= 0) WriteFrame(target->to_worker, cancel);
+    // A stopped worker must not block the canceller: the hang check deals with it.
+    if (target->to_worker >= 0) {
+      WriteFrame(target->to_worker, cancel, Job::Clock::now() + std::chrono::seconds(1));
+    }
+  }
+}
+
+void WorkerPool::Replace(Slot* slot, const char* reason, std::string* how) {
+  const pid_t pid = slot->pid;
+  Reap(slot, how);
+  Log(LogLevel::kWarn, "worker " + std::to_string(slot->index) + " (pid " + std::to_string(pid) +
+                           ") " + *how + "; restarting it");
+  if (metrics_) metrics_->WorkerRestarted(reason);
+  std::string error;
+  if (!Launch(slot, &error) || !Handshake(slot, &error)) {
+    Log(LogLevel::kError, "worker restart failed: " + error);
+  }
+}
+
+bool WorkerPool::IdleWorkerAlive(const Slot& slot) const {
+  if (slot.pid <= 0 || slot.from_worker < 0) return false;
+  // An idle worker writes nothing: anything readable is its end of file (or garbage).
+  pollfd p{slot.from_worker, POLLIN, 0};
+  return ::poll(&p, 1, 0) == 0;
+}
+
+std::unique_ptr<Job> WorkerPool::NextJob(Slot* slot) {
+  std::unique_lock<std::mutex> lock(mu_);
+  while (!stopping_ && queue_.empty()) {
+    if (cv_.wait_for(lock, kIdleCheckInterval, [&] { return stopping_ || !queue_.empty(); })) {
+      break;
+    }
+    if (slot->pid > 0 && !IdleWorkerAlive(*slot)) {
+      lock.unlock();  // the warm-up of the replacement takes a while; other slots go on
+      std::string how;
+      Replace(slot, "died_idle", &how);
+      lock.lock();
+    }
+  }
+  if (queue_.empty()) return nullptr;  // stopping
+  std::unique_ptr<Job> job = std::move(queue_.front());
+  queue_.pop_front();
+  slot->current = job->id;
+  ++running_;
+  UpdateGauges();
+  return job;
+}
+
+WorkerPool::Exchange WorkerPool::Send(Slot* slot, const internal::WorkerRequest& req,
+                                      Job::Clock::time_point hang_at,
+                                      internal::WorkerReply* reply) {
+  bool timed_out = false;
+  {
+    std::lock_guard<std::mutex> lock(slot->write_mu);
+    if (!WriteFrame(slot->to_worker, req, hang_at, &timed_out)) {
+      return timed_out ? Exchange::kHung : Exchange::kNotStarted;
+    }
+  }
+  bool accepted = false;
+  while (true) {
+    internal::WorkerReply msg;
+    if (!ReadFrame(slot->from_worker, &msg, hang_at, &timed_out)) {
+      if (timed_out) return Exchange::kHung;
+      return accepted ? Exchange::kDiedRunning : Exchange::kNotStarted;
+    }
+    if (msg.id() != req.id()) return Exchange::kDiedRunning;  // a protocol error: unusable
+    if (!msg.accepted()) {
+      *reply = std::move(msg);
+      return Exchange::kAnswered;
+    }
+    accepted = true;
+  }
+}
+
+internal::WorkerReply WorkerPool::Dispatch(Slot* slot, Job* job) {
+  if (*job->cancelled) {
+    return Error(job->id, grpc::StatusCode::CANCELLED, "cancelled before a worker took it");
+  }
+  if (job->stop_at && Job::Clock::now() >= *job->stop_at) {
+    return Error(job->id, grpc::StatusCode::DEADLINE_EXCEEDED,
+                 "the call's deadline passed while it waited for a worker");
+  }
+  std::string how;
+  if (slot->pid > 0 && !IdleWorkerAlive(*slot)) Replace(slot, "died_idle", &how);
+  internal::WorkerRequest req;
+  req.set_id(job->id);
+  req.set_method(job->method);
+  req.set_request(std::move(job->request));
+  req.set_time_budget(job->time_budget);
+  if (job->stop_at) req.set_stop_at_ns(job->stop_at->time_since_epoch().count());
+  const double budget = job->time_budget > 0 ? job->time_budget : options_.unbudgeted_limit;
+  for (int attempt = 0;; ++attempt) {
+    if (slot->pid <= 0) {
+      return Error(job->id, grpc::StatusCode::UNAVAILABLE, "no solver worker could be started");
+    }
+    const auto margin = std::chrono::duration_cast<Job::Clock::duration>(
+        std::chrono::duration<double>(options_.hang_margin));
+    Job::Clock::time_point hang_at =
+        Job::Clock::now() +
+        std::chrono::duration_cast<Job::Clock::duration>(std::chrono::duration<double>(budget)) +
+        margin;
+    if (job->stop_at) hang_at = std::min(hang_at, *job->stop_at + margin);
+    internal::WorkerReply reply;
+    const pid_t pid = slot->pid;
+    const Exchange e = Send(slot, req, hang_at, &reply);
+    if (e == Exchange::kAnswered) return reply;
+    const std::string worker = "the solver worker (pid " + std::to_string(pid) + ") ";
+    if (e == Exchange::kHung) {
+      ::kill(pid, SIGKILL);
+      Replace(slot, "hung", &how);
+      return Error(job->id, grpc::StatusCode::INTERNAL,
+                   worker + "did not answer within its budget plus the hang margin; it was " +
+                       "killed and replaced");
+    }
+    Replace(slot, e == Exchange::kNotStarted ? "died_idle" : "died_running", &how);
+    const bool retry = e == Exchange::kNotStarted && attempt == 0 && !*job->cancelled &&
+                       !(job->stop_at && Job::Clock::now() >= *job->stop_at);
+    if (retry) {
+      Log(LogLevel::kWarn, "request " + std::to_string(job->id) + ": its worker " + how +
+                               " before starting it; retrying once on the replacement");
+      if (metrics_) metrics_->WorkerRetry();
+      continue;
+    }
+    return Error(job->id, grpc::StatusCode::INTERNAL,
+                 worker + how +
+                     (e == Exchange::kNotStarted ? " before starting this request, twice"
+                                                 : " while handling this request") +
+                     "; it has been restarted");
   }
 }
 
 void WorkerPool::Run(Slot* slot) {
-  while (true) {
-    std::unique_ptr<Job> job;
-    {
-      std::unique_lock<std::mutex> lock(mu_);
-      cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
-      if (queue_.empty()) return;  // stopping
-      job = std::move(queue_.front());
-      queue_.pop_front();
-      slot->current = job->id;
-      ++running_;
-      UpdateGauges();
-    }
+  while (std::unique_ptr<Job> job = NextJob(slot)) {
     const double queued_s = Since(job->enqueued);
-    internal::WorkerReply reply;
-    if (*job->cancelled) {
-      reply = Error(job->id, grpc::StatusCode::CANCELLED, "cancelled before a worker took it");
-    } else if (job->stop_at && Job::Clock::now() >= *job->stop_at) {
-      reply = Error(job->id, grpc::StatusCode::DEADLINE_EXCEEDED,
-                    "the call's deadline passed while it waited for a worker");
-    } else if (slot->pid <= 0) {
-      reply = Error(job->id, grpc::StatusCode::UNAVAILABLE, "no solver worker could be started");
-    } else {
-      internal::WorkerRequest req;
-      req.set_id(job->id);
-      req.set_method(job->method);
-      req.set_request(std::move(job->request));
-      req.set_time_budget(job->time_budget);
-      if (job->stop_at) req.set_stop_at_ns(job->stop_at->time_since_epoch().count());
-      bool ok;
-      {
-        std::lock_guard<std::mutex> lock(slot->write_mu);
-        ok = WriteFrame(slot->to_worker, req);
-      }
-      ok = ok && ReadFrame(slot->from_worker, &reply) && reply.id() == job->id;
-      if (!ok) {
-        const pid_t pid = slot->pid;
-        std::string how;
-        Reap(slot, &how);
-        reply = Error(job->id, grpc::StatusCode::INTERNAL,
-                      "the solver worker (pid " + std::to_string(pid) + ") " + how +
-                          " while handling this request; it has been restarted");
-        Log(LogLevel::kWarn, "worker " + std::to_string(slot->index) + " (pid " +
-                                 std::to_string(pid) + ") " + how + "; restarting it");
-        if (metrics_) metrics_->WorkerRestarted();
-        std::string error;
-        if (!Launch(slot, &error) || !Handshake(slot, &error)) {
-          Log(LogLevel::kError, "worker restart failed: " + error);
-        }
-      }
-    }
+    const internal::WorkerReply reply = Dispatch(slot, job.get());
     {
       std::lock_guard<std::mutex> lock(mu_);
       slot->current = 0;

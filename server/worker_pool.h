@@ -4,7 +4,17 @@
 // Admission control: at most `workers` jobs run and `queue` wait; Submit() refuses the next one
 // at once (kFull) instead of letting it wait. A job is answered exactly once through its `done`
 // callback: with the worker's reply, or with CANCELLED (cancelled while queued), UNAVAILABLE
-// (pool stopping) or INTERNAL (its worker died; the worker is restarted and the pool goes on).
+// (pool stopping) or INTERNAL (its worker died or hung; the worker is replaced, the pool goes on).
+//
+// Worker faults:
+//  - an idle worker is checked every kIdleCheckInterval (its stdout closes when it dies) and, when
+//    it is gone, replaced before a job reaches it;
+//  - a job whose worker dies before accepting it (the worker acknowledges every job it reads,
+//    worker.proto) never started: it is retried once on the replacement;
+//  - a worker that neither answers nor dies (stopped, deadlocked, or in a step that ignores the
+//    stop condition) is killed once its job has run its budget (the time budget, or
+//    PoolOptions::unbudgeted_limit for methods without one; the call's deadline when earlier)
+//    plus PoolOptions::hang_margin, and the job is answered INTERNAL.
 #pragma once
 
 #include <sys/types.h>
@@ -33,7 +43,15 @@ struct PoolOptions {
   std::string executable;         ///< the worker binary (this server's own, via /proc/self/exe)
   std::vector<std::string> args;  ///< argv of a worker, argv[0] included
   double ready_timeout = 120.0;   ///< seconds a new worker gets for its warm-up
+  /// Seconds a job may run past its budget (or deadline) before its worker is deemed hung and
+  /// killed, > 0. Covers the steps that do not poll the stop condition and the reply's transfer.
+  double hang_margin = 10.0;
+  /// Seconds of budget for jobs that carry none (ExtractObjectives, EvaluateTrajectory), > 0.
+  double unbudgeted_limit = 30.0;
 };
+
+/// How often an idle worker is checked for life.
+constexpr std::chrono::milliseconds kIdleCheckInterval{100};
 
 struct Job {
   using Clock = std::chrono::steady_clock;
@@ -86,9 +104,20 @@ class WorkerPool {
     std::uint64_t current = 0;  // running job id, 0 when idle (guarded by the pool's mu_)
     std::thread thread;
   };
+  /// What became of one job sent to a worker.
+  enum class Exchange { kAnswered, kNotStarted, kDiedRunning, kHung };
+
   bool Launch(Slot* slot, std::string* error);     // posix_spawn
   bool Handshake(Slot* slot, std::string* error);  // wait for the ready message
   void Reap(Slot* slot, std::string* how);
+  /// Reaps the slot's worker and starts another; `how` says what became of the old one.
+  void Replace(Slot* slot, const char* reason, std::string* how);
+  /// True when the slot's idle worker is still there (nothing on its stdout, no hang-up).
+  bool IdleWorkerAlive(const Slot& slot) const;
+  std::unique_ptr<Job> NextJob(Slot* slot);  // nullptr: stopping
+  Exchange Send(Slot* slot, const internal::WorkerRequest& req, Job::Clock::time_point hang_at,
+                internal::WorkerReply* reply);
+  internal::WorkerReply Dispatch(Slot* slot, Job* job);
   void Run(Slot* slot);
   void UpdateGauges();  // with mu_ held
 
