@@ -51,12 +51,12 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
     lo = lo.cwiseMin(p.cast<double>());
     hi = hi.cwiseMax(p.cast<double>());
   }
-  // Two cells of margin on each side: every cell coordinate is in [1, extent - 2] despite
-  // rounding, so neighbour keys never leave the grid.
-  lo -= Eigen::Vector3d::Constant(2.0 * cell);
+  // Two cells of margin on each side, added to the integer cell coordinates (not to `lo`: a cell
+  // below the coordinates' rounding step would vanish there, as fuzzing found with eps =
+  // 5e-324): every cell coordinate is in [2, extent - 3], so neighbour keys never leave the grid.
   // Compact keys: key = (x * ny + y) * nz + z, so the neighbour at (dx, dy, dz) is a fixed offset
   // and the radix sort needs only as many passes as the key has bits.
-  const Eigen::Vector3d ext = ((hi - lo) / cell).array().floor() + 3.0;
+  const Eigen::Vector3d ext = ((hi - lo) / cell).array().floor() + 5.0;
   if (!(ext.prod() < 9.0e18)) {
     return Status::InvalidArgument("eps",
                                    "too small for the cloud's extent (more than 9e18 grid cells)");
@@ -67,7 +67,7 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
   std::vector<std::uint64_t> key(n);
   std::vector<std::uint32_t> orig(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d c = (pts[i].cast<double>() - lo) / cell;
+    const Eigen::Vector3d c = ((pts[i].cast<double>() - lo) / cell).array().floor() + 2.0;
     key[i] = std::uint64_t(c.x()) * sx + std::uint64_t(c.y()) * sy + std::uint64_t(c.z());
     orig[i] = static_cast<std::uint32_t>(i);
   }

@@ -4,6 +4,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "aquavis/planner/objective_extractor.h"
@@ -37,8 +38,10 @@ DbscanResult DbscanPclKdTree(const PointCloud& points, const DbscanParams& param
   tree.setInputCloud(cloud);
   const double eps2 = params.eps * params.eps;
   // FLANN compares float distances: search a hair wider, then apply the exact double test so the
-  // neighbourhoods equal the other backends'.
-  const double radius = params.eps * (1.0 + 1e-5);
+  // neighbourhoods equal the other backends'. The floor keeps the squared float radius above
+  // zero (FLANN's test is strict), so that coincident points still find each other at an eps
+  // whose square underflows (fuzzing found eps = 5e-324).
+  const double radius = std::max(params.eps * (1.0 + 1e-5), 1e-15);
   std::vector<int> idx;
   std::vector<float> d2;
   auto each = [&](std::size_t i, std::size_t first, auto&& pre, auto&& f) {

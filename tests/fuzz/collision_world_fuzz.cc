@@ -113,11 +113,24 @@ void Query(const aquavis::CollisionWorld& world, FuzzInput& in) {
   const Eigen::Vector3d body(in.InRange(0.05, 1.5), in.InRange(0.05, 1.5), in.InRange(0.05, 1.0));
   const aquavis::Pose a(Point(in, 5.0), Rotation(in));
   const aquavis::Pose b(Point(in, 5.0), Rotation(in));
-  if (!a.position.allFinite() || !b.position.allFinite()) return;  // the planner validates poses
+  // Queries are defined inside the workspace (collision_world.h); the planner validates poses.
+  const auto inside = [](const Eigen::Vector3d& p) {
+    return p.allFinite() && p.cwiseAbs().maxCoeff() <= aquavis::kMaxCoordinate;
+  };
+  if (!inside(a.position) || !inside(b.position)) return;
   aquavis::DistanceQuery q;
   if (in.Bool()) q.reach = in.InRange(0, 3);
   q.all_within_reach = in.Bool();
   q.max_contacts = static_cast<std::size_t>(in.IntIn(0, 4));
+  if (std::getenv("AQUAVIS_FUZZ_DUMP") != nullptr) {
+    const Eigen::Vector4d qa = a.orientation.coeffs(), qb = b.orientation.coeffs();
+    std::fprintf(stderr,
+                 "query body (%g %g %g) a (%g %g %g | %g %g %g %g) b (%g %g %g | %g %g %g %g) "
+                 "reach %g all %d max %zu\n",
+                 body.x(), body.y(), body.z(), a.position.x(), a.position.y(), a.position.z(),
+                 qa[0], qa[1], qa[2], qa[3], b.position.x(), b.position.y(), b.position.z(), qb[0],
+                 qb[1], qb[2], qb[3], q.reach, q.all_within_reach, q.max_contacts);
+  }
   const double da = world.BodyDistance(body, a, q).min_distance();
   const double ref = world.BodyDistanceBruteForce(body, a, q).min_distance();
   AQUAVIS_FUZZ_CHECK(!std::isnan(da), "a NaN distance");

@@ -7,6 +7,8 @@
 // survives its own round trip (FromStored of what it stored).
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <set>
 #include <string>
 
@@ -46,6 +48,13 @@ void CheckNamed(const aquavis::Status& s, const char* what) {
 }
 
 void CompareIndices(const aquavis::PointCloud& cloud, const aquavis::DbscanParams& params) {
+  if (std::getenv("AQUAVIS_FUZZ_DUMP") != nullptr) {  // for reading a finding
+    std::fprintf(stderr, "eps %.17g min_points %d, %zu points\n", params.eps, params.min_points,
+                 cloud.size());
+    for (const Eigen::Vector3f& p : cloud) {
+      std::fprintf(stderr, "  p %.9g %.9g %.9g\n", p.x(), p.y(), p.z());
+    }
+  }
   const auto grid = aquavis::Dbscan(cloud, params, aquavis::NeighborIndex::kGrid);
   CheckNamed(grid.status(), "Dbscan");
   if (!grid.ok() || cloud.size() > 300) return;

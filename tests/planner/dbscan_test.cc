@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <deque>
 #include <map>
 #include <random>
@@ -141,6 +143,21 @@ TEST(DbscanTest, DistanceExactlyEpsIsANeighbour) {
   PointCloud p = {{0, 0, 0}, {0.5f, 0, 0}};
   EXPECT_EQ(Dbscan(p, {0.5, 2})->num_clusters, 1);
   EXPECT_EQ(Dbscan(p, {0.49, 2})->num_clusters, 0);
+}
+
+// Found by tests/fuzz/dbscan_fuzz: at an eps below the coordinates' rounding step (its square
+// underflows to 0) the grid's margin cells vanished and the k-d tree's float radius was 0, so
+// coincident points were not neighbours. Every index must agree with the definition.
+TEST(DbscanTest, CoincidentPointsAreNeighboursAtAnyEps) {
+  const PointCloud p(13, Eigen::Vector3f(3, 3, 3));
+  for (const double eps : {std::numeric_limits<double>::denorm_min(), 1e-200, 1e-12, 0.2}) {
+    for (const NeighborIndex index :
+         {NeighborIndex::kGrid, NeighborIndex::kPclKdTree, NeighborIndex::kBruteForce}) {
+      const auto r = Dbscan(p, {eps, 13}, index);
+      ASSERT_TRUE(r.ok()) << r.status().message();
+      EXPECT_EQ(r->num_clusters, 1) << "eps " << eps << " " << ToString(index);
+    }
+  }
 }
 
 TEST(DbscanTest, MinPointsOneMakesEveryPointACluster) {

@@ -8,6 +8,9 @@
 // tree (chosen over fcl::OcTree, which gives no signed distance and no per-obstacle identity; see
 // docs/benchmarks.md).
 //
+// Queries take poses inside the workspace (point_cloud.h's kMaxCoordinate, which every scene is
+// validated against); beyond it FCL's arithmetic overflows and results are unspecified.
+//
 // Sign convention: distance > 0 separated, < 0 penetrating (minus the penetration depth).
 // `normal` is the unit vector, world frame, along which translating the robot increases the
 // distance: d(distance)/d(robot translation) = normal.
