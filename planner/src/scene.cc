@@ -16,7 +16,7 @@ Status Scene::Validate(const std::string& prefix) const {
   AQUAVIS_RETURN_IF_ERROR(internal::CheckCloud(prefix + "obstacle_cloud", obstacle_cloud));
   AQUAVIS_RETURN_IF_ERROR(internal::CheckCloud(prefix + "feature_cloud", feature_cloud));
   if (!obstacle_cloud.empty()) {
-    AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "voxel_size", voxel_size));
+    AQUAVIS_RETURN_IF_ERROR(internal::CheckDimension(prefix + "voxel_size", voxel_size));
   }
   return Status::Ok();
 }

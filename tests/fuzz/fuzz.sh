@@ -3,10 +3,11 @@
 # one of them, starting from its committed corpus (docs/fuzzing.md).
 # Usage: tests/fuzz/fuzz.sh TARGET SECONDS      e.g. tests/fuzz/fuzz.sh request_fuzz 3600
 #        tests/fuzz/fuzz.sh --build             (build only)
+#        FUZZ_KEEP_GOING=1 FUZZ_NO_BUILD=1 tests/fuzz/fuzz.sh TARGET 3600   (the recorded runs)
 # Inputs found to add coverage go to build/fuzz/work/TARGET; crashes, leaks and timeouts to
 # build/fuzz/artifacts/TARGET/ (add each, once fixed, to tests/fuzz/corpus/TARGET/ as regress-*).
 set -euo pipefail
-root=$(cd "$(dirname "$0")/../.." && pwd)
+root=${AQUAVIS_ROOT:-$(cd "$(dirname "$0")/../.." && pwd)}
 build=${AQUAVIS_FUZZ_BUILD:-$root/build/fuzz}
 targets="request_fuzz collision_world_fuzz dbscan_fuzz framing_fuzz"
 if [[ ! -f $build/build.ninja ]]; then
@@ -14,8 +15,11 @@ if [[ ! -f $build/build.ninja ]]; then
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DAQUAVIS_FUZZ=ON \
     -DAQUAVIS_SANITIZE=address,undefined -DAQUAVIS_BUILD_BENCH=OFF >/dev/null
 fi
-# shellcheck disable=SC2086
-cmake --build "$build" -j "$(nproc)" --target $(for t in $targets; do echo "${t}_fuzz"; done)
+# FUZZ_NO_BUILD=1: use the binaries as built (several runs at once must not rebuild together).
+if [[ ${FUZZ_NO_BUILD:-0} != 1 ]]; then
+  # shellcheck disable=SC2086
+  cmake --build "$build" -j "$(nproc)" --target $(for t in $targets; do echo "${t}_fuzz"; done)
+fi
 [[ ${1:-} == --build ]] && exit 0
 target=${1:?usage: fuzz.sh TARGET SECONDS}
 seconds=${2:?usage: fuzz.sh TARGET SECONDS}

@@ -514,7 +514,7 @@ TEST(CollisionWorldTest, InvalidScenesNameTheField) {
   c.obstacle_cloud = {{0, 0, 0}};
   c.voxel_size = 0;
   EXPECT_EQ(CollisionWorld::Create(c).status().message(),
-            "scene.voxel_size: must be finite and > 0, got 0");
+            "scene.voxel_size: must be in (0, 100000] m, got 0");
 
   // The workspace bound (fuzzing found FCL's tree build crashing on a box at y = 1e300).
   Scene far;

@@ -340,7 +340,7 @@ TEST(PlannerTest, InvalidInputNamesTheField) {
       {[](PlanRequest& r) { r.planner.time_budget = 0; },
        "planner.time_budget: must be in (0, 3600] seconds, got 0"},
       {[](PlanRequest& r) { r.scene.voxel_size = -0.1; },
-       "scene.voxel_size: must be finite and > 0, got -0.1"},
+       "scene.voxel_size: must be in (0, 100000] m, got -0.1"},
       {[](PlanRequest& r) {
          r.user_objectives = {{0, NAN, 0}};
        },

@@ -247,7 +247,7 @@ TEST(ServerTest, BadInputGetsItsCodeAndTheFieldNamed) {
          r.mutable_scene()->mutable_obstacle_cloud()->set_xyz(Floats({30, 30, 30}));
          r.mutable_scene()->set_voxel_size(0);
        },
-       C::INVALID_ARGUMENT, "scene.voxel_size: must be finite and > 0, got 0"},
+       C::INVALID_ARGUMENT, "scene.voxel_size: must be in (0, 100000] m, got 0"},
       {"negative radius", [](auto& r) { r.mutable_scene()->mutable_obstacles(0)->set_radius(-1); },
        C::INVALID_ARGUMENT, "scene.obstacles[0].radius: must be in (0, 100000] m, got -1"},
       {"unspecified obstacle type",
