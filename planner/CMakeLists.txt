@@ -20,6 +20,7 @@ add_library(aquavis_planner SHARED
   src/robot_model.cc
   src/rrt_connect.cc
   src/scene.cc
+  src/scene_cost.cc
   src/status.cc
   src/stop_condition.cc
   src/trajectory_evaluator.cc

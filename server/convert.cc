@@ -1,12 +1,16 @@
 #include "convert.h"
 
+#include "aquavis/planner/scene_cost.h"
+
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <set>
 #include <sstream>
 
 #include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/robot_model.h"
+#include "aquavis/planner/scene_cost.h"
 #include "aquavis/v1/eigen_conversions.h"
 
 namespace aquavis::service {
@@ -128,6 +132,46 @@ Status CheckPointLimit(const std::string& what, std::size_t points, const Limits
     return Status::ResourceExhausted(what + ": " + std::to_string(points) +
                                      " points over all clouds, more than the server's limit of " +
                                      std::to_string(limits.max_points) + " (--max-points)");
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+Limits Limits::Unlimited(double budget) {
+  constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+  Limits l;
+  l.max_points = l.max_triangles = l.max_voxels = l.max_objectives = l.max_trajectory_states =
+      kNone;
+  l.default_budget = budget;
+  l.max_budget = budget;
+  return l;
+}
+
+namespace {
+
+// The collision index a validated scene implies, against the limits.
+Status CheckSceneCost(const Scene& scene, const Limits& limits) {
+  const SceneCost cost = EstimateSceneCost(scene);
+  if (cost.triangles > limits.max_triangles) {
+    return Status::ResourceExhausted("scene.obstacles: " + std::to_string(cost.triangles) +
+                                     " mesh triangles, more than the server's limit of " +
+                                     std::to_string(limits.max_triangles) + " (--max-triangles)");
+  }
+  if (cost.voxels > limits.max_voxels) {
+    return Status::ResourceExhausted(
+        "scene.obstacle_cloud: up to " + std::to_string(cost.voxels) +
+        " occupied voxels at this voxel_size, more than the server's limit of " +
+        std::to_string(limits.max_voxels) + " (--max-voxels; a larger voxel_size needs fewer)");
+  }
+  return Status::Ok();
+}
+
+Status CheckObjectiveCount(const std::string& what, std::size_t n, const Limits& limits) {
+  if (n > limits.max_objectives) {
+    return Status::ResourceExhausted(what + ": up to " + std::to_string(n) +
+                                     " objectives, more than the server's limit of " +
+                                     std::to_string(limits.max_objectives) + " (--max-objectives)");
   }
   return Status::Ok();
 }
@@ -357,6 +401,10 @@ StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits)
     r.optimizer.max_iterations = o.max_iterations();
   }
   AQUAVIS_RETURN_IF_ERROR(r.Validate());
+  AQUAVIS_RETURN_IF_ERROR(CheckSceneCost(r.scene, limits));
+  AQUAVIS_RETURN_IF_ERROR(CheckObjectiveCount("memory_capacity + user_objectives",
+                                              r.memory_options.capacity + r.user_objectives.size(),
+                                              limits));
   return r;
 }
 
@@ -381,10 +429,19 @@ StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const 
   AQUAVIS_RETURN_IF_ERROR(RobotFromProto(in.has_robot(), in.robot(), &c.robot));
   AQUAVIS_RETURN_IF_ERROR(SceneFromProto(in.scene(), &c.scene));
   AQUAVIS_RETURN_IF_ERROR(c.scene.Validate("scene."));
+  AQUAVIS_RETURN_IF_ERROR(CheckSceneCost(c.scene, limits));
   if (in.trajectory_size() < 2) {
     return Invalid("trajectory",
                    "needs at least 2 states, got " + std::to_string(in.trajectory_size()));
   }
+  if (static_cast<std::size_t>(in.trajectory_size()) > limits.max_trajectory_states) {
+    return Status::ResourceExhausted("trajectory: " + std::to_string(in.trajectory_size()) +
+                                     " states, more than the server's limit of " +
+                                     std::to_string(limits.max_trajectory_states));
+  }
+  AQUAVIS_RETURN_IF_ERROR(CheckObjectiveCount(
+      "memory + objectives",
+      static_cast<std::size_t>(in.memory().objectives_size() + in.objectives_size()), limits));
   for (int i = 0; i < in.trajectory_size(); ++i) {
     Pose p;
     AQUAVIS_RETURN_IF_ERROR(

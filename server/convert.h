@@ -19,10 +19,25 @@
 
 namespace aquavis::service {
 
+/// What one request may ask for (the server's flags; docs/hardening.md derives the defaults from
+/// measured bytes per unit). A request over any of them is refused RESOURCE_EXHAUSTED, naming
+/// the limit, before any work starts.
 struct Limits {
-  std::size_t max_points = 4000000;  ///< over all clouds of one request
-  double default_budget = 2.0;       ///< seconds, when options.time_budget is absent
-  double max_budget = 30.0;          ///< seconds, caps every budget
+  std::size_t max_points = 4000000;    ///< over all clouds of one request (--max-points)
+  double default_budget = 2.0;         ///< seconds, when options.time_budget is absent
+  double max_budget = 30.0;            ///< seconds, caps every budget
+  std::size_t max_triangles = 200000;  ///< mesh triangles over all obstacles (--max-triangles)
+  /// Upper bound on the obstacle cloud's occupied voxels (scene_cost.h) (--max-voxels).
+  std::size_t max_voxels = 1000000;
+  /// Objectives a call may score against: memory capacity (Plan) or memory entries
+  /// (EvaluateTrajectory), plus the listed ones (--max-objectives).
+  std::size_t max_objectives = 1000;
+  /// States of an EvaluateTrajectory trajectory (Plan's options.states is at most 500).
+  std::size_t max_trajectory_states = 10000;
+
+  /// No size limit, the budget fixed at `budget` seconds: for a worker, which runs what the front
+  /// end has already checked against the server's limits.
+  static Limits Unlimited(double budget);
 };
 
 /// Packed little-endian float32 x, y, z (12 bytes per point). `field` names the bytes field.

@@ -124,7 +124,8 @@ int main(int argc, char** argv) {
     // The front end has closed our pipe: exit at once (frames are written unbuffered), so that a
     // draining server is not kept waiting by static destructors or a sanitizer's exit checks.
     const long front_end = args.size() > 1 ? std::strtol(args[1].c_str(), nullptr, 10) : 0;
-    std::_Exit(aquavis::service::RunWorker(0, 1, front_end));
+    const long memory = args.size() > 2 ? std::strtol(args[2].c_str(), nullptr, 10) : 0;
+    std::_Exit(aquavis::service::RunWorker(0, 1, front_end, memory));
   }
   aquavis::service::ServerOptions opt;
   const aquavis::program::FlagTable flags = aquavis::service::ServerOptions::Flags(&opt);
@@ -168,12 +169,17 @@ int main(int argc, char** argv) {
   pool_options.hang_margin = opt.worker_hang_margin;
   pool_options.unbudgeted_limit = opt.max_budget;
   pool_options.executable = "/proc/self/exe";
-  pool_options.args = {"aquavis-server", "--worker", std::to_string(::getpid())};
+  pool_options.args = {"aquavis-server", "--worker", std::to_string(::getpid()),
+                       std::to_string(opt.worker_memory_limit)};
   aquavis::service::WorkerPool pool(pool_options, &metrics);
   aquavis::service::Limits limits;
   limits.max_points = static_cast<std::size_t>(opt.max_points);
   limits.default_budget = opt.default_budget;
   limits.max_budget = opt.max_budget;
+  limits.max_triangles = static_cast<std::size_t>(opt.max_triangles);
+  limits.max_voxels = static_cast<std::size_t>(opt.max_voxels);
+  limits.max_objectives = static_cast<std::size_t>(opt.max_objectives);
+  limits.max_trajectory_states = static_cast<std::size_t>(opt.max_trajectory_states);
   aquavis::service::PlannerServiceImpl service(&pool, &metrics, limits);
 
   std::string error;

@@ -53,6 +53,19 @@ FlagTable ServerOptions::Flags(ServerOptions* o) {
   t.Int("--max-message-bytes", &o->max_message_bytes, 1024, 1L << 30, "BYTES",
         "largest request accepted");
   t.Int("--max-points", &o->max_points, 1, 100000000, "N", "points over all clouds of a request");
+  t.Int("--max-triangles", &o->max_triangles, 0, 100000000, "N",
+        "mesh triangles over all obstacles of a request");
+  t.Int("--max-voxels", &o->max_voxels, 1, 1000000000, "N",
+        "bound on a request's occupied voxels: min(cloud points, cells of its bounding box)");
+  t.Int("--max-objectives", &o->max_objectives, 1, 1000000, "N",
+        "objectives a call may score against (memory capacity or entries, plus listed ones)");
+  t.Int("--max-trajectory-states", &o->max_trajectory_states, 2, 10000000, "N",
+        "states of an EvaluateTrajectory trajectory");
+  t.Int(
+      "--worker-memory-limit", &o->worker_memory_limit, 0, 1L << 50, "BYTES",
+      "data bytes (heap, private mappings) each solver worker may hold, by setrlimit(RLIMIT_DATA); "
+      "a request that needs more fails alone with RESOURCE_EXHAUSTED (0: no limit; not "
+      "enforced in AddressSanitizer builds)");
   t.Number("--default-budget", &o->default_budget, 0, 3600, true, "SECONDS",
            "planning time of a request that sets no time_budget (at most --max-budget)");
   t.Number("--max-budget", &o->max_budget, 0, 3600, true, "SECONDS",

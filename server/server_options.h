@@ -18,11 +18,17 @@ struct ServerOptions {
   std::string port_file;  ///< --port-file: written once listening (see README)
   int workers = 0;        ///< --workers: solver processes; 0 = the CPU count
   int queue = -1;         ///< --queue: calls that may wait for a worker; -1 (default) = 2 x workers
-  int max_message_bytes = 64 << 20;  ///< --max-message-bytes: largest request, bytes
-  long max_points = 4000000;         ///< --max-points: points over all clouds of a request
-  double default_budget = 2.0;       ///< --default-budget: seconds, when a request sets none
-  double max_budget = 30.0;          ///< --max-budget: seconds, caps every request's budget
-  double grace = 10.0;               ///< --grace: seconds in-flight calls get at shutdown
+  int max_message_bytes = 64 << 20;    ///< --max-message-bytes: largest request, bytes
+  long max_points = 4000000;           ///< --max-points: points over all clouds of a request
+  long max_triangles = 200000;         ///< --max-triangles: mesh triangles of a request
+  long max_voxels = 1000000;           ///< --max-voxels: occupied-voxel bound of a request's cloud
+  long max_objectives = 1000;          ///< --max-objectives: objectives a call scores against
+  long max_trajectory_states = 10000;  ///< --max-trajectory-states: EvaluateTrajectory states
+  /// --worker-memory-limit: bytes of data (heap and private mappings) per worker; 0 = none
+  long worker_memory_limit = 0;
+  double default_budget = 2.0;  ///< --default-budget: seconds, when a request sets none
+  double max_budget = 30.0;     ///< --max-budget: seconds, caps every request's budget
+  double grace = 10.0;          ///< --grace: seconds in-flight calls get at shutdown
   /// --worker-hang-margin: seconds past a call's budget after which its worker is killed as hung
   double worker_hang_margin = 10.0;
   bool reflection = true;          ///< --reflection: serve grpc.reflection.v1alpha

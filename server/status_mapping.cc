@@ -14,6 +14,8 @@ grpc::StatusCode ToGrpcCode(StatusCode code) {
       return grpc::StatusCode::RESOURCE_EXHAUSTED;
     case StatusCode::kInternal:
       return grpc::StatusCode::INTERNAL;
+    case StatusCode::kCancelled:
+      return grpc::StatusCode::CANCELLED;
   }
   return grpc::StatusCode::INTERNAL;
 }
@@ -25,8 +27,8 @@ grpc::Status ToGrpc(const Status& status) {
 
 grpc::Status PlanCallStatus(const PlanResult& r, bool deadline_binding) {
   switch (r.outcome) {
-    case PlanOutcome::kInvalidInput:
-      return {grpc::StatusCode::INVALID_ARGUMENT, r.status.message()};
+    case PlanOutcome::kInvalidInput:  // invalid, or over a cost limit (RESOURCE_EXHAUSTED)
+      return ToGrpc(r.status.ok() ? Status::InvalidArgument("request", r.reason) : r.status);
     case PlanOutcome::kStartInCollision:
     case PlanOutcome::kGoalInCollision:
       return {grpc::StatusCode::FAILED_PRECONDITION, r.reason};

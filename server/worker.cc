@@ -1,20 +1,25 @@
 #include "worker.h"
 
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <condition_variable>
 #include <csignal>
+#include <cstring>
 #include <deque>
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <new>
 #include <thread>
 
 #include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/collision_world.h"
 #include "framing.h"
+#include "request_log.h"
 #include "status_mapping.h"
 
 namespace aquavis::service {
@@ -31,15 +36,6 @@ void SetStatus(const grpc::Status& s, internal::WorkerReply* r) {
   r->set_message(s.error_message());
 }
 
-// The front end has checked sizes already; the worker trusts them.
-Limits Unlimited(double budget) {
-  Limits l;
-  l.max_points = std::numeric_limits<std::size_t>::max();
-  l.default_budget = budget;
-  l.max_budget = budget;
-  return l;
-}
-
 void Plan(const internal::WorkerRequest& job, const std::atomic<bool>* cancel,
           internal::WorkerReply* reply) {
   v1::PlanRequest in;
@@ -49,7 +45,7 @@ void Plan(const internal::WorkerRequest& job, const std::atomic<bool>* cancel,
     return;
   }
   const double budget = job.time_budget() > 0 ? job.time_budget() : 2.0;
-  StatusOr<PlanRequest> req = FromProto(in, Unlimited(budget));
+  StatusOr<PlanRequest> req = FromProto(in, Limits::Unlimited(budget));
   reply->set_points(RequestPoints(in));
   if (!req.ok()) {
     SetStatus(ToGrpc(req.status()), reply);
@@ -100,7 +96,7 @@ void Extract(const internal::WorkerRequest& job, internal::WorkerReply* reply) {
   }
   const Clock::time_point t0 = Clock::now();
   reply->set_points(RequestPoints(in));
-  StatusOr<ExtractCall> call = FromProto(in, Unlimited(1));
+  StatusOr<ExtractCall> call = FromProto(in, Limits::Unlimited(1));
   if (!call.ok()) {
     SetStatus(ToGrpc(call.status()), reply);
     return;
@@ -135,7 +131,7 @@ void Evaluate(const internal::WorkerRequest& job, internal::WorkerReply* reply) 
   }
   const Clock::time_point t0 = Clock::now();
   reply->set_points(RequestPoints(in));
-  StatusOr<EvaluateCall> call = FromProto(in, Unlimited(1));
+  StatusOr<EvaluateCall> call = FromProto(in, Limits::Unlimited(1));
   if (!call.ok()) {
     SetStatus(ToGrpc(call.status()), reply);
     return;
@@ -196,6 +192,12 @@ internal::WorkerReply HandleJob(const internal::WorkerRequest& job,
       default:
         SetStatus({grpc::StatusCode::INTERNAL, "worker: unknown method"}, &reply);
     }
+  } catch (const std::bad_alloc&) {
+    reply.clear_response();
+    SetStatus({grpc::StatusCode::RESOURCE_EXHAUSTED,
+               "worker: the request needs more memory than a solver worker may hold "
+               "(--worker-memory-limit)"},
+              &reply);
   } catch (const std::exception& e) {
     reply.clear_response();
     SetStatus({grpc::StatusCode::INTERNAL, std::string("worker: ") + e.what()}, &reply);
@@ -203,13 +205,42 @@ internal::WorkerReply HandleJob(const internal::WorkerRequest& job,
   return reply;
 }
 
-int RunWorker(int in_fd, int out_fd, long front_end_pid) {
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
+void LimitMemory(long bytes) {
+  if (bytes <= 0) return;
+  if (kAddressSanitizer) {
+    Log(LogLevel::kWarn, "--worker-memory-limit is not enforced under AddressSanitizer");
+    return;
+  }
+  const rlimit limit{static_cast<rlim_t>(bytes), static_cast<rlim_t>(bytes)};
+  if (::setrlimit(RLIMIT_DATA, &limit) != 0) {
+    Log(LogLevel::kError, std::string("setrlimit(RLIMIT_DATA): ") + std::strerror(errno));
+  }
+}
+
+}  // namespace
+
+int RunWorker(int in_fd, int out_fd, long front_end_pid, long memory_limit) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   // The front end died before the death signal was armed: we were re-parented. (Comparing with
   // the pid it gave us, not with 1: in a container the front end itself is pid 1.)
   if (front_end_pid > 0 && ::getppid() != front_end_pid) return 1;
   std::signal(SIGINT, SIG_IGN);
   std::signal(SIGTERM, SIG_IGN);
+  LimitMemory(memory_limit);
   WarmUp();
   internal::WorkerReply ready;
   ready.set_ready(true);

@@ -19,7 +19,11 @@ internal::WorkerReply HandleJob(const internal::WorkerRequest& job,
 
 /// The worker process main loop; returns the process exit code. `front_end_pid`: the process that
 /// spawned this worker (`aquavis-server --worker PID`); if we are no longer its child, it died
-/// before we started, and we exit 1. 0: no such check.
-int RunWorker(int in_fd, int out_fd, long front_end_pid = 0);
+/// before we started, and we exit 1. 0: no such check. `memory_limit` > 0: bytes of data (heap and
+/// private writable mappings) this process may hold, set with setrlimit(RLIMIT_DATA) before the
+/// warm-up; an allocation past it fails, and the job is answered RESOURCE_EXHAUSTED (or, if the
+/// failure is in code that cannot report it, the worker dies and only its job fails). Not applied
+/// under AddressSanitizer, whose shadow memory counts as data.
+int RunWorker(int in_fd, int out_fd, long front_end_pid = 0, long memory_limit = 0);
 
 }  // namespace aquavis::service

@@ -446,6 +446,18 @@ CollisionWorld::~CollisionWorld() = default;
 
 StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
                                                 const CollisionWorldOptions& options) {
+  return Create(scene, options, StopCondition::Never());
+}
+
+namespace {
+Status Stopped(StopReason reason, const char* stage) {
+  return Status::Cancelled(std::string("stopped (") + ToString(reason) + ") " + stage);
+}
+}  // namespace
+
+StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
+                                                const CollisionWorldOptions& options,
+                                                const StopCondition& stop) {
   if (Status s = scene.Validate("scene."); !s.ok()) return s;
   auto impl = std::make_unique<Impl>();
   impl->options = options;
@@ -457,6 +469,9 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
         scene.obstacle_cloud, v, options.cloud == CloudRepresentation::kMergedBoxes,
         options.close_single_voxel_gaps);
     if (!cells.ok()) return cells.status();
+    if (const StopReason r = stop.Check(); r != StopReason::kNone) {
+      return Stopped(r, "after voxelizing the obstacle cloud");
+    }
     impl->num_voxels = cells->num_voxels;
     impl->num_closed_gaps = cells->filled;
     impl->num_cloud_boxes = cells->boxes.size();
@@ -482,6 +497,11 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
   std::map<std::tuple<double, double, double>, GeometryPtr> box_geometry;
   bool first = true;
   for (std::size_t i = 0; i < impl->obstacles.size(); ++i) {
+    if (i % kStopCheckEvery == kStopCheckEvery - 1) {
+      if (const StopReason r = stop.Check(); r != StopReason::kNone) {
+        return Stopped(r, "while building the collision objects");
+      }
+    }
     const Obstacle& o = impl->obstacles[i];
     GeometryPtr geometry;
     if (o.type == ShapeType::kVoxel) {

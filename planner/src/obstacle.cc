@@ -1,5 +1,7 @@
 #include "aquavis/planner/obstacle.h"
 
+#include <algorithm>
+
 #include "validation.h"
 
 namespace aquavis {
@@ -93,6 +95,18 @@ Status Obstacle::Validate(const std::string& prefix) const {
         if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
           return Status::InvalidArgument(prefix + "triangles[" + std::to_string(i) + "]",
                                          "repeats a vertex index");
+        }
+        // A zero-area triangle is a segment: FCL's BVH build and distance queries degrade on
+        // them (millions made a 9 MB request hold 2 GB for 12 s), and dropping one could drop
+        // a thin obstacle, so it is refused with its index.
+        const Eigen::Vector3d a = vertices[t[0]], b = vertices[t[1]], c = vertices[t[2]];
+        const double scale =
+            std::max({(b - a).squaredNorm(), (c - a).squaredNorm(), (c - b).squaredNorm()});
+        if (!((b - a).cross(c - a).norm() > 1e-12 * scale)) {
+          return Status::InvalidArgument(
+              prefix + "triangles[" + std::to_string(i) + "]",
+              "degenerate (zero area: its vertices are collinear or coincide); remove it, or "
+              "model a thin obstacle as a box or cylinder");
         }
       }
       break;

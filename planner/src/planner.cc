@@ -140,7 +140,11 @@ class PlanRun {
   // Validation, the collision index, objectives. False when the plan ends here.
   bool Prepare() {
     if (Status s = req_.Validate(); !s.ok()) return Invalid(s);
-    StatusOr<CollisionWorld> world = CollisionWorld::Create(req_.scene);
+    StatusOr<CollisionWorld> world = CollisionWorld::Create(req_.scene, {}, stop_);
+    if (!world.ok() && world.status().code() == StatusCode::kCancelled) {
+      if (!StoppedEarly("while building the collision index")) Invalid(world.status());
+      return false;
+    }
     if (!world.ok()) return Invalid(world.status());
     world_.emplace(std::move(world).value());
     if (StoppedEarly("after building the collision index")) return false;

@@ -1,6 +1,6 @@
 # One test binary per planner source module; ctest sees every gtest case.
 include(GoogleTest)
-foreach(name collision_world dbscan objective_memory objective_extractor trajectory_evaluator
+foreach(name collision_world scene_cost dbscan objective_memory objective_extractor trajectory_evaluator
              trajectory_problem planner rrt_connect
              robot_model pose builtin_scenes hard_scenes motion_clearance warm_starts)
   add_executable(${name}_test ${name}_test.cc)

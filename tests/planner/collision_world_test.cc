@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include <random>
 
 #include "test_scenes.h"
@@ -485,6 +487,40 @@ TEST(CollisionWorldTest, BroadphaseExaminesOnlyNearbyObstacles) {
             large.SweptDistance(kBody, above_large, Pose::FromXyzRpy(10.5, 10, 0.8, 0, 0, 0))
                 .narrowphase_tests);
   EXPECT_EQ(large.BodyDistanceBruteForce(kBody, above_large).narrowphase_tests, 40000u);
+}
+
+TEST(CollisionWorldTest, DegenerateTrianglesAreRefusedWithTheirIndex) {
+  Scene s;
+  s.obstacles.push_back(Obstacle::Mesh(Eigen::Isometry3d::Identity(),
+                                       {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}},
+                                       {{0, 1, 2}, {0, 1, 3}}));
+  const auto r = CollisionWorld::Create(s);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().message(),
+            "scene.obstacles[0].triangles[1]: degenerate (zero area: its vertices are collinear "
+            "or coincide); remove it, or model a thin obstacle as a box or cylinder");
+}
+
+TEST(CollisionWorldTest, BuildingTheIndexStopsWhenTheStopConditionFires) {
+  Scene s;
+  for (int i = 0; i < 20000; ++i)
+    s.obstacle_cloud.emplace_back(0.3f * (i % 200), 0.3f * (i / 200), 0);
+  s.voxel_size = 0.1;  // 20,000 separate voxels: as many collision objects
+  CollisionWorldOptions single;
+  single.cloud = CloudRepresentation::kVoxelBoxes;
+  std::atomic<bool> cancel{true};
+  auto r = CollisionWorld::Create(s, single, StopCondition::Flag(&cancel));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kCancelled);
+  EXPECT_EQ(r.status().message(), "stopped (cancelled) after voxelizing the obstacle cloud");
+  // Fires at its second check: inside the loop over the collision objects, not after it.
+  int checks = 0;
+  r = CollisionWorld::Create(s, single, StopCondition::Predicate([&] { return ++checks >= 2; }));
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().message(), "stopped (cancelled) while building the collision objects");
+  EXPECT_EQ(checks, 2);
+  cancel = false;
+  EXPECT_TRUE(CollisionWorld::Create(s, single, StopCondition::Flag(&cancel)).ok());
 }
 
 TEST(CollisionWorldTest, EmptySceneIsInfinitelyFar) {

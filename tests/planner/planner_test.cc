@@ -292,7 +292,7 @@ TEST(PlannerTest, AStopDuringPreparationEndsThePlanBeforeOptimizing) {
   EXPECT_TRUE(res.trajectory.empty());
   EXPECT_TRUE(res.attempts.empty());
   EXPECT_EQ(res.reason,
-            "stopped (cancelled) after building the collision index; no trajectory was optimized");
+            "stopped (cancelled) while building the collision index; no trajectory was optimized");
 }
 
 TEST(PlannerTest, TimeBudgetIsHonoured) {

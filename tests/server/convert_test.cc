@@ -121,6 +121,68 @@ TEST(ConvertTest, BudgetsAreCappedAndPointsLimited) {
   EXPECT_EQ(ToGrpcCode(big.status().code()), grpc::StatusCode::RESOURCE_EXHAUSTED);
 }
 
+// A strip of `n` thin triangles far below the path (a mesh of any size for the limits).
+void AddStrip(v1::Scene* scene, int n) {
+  v1::Obstacle* o = scene->add_obstacles();
+  o->set_type(v1::Obstacle::MESH);
+  for (int i = 0; i <= n + 1; ++i) {
+    v1::Vector3* v = o->add_vertices();
+    v->set_x(0.01 * i);
+    v->set_y(i % 2 == 0 ? 0.0 : 0.05);
+    v->set_z(-50);
+  }
+  for (int i = 0; i < n; ++i) {
+    o->add_triangles(i);
+    o->add_triangles(i + 1);
+    o->add_triangles(i + 2);
+  }
+}
+
+TEST(ConvertTest, RequestsOverACostLimitAreRefusedBeforeAnyWorkNamingTheLimit) {
+  Limits limits;
+  limits.max_triangles = 100;
+  limits.max_voxels = 1000;
+  limits.max_objectives = 20;
+  limits.max_trajectory_states = 50;
+  v1::PlanRequest in = Minimal();
+  AddStrip(in.mutable_scene(), 100);
+  ASSERT_TRUE(FromProto(in, limits).ok());
+  AddStrip(in.mutable_scene(), 1);
+  auto r = FromProto(in, limits);
+  EXPECT_EQ(r.status().code(), StatusCode::kResourceExhausted);
+  EXPECT_EQ(r.status().message(),
+            "scene.obstacles: 101 mesh triangles, more than the server's limit of 100 "
+            "(--max-triangles)");
+
+  // 2,000 points spread over 20 m at 1 cm voxels may occupy 2,000 voxels; at 1 m, at most 3x21x3.
+  v1::PlanRequest cloud = Minimal();
+  PointCloud pts;
+  for (int i = 0; i < 2000; ++i) pts.emplace_back(0.01f * i, 0.f, -3.f);
+  cloud.mutable_scene()->mutable_obstacle_cloud()->set_xyz(EncodeCloud(pts));
+  cloud.mutable_scene()->set_voxel_size(0.01);
+  r = FromProto(cloud, limits);
+  EXPECT_EQ(r.status().code(), StatusCode::kResourceExhausted);
+  EXPECT_NE(r.status().message().find("scene.obstacle_cloud: up to 2000 occupied voxels"),
+            std::string::npos)
+      << r.status().message();
+  cloud.mutable_scene()->set_voxel_size(1.0);
+  EXPECT_TRUE(FromProto(cloud, limits).ok());
+
+  v1::PlanRequest objectives = Minimal();
+  objectives.mutable_extraction()->set_memory_capacity(15);
+  for (int i = 0; i < 6; ++i) objectives.add_user_objectives()->set_z(1);
+  r = FromProto(objectives, limits);
+  EXPECT_EQ(r.status().message(),
+            "memory_capacity + user_objectives: up to 21 objectives, more than the server's limit "
+            "of 20 (--max-objectives)");
+
+  v1::EvaluateTrajectoryRequest eval;
+  for (int i = 0; i < 51; ++i) eval.add_trajectory()->mutable_position()->set_x(0.1 * i);
+  auto e = FromProto(eval, limits);
+  EXPECT_EQ(e.status().code(), StatusCode::kResourceExhausted);
+  EXPECT_EQ(e.status().message(), "trajectory: 51 states, more than the server's limit of 50");
+}
+
 TEST(ConvertTest, PlanResultsMapToResponsesAndCodes) {
   PlanResult res;
   res.outcome = PlanOutcome::kConvergedAfterRetry;

@@ -25,6 +25,7 @@
 #include "aquavis/planner/robot_model.h"
 #include "aquavis/planner/scene.h"
 #include "aquavis/planner/status.h"
+#include "aquavis/planner/stop_condition.h"
 
 namespace aquavis {
 
@@ -113,6 +114,13 @@ class CollisionWorld {
   /// (options.cloud).
   static StatusOr<CollisionWorld> Create(const Scene& scene,
                                          const CollisionWorldOptions& options = {});
+  /// The same, stopping early (status kCancelled, naming the stage) when `stop` fires: checked
+  /// after voxelization and every kStopCheckEvery collision objects, so a large index gives up
+  /// within milliseconds of a deadline. (FCL's tree build over all objects is one call; its cost
+  /// is bounded by the request cost limits, request_cost.h.)
+  static StatusOr<CollisionWorld> Create(const Scene& scene, const CollisionWorldOptions& options,
+                                         const StopCondition& stop);
+  static constexpr std::size_t kStopCheckEvery = 1024;
 
   CollisionWorld(CollisionWorld&&) noexcept;
   CollisionWorld& operator=(CollisionWorld&&) noexcept;

@@ -15,6 +15,7 @@ enum class StatusCode {
   kFailedPrecondition,  ///< Well-formed input that cannot be planned (e.g. start in collision).
   kResourceExhausted,   ///< Over a documented size limit.
   kInternal,            ///< A bug or a dependency failure; never expected.
+  kCancelled,           ///< The stop condition fired before the work finished (not an error).
 };
 
 /// Stable upper-case name of the code, e.g. "INVALID_ARGUMENT".
@@ -38,6 +39,9 @@ class Status {
   }
   static Status Internal(std::string message) {
     return {StatusCode::kInternal, std::move(message)};
+  }
+  static Status Cancelled(std::string message) {
+    return {StatusCode::kCancelled, std::move(message)};
   }
 
   bool ok() const { return code_ == StatusCode::kOk; }
