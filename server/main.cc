@@ -18,11 +18,13 @@
 #include <unistd.h>
 #include <csignal>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -74,6 +76,27 @@ std::shared_ptr<grpc::ServerCredentials> Credentials(const aquavis::service::Ser
     return nullptr;
   }
   return grpc::SslServerCredentials(ssl);
+}
+
+int Millis(double seconds) {
+  return static_cast<int>(std::min(seconds * 1000.0, double(std::numeric_limits<int>::max())));
+}
+
+// Keepalive enforcement, connection age and the per-connection stream cap (server_options.h).
+void ApplyConnectionLimits(const aquavis::service::ServerOptions& o, grpc::ServerBuilder* b) {
+  b->AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, Millis(o.keepalive_time));
+  b->AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, Millis(o.keepalive_timeout));
+  b->AddChannelArgument(GRPC_ARG_HTTP2_MIN_RECV_PING_INTERVAL_WITHOUT_DATA_MS,
+                        Millis(o.min_ping_interval));
+  b->AddChannelArgument(GRPC_ARG_HTTP2_MAX_PING_STRIKES, 2);
+  // Clients may ping idle connections (as the interval allows): a vehicle's replanning client
+  // keeps its connection warm between plans.
+  b->AddChannelArgument(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
+  if (o.max_connection_age > 0) {
+    b->AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_MS, Millis(o.max_connection_age));
+    b->AddChannelArgument(GRPC_ARG_MAX_CONNECTION_AGE_GRACE_MS, Millis(o.max_connection_age_grace));
+  }
+  b->AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, o.max_concurrent_streams);
 }
 
 }  // namespace
@@ -190,8 +213,9 @@ int main(int argc, char** argv) {
   grpc::ServerBuilder builder;
   int port = 0;
   builder.AddListeningPort(opt.listen, creds, &port);
-  builder.SetMaxReceiveMessageSize(opt.max_message_bytes);
+  builder.SetMaxReceiveMessageSize(opt.max_message_bytes);  // after decompression too
   builder.SetMaxSendMessageSize(opt.max_message_bytes);
+  ApplyConnectionLimits(opt, &builder);
   builder.RegisterService(&service);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (!server || port == 0) return Fail("--listen " + opt.listen + ": cannot listen");

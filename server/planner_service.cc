@@ -119,6 +119,7 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(internal::WorkerRequest::Me
   RequestLog entry;
   entry.id = id;
   entry.method = name;
+  entry.peer = context->peer();
   entry.bytes = request->Length();
   metrics_->Received(request->Length());
 

@@ -88,6 +88,8 @@ void LogRequest(const RequestLog& e) {
      << ",\"warm_start_s\":" << e.warm_start_s << ",\"optimization_s\":" << e.optimization_s
      << ",\"evaluation_s\":" << e.evaluation_s << ",\"total_s\":" << e.total_s;
   if (!e.message.empty()) os << ",\"message\":" << JsonString(e.message);
+  if (!e.peer.empty()) os << ",\"peer\":" << JsonString(e.peer);
+  if (!e.identity.empty()) os << ",\"identity\":" << JsonString(e.identity);
   Emit(LogLevel::kInfo, os.str());
 }
 

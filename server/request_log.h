@@ -16,6 +16,8 @@ void Log(LogLevel level, const std::string& message);
 struct RequestLog {
   std::uint64_t id = 0;
   std::string method;
+  std::string peer;      ///< the client's address as gRPC gives it, e.g. "ipv4:127.0.0.1:40412"
+  std::string identity;  ///< with mTLS: the client certificate's identity (authz_policy.h)
   std::string code;
   std::string message;  ///< the status message for errors
   std::string outcome;  ///< plan outcome, "EXTRACTED", "EVALUATED" or ""

@@ -75,6 +75,21 @@ FlagTable ServerOptions::Flags(ServerOptions* o) {
   t.Number("--worker-hang-margin", &o->worker_hang_margin, 0, 3600, true, "SECONDS",
            "a worker still silent this long past its call's budget (or deadline) is killed and "
            "replaced, the call answered INTERNAL");
+  t.Number("--keepalive-time", &o->keepalive_time, 0, 86400, true, "SECONDS",
+           "the server pings a connection idle this long; no answer within --keepalive-timeout "
+           "closes it and ends its calls");
+  t.Number("--keepalive-timeout", &o->keepalive_timeout, 0, 3600, true, "SECONDS",
+           "how long a keepalive ping may go unanswered");
+  t.Number("--min-ping-interval", &o->min_ping_interval, 0, 86400, false, "SECONDS",
+           "clients pinging more often than this without data get GOAWAY (too_many_pings) after "
+           "2 strikes");
+  t.Number("--max-connection-age", &o->max_connection_age, 0, 1e7, false, "SECONDS",
+           "connections older than this are sent GOAWAY, so clients reconnect and balancers "
+           "rebalance (0: never)");
+  t.Number("--max-connection-age-grace", &o->max_connection_age_grace, 0, 86400, false, "SECONDS",
+           "time the calls of an aged connection get to finish before it is closed");
+  t.Int("--max-concurrent-streams", &o->max_concurrent_streams, 1, 100000, "N",
+        "calls one connection may have open at once (more wait in the client)");
   t.Bool("--reflection", &o->reflection, "serve gRPC server reflection (grpc.reflection.v1alpha)");
   t.String("--tls-cert", &o->tls_cert, "FILE", "PEM certificate chain: serve TLS (with --tls-key)");
   t.String("--tls-key", &o->tls_key, "FILE", "PEM private key of --tls-cert");

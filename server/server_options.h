@@ -31,11 +31,25 @@ struct ServerOptions {
   double grace = 10.0;          ///< --grace: seconds in-flight calls get at shutdown
   /// --worker-hang-margin: seconds past a call's budget after which its worker is killed as hung
   double worker_hang_margin = 10.0;
-  bool reflection = true;          ///< --reflection: serve grpc.reflection.v1alpha
-  std::string tls_cert;            ///< --tls-cert: PEM certificate chain (enables TLS)
-  std::string tls_key;             ///< --tls-key: PEM private key
-  std::string tls_client_ca;       ///< --tls-client-ca: PEM CA; requires client certs (mTLS)
-  std::string log_level = "info";  ///< --log-level: error, warn, info or debug
+  bool reflection = true;  ///< --reflection: serve grpc.reflection.v1alpha
+  // Connection limits (gRPC core channel arguments; docs/hardening.md).
+  /// --keepalive-time: seconds between the server's pings on an idle connection (dead peers are
+  /// found and their calls ended)
+  double keepalive_time = 60.0;
+  double keepalive_timeout = 20.0;  ///< --keepalive-timeout: seconds a ping may go unanswered
+  /// --min-ping-interval: a client pinging more often than this (without data) gets strikes,
+  /// then GOAWAY ENHANCE_YOUR_CALM "too_many_pings"
+  double min_ping_interval = 10.0;
+  /// --max-connection-age: seconds before a connection is sent GOAWAY (so that clients
+  /// re-resolve and balancers rebalance); 0: no limit
+  double max_connection_age = 1800.0;
+  /// --max-connection-age-grace: seconds its calls then get to finish before it is closed
+  double max_connection_age_grace = 60.0;
+  int max_concurrent_streams = 32;  ///< --max-concurrent-streams: calls per connection at once
+  std::string tls_cert;             ///< --tls-cert: PEM certificate chain (enables TLS)
+  std::string tls_key;              ///< --tls-key: PEM private key
+  std::string tls_client_ca;        ///< --tls-client-ca: PEM CA; requires client certs (mTLS)
+  std::string log_level = "info";   ///< --log-level: error, warn, info or debug
 
   /// The flag table bound to *o: the one source of parsing, --help, the man page. Every flag has
   /// its variable. Values are range-checked as they are parsed; errors name the flag or the

@@ -6,7 +6,7 @@ target_include_directories(aquavis_server_testing PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_compile_definitions(aquavis_server_testing PUBLIC
   AQUAVIS_SERVER_BINARY="$<TARGET_FILE:aquavis-server>")
 
-foreach(name server convert server_options shutdown tls worker_faults limits)
+foreach(name server convert server_options shutdown tls worker_faults limits connection_limits)
   add_executable(${name}_test ${name}_test.cc)
   target_link_libraries(${name}_test PRIVATE aquavis_server_testing GTest::gtest_main
                         aquavis_warnings)
@@ -28,3 +28,6 @@ set_tests_properties(server.python_client PROPERTIES LABELS server TIMEOUT 300 R
 target_link_libraries(tls_test PRIVATE aquavis::client)
 target_compile_definitions(tls_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>")
 add_dependencies(tls_test aquavis)
+
+target_compile_definitions(connection_limits_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>")
+add_dependencies(connection_limits_test aquavis)
