@@ -13,6 +13,7 @@ add_custom_command(
 
 # Everything but main(), so that tests can link the translation layer directly.
 add_library(aquavis_service STATIC
+  authz_policy.cc
   convert.cc
   framing.cc
   metrics.cc

@@ -27,12 +27,14 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "aquavis/program/build_info.h"
+#include "authz_policy.h"
 #include "metrics.h"
 #include "planner_service.h"
 #include "request_log.h"
@@ -203,7 +205,19 @@ int main(int argc, char** argv) {
   limits.max_voxels = static_cast<std::size_t>(opt.max_voxels);
   limits.max_objectives = static_cast<std::size_t>(opt.max_objectives);
   limits.max_trajectory_states = static_cast<std::size_t>(opt.max_trajectory_states);
-  aquavis::service::PlannerServiceImpl service(&pool, &metrics, limits);
+  std::optional<aquavis::service::AuthzPolicy> policy;
+  if (!opt.authz_policy.empty()) {
+    std::string text;
+    if (!ReadFile(opt.authz_policy, &text))
+      return Fail("--authz-policy: cannot read " + opt.authz_policy);
+    auto parsed = aquavis::service::AuthzPolicy::Parse(text, opt.authz_policy);
+    if (!parsed.ok()) flags.Fail("--authz-policy: " + parsed.status().message());
+    policy = std::move(parsed).value();
+    Log(LogLevel::kInfo,
+        "authorization: " + std::to_string(policy->rules()) + " rules from " + opt.authz_policy);
+  }
+  aquavis::service::PlannerServiceImpl service(&pool, &metrics, limits,
+                                               policy ? &*policy : nullptr);
 
   std::string error;
   auto creds = Credentials(opt, &error);

@@ -87,6 +87,10 @@ Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
   for (const char* reason : {"died_running", "died_idle", "hung"}) {
     restarts_->Add({{"reason", reason}});  // exported at 0 from the start
   }
+  authz_ = &prometheus::BuildCounter()
+                .Name("aquavis_authz_decisions_total")
+                .Help("Calls checked against --authz-policy, by method and decision (allow, deny)")
+                .Register(r);
   retries_ = &prometheus::BuildCounter()
                   .Name("aquavis_worker_retries_total")
                   .Help(
@@ -139,6 +143,9 @@ void Metrics::WorkerRestarted(const char* reason) {
   restarts_->Add({{"reason", reason}}).Increment();
 }
 void Metrics::WorkerRetry() { retries_->Increment(); }
+void Metrics::AuthzDecision(const std::string& method, bool allowed) {
+  authz_->Add({{"method", method}, {"decision", allowed ? "allow" : "deny"}}).Increment();
+}
 void Metrics::SetWorkers(int n) { workers_->Set(n); }
 
 }  // namespace aquavis::service

@@ -1,6 +1,6 @@
 // Prometheus metrics of the service (prometheus-cpp), exposed on their own port. Names follow the
 // Prometheus conventions (aquavis_ prefix, _total counters, _seconds and _bytes units); every
-// label has a bounded set of values (method: 3, code: gRPC's 17, stage: 4, reason: 5 rejection and
+// label has a bounded set of values (method: 3, code: gRPC's 17, stage: 4, reason: 6 rejection and
 // 3 restart reasons, outcome: the planner's outcomes).
 //
 //   aquavis_requests_total{method,code}              calls answered
@@ -19,7 +19,8 @@
 //   aquavis_solver_iterations                        histogram of Ipopt iterations per plan
 //   aquavis_plan_outcomes_total{outcome}             answered plans by PlanResponse.Outcome
 //   aquavis_rejected_requests_total{reason}          capacity, too_large, invalid, shutting_down,
-//                                                    not_ready
+//                                                    not_ready, permission_denied
+//   aquavis_authz_decisions_total{method,decision}   --authz-policy: allow or deny
 //   aquavis_worker_restarts_total{reason}            solver workers replaced: died_running,
 //                                                    died_idle, hung
 //   aquavis_worker_retries_total                     calls re-sent because their worker died
@@ -53,6 +54,7 @@ class Metrics {
   void Points(std::size_t points);
   void SetInFlight(int n);
   void SetQueued(int n);
+  void AuthzDecision(const std::string& method, bool allowed);
   void WorkerRestarted(const char* reason);  ///< died_running, died_idle or hung
   void WorkerRetry();
   void SetWorkers(int n);
@@ -73,6 +75,7 @@ class Metrics {
   prometheus::Histogram* iterations_;
   prometheus::Family<prometheus::Counter>* rejected_;
   prometheus::Family<prometheus::Counter>* restarts_;
+  prometheus::Family<prometheus::Counter>* authz_;
   prometheus::Counter* retries_;
   prometheus::Gauge* workers_;
 };

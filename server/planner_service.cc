@@ -60,6 +60,25 @@ class CallReactor final : public grpc::ServerUnaryReactor {
   std::shared_ptr<std::atomic<bool>> cancelled_;
 };
 
+// The verified client certificate's identities in the policy's spelling (authz_policy.h).
+std::vector<std::string> Identities(const grpc::AuthContext* ctx) {
+  std::vector<std::string> out;
+  if (ctx == nullptr || !ctx->IsPeerAuthenticated()) return out;
+  for (const grpc::string_ref& v : ctx->FindPropertyValues("x509_common_name")) {
+    out.push_back("cn:" + std::string(v.data(), v.size()));
+  }
+  for (const grpc::string_ref& v : ctx->FindPropertyValues("x509_subject_alternative_name")) {
+    out.push_back("san:" + std::string(v.data(), v.size()));
+  }
+  return out;
+}
+
+std::string Join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const std::string& s : v) out += (out.empty() ? "" : " ") + s;
+  return out;
+}
+
 // Translation and validation only: the request is checked here, planned in a worker.
 template <typename Proto>
 grpc::Status Check(const std::string& bytes, const Limits& limits, std::size_t* points,
@@ -84,8 +103,9 @@ grpc::Status PlannerServiceImpl::AtCapacity() const {
               std::to_string(pool_->capacity()) + " calls); retry later"};
 }
 
-PlannerServiceImpl::PlannerServiceImpl(WorkerPool* pool, Metrics* metrics, Limits limits)
-    : pool_(pool), metrics_(metrics), limits_(limits) {}
+PlannerServiceImpl::PlannerServiceImpl(WorkerPool* pool, Metrics* metrics, Limits limits,
+                                       const AuthzPolicy* policy)
+    : pool_(pool), metrics_(metrics), limits_(limits), policy_(policy) {}
 
 grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* context,
                                                    const grpc::ByteBuffer* request,
@@ -139,6 +159,20 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(internal::WorkerRequest::Me
   }
   if (!ready_) {
     return finish_now({grpc::StatusCode::UNAVAILABLE, "the server is warming up"}, "not_ready");
+  }
+  if (policy_ != nullptr) {
+    const std::vector<std::string> ids = Identities(context->auth_context().get());
+    entry.identity = Join(ids);
+    const bool allowed = policy_->Allows(name, ids);
+    metrics_->AuthzDecision(name, allowed);
+    if (!allowed) {
+      return finish_now(
+          {grpc::StatusCode::PERMISSION_DENIED,
+           "the client certificate (" +
+               (ids.empty() ? std::string("none verified") : entry.identity) +
+               ") is not allowed to call " + name + " by this server's --authz-policy"},
+          "permission_denied");
+    }
   }
 
   // Shed load before any work: at capacity, parsing and validating a request that will be

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "aquavis/v1/planner_service.grpc.pb.h"
+#include "authz_policy.h"
 #include "convert.h"
 #include "metrics.h"
 #include "worker_pool.h"
@@ -25,7 +26,9 @@ class PlannerServiceImpl final : public RawPlannerService {
   /// Plans stop this long before the call's deadline, so the answer is out before it passes.
   static constexpr double kDeadlineMargin = 0.02;
 
-  PlannerServiceImpl(WorkerPool* pool, Metrics* metrics, Limits limits);
+  /// `policy` (may be null: no authorization) must outlive the service.
+  PlannerServiceImpl(WorkerPool* pool, Metrics* metrics, Limits limits,
+                     const AuthzPolicy* policy = nullptr);
 
   /// Until ready, calls get UNAVAILABLE ("warming up"); once draining, UNAVAILABLE ("shutting
   /// down").
@@ -51,6 +54,7 @@ class PlannerServiceImpl final : public RawPlannerService {
   WorkerPool* pool_;
   Metrics* metrics_;
   Limits limits_;
+  const AuthzPolicy* policy_;
   std::atomic<bool> ready_{false};
   std::atomic<bool> draining_{false};
   std::atomic<std::uint64_t> next_id_{1};

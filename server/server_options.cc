@@ -95,6 +95,9 @@ FlagTable ServerOptions::Flags(ServerOptions* o) {
   t.String("--tls-key", &o->tls_key, "FILE", "PEM private key of --tls-cert");
   t.String("--tls-client-ca", &o->tls_client_ca, "FILE",
            "PEM CA bundle: require client certificates signed by it (mTLS)");
+  t.String("--authz-policy", &o->authz_policy, "FILE",
+           "with --tls-client-ca: which client certificate identities (cn:NAME, san:VALUE) may "
+           "call which methods; others get PERMISSION_DENIED (docs/hardening.md)");
   t.Custom("--log-level", "LEVEL", "error, warn, info or debug",
            "log verbosity on stderr (info: one line per request)",
            [o](const std::string& v) {
@@ -135,11 +138,17 @@ Status ServerOptions::Finish() {
   if (!tls_client_ca.empty() && tls_cert.empty()) {
     return Status::InvalidArgument("--tls-client-ca", "needs --tls-cert and --tls-key");
   }
-  for (const std::string* f : {&tls_cert, &tls_key, &tls_client_ca}) {
+  if (!authz_policy.empty() && tls_client_ca.empty()) {
+    return Status::InvalidArgument(
+        "--authz-policy",
+        "needs --tls-client-ca (identities come from verified client certificates)");
+  }
+  for (const std::string* f : {&tls_cert, &tls_key, &tls_client_ca, &authz_policy}) {
     if (!f->empty() && ::access(f->c_str(), R_OK) != 0) {
-      const char* which = f == &tls_cert  ? "--tls-cert"
-                          : f == &tls_key ? "--tls-key"
-                                          : "--tls-client-ca";
+      const char* which = f == &tls_cert       ? "--tls-cert"
+                          : f == &tls_key      ? "--tls-key"
+                          : f == &authz_policy ? "--authz-policy"
+                                               : "--tls-client-ca";
       return Status::InvalidArgument(which, "cannot read '" + *f + "'");
     }
   }

@@ -48,8 +48,9 @@ struct ServerOptions {
   int max_concurrent_streams = 32;  ///< --max-concurrent-streams: calls per connection at once
   std::string tls_cert;             ///< --tls-cert: PEM certificate chain (enables TLS)
   std::string tls_key;              ///< --tls-key: PEM private key
-  std::string tls_client_ca;        ///< --tls-client-ca: PEM CA; requires client certs (mTLS)
-  std::string log_level = "info";   ///< --log-level: error, warn, info or debug
+  std::string authz_policy;        ///< --authz-policy: methods per client identity (authz_policy.h)
+  std::string tls_client_ca;       ///< --tls-client-ca: PEM CA; requires client certs (mTLS)
+  std::string log_level = "info";  ///< --log-level: error, warn, info or debug
 
   /// The flag table bound to *o: the one source of parsing, --help, the man page. Every flag has
   /// its variable. Values are range-checked as they are parsed; errors name the flag or the

@@ -6,7 +6,8 @@ target_include_directories(aquavis_server_testing PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_compile_definitions(aquavis_server_testing PUBLIC
   AQUAVIS_SERVER_BINARY="$<TARGET_FILE:aquavis-server>")
 
-foreach(name server convert server_options shutdown tls worker_faults limits connection_limits)
+foreach(name server convert server_options shutdown tls worker_faults limits connection_limits
+             authz_policy)
   add_executable(${name}_test ${name}_test.cc)
   target_link_libraries(${name}_test PRIVATE aquavis_server_testing GTest::gtest_main
                         aquavis_warnings)
