@@ -1,9 +1,9 @@
 # The randomized safety property (safety_property.cc) and its independent distance routine.
 # ctest runs a few hundred problems; the 10,000-problem run is recorded in docs/hardening.md.
 include(GoogleTest)
-add_library(aquavis_convex_distance STATIC convex_distance.cc)
+add_library(aquavis_convex_distance STATIC convex_distance.cc motion_check.cc)
 target_include_directories(aquavis_convex_distance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(aquavis_convex_distance PUBLIC Eigen3::Eigen PRIVATE aquavis_warnings)
+target_link_libraries(aquavis_convex_distance PUBLIC aquavis::planner PRIVATE aquavis_warnings)
 
 add_executable(convex_distance_test convex_distance_test.cc)
 target_link_libraries(convex_distance_test PRIVATE aquavis_convex_distance GTest::gtest_main

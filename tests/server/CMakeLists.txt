@@ -7,7 +7,7 @@ target_compile_definitions(aquavis_server_testing PUBLIC
   AQUAVIS_SERVER_BINARY="$<TARGET_FILE:aquavis-server>")
 
 foreach(name server convert server_options shutdown tls worker_faults limits connection_limits
-             authz_policy)
+             authz_policy fault_traffic)
   add_executable(${name}_test ${name}_test.cc)
   target_link_libraries(${name}_test PRIVATE aquavis_server_testing GTest::gtest_main
                         aquavis_warnings)
@@ -32,3 +32,6 @@ add_dependencies(tls_test aquavis)
 
 target_compile_definitions(connection_limits_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>")
 add_dependencies(connection_limits_test aquavis)
+target_compile_definitions(fault_traffic_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>")
+target_link_libraries(fault_traffic_test PRIVATE aquavis_convex_distance)
+add_dependencies(fault_traffic_test aquavis)
