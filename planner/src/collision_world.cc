@@ -196,6 +196,40 @@ void SplitSweptWitness(const QueryVolume& q, bool exact, ObstacleDistance* d) {
 
 }  // namespace
 
+// A certificate for a separated pair: the gap between the query volume and the obstacle along
+// the unit direction `n` (obstacle towards robot), min over the volume of n.x minus max over the
+// obstacle of n.y. Any direction gives a lower bound on the distance; along the true witness
+// direction it equals the distance. +infinity for meshes (no certificate: FCL's BVH distance).
+double GapAlong(const QueryVolume& q, const Obstacle& o, const Eigen::Vector3d& n) {
+  double robot = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& c : BoxCorners(q.body_size)) {
+    robot = std::min(robot, n.dot(q.a.ToWorld(c)));
+    if (q.swept) robot = std::min(robot, n.dot(q.b.ToWorld(c)));
+  }
+  const Eigen::Vector3d t = o.pose.translation();
+  const Eigen::Matrix3d r = o.pose.linear();
+  double obstacle = 0;
+  switch (o.type) {
+    case ShapeType::kBox:
+    case ShapeType::kVoxel:
+      obstacle = n.dot(t);
+      for (int i = 0; i < 3; ++i) obstacle += 0.5 * o.size[i] * std::abs(n.dot(r.col(i)));
+      break;
+    case ShapeType::kSphere:
+      obstacle = n.dot(t) + o.radius;
+      break;
+    case ShapeType::kCylinder: {
+      const double along = n.dot(r.col(2));
+      obstacle = n.dot(t) + 0.5 * o.length * std::abs(along) +
+                 o.radius * std::sqrt(std::max(0.0, 1.0 - along * along));
+      break;
+    }
+    case ShapeType::kMesh:
+      return std::numeric_limits<double>::infinity();
+  }
+  return robot - obstacle;
+}
+
 struct CollisionWorld::Impl {
   CollisionWorldOptions options;
   std::vector<Obstacle> obstacles;
@@ -235,26 +269,73 @@ struct CollisionWorld::Impl {
     return q;
   }
 
-  ObstacleDistance Narrow(const QueryVolume& q, std::size_t index, bool exact_split) const {
-    // Separated: FCL's GJK distance (libccd). FCL's EPA, which its signed-distance mode uses for
-    // penetration, asserts and can loop forever on near-degenerate polytopes (FCL issues #322,
-    // #578), so it is never called: overlapping pairs go through FCL's collision query instead,
-    // whose penetration depth is exact for box-box and sphere-box and from MPR otherwise.
+  ObstacleDistance GjkDistance(const QueryVolume& q, std::size_t index,
+                               fcl::GJKSolverType solver) const {
     fcl::DistanceRequestd request;
     request.enable_nearest_points = true;
     request.enable_signed_distance = false;
-    request.gjk_solver_type = fcl::GST_LIBCCD;
-    // libccd stops GJK on the distance; the witness points converge only like its square root,
-    // and gradients need them: ask for far more than the default 1e-6.
+    request.gjk_solver_type = solver;
+    // The witness points converge more slowly than the distance, and gradients need them: ask
+    // for far more than the default 1e-6.
     request.distance_tolerance = 1e-12;
     fcl::DistanceResultd result;
     fcl::distance(q.object.get(), objects[index].get(), request, result);
-
     ObstacleDistance d;
     d.obstacle = index;
     d.distance = result.min_distance;
     d.point_on_robot = result.nearest_points[0];
     d.point_on_obstacle = result.nearest_points[1];
+    return d;
+  }
+
+  // GJK's distance is an estimate from above and either of FCL's solvers can stop short of the
+  // true distance on some configurations. A separated result counts only when the gap along its
+  // own witness direction confirms it within kCertifyTolerance; otherwise the other solver is
+  // tried, and the better certified gap (a lower bound, hence conservative) is the distance.
+  void Certify(const QueryVolume& q, std::size_t index, ObstacleDistance* d) const {
+    constexpr double kCertifyTolerance = 1e-7;  // metres
+    const auto gap = [&](const ObstacleDistance& e) {
+      const Eigen::Vector3d n = e.point_on_robot - e.point_on_obstacle;
+      if (!(e.distance > options.contact_tolerance) || !(n.norm() > 1e-12)) {
+        return -std::numeric_limits<double>::infinity();
+      }
+      return GapAlong(q, obstacles[index], n.normalized());
+    };
+    if (!(d->distance > options.contact_tolerance)) return;  // overlapping: the collide path
+    double best = gap(*d);
+    if (best >= d->distance - kCertifyTolerance) return;
+    ObstacleDistance other = GjkDistance(q, index, fcl::GST_LIBCCD);
+    const double other_gap = gap(other);
+    if (other_gap >= other.distance - kCertifyTolerance && other.distance < d->distance) {
+      *d = other;
+      return;
+    }
+    if (other_gap > best) {
+      *d = other;
+      best = other_gap;
+    }
+    // Neither confirmed: the certified gap, shrinking the witness segment to it.
+    if (best > options.contact_tolerance) {
+      const Eigen::Vector3d n = (d->point_on_robot - d->point_on_obstacle).normalized();
+      d->point_on_robot = d->point_on_obstacle + best * n;
+      d->distance = best;
+    } else {
+      d->distance = 0;  // not certifiably separated: treated as touching (the collide path)
+    }
+  }
+
+  ObstacleDistance Narrow(const QueryVolume& q, std::size_t index, bool exact_split) const {
+    // Separated: FCL's own GJK (GST_INDEP). Not libccd's: on aligned configurations (parallel
+    // faces: a level vehicle beside axis-aligned voxel boxes) FCL 0.7's libccd distance
+    // overestimates, by up to 0.7 m in 2% of grid-snapped box, cylinder and sphere cases, and by
+    // 0.31 m for the swept hull in a case the collision-world fuzzer found (FCL issue #508; the
+    // regression inputs are in tests/fuzz/corpus and collision_world_test). An overestimated
+    // distance is an unsafe one. FCL's EPA, which its signed-distance mode uses for penetration,
+    // asserts and can loop forever on near-degenerate polytopes (FCL issues #322, #578), so it is
+    // never called: overlapping pairs go through FCL's collision query instead, whose penetration
+    // depth is exact for box-box and sphere-box and from MPR otherwise.
+    ObstacleDistance d = GjkDistance(q, index, fcl::GST_INDEP);
+    Certify(q, index, &d);
     bool have_normal = false;
     if (!(d.distance > options.contact_tolerance)) {
       fcl::CollisionRequestd creq;

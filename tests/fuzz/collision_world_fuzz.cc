@@ -124,18 +124,35 @@ void Query(const aquavis::CollisionWorld& world, FuzzInput& in) {
   q.max_contacts = static_cast<std::size_t>(in.IntIn(0, 4));
   if (std::getenv("AQUAVIS_FUZZ_DUMP") != nullptr) {
     const Eigen::Vector4d qa = a.orientation.coeffs(), qb = b.orientation.coeffs();
-    std::fprintf(stderr,
-                 "query body (%g %g %g) a (%g %g %g | %g %g %g %g) b (%g %g %g | %g %g %g %g) "
-                 "reach %g all %d max %zu\n",
-                 body.x(), body.y(), body.z(), a.position.x(), a.position.y(), a.position.z(),
-                 qa[0], qa[1], qa[2], qa[3], b.position.x(), b.position.y(), b.position.z(), qb[0],
-                 qb[1], qb[2], qb[3], q.reach, q.all_within_reach, q.max_contacts);
+    std::fprintf(
+        stderr,
+        "query body (%.17g %.17g %.17g) a (%g %g %g | %g %g %g %g) b (%g %g %g | %g %g %g %g) "
+        "reach %g all %d max %zu\n",
+        body.x(), body.y(), body.z(), a.position.x(), a.position.y(), a.position.z(), qa[0], qa[1],
+        qa[2], qa[3], b.position.x(), b.position.y(), b.position.z(), qb[0], qb[1], qb[2], qb[3],
+        q.reach, q.all_within_reach, q.max_contacts);
   }
   const double da = world.BodyDistance(body, a, q).min_distance();
   const double ref = world.BodyDistanceBruteForce(body, a, q).min_distance();
   AQUAVIS_FUZZ_CHECK(!std::isnan(da), "a NaN distance");
   AQUAVIS_FUZZ_CHECK(Same(da, ref), "indexed %.17g, brute force %.17g", da, ref);
   const double db = world.BodyDistance(body, b, q).min_distance();
+  if (std::getenv("AQUAVIS_FUZZ_DUMP") != nullptr) {
+    aquavis::DistanceQuery all = q;
+    all.all_within_reach = true;
+    all.max_contacts = 0;
+    for (const auto& c : world.BodyDistance(body, b, all).contacts) {
+      const aquavis::Obstacle& o = world.obstacles()[c.obstacle];
+      std::fprintf(
+          stderr, "  body contact obstacle %zu (%s at %.9g %.9g %.9g size %.9g %.9g %.9g) %.9g\n",
+          c.obstacle, aquavis::ToString(o.type), o.pose.translation().x(), o.pose.translation().y(),
+          o.pose.translation().z(), o.size.x(), o.size.y(), o.size.z(), c.distance);
+    }
+    for (const auto& c : world.SweptDistance(body, a, b, all).contacts) {
+      std::fprintf(stderr, "  swept contact obstacle %zu (%s) %.9g\n", c.obstacle,
+                   aquavis::ToString(world.obstacles()[c.obstacle].type), c.distance);
+    }
+  }
   const double ds = world.SweptDistance(body, a, b, q).min_distance();
   const double sref = world.SweptDistanceBruteForce(body, a, b, q).min_distance();
   AQUAVIS_FUZZ_CHECK(!std::isnan(ds), "a NaN swept distance");

@@ -482,11 +482,39 @@ TEST(CollisionWorldTest, BroadphaseExaminesOnlyNearbyObstacles) {
   EXPECT_NEAR(rl.min_distance(), 0.7 - 0.065 - 0.1, 1e-6);
   EXPECT_EQ(small.BodyDistance(kBody, above_small).narrowphase_tests,
             large.BodyDistance(kBody, above_large).narrowphase_tests);
-  EXPECT_EQ(small.SweptDistance(kBody, above_small, Pose::FromXyzRpy(3, 2.5, 0.8, 0, 0, 0))
-                .narrowphase_tests,
-            large.SweptDistance(kBody, above_large, Pose::FromXyzRpy(10.5, 10, 0.8, 0, 0, 0))
-                .narrowphase_tests);
+  // The nearest of many voxels at one distance: how many ties branch and bound examines depends
+  // on rounding at each position, not on the world's size (both stay a handful of 40,000).
+  const DistanceResult ss =
+      small.SweptDistance(kBody, above_small, Pose::FromXyzRpy(3, 2.5, 0.8, 0, 0, 0));
+  const DistanceResult sl =
+      large.SweptDistance(kBody, above_large, Pose::FromXyzRpy(10.5, 10, 0.8, 0, 0, 0));
+  EXPECT_LE(ss.narrowphase_tests, 40u);
+  EXPECT_LE(sl.narrowphase_tests, 40u);
+  EXPECT_NEAR(ss.min_distance(), sl.min_distance(), 1e-9);
   EXPECT_EQ(large.BodyDistanceBruteForce(kBody, above_large).narrowphase_tests, 40000u);
+}
+
+// Found by tests/fuzz/collision_world_fuzz: FCL 0.7's libccd distance overestimated aligned
+// configurations (parallel faces), here by 0.31 m for the swept hull of a body rotated 120 degrees
+// about (1, 1, 1) beside an axis-aligned voxel box; on grid-snapped boxes, cylinders and spheres
+// by up to 0.7 m in 2% of cases. Distances are now certified (collision_world.cc).
+TEST(CollisionWorldTest, AlignedFacesGetTheExactDistance) {
+  Scene s;
+  Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+  at.translation() = Eigen::Vector3d(1.85085039, 3.00763188, 0);
+  s.obstacles.push_back(Obstacle::Box(at, {0.925425193, 0.462712596, 0.925425193}));
+  const CollisionWorld w = MakeWorld(s);
+  const Pose a(Eigen::Vector3d::Constant(1e-12), Eigen::Quaterniond(0.5, 0.5, 0.5, 0.5));
+  const Eigen::Vector3d body(1.5, 1.5, 1);
+  // The rotation permutes the axes: the body spans x in [-0.5, 0.5], y and z in [-0.75, 0.75],
+  // so the nearest points are an edge of each, gaps 0.888 in x and 2.026 in y.
+  const double exact =
+      std::hypot(1.85085039 - 0.925425193 / 2 - 0.5, 3.00763188 - 0.462712596 / 2 - 0.75);
+  EXPECT_NEAR(w.BodyDistance(body, a).min_distance(), exact, 1e-6);
+  EXPECT_NEAR(w.SweptDistance(body, a, a).min_distance(), exact, 1e-6);
+  Pose b = a;
+  b.position.x() += 1e-3;
+  EXPECT_LE(w.SweptDistance(body, a, b).min_distance(), exact + 1e-9);
 }
 
 TEST(CollisionWorldTest, DegenerateTrianglesAreRefusedWithTheirIndex) {

@@ -111,13 +111,17 @@ Eigen::Vector3d Convex::Support(const Eigen::Vector3d& d) const {
       return n > 0 ? Eigen::Vector3d(centre + radius * d / n) : centre;
     }
     case Kind::kCylinder: {
-      const Eigen::Vector3d axis = rotation.col(2);
-      const double along = d.dot(axis);
-      const Eigen::Vector3d across = d - along * axis;
-      Eigen::Vector3d p = centre + (along >= 0 ? half_length : -half_length) * axis;
-      const double n = across.norm();
-      if (n > 1e-15) p += radius * across / n;
-      return p;
+      // In the cylinder's frame, so that the radial part is exactly perpendicular to the axis: a
+      // direction almost along the axis leaves a world-frame remainder of rounding noise, partly
+      // axial, which would put the "support point" outside the cylinder.
+      const Eigen::Vector3d local = rotation.transpose() * d;
+      Eigen::Vector3d p(0, 0, local.z() >= 0 ? half_length : -half_length);
+      const double n = std::hypot(local.x(), local.y());
+      if (n > 1e-12 * local.norm()) {
+        p.x() = radius * local.x() / n;
+        p.y() = radius * local.y() / n;
+      }
+      return centre + rotation * p;
     }
     case Kind::kTriangle:
     default: {

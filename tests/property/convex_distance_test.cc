@@ -52,6 +52,32 @@ TEST(ConvexDistanceTest, Triangles) {
   ExpectDistance(t, Convex::Box({0.5, 0.5, 0}, Matrix3d::Identity(), {0.2, 0.2, 0.2}), 0.0);
 }
 
+// A direction almost along a cylinder's axis once put the support point outside the cylinder
+// (rounding noise taken as the radial direction), and GJK then reported distances 17 cm short.
+TEST(ConvexDistanceTest, RandomCylindersAgainstPointsMatchTheClosedForm) {
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Quaterniond q = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
+    const double r = 0.1 + std::abs(u(rng)), h = 0.1 + std::abs(u(rng));
+    const Vector3d centre(u(rng), u(rng), u(rng));
+    // Half the points just off the axis beyond a cap, where the bug was.
+    Vector3d local = 3 * Vector3d(u(rng), u(rng), u(rng));
+    if (i % 2 == 0)
+      local = Vector3d(1e-9 * u(rng), 1e-9 * u(rng),
+                       (h + 0.5 + std::abs(u(rng))) * (u(rng) < 0 ? -1 : 1));
+    const Vector3d p = centre + q * local;
+    const double radial = std::max(0.0, std::hypot(local.x(), local.y()) - r);
+    const double axial = std::max(0.0, std::abs(local.z()) - h);
+    const double exact = std::hypot(radial, axial);
+    const DistanceBounds d = ConvexDistance(
+        Convex::Cylinder(centre, q.toRotationMatrix(), r, 2 * h), Convex::Sphere(p, 0));
+    ASSERT_LE(d.lower, exact + 1e-9) << i;
+    ASSERT_GE(d.upper, exact - 1e-9) << i;
+    ASSERT_LE(d.upper - d.lower, 2e-7) << i;
+  }
+}
+
 TEST(ConvexDistanceTest, RandomBoxesAgainstPointsMatchTheClampedPoint) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> u(-1, 1);
