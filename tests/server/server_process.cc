@@ -184,9 +184,11 @@ aquavis::v1::PlanRequest PlanRequestFor(const BuiltinScene& s, bool aquanav) {
 aquavis::v1::PlanRequest SlowPlanRequest() {
   // Pillars with the goal shut inside a closed hollow box (walls 0.2 m, 3 m inside, the body at
   // the goal 1.2 m clear of them): no trajectory exists, and with the warm starts off and no
-  // iteration limit to speak of the one solve iterates (about 4 ms an iteration in a release
-  // build) until the budget or a stop, whatever the collision representation does. The
-  // preparation (collision index, DBSCAN) stays short, so stops land in Ipopt iterations.
+  // iteration limit to speak of the one solve iterates (about 10 ms an iteration in a release
+  // build) until the budget or a stop. At 200 states the infeasibility stall rule does not end
+  // it (measured: 60 s, 6,170 iterations; at 30 or 100 states, since the distances are
+  // certified, the solve is declared infeasible after ~700 iterations, 3-4 s). The preparation
+  // (collision index, DBSCAN) stays short, so stops land in Ipopt iterations.
   BuiltinScene s = PillarsScene();
   constexpr double kHalf = 1.6, kWall = 0.2;
   for (int axis = 0; axis < 3; ++axis) {
@@ -200,7 +202,7 @@ aquavis::v1::PlanRequest SlowPlanRequest() {
     }
   }
   aquavis::v1::PlanRequest r = PlanRequestFor(s, false);
-  r.mutable_options()->set_states(30);  // cheap iterations: a stop lands soon, sanitizers or not
+  r.mutable_options()->set_states(200);  // a stop lands within one ~10 ms iteration
   r.mutable_options()->set_time_budget(60);
   r.mutable_options()->set_max_iterations(100000);
   r.mutable_options()->set_sampling_warm_start(false);
