@@ -199,7 +199,7 @@ void SplitSweptWitness(const QueryVolume& q, bool exact, ObstacleDistance* d) {
 // A certificate for a separated pair: the gap between the query volume and the obstacle along
 // the unit direction `n` (obstacle towards robot), min over the volume of n.x minus max over the
 // obstacle of n.y. Any direction gives a lower bound on the distance; along the true witness
-// direction it equals the distance. +infinity for meshes (no certificate: FCL's BVH distance).
+// direction it equals the distance. Meshes come as single-triangle pieces.
 double GapAlong(const QueryVolume& q, const Obstacle& o, const Eigen::Vector3d& n) {
   double robot = std::numeric_limits<double>::infinity();
   for (const Eigen::Vector3d& c : BoxCorners(q.body_size)) {
@@ -224,8 +224,11 @@ double GapAlong(const QueryVolume& q, const Obstacle& o, const Eigen::Vector3d& 
                  o.radius * std::sqrt(std::max(0.0, 1.0 - along * along));
       break;
     }
-    case ShapeType::kMesh:
-      return std::numeric_limits<double>::infinity();
+    case ShapeType::kMesh: {  // a piece: one triangle
+      obstacle = -std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector3d& v : o.vertices) obstacle = std::max(obstacle, n.dot(o.pose * v));
+      break;
+    }
   }
   return robot - obstacle;
 }
@@ -233,6 +236,12 @@ double GapAlong(const QueryVolume& q, const Obstacle& o, const Eigen::Vector3d& 
 struct CollisionWorld::Impl {
   CollisionWorldOptions options;
   std::vector<Obstacle> obstacles;
+  // The collision objects' shapes: every obstacle, except that a mesh is one piece per triangle
+  // (so that each triangle's distance is certified like any primitive's; FCL's BVH mesh distance
+  // overestimated 0.3% of box-to-wall cases by up to 2.5 cm, found by the randomized safety
+  // property). owner[k]: the obstacle piece k belongs to.
+  std::vector<Obstacle> pieces;
+  std::vector<std::size_t> owner;
   std::vector<std::unique_ptr<CollisionObjectd>> objects;
   fcl::DynamicAABBTreeCollisionManagerd manager;
   std::size_t num_voxels = 0;
@@ -299,7 +308,7 @@ struct CollisionWorld::Impl {
       if (!(e.distance > options.contact_tolerance) || !(n.norm() > 1e-12)) {
         return -std::numeric_limits<double>::infinity();
       }
-      return GapAlong(q, obstacles[index], n.normalized());
+      return GapAlong(q, pieces[index], n.normalized());
     };
     if (!(d->distance > options.contact_tolerance)) return;  // overlapping: the collide path
     double best = gap(*d);
@@ -377,6 +386,7 @@ struct CollisionWorld::Impl {
     }
     d.witness_a = d.witness_b = d.point_on_robot;
     if (q.swept) SplitSweptWitness(q, exact_split, &d);
+    d.obstacle = owner[index];
     return d;
   }
 
@@ -435,6 +445,12 @@ struct CollisionWorld::Impl {
     std::sort(c.begin(), c.end(), [](const ObstacleDistance& x, const ObstacleDistance& y) {
       return x.distance != y.distance ? x.distance < y.distance : x.obstacle < y.obstacle;
     });
+    // One contact per obstacle (a mesh's triangles are pieces of one): its nearest.
+    std::unordered_set<std::size_t> seen;
+    c.erase(std::remove_if(
+                c.begin(), c.end(),
+                [&seen](const ObstacleDistance& d) { return !seen.insert(d.obstacle).second; }),
+            c.end());
     if (!query.all_within_reach && c.size() > 1) c.resize(1);
     if (query.all_within_reach && query.max_contacts > 0 && c.size() > query.max_contacts) {
       c.resize(query.max_contacts);
@@ -459,6 +475,19 @@ struct CollisionWorld::Impl {
         }
         ObstacleDistance d = Narrow(q, c.index, query.exact_split);
         ++r.narrowphase_tests;
+        // A mesh's pieces are one obstacle: keep only its nearest among the k.
+        auto same =
+            k == 0
+                ? r.contacts.end()
+                : std::find_if(r.contacts.begin(), r.contacts.end(),
+                               [&](const ObstacleDistance& e) { return e.obstacle == d.obstacle; });
+        if (same != r.contacts.end()) {
+          if (before(d, *same)) {
+            *same = d;
+            std::make_heap(r.contacts.begin(), r.contacts.end(), before);
+          }
+          continue;
+        }
         if (k == 0) {
           r.contacts.push_back(d);
         } else if (r.contacts.size() < k) {
@@ -571,21 +600,44 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
     }
   }
 
+  for (std::size_t i = 0; i < impl->obstacles.size(); ++i) {
+    const Obstacle& o = impl->obstacles[i];
+    if (o.type != ShapeType::kMesh) {
+      impl->pieces.push_back(o);
+      impl->owner.push_back(i);
+      continue;
+    }
+    for (const Eigen::Vector3i& t : o.triangles) {
+      Obstacle piece;
+      piece.type = ShapeType::kMesh;
+      piece.pose = o.pose;
+      piece.vertices = {o.vertices[t[0]], o.vertices[t[1]], o.vertices[t[2]]};
+      piece.triangles = {Eigen::Vector3i(0, 1, 2)};
+      impl->pieces.push_back(std::move(piece));
+      impl->owner.push_back(i);
+    }
+  }
   std::vector<CollisionObjectd*> raw;
-  raw.reserve(impl->obstacles.size());
+  raw.reserve(impl->pieces.size());
   // Boxes of equal extents share one geometry (thousands of single voxels; saves an allocation
   // each).
   std::map<std::tuple<double, double, double>, GeometryPtr> box_geometry;
   bool first = true;
-  for (std::size_t i = 0; i < impl->obstacles.size(); ++i) {
+  for (std::size_t i = 0; i < impl->pieces.size(); ++i) {
     if (i % kStopCheckEvery == kStopCheckEvery - 1) {
       if (const StopReason r = stop.Check(); r != StopReason::kNone) {
         return Stopped(r, "while building the collision objects");
       }
     }
-    const Obstacle& o = impl->obstacles[i];
+    const Obstacle& o = impl->pieces[i];
     GeometryPtr geometry;
-    if (o.type == ShapeType::kVoxel) {
+    if (o.type == ShapeType::kMesh) {
+      // A triangle as a three-vertex convex (FCL's TriangleP has no distance to boxes or convex
+      // hulls); GJK needs only its support mapping, as for the swept hull.
+      auto verts = std::make_shared<std::vector<Eigen::Vector3d>>(o.vertices);
+      geometry =
+          std::make_shared<fcl::Convexd>(verts, 0, std::make_shared<std::vector<int>>(), false);
+    } else if (o.type == ShapeType::kVoxel) {
       GeometryPtr& shared = box_geometry[{o.size.x(), o.size.y(), o.size.z()}];
       if (!shared) shared = MakeGeometry(o);
       geometry = shared;

@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <limits>
 
 #include "aquavis/client/replanning_session.h"
 #include "aquavis/sim/feature_map.h"
@@ -32,6 +33,38 @@ std::vector<Waypoint> SpaceWaypoints(const std::vector<Waypoint>& in, double spa
   }
   return out;
 }
+
+namespace {
+
+// The follower's predicted path for `waypoints`, scored by the server at d_safe itself: its
+// minimum segment clearance (-infinity when the call fails: refused, never followed blind).
+double PredictedClearance(client::Client* client, const v1::PlanRequest& base,
+                          const ClosedLoopOptions& options, const Vehicle& vehicle,
+                          const std::vector<Waypoint>& waypoints) {
+  // Long enough for the whole plan at cruise speed, with room for turns.
+  double length = 0;
+  Eigen::Vector3d at = vehicle.pose().position;
+  for (const Waypoint& w : waypoints) {
+    length += (w.position - at).norm();
+    at = w.position;
+  }
+  const double horizon = 3.0 * length / options.vehicle.speed + 30.0;
+  const std::vector<Pose> path =
+      PredictPath(vehicle, waypoints, options.dt, options.prediction_step, horizon);
+  v1::EvaluateTrajectoryRequest eval;
+  *eval.mutable_robot() = base.robot();
+  eval.mutable_robot()->set_clearance(options.clearance);
+  *eval.mutable_scene() = base.scene();
+  eval.mutable_scene()->clear_feature_cloud();
+  for (const Pose& p : path) *eval.add_trajectory() = v1::ToProto(p.position, p.orientation);
+  if (eval.trajectory_size() < 2) *eval.add_trajectory() = eval.trajectory(0);
+  eval.set_check_occlusion(false);
+  v1::EvaluateTrajectoryResponse er;
+  if (!client->EvaluateTrajectory(eval, &er).ok()) return -std::numeric_limits<double>::infinity();
+  return er.metrics().min_segment_clearance();
+}
+
+}  // namespace
 
 v1::PlanRequest BaseRequest(const SimWorld& world, const ClosedLoopOptions& options) {
   v1::PlanRequest r = service::ToPlanRequest(world.plan);
@@ -121,9 +154,19 @@ ClosedLoopResult RunClosedLoop(client::Client* client, const SimWorld& world,
           for (std::size_t i = 1; i < plan.waypoints.size(); ++i) {
             wps.push_back({plan.waypoints[i].position, plan.waypoints[i].roll});
           }
-          vehicle.Follow(SpaceWaypoints(wps, options.waypoint_spacing));
-          have_plan = true;
-          rec.followed = true;
+          const std::vector<Waypoint> spaced = SpaceWaypoints(wps, options.waypoint_spacing);
+          rec.predicted_clearance = std::numeric_limits<double>::infinity();
+          if (options.check_tracking) {
+            rec.predicted_clearance = PredictedClearance(client, base, options, vehicle, spaced);
+            rec.refused_tracking = !(rec.predicted_clearance >= options.clearance);
+          }
+          if (!rec.refused_tracking) {
+            vehicle.Follow(spaced);
+            have_plan = true;
+            rec.followed = true;
+          } else {
+            ++result.refused_tracking;
+          }
         }
       }
       if (!rec.followed) ++result.failed_replans;
@@ -158,6 +201,20 @@ ClosedLoopResult RunClosedLoop(client::Client* client, const SimWorld& world,
     result.driven = er.metrics();
   }
   return result;
+}
+
+std::vector<Pose> PredictPath(const Vehicle& vehicle, const std::vector<Waypoint>& waypoints,
+                              double dt, double step, double horizon) {
+  Vehicle v = vehicle;
+  v.Follow(waypoints);
+  const int every = std::max(1, int(std::lround(step / dt)));
+  const int steps = int(std::ceil(horizon / dt));
+  std::vector<Pose> path = {v.pose()};
+  for (int i = 1; i <= steps && !v.done(); ++i) {
+    v.Step(dt);
+    if (i % every == 0 || v.done()) path.push_back(v.pose());
+  }
+  return path;
 }
 
 }  // namespace aquavis::sim

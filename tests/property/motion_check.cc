@@ -69,6 +69,11 @@ MotionCheck CheckMotion(const std::vector<Pose>& traj, const Vector3d& body, dou
         const double far = (o.centre - p).norm() - body_r - o.BoundingRadius();
         if (far > required + 0.05 && far > c.min_clearance) continue;
         const auto d = ConvexDistance(box, o);
+        if (d.upper < c.min_clearance) {
+          c.worst_pose = Pose(p, a.orientation.slerp(t, b.orientation));
+          c.worst_piece = static_cast<std::size_t>(&o - pieces.data());
+          c.worst_segment = k;
+        }
         c.min_clearance = std::min(c.min_clearance, d.upper);
         if (d.upper < required) c.violated = true;
       }

@@ -19,6 +19,9 @@ struct MotionCheck {
   double min_clearance = 0;  ///< smallest upper bound seen over samples and pieces (inf: none)
   long samples = 0;
   bool violated = false;  ///< some sample's distance (upper bound) is below `required`
+  Pose worst_pose;        ///< the sample with the smallest distance
+  std::size_t worst_piece = 0;
+  std::size_t worst_segment = 0;
 };
 
 /// Samples the motion between consecutive states (position linear, orientation slerp) so that no

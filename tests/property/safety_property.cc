@@ -26,6 +26,8 @@
 #include <string>
 #include <vector>
 
+#include "aquavis/planner/collision_world.h"
+#include "aquavis/planner/motion_clearance.h"
 #include "aquavis/planner/planner.h"
 #include "convex_distance.h"
 #include "motion_check.h"
@@ -183,6 +185,36 @@ aquavis::PlanRequest MakeProblem(Draw& d) {
   return r;
 }
 
+// What the planner's own collision world says at the violating sample and over its segment.
+void Explain(const aquavis::PlanRequest& req, const aquavis::PlanResult& res,
+             const MotionCheck& c) {
+  const auto world = aquavis::CollisionWorld::Create(req.scene);
+  if (!world.ok()) return;
+  const auto& body = req.robot.body_size;
+  const aquavis::Pose& a = res.trajectory[c.worst_segment];
+  const aquavis::Pose& b = res.trajectory[c.worst_segment + 1];
+  std::printf(
+      "  worst sample: segment %zu, piece %zu; the planner's world there: body %.6f m, "
+      "segment motion clearance %.6f m, swept hull %.6f m, rotation %.4f rad\n",
+      c.worst_segment, c.worst_piece, world->BodyDistance(body, c.worst_pose).min_distance(),
+      aquavis::MotionClearance(*world, body, a, b, 2.0),
+      world->SweptDistance(body, a, b).min_distance(), aquavis::RotationAngle(a, b));
+  std::printf(
+      "  segment a (%.6f %.6f %.6f | %.6f %.6f %.6f %.6f) b (%.6f %.6f %.6f | %.6f %.6f %.6f "
+      "%.6f)\n",
+      a.position.x(), a.position.y(), a.position.z(), a.orientation.w(), a.orientation.x(),
+      a.orientation.y(), a.orientation.z(), b.position.x(), b.position.y(), b.position.z(),
+      b.orientation.w(), b.orientation.x(), b.orientation.y(), b.orientation.z());
+  const std::size_t n_prim = req.scene.obstacles.size();
+  if (c.worst_piece < n_prim || req.scene.obstacles.empty()) {
+    std::printf("  piece: primitive or mesh triangle (%zu primitives)\n", n_prim);
+  } else {
+    std::printf("  piece: likely a voxel of the cloud (voxel %.4f m)\n", req.scene.voxel_size);
+  }
+  std::printf("  metrics as reported: min segment clearance %.6f, min state clearance %.6f\n",
+              res.metrics.min_segment_clearance, res.metrics.min_state_clearance);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -200,6 +232,19 @@ int main(int argc, char** argv) {
     Draw d((static_cast<std::uint64_t>(args.seed) << 32) ^ static_cast<std::uint64_t>(i));
     aquavis::PlanRequest req = MakeProblem(d);
     req.planner.time_budget = args.budget;
+    if (std::getenv("AQUAVIS_DESCRIBE") != nullptr) {  // the problem, for reading a finding
+      for (const aquavis::Obstacle& o : req.scene.obstacles) {
+        std::printf("  %s at (%.3f %.3f %.3f) size (%.3f %.3f %.3f) r %.3f l %.3f, %zu triangles\n",
+                    aquavis::ToString(o.type), o.pose.translation().x(), o.pose.translation().y(),
+                    o.pose.translation().z(), o.size.x(), o.size.y(), o.size.z(), o.radius,
+                    o.length, o.triangles.size());
+      }
+      std::printf(
+          "  cloud %zu points, voxel %.3f; d_safe %.3f, states %d, %s, body (%.2f %.2f %.2f)\n",
+          req.scene.obstacle_cloud.size(), req.scene.voxel_size, req.robot.clearance,
+          req.optimizer.states, req.aquanav_mode ? "AquaNav" : "AquaVis", req.robot.body_size.x(),
+          req.robot.body_size.y(), req.robot.body_size.z());
+    }
     const aquavis::PlanResult res = aquavis::Planner::Plan(req);
     ++outcomes[aquavis::ToString(res.outcome)];
     if (!aquavis::IsSafe(res.outcome)) continue;
@@ -211,6 +256,7 @@ int main(int argc, char** argv) {
     worst_margin = std::min(worst_margin, c.min_clearance - req.robot.clearance);
     if (c.violated) {
       ++violations;
+      Explain(req, res, c);
       std::printf(
           "VIOLATION problem %ld (--seed %u --first %ld --problems 1): %s, clearance %.6f "
           "m < required %.6f m (d_safe %.3f), %s mode\n",

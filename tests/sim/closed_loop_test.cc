@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include "server_process.h"
 
 namespace aquavis::sim {
@@ -67,6 +69,51 @@ TEST(ClosedLoopTest, AShortRunReachesItsGoalSafelyAndSensesObjectives) {
   EXPECT_GE(r.memory.objectives_size(), 1);
   ASSERT_FALSE(r.samples.empty());
   EXPECT_LT((r.samples.back().pose.position - Eigen::Vector3d(5, 0, 0)).norm(), 0.3 + 1e-9);
+}
+
+// Tracking safety: what the vehicle drives keeps d_safe, in both modes, with and without
+// objectives_ahead_only (false is the paper's formulation, whose plans pull the vehicle back and
+// forth; its driven clearance was 0.579 m against d_safe 0.6 m before plans were checked for
+// their predicted path).
+class TrackingSafetyTest : public ::testing::TestWithParam<std::tuple<bool, bool>> {};
+
+TEST_P(TrackingSafetyTest, TheDrivenPathKeepsTheClearance) {
+  const auto [aquanav, ahead_only] = GetParam();
+  testing::ServerProcess server({"--workers", "1"});
+  auto client = Connect(server);
+  ASSERT_NE(client, nullptr);
+  ClosedLoopOptions o;
+  o.timeout = 40;
+  o.aquanav = aquanav;
+  o.objectives_ahead_only = ahead_only;
+  const ClosedLoopResult r = RunClosedLoop(client.get(), ShortPillars(), o);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  ASSERT_GE(r.samples.size(), 2u);
+  EXPECT_GE(r.driven.min_segment_clearance(), o.clearance - 1e-9)
+      << "refused " << r.refused_tracking << " of " << r.replans.size() << " plans";
+  for (const ReplanRecord& p : r.replans) {
+    if (p.followed) EXPECT_GE(p.predicted_clearance, o.clearance);
+    if (p.refused_tracking) EXPECT_LT(p.predicted_clearance, o.clearance);
+  }
+  EXPECT_GT(r.travelled, 1.0);  // it moved: holding still is safe but not the point
+}
+
+INSTANTIATE_TEST_SUITE_P(BothModes, TrackingSafetyTest,
+                         ::testing::Combine(::testing::Bool(), ::testing::Bool()));
+
+// The prediction is the vehicle model itself: driving the same waypoints gives the same poses.
+TEST(ClosedLoopTest, ThePredictedPathIsTheDrivenOne) {
+  Vehicle v(Pose::FromXyzRpy(0, 0, 0, 0, 0, 0));
+  const std::vector<Waypoint> wps = {{{2, 1, 0}, 0.3}, {{4, -1, 0.5}, 0}};
+  const std::vector<Pose> predicted = PredictPath(v, wps, 0.05, 0.1, 60);
+  v.Follow(wps);
+  ASSERT_GE(predicted.size(), 10u);
+  for (std::size_t i = 1; i < predicted.size() && !v.done(); ++i) {
+    v.Step(0.05);
+    v.Step(0.05);
+    if (v.done()) break;
+    EXPECT_LT((v.pose().position - predicted[i].position).norm(), 1e-12) << i;
+  }
 }
 
 TEST(ClosedLoopTest, RunsAreRepeatable) {

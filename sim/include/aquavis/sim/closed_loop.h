@@ -9,7 +9,12 @@
 // Obstacles: known to the planner from the world's prior map (SimWorld::plan: primitives and the
 // floor cloud); features: only what the lidar has sensed.
 // A plan that is not safe, or a failed call, is never followed: the vehicle keeps the last safe
-// plan (or holds still before the first).
+// plan (or holds still before the first). Tracking safety: what the vehicle will drive, not only
+// the plan, must keep d_safe. Before a plan is followed, the follower's path for its waypoints is
+// predicted from the vehicle's current state with the vehicle model itself (the simulation is
+// deterministic, so the prediction is what will be driven until the next plan) and scored by the
+// server's evaluator at d_safe; a plan whose predicted path comes closer is refused, and the
+// vehicle keeps the plan it has (whose own prediction passed) or holds still.
 #pragma once
 
 #include <string>
@@ -44,6 +49,10 @@ struct ClosedLoopOptions {
   /// tracking_margin, since the vehicle cuts corners and lags a new plan by its turn rate.
   double clearance = 0.6;
   double tracking_margin = 0.15;  ///< metres, >= 0
+  /// Refuse plans whose predicted path (see the file comment) comes closer than `clearance`.
+  bool check_tracking = true;
+  /// Poses of the predicted path are scored every this many seconds (a multiple of dt), > 0.
+  double prediction_step = 0.1;
   /// Waypoints handed to the vehicle are at least this far apart along the plan (the last one
   /// always kept): states the optimizer bunches up where it lingers in view of an objective
   /// become one waypoint, so the follower makes progress instead of circling them.
@@ -62,16 +71,20 @@ struct ClosedLoopSample {
 };
 
 struct ReplanRecord {
-  double time = 0;                  ///< simulated seconds
-  std::string code;                 ///< gRPC status code name, "OK" for an answer
-  std::string outcome;              ///< PlanResponse.Outcome name ("" when the call failed)
-  bool followed = false;            ///< safe, and handed to the vehicle
-  double round_trip = 0;            ///< wall seconds of the call
-  double server_total = 0;          ///< the plan's time in the worker, seconds
-  double plan_m = 0;                ///< M of the plan as planned
-  double plan_clearance = 0;        ///< min segment clearance of the plan, metres
-  int objectives = 0;               ///< objectives planned against
-  int map_points = 0;               ///< feature points sent
+  double time = 0;            ///< simulated seconds
+  std::string code;           ///< gRPC status code name, "OK" for an answer
+  std::string outcome;        ///< PlanResponse.Outcome name ("" when the call failed)
+  bool followed = false;      ///< safe, and handed to the vehicle
+  double round_trip = 0;      ///< wall seconds of the call
+  double server_total = 0;    ///< the plan's time in the worker, seconds
+  double plan_m = 0;          ///< M of the plan as planned
+  double plan_clearance = 0;  ///< min segment clearance of the plan, metres
+  int objectives = 0;         ///< objectives planned against
+  int map_points = 0;         ///< feature points sent
+  /// Min segment clearance of the follower's predicted path for this plan, metres (infinity when
+  /// not predicted: the plan was not safe, or check_tracking is off).
+  double predicted_clearance = 0;
+  bool refused_tracking = false;    ///< safe as planned, refused for its predicted path
   Pose start;                       ///< the vehicle's pose the plan started from
   std::vector<Waypoint> waypoints;  ///< the plan's waypoints (empty without a trajectory)
 };
@@ -83,7 +96,8 @@ struct ClosedLoopResult {
   double travelled = 0;                   ///< metres
   std::vector<ClosedLoopSample> samples;  ///< one per scan
   std::vector<ReplanRecord> replans;
-  int failed_replans = 0;  ///< calls that failed or came back without a safe plan
+  int failed_replans = 0;    ///< calls that failed or came back without a safe plan
+  int refused_tracking = 0;  ///< safe plans refused because their predicted path was not
   /// Fraction of scans with at least min_features points (the paper's Figure 7c/f, as a number).
   double feature_m = 0;
   /// The driven path (every scan pose) scored by the server's evaluator against the world's
@@ -97,6 +111,11 @@ struct ClosedLoopResult {
 /// tracking margin, v_w, objectives_ahead_only, the obstacles and floor cloud, the paper's
 /// extraction (DBSCAN 0.2 m / 5 points, 15 objectives, 0.5 m merge), AquaNav mode when asked.
 v1::PlanRequest BaseRequest(const SimWorld& world, const ClosedLoopOptions& options);
+
+/// The follower's path for `waypoints` from `vehicle`'s current state: the pose every `step`
+/// seconds (integrated at `dt`) until the last waypoint is reached or `horizon` seconds pass.
+std::vector<Pose> PredictPath(const Vehicle& vehicle, const std::vector<Waypoint>& waypoints,
+                              double dt, double step, double horizon);
 
 /// Waypoints at least `spacing` apart, walking from the first; the last is always kept.
 std::vector<Waypoint> SpaceWaypoints(const std::vector<Waypoint>& in, double spacing);
