@@ -32,6 +32,25 @@ StatusOr<ExtractionResult> ExtractObjectives(const PointCloud& features,
     return Status::InvalidArgument("feature_cloud[" + std::to_string(bad) + "]",
                                    "coordinates must be finite");
   }
+  if (options.prefilter_voxel > 0 && !features.empty()) {
+    // PCL's VoxelGrid gives up past 2^31 - 1 cells and then hands back a copy made inside the
+    // library, whose allocation our build frees differently (ASan: heap-buffer-overflow in
+    // Eigen's aligned free; found by the request and DBSCAN fuzzers): refuse before PCL sees it.
+    Eigen::Vector3f lo = features.front(), hi = lo;
+    for (const Eigen::Vector3f& p : features) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    double cells = 1;
+    for (int a = 0; a < 3; ++a) {
+      cells *= std::floor((double(hi[a]) - double(lo[a])) / options.prefilter_voxel) + 2;
+    }
+    if (!(cells < 2147483647.0)) {
+      return Status::InvalidArgument(
+          "prefilter_voxel", "too small for the feature cloud's extent (" + internal::Num(cells) +
+                                 " cells, more than the voxel filter's 2^31 - 1)");
+    }
+  }
   const PointCloud filtered =
       options.prefilter_voxel > 0 ? VoxelFilter(features, options.prefilter_voxel) : PointCloud{};
   const PointCloud& pts = options.prefilter_voxel > 0 ? filtered : features;

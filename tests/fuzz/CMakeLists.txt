@@ -23,5 +23,6 @@ foreach(t ${AQUAVIS_FUZZ_TARGETS})
   endif()
 endforeach()
 
-add_executable(fuzz_make_seeds make_seeds.cc)
+# Regenerates the seeds (not part of the default build): cmake --build B --target fuzz_make_seeds
+add_executable(fuzz_make_seeds EXCLUDE_FROM_ALL make_seeds.cc)
 target_link_libraries(fuzz_make_seeds PRIVATE aquavis::service aquavis_warnings)

@@ -79,5 +79,22 @@ TEST(ObjectiveExtractorTest, VoxelPrefilterReducesPointsAndKeepsClusters) {
   EXPECT_LT((r->centroids[0] - Eigen::Vector3d(2, 2, 2)).norm(), 0.02);
 }
 
+TEST(ObjectiveExtractorTest, APrefilterTooFineForTheCloudIsRefusedBeforePcl) {
+  // Found by the request and DBSCAN fuzzers: past 2^31 - 1 cells PCL's VoxelGrid returned a copy
+  // that our build then freed wrongly (ASan). 2 km at 0.1 mm is 2e7 cells along x alone, cubed.
+  PointCloud cloud = {{0, 0, 0}, {2000, 2000, 2000}};
+  ExtractionOptions o;
+  o.prefilter_voxel = 1e-4;
+  const auto r = ExtractObjectives(cloud, o, nullptr);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(r.status().message().find("prefilter_voxel: too small for the feature cloud's extent"),
+            std::string::npos)
+      << r.status().message();
+  o.prefilter_voxel = 10.0;  // 201^3 cells
+  const auto coarse = ExtractObjectives(cloud, o, nullptr);
+  EXPECT_TRUE(coarse.ok()) << coarse.status().message();
+}
+
 }  // namespace
 }  // namespace aquavis

@@ -6,15 +6,27 @@ target_include_directories(aquavis_server_testing PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_compile_definitions(aquavis_server_testing PUBLIC
   AQUAVIS_SERVER_BINARY="$<TARGET_FILE:aquavis-server>")
 
-foreach(name server convert server_options shutdown tls worker_faults limits connection_limits
-             authz_policy fault_traffic)
+# Each test starts its own server, most with one worker: they may run beside one another (ctest
+# -j2 on 2 cores).
+foreach(name server convert server_options shutdown tls)
   add_executable(${name}_test ${name}_test.cc)
   target_link_libraries(${name}_test PRIVATE aquavis_server_testing GTest::gtest_main
                         aquavis_warnings)
   add_dependencies(${name}_test aquavis-server)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS server TIMEOUT 300 RUN_SERIAL TRUE)
+    PROPERTIES LABELS server TIMEOUT 300 PROCESSORS 1)
 endforeach()
+
+# Hardening (docs/hardening.md): worker faults, cost and connection limits, the authorization
+# policy, randomized traffic with faults. One binary: fewer links in CI.
+add_executable(hardening_test worker_faults_test.cc limits_test.cc connection_limits_test.cc
+               authz_policy_test.cc fault_traffic_test.cc)
+target_link_libraries(hardening_test PRIVATE aquavis_server_testing aquavis_convex_distance
+                      GTest::gtest_main aquavis_warnings)
+target_compile_definitions(hardening_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>")
+add_dependencies(hardening_test aquavis-server aquavis)
+gtest_discover_tests(hardening_test DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS server TIMEOUT 300 PROCESSORS 1)
 
 # A second language: Debian's python3-grpcio (only /usr/bin/python3 has it) against the C++
 # server, with stubs generated from the proto at test time.
@@ -30,8 +42,3 @@ target_link_libraries(tls_test PRIVATE aquavis::client)
 target_compile_definitions(tls_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>")
 add_dependencies(tls_test aquavis)
 
-target_compile_definitions(connection_limits_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>")
-add_dependencies(connection_limits_test aquavis)
-target_compile_definitions(fault_traffic_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>")
-target_link_libraries(fault_traffic_test PRIVATE aquavis_convex_distance)
-add_dependencies(fault_traffic_test aquavis)

@@ -42,7 +42,8 @@ std::vector<Eigen::Vector3d> ClusterCentroids(const PointCloud& points, const Db
 StatusOr<std::vector<Eigen::Vector3d>> CombineObjectives(
     const ObjectiveMemory& memory, const std::vector<Eigen::Vector3d>& user_objectives);
 
-/// PCL VoxelGrid filter (centroid per occupied voxel). Points must be finite.
+/// PCL VoxelGrid filter (centroid per occupied voxel). Points must be finite and the cloud's box
+/// at most 2^31 - 1 cells of edge `voxel` (ExtractObjectives checks both).
 PointCloud VoxelFilter(const PointCloud& points, double voxel);
 
 }  // namespace aquavis
