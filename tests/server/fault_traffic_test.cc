@@ -2,7 +2,8 @@
 // invalid plans, evaluations and extractions, client cancels and short deadlines from four
 // threads while a worker is killed with SIGKILL; then clients killed mid-call; then SIGTERM with
 // calls in flight. Afterwards every call had a terminal status of the kind it could have, the
-// in-flight and queued gauges are 0, the request counters equal the calls made, and every
+// in-flight and queued gauges are 0, the request counters equal the calls made (less client
+// cancels and deadlines that ended before their request arrived), and every
 // trajectory reported safe passes the independent motion check (tests/property/motion_check.h).
 //
 // The draws are seeded from AQUAVIS_TEST_SEED or, without it, at random (the seed is printed):
@@ -205,10 +206,13 @@ TEST(FaultTrafficTest, EveryCallEndsTheCountersAddUpAndNothingUnsafeIsReportedSa
   });
   for (std::thread& t : threads) t.join();
   killer.join();
-  int made = 0, safe_checked = 0;
+  // A client cancel or deadline can end a call before its request reaches the server; every
+  // other call is counted by the server exactly once.
+  int made = 0, safe_checked = 0, may_not_arrive = 0;
   for (const auto& list : calls) {
     for (const Call& c : list) {
       ++made;
+      if (c.kind == Kind::kCancel || c.kind == Kind::kDeadline) ++may_not_arrive;
       EXPECT_TRUE(Expected(c)) << "kind " << static_cast<int>(c.kind) << " ended "
                                << c.status.error_code() << ": " << c.status.error_message();
       if (c.kind == Kind::kPlan && c.status.ok()) {
@@ -237,10 +241,12 @@ TEST(FaultTrafficTest, EveryCallEndsTheCountersAddUpAndNothingUnsafeIsReportedSa
   EXPECT_TRUE(WaitFor(
       [&] {
         return MetricNow(server, "aquavis_in_flight_requests") == 0 &&
-               MetricNow(server, "aquavis_queued_requests") == 0 && RequestsCounted(server) == made;
+               MetricNow(server, "aquavis_queued_requests") == 0 &&
+               RequestsCounted(server) >= made - may_not_arrive;
       },
       30));
-  EXPECT_EQ(RequestsCounted(server), made);
+  EXPECT_LE(RequestsCounted(server), made);
+  EXPECT_GE(RequestsCounted(server), made - may_not_arrive);
   std::printf("fault traffic: %d calls, %d reported-safe plans checked independently\n", made,
               safe_checked);
 
