@@ -38,20 +38,6 @@ grpc::Status Plan(std::shared_ptr<grpc::Channel> channel, const v1::PlanRequest&
   return stub->Plan(&ctx, req, &resp);
 }
 
-double MetricNow(const ServerProcess& server, const std::string& key) {
-  return Metric(ParseMetrics(HttpGet(server.metrics_port(), "/metrics")), key);
-}
-
-template <typename Pred>
-bool WaitFor(Pred pred, double seconds) {
-  const auto until = Clock::now() + std::chrono::milliseconds(static_cast<int>(seconds * 1000));
-  while (Clock::now() < until) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return pred();
-}
-
 v1::PlanRequest SlowFor(double budget) {
   v1::PlanRequest r = SlowPlanRequest();
   r.mutable_options()->set_time_budget(budget);

@@ -46,26 +46,12 @@ struct Call {
   v1::PlanResponse response;
 };
 
-double MetricNow(const ServerProcess& server, const std::string& key) {
-  return Metric(ParseMetrics(HttpGet(server.metrics_port(), "/metrics")), key);
-}
-
 double RequestsCounted(const ServerProcess& server) {
   double n = 0;
   for (const auto& [k, v] : ParseMetrics(HttpGet(server.metrics_port(), "/metrics"))) {
     if (k.rfind("aquavis_requests_total{", 0) == 0) n += v;
   }
   return n;
-}
-
-template <typename Pred>
-bool WaitFor(Pred pred, double seconds) {
-  const auto until = Clock::now() + std::chrono::milliseconds(static_cast<int>(seconds * 1000));
-  while (Clock::now() < until) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return pred();
 }
 
 v1::PlanRequest Slow(double budget) {

@@ -28,10 +28,6 @@ grpc::Status Plan(const ServerProcess& server, const v1::PlanRequest& req) {
   return stub->Plan(&ctx, req, &resp);
 }
 
-double MetricNow(const ServerProcess& server, const std::string& key) {
-  return Metric(ParseMetrics(HttpGet(server.metrics_port(), "/metrics")), key);
-}
-
 TEST(LimitsTest, AMeshOverTheTriangleLimitIsRefusedBeforeAWorkerSeesIt) {
   ServerProcess server({"--workers", "1", "--max-triangles", "50000"});
   v1::PlanRequest req = PlanRequestFor(OpenWaterScene());

@@ -174,6 +174,20 @@ double Metric(const std::map<std::string, double>& m, const std::string& key) {
   return it == m.end() ? 0.0 : it->second;
 }
 
+double MetricNow(const ServerProcess& server, const std::string& key) {
+  return Metric(ParseMetrics(HttpGet(server.metrics_port(), "/metrics")), key);
+}
+
+bool WaitFor(const std::function<bool()>& pred, double seconds) {
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::milliseconds(static_cast<int>(seconds * 1000));
+  while (std::chrono::steady_clock::now() < until) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return pred();
+}
+
 aquavis::v1::PlanRequest PlanRequestFor(const BuiltinScene& s, bool aquanav) {
   aquavis::v1::PlanRequest r = service::ToPlanRequest(s);
   r.mutable_options()->set_aquanav_mode(aquanav);

@@ -7,6 +7,7 @@
 #include <sys/types.h>
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -52,6 +53,10 @@ std::string HttpGet(int port, const std::string& path);
 std::map<std::string, double> ParseMetrics(const std::string& text);
 /// The value of a sample, 0 when absent.
 double Metric(const std::map<std::string, double>& m, const std::string& key);
+/// The value of a sample of `server`'s /metrics now, 0 when absent.
+double MetricNow(const ServerProcess& server, const std::string& key);
+/// Polls `pred` every 20 ms until it holds or `seconds` pass; its last value.
+bool WaitFor(const std::function<bool()>& pred, double seconds);
 
 /// A Plan request for a built-in scene (features = the scene's feature cloud).
 aquavis::v1::PlanRequest PlanRequestFor(const BuiltinScene& scene, bool aquanav = false);

@@ -26,21 +26,6 @@ grpc::Status Plan(ServerProcess& server, const v1::PlanRequest& req, double dead
   return stub->Plan(&ctx, req, &resp);
 }
 
-double MetricNow(const ServerProcess& server, const std::string& key) {
-  return Metric(ParseMetrics(HttpGet(server.metrics_port(), "/metrics")), key);
-}
-
-// Waits until `pred` holds, up to `seconds`.
-template <typename Pred>
-bool WaitFor(Pred pred, double seconds) {
-  const auto until = Clock::now() + std::chrono::milliseconds(static_cast<int>(seconds * 1000));
-  while (Clock::now() < until) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return pred();
-}
-
 pid_t OnlyWorker(const ServerProcess& server) {
   const std::vector<pid_t> w = server.Workers();
   return w.size() == 1 ? w[0] : -1;
