@@ -8,6 +8,8 @@ option(AQUAVIS_BUILD_BENCH "Build benchmarks" ON)
 set(AQUAVIS_SANITIZE "" CACHE STRING
     "Comma-separated sanitizers for every target, e.g. address,undefined (empty: none)")
 option(AQUAVIS_FUZZ "Build the libFuzzer targets (clang only; tests/fuzz/fuzz.sh)" OFF)
+set(AQUAVIS_TEST_CXX_FLAGS "" CACHE STRING
+    "Extra compile flags for the test code under tests/ only, e.g. -Og (empty: the build type's)")
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

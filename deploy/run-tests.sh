@@ -10,8 +10,11 @@ build="$root/build/test${sanitize:+-sanitized}"
 # Benchmarks are programs, not tests (docs/benchmarks.md); leaving them out keeps CI within its
 # 20 minutes on 2 cores. AQUAVIS_BUILD_BENCH=ON deploy/run-tests.sh builds them too.
 # Line tables only (-g1): sanitizer reports keep file:line, and the build is minutes shorter.
+# The test code itself at -Og (AQUAVIS_TEST_CXX_FLAGS): half its compile time, the code under test
+# stays at -O2.
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" \
+  -DAQUAVIS_TEST_CXX_FLAGS="${AQUAVIS_TEST_CXX_FLAGS--Og}" \
   -DAQUAVIS_SANITIZE="$sanitize" -DAQUAVIS_BUILD_BENCH="${AQUAVIS_BUILD_BENCH:-OFF}" >/dev/null
 cmake --build "$build" -j "$(nproc)"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}

@@ -1,3 +1,11 @@
+# The test code's own flags (AQUAVIS_TEST_CXX_FLAGS; deploy/run-tests.sh passes -Og): optimizing
+# the test bodies at -O2 under the sanitizers is most of CI's build, while the code they exercise
+# (the libraries, the programs) keeps the build type's flags. Set before any test target exists.
+if(AQUAVIS_TEST_CXX_FLAGS)
+  separate_arguments(_aquavis_test_flags UNIX_COMMAND "${AQUAVIS_TEST_CXX_FLAGS}")
+  add_compile_options(${_aquavis_test_flags})
+endif()
+
 add_subdirectory(planner)
 
 # The installed package works for a downstream find_package() user.

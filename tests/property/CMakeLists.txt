@@ -4,6 +4,10 @@ include(GoogleTest)
 add_library(aquavis_convex_distance STATIC convex_distance.cc motion_check.cc)
 target_include_directories(aquavis_convex_distance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aquavis_convex_distance PUBLIC aquavis::planner PRIVATE aquavis_warnings)
+# The checker is the property runs' hot loop: it keeps the build type's optimization.
+if(AQUAVIS_TEST_CXX_FLAGS AND CMAKE_BUILD_TYPE MATCHES "Rel")
+  target_compile_options(aquavis_convex_distance PRIVATE -O2)
+endif()
 
 add_executable(convex_distance_test convex_distance_test.cc)
 target_link_libraries(convex_distance_test PRIVATE aquavis_convex_distance GTest::gtest_main

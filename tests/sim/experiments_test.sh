@@ -30,5 +30,15 @@ for world in pillars shipwreck; do
   done
 done
 grep -q "^| Traj. Len. | paper |" "$md" || fail "no Table I beside ours"
+# The v_w signs are determined: each of the three fits' v_w coefficient is two standard errors away
+# from zero (the "ours" rows: "| | ours | q ± se | ... |", v_w the sixth weight).
+/usr/bin/python3 - "$md" <<'PY' || fail "a v_w coefficient is within two standard errors of 0"
+import sys
+rows = [l for l in open(sys.argv[1], encoding="utf-8") if l.startswith("| | ours |")]
+assert len(rows) == 3, rows
+for row in rows:
+    q, se = (float(x) for x in row.split("|")[8].split("±"))
+    assert abs(q) > 2 * se, row
+PY
 [ "$(wc -l <"$work/out/experiments/sensitivity_runs.csv")" -eq 51 ] || fail "not 50 runs in the CSV"
 echo "experiments test: ok"

@@ -42,36 +42,28 @@ std::unique_ptr<client::Client> ClientOf(std::vector<std::string> servers) {
   return c;
 }
 
-// One test for two properties, because the 50 plans are the suite's most expensive under the
-// sanitizers: the batch fanned out across two servers (2 in flight) has the paper's v_w signs,
-// and its runs are bit for bit those of one server (compared on the first 2 weight sets, which
-// are the same for any number of sets).
-TEST(SensitivityTest, FannedOutAcrossTwoServersTheVisibilityWeightHasThePapersSigns) {
+// The batch fanned out across two servers (2 in flight) is bit for bit the batch of one server
+// (on the first 2 weight sets, which are the same for any number of sets). The paper's v_w signs
+// over the full 50 plans, each by two standard errors, are checked end to end by sim.experiments
+// (tests/sim/experiments_test.sh), which runs that batch once.
+TEST(SensitivityTest, FannedOutAcrossTwoServersTheRunsAreThoseOfOneServer) {
   testing::ServerProcess a({"--workers", "1"}), b({"--workers", "1"});
-  const SensitivityResult r =
-      RunSensitivity(ClientOf({a.address(), b.address()}).get(), 2021, 10, {}, 2);
-  ASSERT_EQ(r.runs.size(), 50u);
-  EXPECT_GE(r.used, 45);  // nearly every plan comes back safe from the straight line
-  for (int k = 0; k < 3; ++k) {
-    const LinearFit& fit = r.fits[k];
-    ASSERT_TRUE(fit.error.empty()) << fit.error;
-    // Table I: v_w pushes the projected points to the objectives (d_obj down) and so lengthens
-    // the path and worsens the alignment; ours must agree, and clearly (two standard errors).
-    const double q = fit.q(5), se = fit.q_se(5), paper = kPaperTable[k][5];
-    EXPECT_EQ(q > 0, paper > 0) << kResponseNames[k] << ": " << q;
-    EXPECT_GT(std::abs(q), 2 * se) << kResponseNames[k] << ": " << q << " +- " << se;
-  }
+  const SensitivityResult two =
+      RunSensitivity(ClientOf({a.address(), b.address()}).get(), 2021, 2, {}, 2);
+  ASSERT_EQ(two.runs.size(), 10u);
   // Both servers planned (the second's counter moved).
   const auto m = testing::ParseMetrics(testing::HttpGet(b.metrics_port(), "/metrics"));
-  EXPECT_GE(testing::Metric(m, "aquavis_requests_total{code=\"OK\",method=\"Plan\"}"), 10);
+  EXPECT_GE(testing::Metric(m, "aquavis_requests_total{code=\"OK\",method=\"Plan\"}"), 2);
 
   const SensitivityResult one = RunSensitivity(ClientOf({a.address()}).get(), 2021, 2);
   ASSERT_EQ(one.runs.size(), 10u);
+  int ok = 0;
   for (const SensitivityRun& x : one.runs) {
-    const auto y = std::find_if(r.runs.begin(), r.runs.end(), [&](const SensitivityRun& z) {
+    const auto y = std::find_if(two.runs.begin(), two.runs.end(), [&](const SensitivityRun& z) {
       return z.env == x.env && z.set == x.set;
     });
-    ASSERT_NE(y, r.runs.end());
+    ASSERT_NE(y, two.runs.end());
+    ok += x.safe;
     EXPECT_EQ(y->w, x.w);
     EXPECT_EQ(y->code, x.code) << y->message;
     EXPECT_EQ(y->outcome, x.outcome) << x.env << " " << x.set;
@@ -80,6 +72,7 @@ TEST(SensitivityTest, FannedOutAcrossTwoServersTheVisibilityWeightHasThePapersSi
     EXPECT_EQ(y->d_align, x.d_align) << x.env << " " << x.set;
     EXPECT_EQ(y->m, x.m) << x.env << " " << x.set;
   }
+  EXPECT_GE(ok, 9);  // nearly every plan comes back safe from the straight line
 }
 
 }  // namespace
