@@ -92,8 +92,12 @@ TEST_P(TrackingSafetyTest, TheDrivenPathKeepsTheClearance) {
   EXPECT_GE(r.driven.min_segment_clearance(), o.clearance - 1e-9)
       << "refused " << r.refused_tracking << " of " << r.replans.size() << " plans";
   for (const ReplanRecord& p : r.replans) {
-    if (p.followed) EXPECT_GE(p.predicted_clearance, o.clearance);
-    if (p.refused_tracking) EXPECT_LT(p.predicted_clearance, o.clearance);
+    if (p.followed) {
+      EXPECT_GE(p.predicted_clearance, o.clearance);
+    }
+    if (p.refused_tracking) {
+      EXPECT_LT(p.predicted_clearance, o.clearance);
+    }
   }
   EXPECT_GT(r.travelled, 1.0);  // it moved: holding still is safe but not the point
 }
