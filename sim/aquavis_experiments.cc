@@ -106,7 +106,8 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
         "cluster). *Driven M*: the server's evaluator on the driven path (one state per scan) "
         "against the true centres of the feature regions, the paper's M. *Driven clearance*: the "
         "evaluator's continuous swept-hull clearance of the driven path.\n\n"
-        "| world | mode | reached | time s | travelled m | replans | not followed | feature M "
+        "| world | mode | reached | time s | travelled m | replans | not followed (for the "
+        "predicted path) | feature M "
         "| driven M | driven clearance m | min planned clearance m | max roll deg | replan round "
         "trip median / max ms |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const LoopRun& r : runs) {
@@ -120,10 +121,10 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
     }
     md << "| " << r.world << " | " << r.mode << " | " << (c.reached ? "yes" : "**no**") << " | "
        << Fixed(c.time, 1) << " | " << Fixed(c.travelled) << " | " << c.replans.size() << " | "
-       << c.failed_replans << " | " << Fixed(c.feature_m) << " | " << Fixed(c.driven.m()) << " | "
-       << Fixed(c.driven.min_segment_clearance(), 3) << " | " << Fixed(min_planned, 3) << " | "
-       << Fixed(max_roll, 0) << " | " << Fixed(Median(rt), 1) << " / "
-       << Fixed(rt.empty() ? 0 : *std::max_element(rt.begin(), rt.end()), 1) << " |\n";
+       << c.failed_replans << " (" << c.refused_tracking << ") | " << Fixed(c.feature_m) << " | "
+       << Fixed(c.driven.m()) << " | " << Fixed(c.driven.min_segment_clearance(), 3) << " | "
+       << Fixed(min_planned, 3) << " | " << Fixed(max_roll, 0) << " | " << Fixed(Median(rt), 1)
+       << " / " << Fixed(rt.empty() ? 0 : *std::max_element(rt.begin(), rt.end()), 1) << " |\n";
     if (!c.error.empty()) {
       std::fprintf(stderr, "aquavis-experiments: %s %s: %s\n", r.world.c_str(), r.mode.c_str(),
                    c.error.c_str());
@@ -143,13 +144,20 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
           "90-degree roll), AquaNav "
        << Fixed(MaxRollDeg(nav.result), 0) << ".\n";
   }
-  md << "\nWhere this differs from the paper's setup, and why:\n\n"
-        "- Plans use `objectives_ahead_only`. With the paper's formulation alone (every remembered "
-        "objective pulls every state), the replanning vehicle lingered at the last pillar until "
-        "the 120 s timeout: the greedy visibility cost outweighs the few metres back, so each new "
-        "plan turned towards the objective just passed (`aquavis-experiments --all-objectives` "
-        "reproduces it).\n"
-        "- Plans keep d_safe plus a 0.15 m tracking margin (0.75 m): the vehicle cuts corners and "
+  md << "\nWhere this differs from the paper's setup, and why:\n\n";
+  if (args.all_objectives) {
+    md << "- These runs use the paper's formulation as written (`--all-objectives`: every "
+          "remembered objective pulls every state, no `objectives_ahead_only`). A run that does "
+          "not reach its goal lingers by objectives already passed: the greedy visibility cost "
+          "outweighs the few metres back.\n";
+  } else {
+    md << "- Plans use `objectives_ahead_only`. With the paper's formulation alone (every "
+          "remembered objective pulls every state), the replanning vehicle lingered at the last "
+          "pillar until the 120 s timeout: the greedy visibility cost outweighs the few metres "
+          "back, so each new plan turned towards the objective just passed "
+          "(`aquavis-experiments --all-objectives` reproduces it).\n";
+  }
+  md << "- Plans keep d_safe plus a 0.15 m tracking margin (0.75 m): the vehicle cuts corners and "
         "lags a new plan by its turn rate, and the driven path is what must keep 0.6 m.\n"
         "- Waypoints closer than 0.3 m along a plan are merged before the vehicle gets them: the "
         "optimizer bunches states where it lingers in view of an objective, and a follower "

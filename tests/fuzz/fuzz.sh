@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang (ASan + UBSan + coverage of every library) and fuzzes
-# one of them, starting from its committed corpus (docs/fuzzing.md).
+# one of them, starting from its committed corpus (docs/hardening.md).
 # Usage: tests/fuzz/fuzz.sh TARGET SECONDS      e.g. tests/fuzz/fuzz.sh request_fuzz 3600
 #        tests/fuzz/fuzz.sh --build             (build only)
 #        FUZZ_KEEP_GOING=1 FUZZ_NO_BUILD=1 tests/fuzz/fuzz.sh TARGET 3600   (the recorded runs)

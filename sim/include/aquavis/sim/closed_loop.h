@@ -96,7 +96,7 @@ struct ClosedLoopResult {
   double travelled = 0;                   ///< metres
   std::vector<ClosedLoopSample> samples;  ///< one per scan
   std::vector<ReplanRecord> replans;
-  int failed_replans = 0;    ///< calls that failed or came back without a safe plan
+  int failed_replans = 0;    ///< plans not followed: failed calls, unsafe plans, refused ones
   int refused_tracking = 0;  ///< safe plans refused because their predicted path was not
   /// Fraction of scans with at least min_features points (the paper's Figure 7c/f, as a number).
   double feature_m = 0;
