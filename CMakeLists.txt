@@ -72,6 +72,14 @@ if(AQUAVIS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# Who links whom, for the include and link rules test (tests/include_rules_test.sh).
+include(cmake/link_graph.cmake)
+set(_aquavis_graph_dirs planner planner/scenes proto client server sim bench/load)
+if(AQUAVIS_BUILD_BENCH)
+  list(APPEND _aquavis_graph_dirs bench)
+endif()
+aquavis_write_link_graph(${CMAKE_BINARY_DIR}/link_graph.txt ${_aquavis_graph_dirs})
+
 # ---- package config: find_package(AquaVis CONFIG REQUIRED COMPONENTS planner) ------------------
 configure_package_config_file(cmake/AquaVisConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/AquaVisConfig.cmake

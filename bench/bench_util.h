@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/planner.h"
+#include "aquavis/scenes/builtin_scenes.h"
 
 namespace aquavis::bench {
 

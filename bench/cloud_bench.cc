@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "aquavis/planner/collision_world.h"
-#include "aquavis/planner/hard_scenes.h"
 #include "aquavis/planner/motion_clearance.h"
 #include "aquavis/program/flag_table.h"
+#include "aquavis/scenes/hard_scenes.h"
 #include "bench_util.h"
 
 namespace {

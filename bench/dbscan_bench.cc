@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
     }
     sizes.push_back(static_cast<std::size_t>(n));
   }
-  const aquavis::DbscanParams params{0.2, 5};
+  const aquavis::DbscanOptions params{0.2, 5};
   std::printf("DBSCAN eps %.2f m, min_points %d; median wall time of repeated runs\n", params.eps,
               params.min_points);
   std::printf("%-10s %9s %9s %12s %12s %12s %10s %8s %s\n", "cloud", "points", "clusters",

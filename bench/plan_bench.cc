@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/planner.h"
 #include "aquavis/program/flag_table.h"
+#include "aquavis/scenes/builtin_scenes.h"
 #include "bench_util.h"
 
 namespace {

@@ -21,8 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include "aquavis/convert/convert.h"
 #include "aquavis/program/flag_table.h"
-#include "convert.h"
 #include "server_process.h"
 
 namespace {
@@ -58,7 +58,7 @@ void Overhead(int calls) {
   ServerProcess server({"--workers", "1", "--max-points", "4000000"});
   auto stub = server.Stub();
   for (std::size_t n : {10000u, 100000u, 1000000u}) {
-    const std::string xyz = aquavis::service::EncodeCloud(Patches(n));
+    const std::string xyz = aquavis::convert::EncodeCloud(Patches(n));
     for (const char* method : {"ExtractObjectives", "Plan"}) {
       std::vector<double> client, worker;
       double mb = 0;

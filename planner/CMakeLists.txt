@@ -3,10 +3,10 @@
 add_library(aquavis_planner SHARED
   src/attempt_runner.cc
   src/answer_choice.cc
-  src/builtin_scenes.cc
+  src/clearance_constraints.cc
   src/collision_world.cc
+  src/cost_terms.cc
   src/dbscan.cc
-  src/hard_scenes.cc
   src/ipopt_solver.cc
   src/objective_extractor.cc
   src/objective_memory.cc
@@ -25,6 +25,7 @@ add_library(aquavis_planner SHARED
   src/stop_condition.cc
   src/trajectory_evaluator.cc
   src/trajectory_problem.cc
+  src/trajectory_states.cc
   src/voxel_boxes.cc
   src/warm_starts.cc
 )
@@ -55,3 +56,6 @@ install(TARGETS aquavis_planner EXPORT AquaVisplannerTargets
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT AquaVisplannerTargets NAMESPACE AquaVis::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AquaVis)
+
+# aquavis::scenes — the built-in demonstration and benchmark scenes (scenes/), beside the planner.
+add_subdirectory(scenes)

@@ -62,3 +62,12 @@ install(DIRECTORY ${AQUAVIS_PROTO_SRC}/aquavis DESTINATION ${CMAKE_INSTALL_DATAD
   FILES_MATCHING PATTERN "*.proto")
 install(EXPORT AquaVisprotoTargets NAMESPACE AquaVis::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AquaVis)
+
+# aquavis::proto_convert — the translation between the contract and the planner's types
+# (convert/): validation with the request's field names, the request limits, the responses. The
+# server, the simulator, the benchmarks and the tools use it; it knows nothing of the service.
+add_library(aquavis_proto_convert STATIC convert/src/convert.cc)
+add_library(aquavis::proto_convert ALIAS aquavis_proto_convert)
+target_include_directories(aquavis_proto_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/convert/include)
+target_link_libraries(aquavis_proto_convert PUBLIC aquavis::planner aquavis::proto
+                      PRIVATE aquavis_warnings)

@@ -1,6 +1,6 @@
 # aquavis-server: the gRPC front end and its solver worker processes (the same binary, started
-# with --worker). server/ only translates: protobuf -> validated planner types -> planner ->
-# protobuf; the status mapping is status_mapping.cc; metrics live here only.
+# with --worker). server/ is the service edge only: the front end, the workers, metrics, logs, the
+# status mapping (status_mapping.cc); the translation is aquavis::proto_convert (proto/convert).
 set(WGEN ${CMAKE_CURRENT_BINARY_DIR}/gen)
 file(MAKE_DIRECTORY ${WGEN})
 add_custom_command(
@@ -11,10 +11,9 @@ add_custom_command(
   COMMENT "protoc worker.proto"
   VERBATIM)
 
-# Everything but main(), so that tests can link the translation layer directly.
+# Everything but main(), so that tests can link the service directly.
 add_library(aquavis_service STATIC
   authz_policy.cc
-  convert.cc
   framing.cc
   metrics.cc
   planner_service.cc
@@ -28,7 +27,7 @@ add_library(aquavis_service STATIC
 add_library(aquavis::service ALIAS aquavis_service)
 target_include_directories(aquavis_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${WGEN})
 target_link_libraries(aquavis_service
-  PUBLIC aquavis::planner aquavis::proto aquavis::program gRPC::grpc++ protobuf::libprotobuf
+  PUBLIC aquavis::proto_convert aquavis::planner aquavis::proto aquavis::program gRPC::grpc++ protobuf::libprotobuf
          prometheus-cpp::pull
   PRIVATE aquavis_warnings)
 set_source_files_properties(${WGEN}/worker.pb.cc PROPERTIES COMPILE_OPTIONS "-w")

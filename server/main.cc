@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
   pool_options.args = {"aquavis-server", "--worker", std::to_string(::getpid()),
                        std::to_string(opt.worker_memory_limit)};
   aquavis::service::WorkerPool pool(pool_options, &metrics);
-  aquavis::service::Limits limits;
+  aquavis::convert::Limits limits;
   limits.max_points = static_cast<std::size_t>(opt.max_points);
   limits.default_budget = opt.default_budget;
   limits.max_budget = opt.max_budget;
@@ -252,9 +252,9 @@ int main(int argc, char** argv) {
   Log(LogLevel::kInfo, "listening on port " + std::to_string(port) + " (metrics port " +
                            std::to_string(metrics_port) + "); starting " +
                            std::to_string(opt.workers) + " solver workers");
-  if (!pool.Start(&error)) {
+  if (const aquavis::Status started = pool.Start(); !started.ok()) {
     server->Shutdown();
-    return Fail("cannot start the solver workers: " + error, 1);
+    return Fail("cannot start the solver workers: " + started.message(), 1);
   }
   service.SetReady(true);
   health->SetServingStatus(true);

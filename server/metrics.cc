@@ -117,8 +117,7 @@ void Metrics::Answered(const std::string& method, const char* code, double secon
   duration_->Add({{"method", method}}, TimeBuckets()).Observe(seconds);
 }
 
-void Metrics::Worked(const std::string& method, const internal::WorkerReply& reply,
-                     double queued_s) {
+void Metrics::Worked(const std::string& method, const worker::WorkerReply& reply, double queued_s) {
   queue_wait_->Observe(queued_s);
   objectives_->Increment(reply.objectives());
   if (reply.has_m()) m_->Observe(reply.m());

@@ -48,7 +48,7 @@ class Metrics {
   std::shared_ptr<prometheus::Registry> registry() const { return registry_; }
 
   void Answered(const std::string& method, const char* code, double seconds);
-  void Worked(const std::string& method, const internal::WorkerReply& reply, double queued_s);
+  void Worked(const std::string& method, const worker::WorkerReply& reply, double queued_s);
   void Rejected(const std::string& reason);
   void Received(std::size_t bytes);
   void Points(std::size_t points);

@@ -12,17 +12,22 @@
 #include "status_mapping.h"
 
 namespace aquavis::service {
+
+using convert::FromProto;
+using convert::Limits;
+using convert::RequestPoints;
+using convert::ToProto;
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-const char* MethodName(internal::WorkerRequest::Method m) {
+const char* MethodName(worker::WorkerRequest::Method m) {
   switch (m) {
-    case internal::WorkerRequest::PLAN:
+    case worker::WorkerRequest::PLAN:
       return "Plan";
-    case internal::WorkerRequest::EXTRACT_OBJECTIVES:
+    case worker::WorkerRequest::EXTRACT_OBJECTIVES:
       return "ExtractObjectives";
-    case internal::WorkerRequest::EVALUATE_TRAJECTORY:
+    case worker::WorkerRequest::EVALUATE_TRAJECTORY:
       return "EvaluateTrajectory";
     default:
       return "Unknown";
@@ -110,22 +115,22 @@ PlannerServiceImpl::PlannerServiceImpl(WorkerPool* pool, Metrics* metrics, Limit
 grpc::ServerUnaryReactor* PlannerServiceImpl::Plan(grpc::CallbackServerContext* context,
                                                    const grpc::ByteBuffer* request,
                                                    grpc::ByteBuffer* response) {
-  return Handle(internal::WorkerRequest::PLAN, context, request, response);
+  return Handle(worker::WorkerRequest::PLAN, context, request, response);
 }
 
 grpc::ServerUnaryReactor* PlannerServiceImpl::ExtractObjectives(
     grpc::CallbackServerContext* context, const grpc::ByteBuffer* request,
     grpc::ByteBuffer* response) {
-  return Handle(internal::WorkerRequest::EXTRACT_OBJECTIVES, context, request, response);
+  return Handle(worker::WorkerRequest::EXTRACT_OBJECTIVES, context, request, response);
 }
 
 grpc::ServerUnaryReactor* PlannerServiceImpl::EvaluateTrajectory(
     grpc::CallbackServerContext* context, const grpc::ByteBuffer* request,
     grpc::ByteBuffer* response) {
-  return Handle(internal::WorkerRequest::EVALUATE_TRAJECTORY, context, request, response);
+  return Handle(worker::WorkerRequest::EVALUATE_TRAJECTORY, context, request, response);
 }
 
-grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(internal::WorkerRequest::Method method,
+grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Method method,
                                                      grpc::CallbackServerContext* context,
                                                      const grpc::ByteBuffer* request,
                                                      grpc::ByteBuffer* response) {
@@ -186,10 +191,10 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(internal::WorkerRequest::Me
   double budget = 0;
   grpc::Status checked;
   switch (method) {
-    case internal::WorkerRequest::PLAN:
+    case worker::WorkerRequest::PLAN:
       checked = Check<v1::PlanRequest>(bytes, limits_, &points, &budget);
       break;
-    case internal::WorkerRequest::EXTRACT_OBJECTIVES:
+    case worker::WorkerRequest::EXTRACT_OBJECTIVES:
       checked = Check<v1::ExtractObjectivesRequest>(bytes, limits_, &points, &budget);
       break;
     default:
@@ -223,7 +228,7 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(internal::WorkerRequest::Me
     }
   }
   Metrics* metrics = metrics_;
-  job->done = [reactor, response, entry, name, t0, metrics](const internal::WorkerReply& reply,
+  job->done = [reactor, response, entry, name, t0, metrics](const worker::WorkerReply& reply,
                                                             double queued_s) mutable {
     const auto code = static_cast<grpc::StatusCode>(reply.code());
     entry.code = CodeName(code);

@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <string>
 
+#include "aquavis/convert/convert.h"
 #include "aquavis/v1/planner_service.grpc.pb.h"
 #include "authz_policy.h"
-#include "convert.h"
 #include "metrics.h"
 #include "worker_pool.h"
 
@@ -27,7 +27,7 @@ class PlannerServiceImpl final : public RawPlannerService {
   static constexpr double kDeadlineMargin = 0.02;
 
   /// `policy` (may be null: no authorization) must outlive the service.
-  PlannerServiceImpl(WorkerPool* pool, Metrics* metrics, Limits limits,
+  PlannerServiceImpl(WorkerPool* pool, Metrics* metrics, convert::Limits limits,
                      const AuthzPolicy* policy = nullptr);
 
   /// Until ready, calls get UNAVAILABLE ("warming up"); once draining, UNAVAILABLE ("shutting
@@ -46,14 +46,14 @@ class PlannerServiceImpl final : public RawPlannerService {
                                                grpc::ByteBuffer* response) override;
 
  private:
-  grpc::ServerUnaryReactor* Handle(internal::WorkerRequest::Method method,
+  grpc::ServerUnaryReactor* Handle(worker::WorkerRequest::Method method,
                                    grpc::CallbackServerContext* context,
                                    const grpc::ByteBuffer* request, grpc::ByteBuffer* response);
   grpc::Status AtCapacity() const;  // the one RESOURCE_EXHAUSTED text for a full pool
 
   WorkerPool* pool_;
   Metrics* metrics_;
-  Limits limits_;
+  convert::Limits limits_;
   const AuthzPolicy* policy_;
   std::atomic<bool> ready_{false};
   std::atomic<bool> draining_{false};

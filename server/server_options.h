@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "aquavis/convert/convert.h"
 #include "aquavis/planner/status.h"
 #include "aquavis/program/flag_table.h"
 
@@ -18,17 +19,22 @@ struct ServerOptions {
   std::string port_file;  ///< --port-file: written once listening (see README)
   int workers = 0;        ///< --workers: solver processes; 0 = the CPU count
   int queue = -1;         ///< --queue: calls that may wait for a worker; -1 (default) = 2 x workers
-  int max_message_bytes = 64 << 20;    ///< --max-message-bytes: largest request, bytes
-  long max_points = 4000000;           ///< --max-points: points over all clouds of a request
-  long max_triangles = 200000;         ///< --max-triangles: mesh triangles of a request
-  long max_voxels = 1000000;           ///< --max-voxels: occupied-voxel bound of a request's cloud
-  long max_objectives = 1000;          ///< --max-objectives: objectives a call scores against
-  long max_trajectory_states = 10000;  ///< --max-trajectory-states: EvaluateTrajectory states
+  int max_message_bytes = 64 << 20;  ///< --max-message-bytes: largest request, bytes
+  // The request limits; their defaults are the conversion library's (convert.h's kDefault*).
+  long max_points = convert::kDefaultMaxPoints;        ///< --max-points: over all clouds
+  long max_triangles = convert::kDefaultMaxTriangles;  ///< --max-triangles: mesh triangles
+  long max_voxels = convert::kDefaultMaxVoxels;  ///< --max-voxels: the cloud's occupied voxels
+  /// --max-objectives: objectives a call scores against
+  long max_objectives = convert::kDefaultMaxObjectives;
+  /// --max-trajectory-states: EvaluateTrajectory states
+  long max_trajectory_states = convert::kDefaultMaxTrajectoryStates;
   /// --worker-memory-limit: bytes of data (heap and private mappings) per worker; 0 = none
   long worker_memory_limit = 0;
-  double default_budget = 2.0;  ///< --default-budget: seconds, when a request sets none
-  double max_budget = 30.0;     ///< --max-budget: seconds, caps every request's budget
-  double grace = 10.0;          ///< --grace: seconds in-flight calls get at shutdown
+  /// --default-budget: seconds, when a request sets none
+  double default_budget = convert::kDefaultBudget;
+  /// --max-budget: seconds, caps every request's budget
+  double max_budget = convert::kDefaultMaxBudget;
+  double grace = 10.0;  ///< --grace: seconds in-flight calls get at shutdown
   /// --worker-hang-margin: seconds past a call's budget after which its worker is killed as hung
   double worker_hang_margin = 10.0;
   bool reflection = true;  ///< --reflection: serve grpc.reflection.v1alpha

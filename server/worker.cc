@@ -16,13 +16,19 @@
 #include <new>
 #include <thread>
 
-#include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/collision_world.h"
 #include "framing.h"
 #include "request_log.h"
 #include "status_mapping.h"
 
 namespace aquavis::service {
+
+using convert::EvaluateCall;
+using convert::ExtractCall;
+using convert::FromProto;
+using convert::Limits;
+using convert::RequestPoints;
+using convert::ToProto;
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -31,20 +37,20 @@ double Since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-void SetStatus(const grpc::Status& s, internal::WorkerReply* r) {
+void SetStatus(const grpc::Status& s, worker::WorkerReply* r) {
   r->set_code(static_cast<int>(s.error_code()));
   r->set_message(s.error_message());
 }
 
-void Plan(const internal::WorkerRequest& job, const std::atomic<bool>* cancel,
-          internal::WorkerReply* reply) {
+void Plan(const worker::WorkerRequest& job, const std::atomic<bool>* cancel,
+          worker::WorkerReply* reply) {
   v1::PlanRequest in;
   if (!in.ParseFromString(job.request())) {
     SetStatus({grpc::StatusCode::INVALID_ARGUMENT, "request: not a valid aquavis.v1.PlanRequest"},
               reply);
     return;
   }
-  const double budget = job.time_budget() > 0 ? job.time_budget() : 2.0;
+  const double budget = job.time_budget() > 0 ? job.time_budget() : convert::kDefaultBudget;
   StatusOr<PlanRequest> req = FromProto(in, Limits::Unlimited(budget));
   reply->set_points(RequestPoints(in));
   if (!req.ok()) {
@@ -86,7 +92,7 @@ void Plan(const internal::WorkerRequest& job, const std::atomic<bool>* cancel,
   out.SerializeToString(reply->mutable_response());
 }
 
-void Extract(const internal::WorkerRequest& job, internal::WorkerReply* reply) {
+void Extract(const worker::WorkerRequest& job, worker::WorkerReply* reply) {
   v1::ExtractObjectivesRequest in;
   if (!in.ParseFromString(job.request())) {
     SetStatus({grpc::StatusCode::INVALID_ARGUMENT,
@@ -121,7 +127,7 @@ void Extract(const internal::WorkerRequest& job, internal::WorkerReply* reply) {
   out.SerializeToString(reply->mutable_response());
 }
 
-void Evaluate(const internal::WorkerRequest& job, internal::WorkerReply* reply) {
+void Evaluate(const worker::WorkerRequest& job, worker::WorkerReply* reply) {
   v1::EvaluateTrajectoryRequest in;
   if (!in.ParseFromString(job.request())) {
     SetStatus({grpc::StatusCode::INVALID_ARGUMENT,
@@ -160,33 +166,20 @@ void Evaluate(const internal::WorkerRequest& job, internal::WorkerReply* reply) 
   out.SerializeToString(reply->mutable_response());
 }
 
-// Loads Ipopt, MUMPS and the page cache before the first real request.
-void WarmUp() {
-  const BuiltinScene s = OpenWaterScene();
-  PlanRequest r;
-  r.start = s.start;
-  r.goal = s.goal;
-  r.scene = s.scene;
-  r.optimizer.states = 10;
-  r.planner.time_budget = 10;
-  Planner::Plan(r);
-}
-
 }  // namespace
 
-internal::WorkerReply HandleJob(const internal::WorkerRequest& job,
-                                const std::atomic<bool>* cancel) {
-  internal::WorkerReply reply;
+worker::WorkerReply HandleJob(const worker::WorkerRequest& job, const std::atomic<bool>* cancel) {
+  worker::WorkerReply reply;
   reply.set_id(job.id());
   try {
     switch (job.method()) {
-      case internal::WorkerRequest::PLAN:
+      case worker::WorkerRequest::PLAN:
         Plan(job, cancel, &reply);
         break;
-      case internal::WorkerRequest::EXTRACT_OBJECTIVES:
+      case worker::WorkerRequest::EXTRACT_OBJECTIVES:
         Extract(job, &reply);
         break;
-      case internal::WorkerRequest::EVALUATE_TRAJECTORY:
+      case worker::WorkerRequest::EVALUATE_TRAJECTORY:
         Evaluate(job, &reply);
         break;
       default:
@@ -241,15 +234,15 @@ int RunWorker(int in_fd, int out_fd, long front_end_pid, long memory_limit) {
   std::signal(SIGINT, SIG_IGN);
   std::signal(SIGTERM, SIG_IGN);
   LimitMemory(memory_limit);
-  WarmUp();
-  internal::WorkerReply ready;
+  Planner::WarmUp();
+  worker::WorkerReply ready;
   ready.set_ready(true);
   if (!WriteFrame(out_fd, ready)) return 1;
 
   std::mutex mu;
   std::mutex out_mu;  // the reader's acceptances and the replies share stdout
   std::condition_variable cv;
-  std::deque<internal::WorkerRequest> jobs;
+  std::deque<worker::WorkerRequest> jobs;
   bool eof = false;
   std::uint64_t current = 0;
   std::uint64_t cancelled = 0;  // the last id a cancel named (it may arrive before its job starts)
@@ -257,7 +250,7 @@ int RunWorker(int in_fd, int out_fd, long front_end_pid, long memory_limit) {
   std::atomic<bool> cancel{false};
   std::thread reader([&] {
     while (true) {
-      internal::WorkerRequest msg;
+      worker::WorkerRequest msg;
       const bool ok = ReadFrame(in_fd, &msg);
       std::lock_guard<std::mutex> lock(mu);
       if (!ok) {
@@ -271,7 +264,7 @@ int RunWorker(int in_fd, int out_fd, long front_end_pid, long memory_limit) {
         if (running && msg.id() == current) cancel = true;
         continue;  // a cancel for a job already answered is moot
       }
-      internal::WorkerReply accepted;
+      worker::WorkerReply accepted;
       accepted.set_id(msg.id());
       accepted.set_accepted(true);
       jobs.push_back(std::move(msg));
@@ -283,7 +276,7 @@ int RunWorker(int in_fd, int out_fd, long front_end_pid, long memory_limit) {
     }
   });
   while (true) {
-    internal::WorkerRequest job;
+    worker::WorkerRequest job;
     {
       std::unique_lock<std::mutex> lock(mu);
       cv.wait(lock, [&] { return eof || !jobs.empty(); });
@@ -294,7 +287,7 @@ int RunWorker(int in_fd, int out_fd, long front_end_pid, long memory_limit) {
       running = true;
       cancel = job.id() == cancelled;
     }
-    const internal::WorkerReply reply = HandleJob(job, &cancel);
+    const worker::WorkerReply reply = HandleJob(job, &cancel);
     {
       std::lock_guard<std::mutex> lock(mu);
       running = false;

@@ -8,14 +8,13 @@
 
 #include <atomic>
 
-#include "convert.h"
+#include "aquavis/convert/convert.h"
 #include "worker.pb.h"
 
 namespace aquavis::service {
 
 /// Runs one job in this process. `cancel` (may be null) stops a running plan.
-internal::WorkerReply HandleJob(const internal::WorkerRequest& job,
-                                const std::atomic<bool>* cancel);
+worker::WorkerReply HandleJob(const worker::WorkerRequest& job, const std::atomic<bool>* cancel);
 
 /// The worker process main loop; returns the process exit code. `front_end_pid`: the process that
 /// spawned this worker (`aquavis-server --worker PID`); if we are no longer its child, it died

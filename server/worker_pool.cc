@@ -25,8 +25,8 @@ double Since(Job::Clock::time_point t) {
   return std::chrono::duration<double>(Job::Clock::now() - t).count();
 }
 
-internal::WorkerReply Error(std::uint64_t id, grpc::StatusCode code, const std::string& message) {
-  internal::WorkerReply r;
+worker::WorkerReply Error(std::uint64_t id, grpc::StatusCode code, const std::string& message) {
+  worker::WorkerReply r;
   r.set_id(id);
   r.set_code(static_cast<int>(code));
   r.set_message(message);
@@ -98,7 +98,7 @@ bool WorkerPool::Handshake(Slot* slot, std::string* error) {
   const auto deadline =
       Job::Clock::now() + std::chrono::duration_cast<Job::Clock::duration>(
                               std::chrono::duration<double>(options_.ready_timeout));
-  internal::WorkerReply hello;
+  worker::WorkerReply hello;
   bool timed_out = false;
   if (!ReadFrame(slot->from_worker, &hello, deadline, &timed_out) || !hello.ready()) {
     std::string how;
@@ -147,7 +147,7 @@ void WorkerPool::Reap(Slot* slot, std::string* how) {
   slot->pid = -1;
 }
 
-bool WorkerPool::Start(std::string* error) {
+Status WorkerPool::Start() {
   std::signal(SIGPIPE, SIG_IGN);  // a dead worker's pipe gives EPIPE, not a signal
   for (int i = 0; i < options_.workers; ++i) {
     auto slot = std::make_unique<Slot>();
@@ -165,12 +165,11 @@ bool WorkerPool::Start(std::string* error) {
   for (std::thread& t : starters) t.join();
   for (std::size_t i = 0; i < slots_.size(); ++i) {
     if (slots_[i]->pid <= 0) {
-      *error = errors[i];
       for (auto& s : slots_) {
         std::string how;
         if (s->pid > 0) Reap(s.get(), &how);
       }
-      return false;
+      return Status::Internal(errors[i]);
     }
   }
   {
@@ -182,7 +181,7 @@ bool WorkerPool::Start(std::string* error) {
     Slot* slot = s.get();
     slot->thread = std::thread([this, slot] { Run(slot); });
   }
-  return true;
+  return Status::Ok();
 }
 
 void WorkerPool::UpdateGauges() {
@@ -225,7 +224,7 @@ void WorkerPool::Cancel(std::uint64_t id) {
     removed->done(Error(id, grpc::StatusCode::CANCELLED, "cancelled while waiting for a worker"),
                   Since(removed->enqueued));
   } else if (target != nullptr) {
-    internal::WorkerRequest cancel;
+    worker::WorkerRequest cancel;
     cancel.set_id(id);
     cancel.set_cancel(true);
     std::lock_guard<std::mutex> lock(target->write_mu);
@@ -277,9 +276,8 @@ std::unique_ptr<Job> WorkerPool::NextJob(Slot* slot) {
   return job;
 }
 
-WorkerPool::Exchange WorkerPool::Send(Slot* slot, const internal::WorkerRequest& req,
-                                      Job::Clock::time_point hang_at,
-                                      internal::WorkerReply* reply) {
+WorkerPool::Exchange WorkerPool::Send(Slot* slot, const worker::WorkerRequest& req,
+                                      Job::Clock::time_point hang_at, worker::WorkerReply* reply) {
   bool timed_out = false;
   {
     std::lock_guard<std::mutex> lock(slot->write_mu);
@@ -289,7 +287,7 @@ WorkerPool::Exchange WorkerPool::Send(Slot* slot, const internal::WorkerRequest&
   }
   bool accepted = false;
   while (true) {
-    internal::WorkerReply msg;
+    worker::WorkerReply msg;
     if (!ReadFrame(slot->from_worker, &msg, hang_at, &timed_out)) {
       if (timed_out) return Exchange::kHung;
       return accepted ? Exchange::kDiedRunning : Exchange::kNotStarted;
@@ -303,7 +301,7 @@ WorkerPool::Exchange WorkerPool::Send(Slot* slot, const internal::WorkerRequest&
   }
 }
 
-internal::WorkerReply WorkerPool::Dispatch(Slot* slot, Job* job) {
+worker::WorkerReply WorkerPool::Dispatch(Slot* slot, Job* job) {
   if (*job->cancelled) {
     return Error(job->id, grpc::StatusCode::CANCELLED, "cancelled before a worker took it");
   }
@@ -313,7 +311,7 @@ internal::WorkerReply WorkerPool::Dispatch(Slot* slot, Job* job) {
   }
   std::string how;
   if (slot->pid > 0 && !IdleWorkerAlive(*slot)) Replace(slot, "died_idle", &how);
-  internal::WorkerRequest req;
+  worker::WorkerRequest req;
   req.set_id(job->id);
   req.set_method(job->method);
   req.set_request(std::move(job->request));
@@ -331,7 +329,7 @@ internal::WorkerReply WorkerPool::Dispatch(Slot* slot, Job* job) {
         std::chrono::duration_cast<Job::Clock::duration>(std::chrono::duration<double>(budget)) +
         margin;
     if (job->stop_at) hang_at = std::min(hang_at, *job->stop_at + margin);
-    internal::WorkerReply reply;
+    worker::WorkerReply reply;
     const pid_t pid = slot->pid;
     const Exchange e = Send(slot, req, hang_at, &reply);
     if (e == Exchange::kAnswered) return reply;
@@ -363,7 +361,7 @@ internal::WorkerReply WorkerPool::Dispatch(Slot* slot, Job* job) {
 void WorkerPool::Run(Slot* slot) {
   while (std::unique_ptr<Job> job = NextJob(slot)) {
     const double queued_s = Since(job->enqueued);
-    const internal::WorkerReply reply = Dispatch(slot, job.get());
+    const worker::WorkerReply reply = Dispatch(slot, job.get());
     {
       std::lock_guard<std::mutex> lock(mu_);
       slot->current = 0;

@@ -32,6 +32,7 @@
 #include <thread>
 #include <vector>
 
+#include "aquavis/convert/convert.h"
 #include "metrics.h"
 #include "worker.pb.h"
 
@@ -47,7 +48,7 @@ struct PoolOptions {
   /// killed, > 0. Covers the steps that do not poll the stop condition and the reply's transfer.
   double hang_margin = 10.0;
   /// Seconds of budget for jobs that carry none (ExtractObjectives, EvaluateTrajectory), > 0.
-  double unbudgeted_limit = 30.0;
+  double unbudgeted_limit = convert::kDefaultMaxBudget;
 };
 
 /// How often an idle worker is checked for life.
@@ -56,7 +57,7 @@ constexpr std::chrono::milliseconds kIdleCheckInterval{100};
 struct Job {
   using Clock = std::chrono::steady_clock;
   std::uint64_t id = 0;
-  internal::WorkerRequest::Method method = internal::WorkerRequest::PLAN;
+  worker::WorkerRequest::Method method = worker::WorkerRequest::PLAN;
   std::string request;  ///< serialized aquavis.v1 request
   double time_budget = 0;
   std::optional<Clock::time_point> stop_at;  ///< the call's deadline minus the margin
@@ -64,7 +65,7 @@ struct Job {
   /// Set when the call is cancelled (possibly before Submit): checked when a worker picks it up.
   std::shared_ptr<std::atomic<bool>> cancelled = std::make_shared<std::atomic<bool>>(false);
   /// Called exactly once, from a pool thread, with the reply and the seconds spent queued.
-  std::function<void(const internal::WorkerReply& reply, double queued_s)> done;
+  std::function<void(const worker::WorkerReply& reply, double queued_s)> done;
 };
 
 class WorkerPool {
@@ -76,8 +77,9 @@ class WorkerPool {
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  /// Spawns every worker and waits for their ready handshakes. False with `error` on failure.
-  bool Start(std::string* error);
+  /// Spawns every worker and waits for their ready handshakes. kInternal with the first worker's
+  /// failure (none left running) otherwise.
+  Status Start();
   Admit Submit(std::unique_ptr<Job> job);
   /// The call behind job `id` is gone: a queued job is answered CANCELLED now, a running one
   /// gets a cancel message (its solve stops within one Ipopt iteration). Unknown ids: no-op.
@@ -115,9 +117,9 @@ class WorkerPool {
   /// True when the slot's idle worker is still there (nothing on its stdout, no hang-up).
   bool IdleWorkerAlive(const Slot& slot) const;
   std::unique_ptr<Job> NextJob(Slot* slot);  // nullptr: stopping
-  Exchange Send(Slot* slot, const internal::WorkerRequest& req, Job::Clock::time_point hang_at,
-                internal::WorkerReply* reply);
-  internal::WorkerReply Dispatch(Slot* slot, Job* job);
+  Exchange Send(Slot* slot, const worker::WorkerRequest& req, Job::Clock::time_point hang_at,
+                worker::WorkerReply* reply);
+  worker::WorkerReply Dispatch(Slot* slot, Job* job);
   void Run(Slot* slot);
   void UpdateGauges();  // with mu_ held
 

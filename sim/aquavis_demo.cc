@@ -10,13 +10,14 @@
 #include <cstring>
 #include <string>
 
-#include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/collision_world.h"
 #include "aquavis/planner/objective_extractor.h"
 #include "aquavis/planner/planner.h"
 #include "aquavis/planner/robot_model.h"
 #include "aquavis/planner/trajectory_evaluator.h"
+#include "aquavis/planner/warm_starts.h"
 #include "aquavis/program/flag_table.h"
+#include "aquavis/scenes/builtin_scenes.h"
 
 namespace {
 

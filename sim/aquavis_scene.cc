@@ -7,9 +7,9 @@
 #include <fstream>
 #include <string>
 
-#include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/convert/convert.h"
 #include "aquavis/program/flag_table.h"
-#include "convert.h"
+#include "aquavis/scenes/builtin_scenes.h"
 
 int main(int argc, char** argv) {
   std::string name, out;
@@ -30,7 +30,7 @@ int main(int argc, char** argv) {
   std::string json;
   google::protobuf::util::JsonPrintOptions o;
   o.add_whitespace = true;
-  if (!google::protobuf::util::MessageToJsonString(aquavis::service::ToPlanRequest(*scene), &json,
+  if (!google::protobuf::util::MessageToJsonString(aquavis::convert::ToPlanRequest(*scene), &json,
                                                    o)
            .ok()) {
     return 1;

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/planner.h"
 #include "aquavis/program/flag_table.h"
+#include "aquavis/scenes/builtin_scenes.h"
 
 int main(int argc, char** argv) {
   bool lbfgs = false, penalty = false, gn = false;
@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   t.Switch("--penalty", &penalty, "collision as a penalty, not a constraint");
   t.Int("--gn-its", &gn_its, 0, 100000, "N", "Gauss-Newton iterations before L-BFGS");
   t.Section("Environment",
-            "AQV_BETA (collision_temperature), AQV_STALL (stall_iterations), AQV_MAXIT\n"
+            "AQV_BETA (collision_temperature), AQV_STALL (stall.iterations), AQV_MAXIT\n"
             "(max_iterations), AQV_ISTALL / AQV_IRATIO (infeasible stall): option overrides.");
   t.ExitCode(0, "every scene was planned");
   t.ParseOrExit(argc, argv);
@@ -38,12 +38,12 @@ int main(int argc, char** argv) {
       if (lbfgs) r.optimizer.hessian = aquavis::HessianMode::kLimitedMemory;
       if (gn) r.optimizer.hessian = aquavis::HessianMode::kGaussNewton;
       if (const char* e = std::getenv("AQV_BETA")) r.optimizer.collision_temperature = std::atof(e);
-      if (const char* e = std::getenv("AQV_STALL")) r.optimizer.stall_iterations = std::atoi(e);
+      if (const char* e = std::getenv("AQV_STALL")) r.optimizer.stall.iterations = std::atoi(e);
       if (const char* e = std::getenv("AQV_MAXIT")) r.optimizer.max_iterations = std::atoi(e);
       if (const char* e = std::getenv("AQV_ISTALL"))
-        r.optimizer.infeasible_stall_iterations = std::atoi(e);
+        r.optimizer.stall.infeasible_iterations = std::atoi(e);
       if (const char* e = std::getenv("AQV_IRATIO"))
-        r.optimizer.infeasible_stall_ratio = std::atof(e);
+        r.optimizer.stall.infeasible_ratio = std::atof(e);
       if (gn_its > 0) r.optimizer.gauss_newton_iterations = gn_its;
       if (penalty) r.optimizer.collision = aquavis::CollisionForm::kPenalty;
       const aquavis::PlanResult p = aquavis::Planner::Plan(r);

@@ -7,6 +7,7 @@ if(AQUAVIS_TEST_CXX_FLAGS)
 endif()
 
 add_subdirectory(planner)
+add_subdirectory(proto)
 
 # The installed package works for a downstream find_package() user.
 add_test(NAME consumer.find_package
@@ -72,6 +73,13 @@ set_tests_properties(deploy.main_job PROPERTIES LABELS sim TIMEOUT 300 RUN_SERIA
 add_test(NAME sim.demo COMMAND aquavis-demo --robot aqua2_dual)
 set_tests_properties(sim.demo PROPERTIES LABELS sim
   PASS_REGULAR_EXPRESSION "straight +0\\.[0-9]+ +12\\.000.*detour")
+
+# The architecture's include and link rules (the planner pure, the client free of planner code,
+# sim and bench without the server library).
+add_test(NAME architecture.include_rules
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/include_rules_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(architecture.include_rules PROPERTIES LABELS lint TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "include rules: hold")
 
 # .clang-format is used, not just committed: the tree must be formatted. clang-tidy over every
 # module takes ~6.5 minutes of this 2-core machine, a third of CI's 20-minute budget, so it runs

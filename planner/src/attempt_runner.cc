@@ -11,16 +11,14 @@ constexpr double kReanchorIncrement = 0.3;
 // optima where the visibility or clearance curvature it lacks matters).
 constexpr int kGaussNewtonStall = 3;
 
+// The one mapping from the planner's options to the solver's.
 IpoptSolverOptions BaseOptions(const OptimizerOptions& o, bool last) {
   IpoptSolverOptions s;
   s.max_iterations = o.max_iterations;
   s.tolerance = o.tolerance;
   s.hessian = o.hessian;
-  s.stall_iterations = o.stall_iterations;
-  s.stall_improvement = o.stall_improvement;
-  s.stall_feasibility = o.stall_feasibility;
-  if (!last) s.infeasible_stall_iterations = o.infeasible_stall_iterations;
-  s.infeasible_stall_ratio = o.infeasible_stall_ratio;
+  s.stall = o.stall;
+  if (last) s.stall.infeasible_iterations = 0;  // the last attempt is never given up
   return s;
 }
 
@@ -37,8 +35,8 @@ SolveResult SolveOnce(const TrajectoryProblem& problem, const Eigen::VectorXd& x
   IpoptSolverOptions gn = base;
   gn.hessian = HessianMode::kGaussNewton;
   gn.max_iterations = o.gauss_newton_iterations;
-  if (gn.stall_iterations > 0)
-    gn.stall_iterations = std::min(gn.stall_iterations, kGaussNewtonStall);
+  if (gn.stall.iterations > 0)
+    gn.stall.iterations = std::min(gn.stall.iterations, kGaussNewtonStall);
   SolveResult pre = IpoptSolver::Solve(problem, x0, gn, stop);
   *iterations += pre.iterations;
   if (pre.gave_up || pre.stop != StopReason::kNone) return pre;  // stuck or stopped already
@@ -53,8 +51,8 @@ SolveResult SolveOnce(const TrajectoryProblem& problem, const Eigen::VectorXd& x
 }  // namespace
 
 double MaxRotationIncrement(const TrajectoryProblem& problem, const Eigen::VectorXd& x) {
-  const int n = problem.states();
-  return x.segment(3 * Eigen::Index{n - 2}, 3 * Eigen::Index{n - 1}).cwiseAbs().maxCoeff();
+  const VariableLayout& v = problem.layout();
+  return x.segment(v.rotations_begin(), v.rotations_size()).cwiseAbs().maxCoeff();
 }
 
 AttemptResult RunAttempt(TrajectoryProblem* problem, const Trajectory& initial,

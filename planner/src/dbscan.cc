@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "aquavis/planner/field_checks.h"
 #include "dbscan_core.h"
-#include "validation.h"
 
 namespace aquavis {
 namespace {
@@ -41,7 +41,7 @@ void RadixSort(std::vector<std::uint64_t>* keys, std::vector<std::uint32_t>* idx
 // Points sorted by cell key (cell edge just over eps). The cells within one step along x and y
 // and z of a cell form nine runs of consecutive keys ("columns" along z), hence nine contiguous
 // ranges of the sorted points: a query scans memory in order and never touches a hash table.
-StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& params) {
+StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanOptions& params) {
   const std::size_t n = pts.size();
   // Cell edge a hair above eps so that rounding can never put two points within eps more than
   // one cell apart.
@@ -183,7 +183,7 @@ StatusOr<DbscanResult> GridDbscan(const PointCloud& pts, const DbscanParams& par
   return internal::RunDbscan(n, params.min_points, &orig, each, grid_union);
 }
 
-DbscanResult BruteDbscan(const PointCloud& pts, const DbscanParams& params) {
+DbscanResult BruteDbscan(const PointCloud& pts, const DbscanOptions& params) {
   const double eps2 = params.eps * params.eps;
   auto each = [&](std::size_t i, std::size_t first, auto&& pre, auto&& f) {
     for (std::size_t j = first; j < pts.size(); ++j) {
@@ -207,11 +207,10 @@ const char* ToString(NeighborIndex index) {
   return "unknown";
 }
 
-StatusOr<DbscanResult> Dbscan(const PointCloud& points, const DbscanParams& params,
+StatusOr<DbscanResult> Dbscan(const PointCloud& points, const DbscanOptions& params,
                               NeighborIndex index) {
   if (!(std::isfinite(params.eps) && params.eps > 0)) {
-    return Status::InvalidArgument("eps",
-                                   "must be finite and > 0, got " + internal::Num(params.eps));
+    return Status::InvalidArgument("eps", "must be finite and > 0, got " + checks::Num(params.eps));
   }
   if (params.min_points < 1) {
     return Status::InvalidArgument("min_points",

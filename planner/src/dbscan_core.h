@@ -114,6 +114,6 @@ DbscanResult RunDbscan(std::size_t n, int min_points, const std::vector<std::uin
 }
 
 /// PCL KdTreeFLANN backend (pcl_backend.cc). Inputs already validated.
-DbscanResult DbscanPclKdTree(const PointCloud& points, const DbscanParams& params);
+DbscanResult DbscanPclKdTree(const PointCloud& points, const DbscanOptions& params);
 
 }  // namespace aquavis::internal

@@ -9,6 +9,8 @@
 #include <mutex>
 #include <vector>
 
+#include "aquavis/planner/field_checks.h"
+
 namespace aquavis {
 namespace {
 
@@ -91,29 +93,29 @@ class Nlp : public Ipopt::TNLP {
     const double viol = cq->unscaled_curr_nlp_constraint_violation(Ipopt::NORM_MAX);
     return !Stalled(mode, iter, obj, viol) && !StuckInfeasible(viol);
   }
-  // Violation above tolerance and not reduced by the ratio over the window (see OptimizerOptions).
+  // Violation above tolerance and not reduced by the ratio over the window (see StallOptions).
   bool StuckInfeasible(double viol) {
-    const int w = o_.infeasible_stall_iterations;
+    const int w = o_.stall.infeasible_iterations;
     viol_.push_back(std::isfinite(viol) ? viol : 1e300);
     if (w <= 0) return false;
     const int k = static_cast<int>(viol_.size());
-    if (k <= w || viol <= o_.stall_feasibility) return false;
+    if (k <= w || viol <= o_.stall.feasibility) return false;
     const double before = *std::min_element(viol_.begin(), viol_.end() - w);
     const double recent = *std::min_element(viol_.end() - w, viol_.end());
     // A solve that was feasible before and wanders now is trading clearance for cost (normal for
     // an interior-point method); only one that never got feasible and stopped gaining is stuck.
-    stuck_ = before > o_.stall_feasibility && recent > o_.infeasible_stall_ratio * before;
+    stuck_ = before > o_.stall.feasibility && recent > o_.stall.infeasible_ratio * before;
     return stuck_;
   }
   bool stuck() const { return stuck_; }
   const std::vector<double>& violations() const { return viol_; }
-  // The stall test (OptimizerOptions::stall_*): the best feasible cost has not improved by the
+  // The stall test (StallOptions): the best feasible cost has not improved by the
   // fraction over the window, and the current iterate is feasible and about as good.
   bool Stalled(Ipopt::AlgorithmMode mode, int iter, double obj, double inf_pr) {
-    if (o_.stall_iterations <= 0 || mode != Ipopt::RegularMode) return false;
-    if (!(inf_pr <= o_.stall_feasibility) || !std::isfinite(obj)) return false;
+    if (o_.stall.iterations <= 0 || mode != Ipopt::RegularMode) return false;
+    if (!(inf_pr <= o_.stall.feasibility) || !std::isfinite(obj)) return false;
     const double scale = std::max(1.0, std::abs(best_));
-    if (!have_best_ || obj < best_ - o_.stall_improvement * scale) {
+    if (!have_best_ || obj < best_ - o_.stall.improvement * scale) {
       best_ = obj;
       best_iter_ = iter;
       have_best_ = true;
@@ -121,7 +123,7 @@ class Nlp : public Ipopt::TNLP {
     }
     best_ = std::min(best_, obj);
     stalled_ =
-        iter - best_iter_ >= o_.stall_iterations && obj <= best_ + o_.stall_improvement * scale;
+        iter - best_iter_ >= o_.stall.iterations && obj <= best_ + o_.stall.improvement * scale;
     return stalled_;
   }
   bool stalled() const { return stalled_; }
@@ -195,6 +197,17 @@ const char* StatusName(Ipopt::ApplicationReturnStatus s) {
 
 }  // namespace
 
+Status IpoptSolverOptions::Validate() const {
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckIterationCount("max_iterations", max_iterations));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckPositive("tolerance", tolerance));
+  if (hessian == HessianMode::kHybrid) {
+    return Status::InvalidArgument("hessian",
+                                   "must be gauss_newton or limited_memory (the planner runs "
+                                   "hybrid as two solves)");
+  }
+  return stall.Validate("stall.");
+}
+
 const char* ToString(SolveStatus status) {
   switch (status) {
     case SolveStatus::kConverged:
@@ -215,6 +228,12 @@ const char* ToString(SolveStatus status) {
 
 SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::VectorXd& x0,
                                const IpoptSolverOptions& options, const StopCondition& stop) {
+  if (const Status valid = options.Validate(); !valid.ok()) {
+    SolveResult r;
+    r.ipopt_status = "Invalid_Options: " + valid.message();
+    r.x = x0;
+    return r;
+  }
   std::lock_guard<std::mutex> lock(SolveMutex());
   const bool gauss_newton = options.hessian == HessianMode::kGaussNewton;
   Ipopt::SmartPtr<Nlp> nlp = new Nlp(problem, x0, stop, gauss_newton, options);
@@ -239,7 +258,7 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
   // dual tolerance; stop as "acceptable" once the cost has moved by less than 0.1 % for two
   // iterations with the constraints satisfied (measured: 2.5x fewer iterations than 1e-5 over four
   // iterations, the same M; docs/benchmarks.md). Safety never depends on it: the planner checks.
-  o.SetNumericValue("acceptable_tol", 1000 * options.tolerance);
+  o.SetNumericValue("acceptable_tol", kAcceptableToleranceFactor * options.tolerance);
   o.SetNumericValue("acceptable_obj_change_tol", 1e-3);
   o.SetNumericValue("acceptable_constr_viol_tol", 1e-4);
   o.SetNumericValue("constr_viol_tol", 1e-4);

@@ -1,6 +1,6 @@
 #include "aquavis/planner/objective_extractor.h"
 
-#include "validation.h"
+#include "aquavis/planner/field_checks.h"
 
 namespace aquavis {
 
@@ -25,8 +25,8 @@ StatusOr<ExtractionResult> ExtractObjectives(const PointCloud& features,
                                              const ExtractionOptions& options,
                                              ObjectiveMemory* memory) {
   if (!(options.prefilter_voxel >= 0 && std::isfinite(options.prefilter_voxel))) {
-    return Status::InvalidArgument("prefilter_voxel", "must be finite and >= 0, got " +
-                                                          internal::Num(options.prefilter_voxel));
+    return Status::InvalidArgument(
+        "prefilter_voxel", "must be finite and >= 0, got " + checks::Num(options.prefilter_voxel));
   }
   if (const long bad = FirstNonFinitePoint(features); bad >= 0) {
     return Status::InvalidArgument("feature_cloud[" + std::to_string(bad) + "]",
@@ -47,7 +47,7 @@ StatusOr<ExtractionResult> ExtractObjectives(const PointCloud& features,
     }
     if (!(cells < 2147483647.0)) {
       return Status::InvalidArgument(
-          "prefilter_voxel", "too small for the feature cloud's extent (" + internal::Num(cells) +
+          "prefilter_voxel", "too small for the feature cloud's extent (" + checks::Num(cells) +
                                  " cells, more than the voxel filter's 2^31 - 1)");
     }
   }

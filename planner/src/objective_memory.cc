@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <set>
 
-#include "validation.h"
+#include "aquavis/planner/field_checks.h"
 
 namespace aquavis {
 
 Status ObjectiveMemoryOptions::Validate(const std::string& prefix) const {
   if (capacity < 1) return Status::InvalidArgument(prefix + "capacity", "must be >= 1, got 0");
-  return internal::CheckNonNegative(prefix + "merge_radius", merge_radius);
+  return checks::CheckNonNegative(prefix + "merge_radius", merge_radius);
 }
 
 ObjectiveMemory::ObjectiveMemory(const ObjectiveMemoryOptions& options) : options_(options) {}

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "validation.h"
+#include "aquavis/planner/field_checks.h"
 
 namespace aquavis {
 
@@ -59,8 +59,8 @@ Obstacle Obstacle::Mesh(const Eigen::Isometry3d& pose, std::vector<Eigen::Vector
 }
 
 Status Obstacle::Validate(const std::string& prefix) const {
-  using internal::CheckDimension;
-  AQUAVIS_RETURN_IF_ERROR(internal::CheckRigid(prefix + "pose", pose));
+  using checks::CheckDimension;
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckRigid(prefix + "pose", pose));
   switch (type) {
     case ShapeType::kBox:
     case ShapeType::kVoxel:
@@ -79,7 +79,7 @@ Status Obstacle::Validate(const std::string& prefix) const {
       if (triangles.empty())
         return Status::InvalidArgument(prefix + "triangles", "must not be empty");
       for (std::size_t i = 0; i < vertices.size(); ++i) {
-        AQUAVIS_RETURN_IF_ERROR(internal::CheckPosition(
+        AQUAVIS_RETURN_IF_ERROR(checks::CheckPosition(
             prefix + "vertices[" + std::to_string(i) + "]", pose * vertices[i]));
       }
       const int n = static_cast<int>(vertices.size());

@@ -1,6 +1,6 @@
 #include "aquavis/planner/optimizer_options.h"
 
-#include "validation.h"
+#include "aquavis/planner/field_checks.h"
 
 namespace aquavis {
 
@@ -20,8 +20,25 @@ const char* ToString(HessianMode mode) {
   return "unknown";
 }
 
+StallOptions StallOptions::Off() {
+  StallOptions s;
+  s.iterations = 0;
+  s.infeasible_iterations = 0;
+  return s;
+}
+
+Status StallOptions::Validate(const std::string& prefix) const {
+  AQUAVIS_RETURN_IF_ERROR(
+      checks::CheckIntRange(prefix + "iterations", iterations, 0, checks::kMaxIterationCap));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckIntRange(
+      prefix + "infeasible_iterations", infeasible_iterations, 0, checks::kMaxIterationCap));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckOpen(prefix + "improvement", improvement, 0, 1, "(0, 1)"));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckPositive(prefix + "feasibility", feasibility));
+  return checks::CheckOpen(prefix + "infeasible_ratio", infeasible_ratio, 0, 1, "(0, 1)");
+}
+
 Status CostWeights::Validate(const std::string& prefix) const {
-  using internal::CheckNonNegative;
+  using checks::CheckNonNegative;
   AQUAVIS_RETURN_IF_ERROR(CheckNonNegative(prefix + "t_w", t_w));
   AQUAVIS_RETURN_IF_ERROR(CheckNonNegative(prefix + "r_w", r_w));
   AQUAVIS_RETURN_IF_ERROR(CheckNonNegative(prefix + "o_w", o_w));
@@ -32,39 +49,20 @@ Status CostWeights::Validate(const std::string& prefix) const {
 }
 
 Status OptimizerOptions::Validate(const std::string& prefix) const {
-  if (states < 3 || states > 500) {
-    return Status::InvalidArgument(prefix + "states",
-                                   "must be in [3, 500], got " + std::to_string(states));
-  }
-  AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "collision_margin", collision_margin));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckStates(prefix + "states", states));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckPositive(prefix + "collision_margin", collision_margin));
   AQUAVIS_RETURN_IF_ERROR(
-      internal::CheckPositive(prefix + "visibility_temperature", visibility_temperature));
+      checks::CheckPositive(prefix + "visibility_temperature", visibility_temperature));
   AQUAVIS_RETURN_IF_ERROR(
-      internal::CheckPositive(prefix + "collision_temperature", collision_temperature));
-  AQUAVIS_RETURN_IF_ERROR(internal::CheckNonNegative(prefix + "align_epsilon", align_epsilon));
-  if (max_iterations < 1 || max_iterations > 100000) {
-    return Status::InvalidArgument(prefix + "max_iterations",
-                                   "must be in [1, 100000], got " + std::to_string(max_iterations));
-  }
-  AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "tolerance", tolerance));
-  if (gauss_newton_iterations < 1 || gauss_newton_iterations > 1000) {
-    return Status::InvalidArgument(
-        prefix + "gauss_newton_iterations",
-        "must be in [1, 1000], got " + std::to_string(gauss_newton_iterations));
-  }
-  if (outer_iterations < 1 || outer_iterations > 20) {
-    return Status::InvalidArgument(prefix + "outer_iterations",
-                                   "must be in [1, 20], got " + std::to_string(outer_iterations));
-  }
-  if (stall_iterations < 0 || stall_iterations > 100000) {
-    return Status::InvalidArgument(
-        prefix + "stall_iterations",
-        "must be in [0, 100000], got " + std::to_string(stall_iterations));
-  }
+      checks::CheckPositive(prefix + "collision_temperature", collision_temperature));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckNonNegative(prefix + "align_epsilon", align_epsilon));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckIterationCount(prefix + "max_iterations", max_iterations));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckPositive(prefix + "tolerance", tolerance));
   AQUAVIS_RETURN_IF_ERROR(
-      internal::CheckOpen(prefix + "stall_improvement", stall_improvement, 0, 1, "(0, 1)"));
-  AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "stall_feasibility", stall_feasibility));
-  return Status::Ok();
+      checks::CheckIntRange(prefix + "gauss_newton_iterations", gauss_newton_iterations, 1, 1000));
+  AQUAVIS_RETURN_IF_ERROR(
+      checks::CheckIntRange(prefix + "outer_iterations", outer_iterations, 1, 20));
+  return stall.Validate(prefix + "stall.");
 }
 
 }  // namespace aquavis

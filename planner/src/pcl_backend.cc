@@ -31,7 +31,7 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr ToPcl(const PointCloud& points) {
 
 namespace internal {
 
-DbscanResult DbscanPclKdTree(const PointCloud& points, const DbscanParams& params) {
+DbscanResult DbscanPclKdTree(const PointCloud& points, const DbscanOptions& params) {
   const auto cloud = ToPcl(points);
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setSortedResults(false);

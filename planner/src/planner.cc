@@ -9,27 +9,20 @@
 
 #include "answer_choice.h"
 #include "aquavis/planner/collision_world.h"
+#include "aquavis/planner/field_checks.h"
 #include "aquavis/planner/motion_clearance.h"
 #include "aquavis/planner/warm_starts.h"
 #include "attempt_runner.h"
-#include "validation.h"
 
 namespace aquavis {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// A goal closer to the start than this (metres) is not a plan: the straight line would have no
+// direction and the waypoint follower nothing to follow.
+constexpr double kMinGoalDistance = 1e-3;
 double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
-}
-
-Status ValidatePose(const std::string& field, const Pose& p) {
-  AQUAVIS_RETURN_IF_ERROR(internal::CheckPosition(field + ".position", p.position));
-  const double qn = p.orientation.coeffs().norm();
-  if (!std::isfinite(qn) || std::abs(qn - 1.0) > 1e-6) {
-    return Status::InvalidArgument(field + ".orientation",
-                                   "must be a unit quaternion, got norm " + internal::Num(qn));
-  }
-  return Status::Ok();
 }
 
 }  // namespace
@@ -62,14 +55,11 @@ bool IsSafe(PlanOutcome o) {
 }
 
 Status PlannerOptions::Validate(const std::string& prefix) const {
-  if (!(std::isfinite(time_budget) && time_budget > 0 && time_budget <= 3600)) {
-    return Status::InvalidArgument(
-        prefix + "time_budget", "must be in (0, 3600] seconds, got " + internal::Num(time_budget));
-  }
-  AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "detour_amplitude", detour_amplitude));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckTimeBudget(prefix + "time_budget", time_budget));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckPositive(prefix + "detour_amplitude", detour_amplitude));
   AQUAVIS_RETURN_IF_ERROR(
-      internal::CheckNonNegative(prefix + "acceptance_tolerance", acceptance_tolerance));
-  AQUAVIS_RETURN_IF_ERROR(internal::CheckPositive(prefix + "rrt.step", rrt.step));
+      checks::CheckNonNegative(prefix + "acceptance_tolerance", acceptance_tolerance));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckPositive(prefix + "rrt.step", rrt.step));
   if (rrt.max_samples < 1 || rrt.max_samples > 1000000) {
     return Status::InvalidArgument(prefix + "rrt.max_samples", "must be in [1, 1000000], got " +
                                                                    std::to_string(rrt.max_samples));
@@ -79,13 +69,13 @@ Status PlannerOptions::Validate(const std::string& prefix) const {
 
 Status PlanRequest::Validate() const {
   for (const Status& s :
-       {ValidatePose("start", start), robot.Validate("robot."), weights.Validate("weights."),
+       {checks::CheckPose("start", start), robot.Validate("robot."), weights.Validate("weights."),
         optimizer.Validate("optimizer."), planner.Validate("planner."),
         memory_options.Validate("memory_options.")}) {
     if (!s.ok()) return s;
   }
-  AQUAVIS_RETURN_IF_ERROR(internal::CheckPosition("goal", goal));
-  if ((goal - start.position).norm() < 1e-3) {
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckPosition("goal", goal));
+  if ((goal - start.position).norm() < kMinGoalDistance) {
     return Status::InvalidArgument("goal", "must differ from start.position (by >= 1 mm)");
   }
   if (!aquanav_mode && weights.v_w > 0 && robot.cameras.empty()) {
@@ -95,11 +85,11 @@ Status PlanRequest::Validate() const {
   if (!(extraction.prefilter_voxel >= 0 && std::isfinite(extraction.prefilter_voxel))) {
     return Status::InvalidArgument(
         "extraction.prefilter_voxel",
-        "must be finite and >= 0, got " + internal::Num(extraction.prefilter_voxel));
+        "must be finite and >= 0, got " + checks::Num(extraction.prefilter_voxel));
   }
   if (!(extraction.dbscan.eps > 0 && std::isfinite(extraction.dbscan.eps))) {
     return Status::InvalidArgument(
-        "extraction.eps", "must be finite and > 0, got " + internal::Num(extraction.dbscan.eps));
+        "extraction.eps", "must be finite and > 0, got " + checks::Num(extraction.dbscan.eps));
   }
   if (extraction.dbscan.min_points < 1) {
     return Status::InvalidArgument(
@@ -108,7 +98,7 @@ Status PlanRequest::Validate() const {
   }
   for (std::size_t i = 0; i < user_objectives.size(); ++i) {
     AQUAVIS_RETURN_IF_ERROR(
-        internal::CheckPosition("user_objectives[" + std::to_string(i) + "]", user_objectives[i]));
+        checks::CheckPosition("user_objectives[" + std::to_string(i) + "]", user_objectives[i]));
   }
   return ObjectiveMemory::FromStored(memory, memory_options).status();
 }
@@ -396,6 +386,27 @@ void PlanRun::Answer() {
 
 PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& stop) {
   return PlanRun(req, stop).Run();
+}
+
+PlanOutcome Planner::WarmUp() {
+  PlanRequest r;
+  r.start = Pose::FromXyzRpy(0, 0, 0, 0, 0, 0);
+  r.goal = Eigen::Vector3d(12, 0, 0);
+  // Three blobs of 27 feature points (a 0.1 m grid) 3 m to the left of the line: enough for
+  // DBSCAN to find objectives and for the visibility cost to act.
+  for (double x : {3.0, 6.0, 9.0}) {
+    for (int i = -1; i <= 1; ++i) {
+      for (int j = -1; j <= 1; ++j) {
+        for (int k = -1; k <= 1; ++k) {
+          r.scene.feature_cloud.emplace_back(float(x + 0.1 * i), float(3.0 + 0.1 * j),
+                                             float(0.1 * k));
+        }
+      }
+    }
+  }
+  r.optimizer.states = 10;
+  r.planner.time_budget = 10;
+  return Plan(r).outcome;
 }
 
 }  // namespace aquavis

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "validation.h"
+#include "aquavis/planner/field_checks.h"
 
 namespace aquavis {
 namespace {
@@ -27,9 +27,9 @@ bool Camera::SeesPointInCameraFrame(const Eigen::Vector3d& p) const {
 }
 
 Status RobotModel::Validate(const std::string& prefix) const {
-  using internal::CheckNonNegative;
-  using internal::CheckOpen;
-  using internal::CheckPositive;
+  using checks::CheckNonNegative;
+  using checks::CheckOpen;
+  using checks::CheckPositive;
   for (int k = 0; k < 3; ++k) {
     static const char* kAxis[3] = {"x", "y", "z"};
     AQUAVIS_RETURN_IF_ERROR(CheckPositive(prefix + "body_size." + kAxis[k], body_size[k]));
@@ -40,14 +40,14 @@ Status RobotModel::Validate(const std::string& prefix) const {
   for (std::size_t i = 0; i < cameras.size(); ++i) {
     const Camera& c = cameras[i];
     const std::string f = prefix + "cameras[" + std::to_string(i) + "].";
-    AQUAVIS_RETURN_IF_ERROR(internal::CheckRigid(f + "extrinsic", c.extrinsic));
+    AQUAVIS_RETURN_IF_ERROR(checks::CheckRigid(f + "extrinsic", c.extrinsic));
     AQUAVIS_RETURN_IF_ERROR(CheckOpen(f + "hfov", c.hfov, 0.0, kPi, "(0, pi)"));
     AQUAVIS_RETURN_IF_ERROR(CheckOpen(f + "vfov", c.vfov, 0.0, kPi, "(0, pi)"));
     AQUAVIS_RETURN_IF_ERROR(CheckNonNegative(f + "min_range", c.min_range));
     if (!(std::isfinite(c.max_range) && c.max_range > c.min_range)) {
       return Status::InvalidArgument(f + "max_range", "must be finite and > min_range (" +
-                                                          internal::Num(c.min_range) + "), got " +
-                                                          internal::Num(c.max_range));
+                                                          checks::Num(c.min_range) + "), got " +
+                                                          checks::Num(c.max_range));
     }
   }
   return Status::Ok();

@@ -3,12 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "rng.h"
+#include "aquavis/planner/rng.h"
 
 namespace aquavis {
 namespace {
-
-using internal::Rng;
 
 struct Tree {
   std::vector<Eigen::Vector3d> node;

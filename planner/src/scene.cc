@@ -1,6 +1,6 @@
 #include "aquavis/planner/scene.h"
 
-#include "validation.h"
+#include "aquavis/planner/field_checks.h"
 
 namespace aquavis {
 
@@ -13,10 +13,10 @@ Status Scene::Validate(const std::string& prefix) const {
     AQUAVIS_RETURN_IF_ERROR(
         obstacles[i].Validate(prefix + "obstacles[" + std::to_string(i) + "]."));
   }
-  AQUAVIS_RETURN_IF_ERROR(internal::CheckCloud(prefix + "obstacle_cloud", obstacle_cloud));
-  AQUAVIS_RETURN_IF_ERROR(internal::CheckCloud(prefix + "feature_cloud", feature_cloud));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckCloud(prefix + "obstacle_cloud", obstacle_cloud));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckCloud(prefix + "feature_cloud", feature_cloud));
   if (!obstacle_cloud.empty()) {
-    AQUAVIS_RETURN_IF_ERROR(internal::CheckDimension(prefix + "voxel_size", voxel_size));
+    AQUAVIS_RETURN_IF_ERROR(checks::CheckDimension(prefix + "voxel_size", voxel_size));
   }
   return Status::Ok();
 }

@@ -1,7 +1,7 @@
 #include "aquavis/planner/trajectory_evaluator.h"
 
+#include "aquavis/planner/field_checks.h"
 #include "aquavis/planner/motion_clearance.h"
-#include "validation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -47,17 +47,11 @@ StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
                                    "needs at least 2 states, got " + std::to_string(n));
   }
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string f = "trajectory[" + std::to_string(i) + "]";
-    AQUAVIS_RETURN_IF_ERROR(internal::CheckPosition(f + ".position", traj[i].position));
-    const double qn = traj[i].orientation.coeffs().norm();
-    if (!std::isfinite(qn) || std::abs(qn - 1.0) > 1e-6) {
-      return Status::InvalidArgument(f + ".orientation",
-                                     "must be a unit quaternion, got norm " + std::to_string(qn));
-    }
+    AQUAVIS_RETURN_IF_ERROR(checks::CheckPose("trajectory[" + std::to_string(i) + "]", traj[i]));
   }
   for (std::size_t v = 0; v < objectives.size(); ++v) {
     AQUAVIS_RETURN_IF_ERROR(
-        internal::CheckPosition("objectives[" + std::to_string(v) + "]", objectives[v]));
+        checks::CheckPosition("objectives[" + std::to_string(v) + "]", objectives[v]));
   }
 
   TrajectoryMetrics m;

@@ -3,9 +3,18 @@
 #include <algorithm>
 #include <cmath>
 
-#include "aquavis/planner/builtin_scenes.h"
-
 namespace aquavis {
+
+Trajectory StraightLine(const Pose& start, const Eigen::Vector3d& goal, int n) {
+  Trajectory t;
+  const Eigen::Vector3d d = goal - start.position;
+  const Eigen::Quaterniond facing = FacingAlong(d);
+  for (int i = 0; i < n; ++i) {
+    const double s = n > 1 ? double(i) / double(n - 1) : 0.0;
+    t.push_back(Pose(start.position + s * d, facing));
+  }
+  return t;
+}
 
 Trajectory ResamplePath(const std::vector<Eigen::Vector3d>& path, const Pose& start, int n) {
   std::vector<double> cum(path.size(), 0.0);

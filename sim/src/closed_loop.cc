@@ -10,10 +10,10 @@
 #include <limits>
 
 #include "aquavis/client/replanning_session.h"
+#include "aquavis/convert/convert.h"
 #include "aquavis/sim/feature_map.h"
 #include "aquavis/v1/eigen_conversions.h"
 #include "aquavis/v1/status_names.h"
-#include "convert.h"
 
 namespace aquavis::sim {
 
@@ -67,7 +67,7 @@ double PredictedClearance(client::Client* client, const v1::PlanRequest& base,
 }  // namespace
 
 v1::PlanRequest BaseRequest(const SimWorld& world, const ClosedLoopOptions& options) {
-  v1::PlanRequest r = service::ToPlanRequest(world.plan);
+  v1::PlanRequest r = convert::ToPlanRequest(world.plan);
   r.mutable_robot()->set_preset("aqua2");
   r.mutable_robot()->set_clearance(options.clearance + options.tracking_margin);
   v1::ExtractionOptions* e = r.mutable_extraction();

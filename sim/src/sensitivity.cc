@@ -8,8 +8,8 @@
 
 #include <Eigen/Core>
 
+#include "aquavis/convert/convert.h"
 #include "aquavis/v1/status_names.h"
-#include "convert.h"
 
 namespace aquavis::sim {
 
@@ -120,7 +120,7 @@ SensitivityResult RunSensitivity(client::Client* client, std::uint64_t seed, int
 }
 
 v1::PlanRequest SensitivityRequest(const BuiltinScene& env, const Weights6& weights) {
-  v1::PlanRequest r = service::ToPlanRequest(env);
+  v1::PlanRequest r = convert::ToPlanRequest(env);
   r.mutable_robot()->set_preset("aqua2");
   v1::Weights* w = r.mutable_weights();
   w->set_t_w(weights[0]);

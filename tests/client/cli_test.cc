@@ -9,8 +9,8 @@
 #include <regex>
 #include <sstream>
 
+#include "aquavis/convert/convert.h"
 #include "aquavis/v1/planner_service.pb.h"
-#include "convert.h"
 #include "server_process.h"
 
 namespace aquavis::testing {
@@ -48,7 +48,7 @@ class CliTest : public ::testing::Test {
     char tmpl[] = "/tmp/aquavis-cli-XXXXXX";
     dir_ = ::mkdtemp(tmpl);
     std::string json;
-    google::protobuf::util::MessageToJsonString(service::ToPlanRequest(PillarsScene()), &json);
+    google::protobuf::util::MessageToJsonString(convert::ToPlanRequest(PillarsScene()), &json);
     std::ofstream(dir_ + "/pillars.json") << json;
   }
   void TearDown() override { std::system(("rm -rf " + dir_).c_str()); }
@@ -183,9 +183,9 @@ TEST_F(CliTest, ExtractEvaluateAndHealth) {
 
   // Evaluate the straight line through Pillars against that memory.
   v1::EvaluateTrajectoryRequest ev;
-  *ev.mutable_scene() = service::ToPlanRequest(PillarsScene()).scene();
+  *ev.mutable_scene() = convert::ToPlanRequest(PillarsScene()).scene();
   for (int i = 0; i < 10; ++i) {
-    *ev.add_trajectory() = service::ToProto(Pose::FromXyzRpy(12.0 * i / 9, 0, 0, 0, 0, 0));
+    *ev.add_trajectory() = convert::ToProto(Pose::FromXyzRpy(12.0 * i / 9, 0, 0, 0, 0, 0));
   }
   *ev.mutable_memory() = ex.memory();
   std::string json;

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <thread>
 
-#include "convert.h"
+#include "aquavis/convert/convert.h"
 #include "server_process.h"
 
 extern char** environ;
@@ -37,7 +37,7 @@ class FollowTest : public ::testing::Test {
     char tmpl[] = "/tmp/aquavis-follow-XXXXXX";
     dir_ = ::mkdtemp(tmpl);
     // The base request: Pillars' primitives and goal; the clouds come from the replay.
-    v1::PlanRequest base = service::ToPlanRequest(PillarsScene());
+    v1::PlanRequest base = convert::ToPlanRequest(PillarsScene());
     base.mutable_scene()->clear_obstacle_cloud();
     base.mutable_scene()->clear_feature_cloud();
     std::string json;

@@ -1,11 +1,12 @@
 // Links the installed AquaVis::planner and runs a tiny end-to-end check; exit code says if it held.
 #include <cstdio>
 
-#include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/collision_world.h"
 #include "aquavis/planner/objective_extractor.h"
 #include "aquavis/planner/robot_model.h"
 #include "aquavis/planner/trajectory_evaluator.h"
+#include "aquavis/planner/warm_starts.h"
+#include "aquavis/scenes/builtin_scenes.h"
 
 int main() {
   const aquavis::BuiltinScene s = aquavis::PillarsScene();

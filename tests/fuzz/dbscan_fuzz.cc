@@ -47,7 +47,7 @@ void CheckNamed(const aquavis::Status& s, const char* what) {
                      what, s.message().c_str());
 }
 
-void CompareIndices(const aquavis::PointCloud& cloud, const aquavis::DbscanParams& params) {
+void CompareIndices(const aquavis::PointCloud& cloud, const aquavis::DbscanOptions& params) {
   if (std::getenv("AQUAVIS_FUZZ_DUMP") != nullptr) {  // for reading a finding
     std::fprintf(stderr, "eps %.17g min_points %d, %zu points\n", params.eps, params.min_points,
                  cloud.size());

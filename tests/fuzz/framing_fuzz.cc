@@ -49,7 +49,7 @@ void ReadAll(const std::uint8_t* data, std::size_t size) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   // Both directions of the protocol parse the same framing.
-  ReadAll<aquavis::internal::WorkerRequest>(data, size);
-  ReadAll<aquavis::internal::WorkerReply>(data, size);
+  ReadAll<aquavis::worker::WorkerRequest>(data, size);
+  ReadAll<aquavis::worker::WorkerReply>(data, size);
   return 0;
 }

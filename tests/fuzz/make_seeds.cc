@@ -9,8 +9,9 @@
 #include <random>
 #include <string>
 
-#include "aquavis/planner/builtin_scenes.h"
-#include "convert.h"
+#include "aquavis/convert/convert.h"
+#include "aquavis/planner/warm_starts.h"
+#include "aquavis/scenes/builtin_scenes.h"
 #include "worker.pb.h"
 
 namespace {
@@ -45,7 +46,7 @@ std::string FileName(std::string name) {
 void RequestSeeds(const fs::path& dir) {
   for (const std::string& name : aquavis::BuiltinSceneNames()) {
     const auto scene = aquavis::MakeBuiltinScene(name);
-    v1::PlanRequest plan = aquavis::service::ToPlanRequest(*scene);
+    v1::PlanRequest plan = aquavis::convert::ToPlanRequest(*scene);
     Thin(plan.mutable_scene()->mutable_obstacle_cloud(), 8);
     Thin(plan.mutable_scene()->mutable_feature_cloud(), 8);
     const std::string file = FileName(name);
@@ -59,9 +60,9 @@ void RequestSeeds(const fs::path& dir) {
     *eval.mutable_scene() = plan.scene();
     eval.mutable_scene()->clear_feature_cloud();
     for (const aquavis::Pose& p : aquavis::StraightLine(scene->start, scene->goal, 8)) {
-      *eval.add_trajectory() = aquavis::service::ToProto(p);
+      *eval.add_trajectory() = aquavis::convert::ToProto(p);
     }
-    *eval.add_objectives() = aquavis::service::ToProto(scene->goal);
+    *eval.add_objectives() = aquavis::convert::ToProto(scene->goal);
     Write(dir, "seed-evaluate-" + file, std::string(1, '\2') + eval.SerializeAsString());
   }
 }
@@ -75,16 +76,16 @@ std::string Frame(const google::protobuf::MessageLite& m) {
 }
 
 void FramingSeeds(const fs::path& dir) {
-  aquavis::internal::WorkerRequest job;
+  aquavis::worker::WorkerRequest job;
   job.set_id(7);
-  job.set_method(aquavis::internal::WorkerRequest::PLAN);
-  job.set_request(aquavis::service::ToPlanRequest(aquavis::OpenWaterScene()).SerializeAsString());
+  job.set_method(aquavis::worker::WorkerRequest::PLAN);
+  job.set_request(aquavis::convert::ToPlanRequest(aquavis::OpenWaterScene()).SerializeAsString());
   job.set_time_budget(2);
   job.set_stop_at_ns(123456789);
-  aquavis::internal::WorkerRequest cancel;
+  aquavis::worker::WorkerRequest cancel;
   cancel.set_id(7);
   cancel.set_cancel(true);
-  aquavis::internal::WorkerReply reply;
+  aquavis::worker::WorkerReply reply;
   reply.set_id(7);
   reply.set_code(4);
   reply.set_message("options.states: must be in [3, 1000], got 2");

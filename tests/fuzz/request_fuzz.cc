@@ -9,14 +9,14 @@
 #include <cstdint>
 #include <string>
 
-#include "convert.h"
+#include "aquavis/convert/convert.h"
 #include "fuzz_check.h"
 #include "worker.h"
 
 namespace {
 
 namespace v1 = aquavis::v1;
-using aquavis::service::Limits;
+using aquavis::convert::Limits;
 
 // Small limits keep one input cheap; the limits' own checks are part of what is fuzzed.
 Limits FuzzLimits() {
@@ -35,7 +35,7 @@ void CheckError(const aquavis::Status& s) {
 }
 
 template <typename Response>
-void CheckReply(const aquavis::internal::WorkerReply& reply) {
+void CheckReply(const aquavis::worker::WorkerReply& reply) {
   if (reply.code() == 0) {
     Response r;
     AQUAVIS_FUZZ_CHECK(r.ParseFromString(reply.response()), "an OK reply without a response");
@@ -50,28 +50,28 @@ void CheckReply(const aquavis::internal::WorkerReply& reply) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
   const std::string bytes(reinterpret_cast<const char*>(data) + 1, size - 1);
-  aquavis::internal::WorkerRequest job;
+  aquavis::worker::WorkerRequest job;
   job.set_id(1);
   job.set_request(bytes);
   switch (data[0] % 3) {
     case 0: {
       v1::PlanRequest in;
       if (!in.ParseFromString(bytes)) return 0;
-      const auto req = aquavis::service::FromProto(in, FuzzLimits());
+      const auto req = aquavis::convert::FromProto(in, FuzzLimits());
       CheckError(req.status());
       if (req.ok()) CheckError(req->Validate());
       break;
     }
     case 1: {
-      job.set_method(aquavis::internal::WorkerRequest::EXTRACT_OBJECTIVES);
+      job.set_method(aquavis::worker::WorkerRequest::EXTRACT_OBJECTIVES);
       CheckReply<v1::ExtractObjectivesResponse>(aquavis::service::HandleJob(job, nullptr));
       break;
     }
     default: {
-      job.set_method(aquavis::internal::WorkerRequest::EVALUATE_TRAJECTORY);
+      job.set_method(aquavis::worker::WorkerRequest::EVALUATE_TRAJECTORY);
       v1::EvaluateTrajectoryRequest in;
       if (!in.ParseFromString(bytes)) return 0;
-      const auto call = aquavis::service::FromProto(in, FuzzLimits());
+      const auto call = aquavis::convert::FromProto(in, FuzzLimits());
       CheckError(call.status());
       if (!call.ok()) return 0;
       CheckReply<v1::EvaluateTrajectoryResponse>(aquavis::service::HandleJob(job, nullptr));

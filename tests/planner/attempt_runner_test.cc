@@ -4,9 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/objective_extractor.h"
 #include "aquavis/planner/warm_starts.h"
+#include "aquavis/scenes/builtin_scenes.h"
 
 namespace aquavis::internal {
 namespace {

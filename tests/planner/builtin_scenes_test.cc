@@ -1,4 +1,5 @@
-#include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/scenes/builtin_scenes.h"
+#include "aquavis/planner/warm_starts.h"
 
 #include <gtest/gtest.h>
 

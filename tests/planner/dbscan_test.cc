@@ -100,7 +100,7 @@ class DbscanConformance : public ::testing::TestWithParam<std::tuple<NeighborInd
 TEST_P(DbscanConformance, AgreesWithTextbookDbscan) {
   const auto [index, c] = GetParam();
   const PointCloud p = RandomCloud(c.seed, c.clusters, c.per_cluster, c.noise);
-  const DbscanParams params{c.eps, c.min_points};
+  const DbscanOptions params{c.eps, c.min_points};
   auto r = Dbscan(p, params, index);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   const std::vector<int> ref = TextbookDbscan(p, c.eps, c.min_points);

@@ -3,7 +3,7 @@
 // AquaVis never below AquaNav in M by more than 0.05, and every reported-safe trajectory clears
 // d_safe - 5 mm along the follower's continuous motion (dense slerp sampling) against the exact
 // obstacles (the primitives the cloud was sampled from).
-#include "aquavis/planner/hard_scenes.h"
+#include "aquavis/scenes/hard_scenes.h"
 
 #include <gtest/gtest.h>
 

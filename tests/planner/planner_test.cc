@@ -9,9 +9,9 @@
 #include <cstring>
 #include <thread>
 
-#include "aquavis/planner/builtin_scenes.h"
-#include "aquavis/planner/hard_scenes.h"
 #include "aquavis/planner/motion_clearance.h"
+#include "aquavis/scenes/builtin_scenes.h"
+#include "aquavis/scenes/hard_scenes.h"
 
 namespace aquavis {
 namespace {
@@ -172,11 +172,11 @@ TEST(PlannerTest, WarmStartAnswersWhenTheStraightLineFails) {
       << ToString(none.outcome);
   ExpectHonest(bare, none);
   // With more initializations to come, the stuck straight-line solve was given up early; as the
-  // only attempt it ran on (OptimizerOptions::infeasible_stall_*).
+  // only attempt it ran on (StallOptions::infeasible_*).
   ASSERT_EQ(none.attempts.size(), 1u);
   EXPECT_EQ(res.attempts[0].solve, SolveStatus::kInfeasible);
   EXPECT_LE(res.attempts[0].iterations,
-            req.optimizer.gauss_newton_iterations + req.optimizer.infeasible_stall_iterations + 1);
+            req.optimizer.gauss_newton_iterations + req.optimizer.stall.infeasible_iterations + 1);
   EXPECT_GT(none.attempts[0].iterations, 2 * res.attempts[0].iterations);
 }
 
@@ -223,7 +223,7 @@ TEST(PlannerTest, StallTestSavesIterationsAndKeepsTheAnswerSafe) {
     const BuiltinScene s = *MakeBuiltinScene(name);
     PlanRequest on = RequestFor(s);
     PlanRequest off = on;
-    off.optimizer.stall_iterations = 0;
+    off.optimizer.stall.iterations = 0;
     const PlanResult a = Planner::Plan(on);
     const PlanResult b = Planner::Plan(off);
     ExpectHonest(on, a);
@@ -347,10 +347,14 @@ TEST(PlannerTest, InvalidInputNamesTheField) {
        "user_objectives[0]: coordinates must be finite"},
       {[](PlanRequest& r) { r.extraction.dbscan.min_points = 0; },
        "extraction.min_points: must be >= 1, got 0"},
-      {[](PlanRequest& r) { r.optimizer.stall_iterations = -1; },
-       "optimizer.stall_iterations: must be in [0, 100000], got -1"},
-      {[](PlanRequest& r) { r.optimizer.stall_improvement = 1; },
-       "optimizer.stall_improvement: must be in (0, 1), got 1"},
+      {[](PlanRequest& r) { r.optimizer.stall.iterations = -1; },
+       "optimizer.stall.iterations: must be in [0, 100000], got -1"},
+      {[](PlanRequest& r) { r.optimizer.stall.improvement = 1; },
+       "optimizer.stall.improvement: must be in (0, 1), got 1"},
+      {[](PlanRequest& r) { r.optimizer.stall.infeasible_iterations = 100001; },
+       "optimizer.stall.infeasible_iterations: must be in [0, 100000], got 100001"},
+      {[](PlanRequest& r) { r.optimizer.stall.infeasible_ratio = 0; },
+       "optimizer.stall.infeasible_ratio: must be in (0, 1), got 0"},
   };
   for (const Case& c : cases) {
     PlanRequest req = RequestFor(PillarsScene());
@@ -419,6 +423,11 @@ TEST(PlannerTest, OutcomeNames) {
   EXPECT_STREQ(ToString(PlanOutcome::kNoSafeTrajectory), "NO_SAFE_TRAJECTORY");
   EXPECT_TRUE(IsSafe(PlanOutcome::kTimeLimitSafe));
   EXPECT_FALSE(IsSafe(PlanOutcome::kGoalInCollision));
+}
+
+// The warm-up a worker runs before its first request is a real plan that converges.
+TEST(PlannerTest, WarmUpPlansAndConverges) {
+  EXPECT_EQ(Planner::WarmUp(), PlanOutcome::kConverged);
 }
 
 }  // namespace

@@ -4,8 +4,8 @@
 
 #include <atomic>
 
-#include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/robot_model.h"
+#include "aquavis/scenes/builtin_scenes.h"
 
 namespace aquavis {
 namespace {

@@ -10,9 +10,9 @@
 #include <optional>
 #include <sstream>
 
-#include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/ipopt_solver.h"
 #include "aquavis/planner/rrt_connect.h"
+#include "aquavis/scenes/builtin_scenes.h"
 
 namespace aquavis {
 namespace {

@@ -1,17 +1,18 @@
 # Tests that start the real aquavis-server binary on loopback.
 include(GoogleTest)
 add_library(aquavis_server_testing STATIC server_process.cc)
-target_link_libraries(aquavis_server_testing PUBLIC aquavis::service GTest::gtest)
+target_link_libraries(aquavis_server_testing PUBLIC aquavis::proto_convert aquavis::scenes
+                      aquavis::proto GTest::gtest)
 target_include_directories(aquavis_server_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(aquavis_server_testing PUBLIC
   AQUAVIS_SERVER_BINARY="$<TARGET_FILE:aquavis-server>")
 
 # Each test starts its own server, most with one worker: they may run beside one another (ctest
 # -j2 on 2 cores).
-foreach(name server convert server_options shutdown tls)
+foreach(name server server_options shutdown tls status_mapping)
   add_executable(${name}_test ${name}_test.cc)
-  target_link_libraries(${name}_test PRIVATE aquavis_server_testing GTest::gtest_main
-                        aquavis_warnings)
+  target_link_libraries(${name}_test PRIVATE aquavis::service aquavis_server_testing
+                        GTest::gtest_main aquavis_warnings)
   add_dependencies(${name}_test aquavis-server)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS server TIMEOUT 300 PROCESSORS 1)
@@ -21,7 +22,7 @@ endforeach()
 # policy, randomized traffic with faults. One binary: fewer links in CI.
 add_executable(hardening_test worker_faults_test.cc limits_test.cc connection_limits_test.cc
                authz_policy_test.cc fault_traffic_test.cc)
-target_link_libraries(hardening_test PRIVATE aquavis_server_testing aquavis_convex_distance
+target_link_libraries(hardening_test PRIVATE aquavis::service aquavis_server_testing aquavis_convex_distance
                       GTest::gtest_main aquavis_warnings)
 target_compile_definitions(hardening_test PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>")
 add_dependencies(hardening_test aquavis-server aquavis)

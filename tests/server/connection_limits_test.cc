@@ -16,7 +16,7 @@
 #include <set>
 #include <thread>
 
-#include "convert.h"
+#include "aquavis/convert/convert.h"
 #include "server_process.h"
 
 extern char** environ;

@@ -23,7 +23,8 @@
 #include <set>
 #include <thread>
 
-#include "convert.h"
+#include "aquavis/convert/convert.h"
+#include "aquavis/planner/warm_starts.h"
 #include "motion_check.h"
 #include "server_process.h"
 
@@ -95,16 +96,16 @@ void RunCall(const ServerProcess& server, std::mt19937& rng, Call* c) {
     case Kind::kEvaluate: {
       const BuiltinScene s = PillarsScene();
       v1::EvaluateTrajectoryRequest req;
-      service::ToProto(s.scene, req.mutable_scene());
+      convert::ToProto(s.scene, req.mutable_scene());
       for (const Pose& p : StraightLine(s.start, s.goal, 12))
-        *req.add_trajectory() = service::ToProto(p);
+        *req.add_trajectory() = convert::ToProto(p);
       v1::EvaluateTrajectoryResponse r;
       c->status = stub->EvaluateTrajectory(&ctx, req, &r);
       break;
     }
     case Kind::kExtract: {
       v1::ExtractObjectivesRequest req;
-      req.mutable_features()->set_xyz(service::EncodeCloud(PillarsScene().scene.feature_cloud));
+      req.mutable_features()->set_xyz(convert::EncodeCloud(PillarsScene().scene.feature_cloud));
       v1::ExtractObjectivesResponse r;
       c->status = stub->ExtractObjectives(&ctx, req, &r);
       break;
@@ -134,12 +135,12 @@ bool Expected(const Call& c) {
 
 // A reported-safe plan keeps d_safe - acceptance_tolerance along its whole motion.
 void ExpectSafe(const Call& c) {
-  const auto req = service::FromProto(c.plan, service::Limits::Unlimited(60));
+  const auto req = convert::FromProto(c.plan, convert::Limits::Unlimited(60));
   ASSERT_TRUE(req.ok()) << req.status().message();
   std::vector<Pose> traj;
   for (const v1::TimedPose& p : c.response.trajectory()) {
     Pose q;
-    ASSERT_TRUE(service::FromProto("trajectory", p.pose(), &q).ok());
+    ASSERT_TRUE(convert::FromProto("trajectory", p.pose(), &q).ok());
     traj.push_back(q);
   }
   ASSERT_GE(traj.size(), 2u);

@@ -6,7 +6,7 @@
 
 #include <random>
 
-#include "convert.h"
+#include "aquavis/convert/convert.h"
 #include "server_process.h"
 
 namespace aquavis::testing {
@@ -65,7 +65,7 @@ TEST(LimitsTest, ARequestOverTheWorkerMemoryLimitFailsAlone) {
   std::uniform_real_distribution<float> u(-60, 60);
   PointCloud cloud;
   for (int i = 0; i < 1500000; ++i) cloud.emplace_back(u(rng), u(rng), u(rng) - 100);
-  req.mutable_scene()->mutable_obstacle_cloud()->set_xyz(service::EncodeCloud(cloud));
+  req.mutable_scene()->mutable_obstacle_cloud()->set_xyz(convert::EncodeCloud(cloud));
   req.mutable_scene()->set_voxel_size(0.01);
   const grpc::Status st = Plan(server, req);
   EXPECT_EQ(st.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << st.error_message();

@@ -16,7 +16,7 @@
 #include <sstream>
 #include <thread>
 
-#include "convert.h"
+#include "aquavis/convert/convert.h"
 
 extern char** environ;
 
@@ -189,7 +189,7 @@ bool WaitFor(const std::function<bool()>& pred, double seconds) {
 }
 
 aquavis::v1::PlanRequest PlanRequestFor(const BuiltinScene& s, bool aquanav) {
-  aquavis::v1::PlanRequest r = service::ToPlanRequest(s);
+  aquavis::v1::PlanRequest r = convert::ToPlanRequest(s);
   r.mutable_options()->set_aquanav_mode(aquanav);
   r.mutable_options()->set_time_budget(60);  // sanitizers are slow; outcomes must not depend on it
   return r;

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/scenes/builtin_scenes.h"
 #include "aquavis/v1/planner_service.grpc.pb.h"
 
 namespace aquavis::testing {

@@ -12,11 +12,12 @@
 #include <functional>
 #include <thread>
 
+#include "aquavis/convert/convert.h"
 #include "aquavis/planner/collision_world.h"
 #include "aquavis/planner/trajectory_evaluator.h"
+#include "aquavis/planner/warm_starts.h"
 #include "aquavis/program/build_info.h"
 #include "aquavis/v1/metadata.h"
-#include "convert.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server_process.h"
 
@@ -75,7 +76,7 @@ void ExpectSafeThroughTheWire(const BuiltinScene& scene, const v1::PlanResponse&
   Trajectory t;
   for (const v1::TimedPose& p : resp.trajectory()) {
     Pose pose;
-    ASSERT_TRUE(service::FromProto("trajectory", p.pose(), &pose).ok());
+    ASSERT_TRUE(convert::FromProto("trajectory", p.pose(), &pose).ok());
     t.push_back(pose);
   }
   auto world = CollisionWorld::Create(scene.scene);
@@ -137,7 +138,7 @@ TEST(ServerTest, ExtractAndEvaluateRoundTrips) {
   const BuiltinScene pillars = PillarsScene();
   // ExtractObjectives: DBSCAN plus the memory update.
   v1::ExtractObjectivesRequest ex;
-  ex.mutable_features()->set_xyz(service::EncodeCloud(pillars.scene.feature_cloud));
+  ex.mutable_features()->set_xyz(convert::EncodeCloud(pillars.scene.feature_cloud));
   v1::ExtractObjectivesResponse exr;
   {
     grpc::ClientContext ctx;
@@ -153,7 +154,7 @@ TEST(ServerTest, ExtractAndEvaluateRoundTrips) {
   v1::EvaluateTrajectoryRequest ev;
   *ev.mutable_scene() = PlanRequestFor(pillars).scene();
   const Trajectory straight = StraightLine(pillars.start, pillars.goal, 30);
-  for (const Pose& p : straight) *ev.add_trajectory() = service::ToProto(p);
+  for (const Pose& p : straight) *ev.add_trajectory() = convert::ToProto(p);
   *ev.mutable_memory() = exr.memory();
   v1::EvaluateTrajectoryResponse evr;
   {
@@ -164,7 +165,7 @@ TEST(ServerTest, ExtractAndEvaluateRoundTrips) {
   ASSERT_TRUE(world.ok());
   std::vector<Eigen::Vector3d> objectives;
   for (const v1::StoredObjective& o : exr.memory().objectives()) {
-    objectives.push_back(service::FromProto(o.position()));
+    objectives.push_back(convert::FromProto(o.position()));
   }
   auto local = TrajectoryEvaluator(RobotModel::Aqua2(), *world).Evaluate(straight, objectives);
   ASSERT_TRUE(local.ok());
@@ -552,7 +553,7 @@ TEST(ServerTest, MetricsMoveByExactlyTheRequestsMade) {
   const auto before = ParseMetrics(HttpGet(server.metrics_port(), "/metrics"));
   ASSERT_FALSE(before.empty());
   const v1::PlanRequest req = PlanRequestFor(PillarsScene());
-  const double points = static_cast<double>(service::RequestPoints(req));
+  const double points = static_cast<double>(convert::RequestPoints(req));
   for (int i = 0; i < 3; ++i) {
     v1::PlanResponse r;
     ASSERT_TRUE(Plan(stub.get(), req, &r).ok());

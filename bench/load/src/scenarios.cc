@@ -2,14 +2,15 @@
 
 #include <cmath>
 
-#include "aquavis/planner/builtin_scenes.h"
-#include "aquavis/planner/hard_scenes.h"
+#include "aquavis/convert/convert.h"
+#include "aquavis/planner/warm_starts.h"
+#include "aquavis/scenes/builtin_scenes.h"
+#include "aquavis/scenes/hard_scenes.h"
 #include "aquavis/sim/closed_loop.h"
 #include "aquavis/sim/feature_map.h"
 #include "aquavis/sim/lidar.h"
 #include "aquavis/sim/worlds.h"
 #include "aquavis/v1/planner_service.pb.h"
-#include "convert.h"
 
 namespace aquavis::load {
 namespace {
@@ -47,9 +48,9 @@ Replan MakeReplan() {
   r.request = sim::BaseRequest(world, o);
   v1::Scene* scene = r.request.mutable_scene();
   scene->clear_obstacles();  // what is sensed, not a prior map
-  scene->mutable_obstacle_cloud()->set_xyz(service::EncodeCloud(r.frame));
-  scene->mutable_feature_cloud()->set_xyz(service::EncodeCloud(PointCloud(r.features)));
-  *r.request.mutable_start() = service::ToProto(here);
+  scene->mutable_obstacle_cloud()->set_xyz(convert::EncodeCloud(r.frame));
+  scene->mutable_feature_cloud()->set_xyz(convert::EncodeCloud(PointCloud(r.features)));
+  *r.request.mutable_start() = convert::ToProto(here);
   return r;
 }
 
@@ -91,12 +92,12 @@ PointCloud MapCloud(const BuiltinScene& wreck) {
 
 Workload MapWorkload() {
   const BuiltinScene wreck = ShipwreckScene();
-  v1::PlanRequest req = service::ToPlanRequest(wreck);
+  v1::PlanRequest req = convert::ToPlanRequest(wreck);
   req.mutable_robot()->set_preset("aqua2");
   v1::Scene* scene = req.mutable_scene();
   scene->clear_obstacles();
   const PointCloud cloud = MapCloud(wreck);
-  scene->mutable_obstacle_cloud()->set_xyz(service::EncodeCloud(cloud));
+  scene->mutable_obstacle_cloud()->set_xyz(convert::EncodeCloud(cloud));
   return Finish("map400k",
                 "Plan along the Shipwreck over a " + std::to_string(cloud.size()) +
                     "-point obstacle map, " + std::to_string(wreck.scene.feature_cloud.size()) +
@@ -108,7 +109,7 @@ Workload ExtractWorkload() {
   const sim::SimWorld world = sim::ShipwreckWorld();
   const std::vector<Eigen::Vector3f> features = SensedFeatures(world, 12.0, 0.01);
   v1::ExtractObjectivesRequest req;
-  req.mutable_features()->set_xyz(service::EncodeCloud(PointCloud(features)));
+  req.mutable_features()->set_xyz(convert::EncodeCloud(PointCloud(features)));
   *req.mutable_extraction() = MakeReplan().request.extraction();
   return Finish("extract",
                 "ExtractObjectives on the feature map of a whole pass along the Shipwreck (" +
@@ -120,12 +121,12 @@ Workload EvaluateWorkload() {
   const sim::SimWorld world = sim::ShipwreckWorld();
   v1::EvaluateTrajectoryRequest req;
   req.mutable_robot()->set_preset("aqua2");
-  *req.mutable_scene() = service::ToPlanRequest(world.plan).scene();
+  *req.mutable_scene() = convert::ToPlanRequest(world.plan).scene();
   for (const Pose& p : StraightLine(world.plan.start, world.plan.goal, 30)) {
-    *req.add_trajectory() = service::ToProto(p);
+    *req.add_trajectory() = convert::ToProto(p);
   }
   for (const Eigen::Vector3d& c : world.feature_centres)
-    *req.add_objectives() = service::ToProto(c);
+    *req.add_objectives() = convert::ToProto(c);
   return Finish("evaluate",
                 "EvaluateTrajectory: a 30-state straight line past the Shipwreck, " +
                     std::to_string(world.feature_centres.size()) + " objectives",

@@ -16,7 +16,7 @@
 
 namespace aquavis {
 
-struct DbscanParams {
+struct DbscanOptions {
   double eps = 0.2;    ///< neighbourhood radius, metres, > 0 (paper: 0.2 m)
   int min_points = 5;  ///< |N(p)| threshold for a core point, >= 1 (paper: 5)
 };
@@ -40,7 +40,7 @@ struct DbscanResult {
 /// Errors: "eps: must be finite and > 0", "min_points: must be >= 1", "points[i]: coordinates
 /// must be finite", grid cell coordinates that overflow (eps tiny against the cloud's extent).
 /// An empty cloud gives an empty result, not an error.
-StatusOr<DbscanResult> Dbscan(const PointCloud& points, const DbscanParams& params,
+StatusOr<DbscanResult> Dbscan(const PointCloud& points, const DbscanOptions& params,
                               NeighborIndex index = NeighborIndex::kGrid);
 
 }  // namespace aquavis

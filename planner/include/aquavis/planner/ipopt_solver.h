@@ -1,4 +1,7 @@
-// Solves a TrajectoryProblem with Ipopt (TNLP interface, limited-memory Hessian, MUMPS).
+// Solves a TrajectoryProblem with Ipopt (TNLP interface, MUMPS; the Hessian is Ipopt's L-BFGS or
+// the problem's Gauss-Newton blocks, HessianMode). The solver layer's options are
+// IpoptSolverOptions; the planner maps its OptimizerOptions onto them in one place
+// (attempt_runner.cc).
 //
 // Debian's Ipopt 3.11.9 with MUMPS crashes when two solves run at once in one process (MUMPS is not
 // thread-safe), so Solve() holds a process-wide lock: solves in one process are serialized, and
@@ -27,26 +30,25 @@ enum class SolveStatus {
 const char* ToString(SolveStatus status);
 
 struct IpoptSolverOptions {
-  int max_iterations = 300;  ///< >= 1
-  double tolerance = 1e-3;   ///< Ipopt tol; acceptable_tol is 100x
+  int max_iterations = kDefaultMaxIterations;  ///< in [1, 100000]
+  /// Ipopt tol, > 0; acceptable_tol is kAcceptableToleranceFactor times it.
+  double tolerance = kDefaultTolerance;
   /// kGaussNewton or kLimitedMemory (the planner runs kHybrid as two solves).
   HessianMode hessian = HessianMode::kLimitedMemory;
   /// Run Ipopt's first-order derivative checker at the starting point instead of trusting the
   /// gradients; the report goes to `derivative_report_file`.
   bool derivative_test = false;
-  /// The stall test of OptimizerOptions (stall_iterations 0: off). A stalled solve returns
-  /// kAcceptable with ipopt_status "Stalled".
-  int stall_iterations = 0;
-  double stall_improvement = 5e-3;
-  double stall_feasibility = 1e-3;
-  /// OptimizerOptions::infeasible_stall_* (0: off). A solve given up this way returns
-  /// kInfeasible with ipopt_status "Stalled_Infeasible".
-  int infeasible_stall_iterations = 0;
-  double infeasible_stall_ratio = 0.5;
+  /// The stall and give-up rules (StallOptions; off by default for a plain solve). A stalled
+  /// solve returns kAcceptable with ipopt_status "Stalled"; one given up returns kInfeasible with
+  /// ipopt_status "Stalled_Infeasible".
+  StallOptions stall = StallOptions::Off();
   /// Violations of an earlier solve this one continues (SolveResult::violations), so that the
   /// infeasible-stall window spans both (the hybrid Hessian's two phases).
   std::vector<double> prior_violations;
   std::string derivative_report_file;
+
+  /// Every range above (field names as in this struct).
+  Status Validate() const;
 };
 
 struct SolveResult {
@@ -63,6 +65,7 @@ struct SolveResult {
 
 class IpoptSolver {
  public:
+  /// Options that fail Validate() are not solved: kFailed, ipopt_status "Invalid_Options: ...".
   static SolveResult Solve(const TrajectoryProblem& problem, const Eigen::VectorXd& x0,
                            const IpoptSolverOptions& options, const StopCondition& stop);
 };

@@ -14,7 +14,7 @@
 namespace aquavis {
 
 struct ExtractionOptions {
-  DbscanParams dbscan;
+  DbscanOptions dbscan;
   NeighborIndex index = NeighborIndex::kGrid;
   /// Voxel-filter edge applied to the feature cloud before DBSCAN (PCL VoxelGrid), metres;
   /// 0 disables it (default: exact DBSCAN on the raw points).

@@ -44,6 +44,42 @@ enum class HessianMode {
 };
 const char* ToString(HessianMode mode);
 
+/// Defaults every solving layer shares (OptimizerOptions, IpoptSolverOptions): one value each.
+inline constexpr int kDefaultMaxIterations = 150;  ///< Ipopt iterations per solve
+inline constexpr double kDefaultTolerance = 1e-3;  ///< Ipopt's tol
+/// Ipopt's acceptable_tol is this multiple of the tolerance (with acceptable_obj_change_tol 1e-3
+/// over 2 iterations: measured 2.5x fewer iterations than 1e-5 over four, the same M).
+inline constexpr double kAcceptableToleranceFactor = 1000;
+
+/// The practical stopping rules of one solve.
+///
+/// Stall (in the spirit of TrajOpt's minimum-improvement test): a solve stops (as acceptable) once
+/// the best cost among feasible iterates (constraint violation at most `feasibility`, metres) has
+/// improved by less than the fraction `improvement` over the last `iterations` iterations and the
+/// current iterate is feasible and within that fraction of the best. L-BFGS on the
+/// piecewise-smooth clearance terms otherwise crawls for tens of iterations gaining a few per cent
+/// of cost (docs/benchmarks.md). `iterations` 0 disables it.
+///
+/// Giving up on a hopeless start: a solve stops (as infeasible, so that the next initialization
+/// runs) when its constraint violation is above `feasibility` and the best violation of the last
+/// `infeasible_iterations` iterations is not below `infeasible_ratio` times the best before them.
+/// Stuck starts otherwise spend the whole iteration limit at 5-20 cm of violation. The planner
+/// applies it to every attempt but the last. `infeasible_iterations` 0 disables it.
+///
+/// Safety never depends on either: the planner's continuous check judges every result.
+struct StallOptions {
+  int iterations = 6;              ///< in [0, 100000]
+  double improvement = 5e-3;       ///< in (0, 1)
+  double feasibility = 1e-3;       ///< metres, > 0
+  int infeasible_iterations = 15;  ///< in [0, 100000]
+  double infeasible_ratio = 0.5;   ///< in (0, 1)
+
+  /// Both rules disabled (a plain Ipopt solve).
+  static StallOptions Off();
+  /// Every range above; `prefix` names the fields ("optimizer.stall.").
+  Status Validate(const std::string& prefix = "") const;
+};
+
 struct OptimizerOptions {
   int states = 30;  ///< n, including start and goal, in [3, 500]
   CollisionForm collision = CollisionForm::kConstraint;
@@ -59,31 +95,16 @@ struct OptimizerOptions {
   /// Vis = -tau log sum_j exp(-d_j / tau), within tau log(#pairs) of the exact min.
   double visibility_temperature = 0.1;
   double align_epsilon = 0.05;  ///< the paper's epsilon in av(S) - epsilon, metres, >= 0
-  int max_iterations = 150;     ///< Ipopt iterations per solve, >= 1
-  double tolerance = 1e-3;      ///< Ipopt tol (acceptable: x100 or a stalled cost), > 0
+  int max_iterations = kDefaultMaxIterations;  ///< Ipopt iterations per solve, in [1, 100000]
+  /// Ipopt tol, > 0 (acceptable: kAcceptableToleranceFactor x, or a stalled cost).
+  double tolerance = kDefaultTolerance;
   /// Outer iterations: after a solve whose rotation increments exceed 0.3 rad, the orientation
   /// references move to the solution and the problem is solved again from there, >= 1. Default 1:
   /// the increments' +-2 rad bounds already allow the 90-degree rolls, and a second solve was
   /// measured to cost 10-25 % more iterations for the same M.
   int outer_iterations = 1;
-  /// Practical convergence, in the spirit of TrajOpt's minimum-improvement test: a solve stops
-  /// (as acceptable) once the best cost among feasible iterates (constraint violation at most
-  /// `stall_feasibility`, metres) has improved by less than the fraction `stall_improvement` over
-  /// the last `stall_iterations` iterations and the current iterate is feasible and within that
-  /// fraction of the best. L-BFGS on the piecewise-smooth clearance terms otherwise crawls for tens
-  /// of iterations gaining a few per cent of cost (docs/benchmarks.md). 0 iterations disables it.
-  /// Safety never depends on it: the planner's continuous check judges every result.
-  int stall_iterations = 6;         ///< >= 0
-  double stall_improvement = 5e-3;  ///< in (0, 1)
-  double stall_feasibility = 1e-3;  ///< metres, > 0
-  /// Giving up on a hopeless start: the L-BFGS solve of an attempt that is not the last stops (as
-  /// infeasible, so the next initialization runs) when its constraint violation is above
-  /// `stall_feasibility` and the best violation of the last `infeasible_stall_iterations`
-  /// iterations is not below `infeasible_stall_ratio` times the best before them. Stuck starts
-  /// otherwise spend the whole iteration limit at 5-20 cm of violation (docs/benchmarks.md).
-  /// 0 iterations disables it.
-  int infeasible_stall_iterations = 15;  ///< >= 0
-  double infeasible_stall_ratio = 0.5;   ///< in (0, 1)
+  /// The stall and give-up rules of every solve (StallOptions).
+  StallOptions stall;
 
   Status Validate(const std::string& prefix = "") const;
 };

@@ -126,6 +126,11 @@ class Planner {
   /// Never throws; every outcome is a PlanResult. Deterministic for the same request unless the
   /// stop condition or the time budget cuts it short.
   static PlanResult Plan(const PlanRequest& request, const StopCondition& stop = {});
+
+  /// Plans one small problem (open water, 10 states, three feature blobs beside a 12 m line) so
+  /// that the first real plan of a process does not pay for loading Ipopt, MUMPS and the page
+  /// cache. Returns its outcome (CONVERGED on a working installation).
+  static PlanOutcome WarmUp();
 };
 
 }  // namespace aquavis

@@ -1,8 +1,11 @@
-// The AquaVis trajectory optimization problem: variables, cost terms and collision constraints,
-// each term supplying its own exact gradient (TrajOpt style). Solver-independent: IpoptSolver
-// (ipopt_solver.h) hands it to Ipopt.
+// The AquaVis trajectory optimization problem: variables, cost terms and collision constraints.
+// Solver-independent: IpoptSolver (ipopt_solver.h) hands it to Ipopt. Each cost term is an object
+// owning its value, gradient and Gauss-Newton block (planner/src/cost_terms.h), the constraints
+// another (planner/src/clearance_constraints.h), as TrajOpt's ifopt terms; this class lays them
+// over the variables and applies the rotation chain rule once.
 //
-// Variables (the start pose and the goal position are fixed; the goal orientation is free):
+// Variables (variable_layout.h; the start pose and the goal position are fixed, the goal
+// orientation is free):
 //   positions p_i, i = 1..n-2                                      3 (n - 2)
 //   rotation increments w_i, i = 1..n-1, with R_i = R_ref,i Exp(w_i)   3 (n - 1)
 //   slacks t_k >= 0, k = 0..n-2 (penalty form only)                 n - 1
@@ -40,6 +43,7 @@
 #include "aquavis/planner/optimizer_options.h"
 #include "aquavis/planner/pose.h"
 #include "aquavis/planner/robot_model.h"
+#include "aquavis/planner/variable_layout.h"
 
 namespace aquavis {
 
@@ -55,6 +59,8 @@ class TrajectoryProblem {
   TrajectoryProblem& operator=(const TrajectoryProblem&) = delete;
 
   int states() const { return n_; }
+  /// Where each variable is in the decision vector.
+  const VariableLayout& layout() const;
   int num_variables() const;
   int num_constraints() const { return n_ - 1; }
   int jacobian_nonzeros() const;

@@ -22,7 +22,10 @@ struct WarmStart {
 /// the first is `start` (its position should be path.front()).
 Trajectory ResamplePath(const std::vector<Eigen::Vector3d>& path, const Pose& start, int n);
 
-/// StraightLine (builtin_scenes.h) from start to goal, states facing the goal, with the first
+/// Straight line of `n` states from start to goal, every state facing the goal with zero roll.
+Trajectory StraightLine(const Pose& start, const Eigen::Vector3d& goal, int n);
+
+/// StraightLine from start to goal, states facing the goal, with the first
 /// state replaced by `start` (its own orientation).
 Trajectory StraightWarmStart(const Pose& start, const Eigen::Vector3d& goal, int n);
 

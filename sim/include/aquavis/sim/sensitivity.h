@@ -12,7 +12,7 @@
 #include <functional>
 
 #include "aquavis/client/client.h"
-#include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/scenes/builtin_scenes.h"
 #include "aquavis/sim/regression.h"
 #include "aquavis/v1/planner_service.pb.h"
 

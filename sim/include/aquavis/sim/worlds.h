@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/scenes/builtin_scenes.h"
 #include "aquavis/sim/lidar.h"
 
 namespace aquavis::sim {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/scenes/builtin_scenes.h"
 
 namespace aquavis {
 

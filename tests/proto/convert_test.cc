@@ -1,15 +1,13 @@
-// The translation layer (server/convert.h): defaults of absent fields, presets and overrides,
-// cloud packing, budgets, and the response mapping.
-#include "convert.h"
+// The translation library (proto/convert): defaults of absent fields, presets and overrides,
+// cloud packing, budgets, and the responses.
+#include "aquavis/convert/convert.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
 
-#include "status_mapping.h"
-
-namespace aquavis::service {
+namespace aquavis::convert {
 namespace {
 
 v1::PlanRequest Minimal() {
@@ -118,7 +116,6 @@ TEST(ConvertTest, BudgetsAreCappedAndPointsLimited) {
   auto big = FromProto(in, limits);
   ASSERT_FALSE(big.ok());
   EXPECT_EQ(big.status().code(), StatusCode::kResourceExhausted);
-  EXPECT_EQ(ToGrpcCode(big.status().code()), grpc::StatusCode::RESOURCE_EXHAUSTED);
 }
 
 // A strip of `n` thin triangles far below the path (a mesh of any size for the limits).
@@ -201,21 +198,7 @@ TEST(ConvertTest, PlanResultsMapToResponsesAndCodes) {
   EXPECT_EQ(out.memory().objectives(0).stamp(), 4u);
   EXPECT_EQ(out.metrics().m(), 0.5);
   EXPECT_EQ(out.time_budget(), 2.0);
-  EXPECT_TRUE(PlanCallStatus(res, false).ok());
-
-  PlanResult start;
-  start.outcome = PlanOutcome::kStartInCollision;
-  start.reason = "start is 0.1 m from obstacle 0";
-  EXPECT_EQ(PlanCallStatus(start, false).error_code(), grpc::StatusCode::FAILED_PRECONDITION);
-  EXPECT_EQ(PlanCallStatus(start, false).error_message(), start.reason);
-  PlanResult late;
-  late.outcome = PlanOutcome::kTimeLimitSafe;
-  late.stop = StopReason::kDeadline;
-  EXPECT_TRUE(PlanCallStatus(late, false).ok());  // the plan's own budget: an answer
-  EXPECT_EQ(PlanCallStatus(late, true).error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
-  late.stop = StopReason::kCancelled;
-  EXPECT_EQ(PlanCallStatus(late, false).error_code(), grpc::StatusCode::CANCELLED);
 }
 
 }  // namespace
-}  // namespace aquavis::service
+}  // namespace aquavis::convert

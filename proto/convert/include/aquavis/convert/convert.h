@@ -1,4 +1,6 @@
-// Translation between the aquavis.v1 protobuf contract and the planner's types.
+// Translation between the aquavis.v1 protobuf contract and the planner's types (the
+// aquavis::proto_convert library: the server, the simulator, the benchmarks and the tools use it;
+// it needs the planner's types and the generated code, nothing of the service).
 //
 // FromProto functions validate while they translate: every error names the request field in the
 // proto's spelling (e.g. "options.states", "scene.obstacle_cloud.xyz") and the reason; the checks
@@ -11,29 +13,39 @@
 #include <string>
 #include <vector>
 
-#include "aquavis/planner/builtin_scenes.h"
 #include "aquavis/planner/objective_extractor.h"
 #include "aquavis/planner/planner.h"
 #include "aquavis/planner/trajectory_evaluator.h"
 #include "aquavis/v1/planner_service.pb.h"
 
-namespace aquavis::service {
+namespace aquavis::convert {
+
+/// The server's defaults for the request limits (its flags' defaults; the proto comments quote
+/// them). One value each: Limits, ServerOptions and the worker pool take them from here.
+inline constexpr std::size_t kDefaultMaxPoints = 4000000;
+inline constexpr double kDefaultBudget = 2.0;      ///< seconds
+inline constexpr double kDefaultMaxBudget = 30.0;  ///< seconds
+inline constexpr std::size_t kDefaultMaxTriangles = 200000;
+inline constexpr std::size_t kDefaultMaxVoxels = 1000000;
+inline constexpr std::size_t kDefaultMaxObjectives = 1000;
+inline constexpr std::size_t kDefaultMaxTrajectoryStates = 10000;
 
 /// What one request may ask for (the server's flags; docs/hardening.md derives the defaults from
 /// measured bytes per unit). A request over any of them is refused RESOURCE_EXHAUSTED, naming
 /// the limit, before any work starts.
 struct Limits {
-  std::size_t max_points = 4000000;    ///< over all clouds of one request (--max-points)
-  double default_budget = 2.0;         ///< seconds, when options.time_budget is absent
-  double max_budget = 30.0;            ///< seconds, caps every budget
-  std::size_t max_triangles = 200000;  ///< mesh triangles over all obstacles (--max-triangles)
+  std::size_t max_points = kDefaultMaxPoints;  ///< over all clouds of one request (--max-points)
+  double default_budget = kDefaultBudget;      ///< seconds, when options.time_budget is absent
+  double max_budget = kDefaultMaxBudget;       ///< seconds, caps every budget
+  /// Mesh triangles over all obstacles (--max-triangles).
+  std::size_t max_triangles = kDefaultMaxTriangles;
   /// Upper bound on the obstacle cloud's occupied voxels (scene_cost.h) (--max-voxels).
-  std::size_t max_voxels = 1000000;
+  std::size_t max_voxels = kDefaultMaxVoxels;
   /// Objectives a call may score against: memory capacity (Plan) or memory entries
   /// (EvaluateTrajectory), plus the listed ones (--max-objectives).
-  std::size_t max_objectives = 1000;
+  std::size_t max_objectives = kDefaultMaxObjectives;
   /// States of an EvaluateTrajectory trajectory (Plan's options.states is at most 500).
-  std::size_t max_trajectory_states = 10000;
+  std::size_t max_trajectory_states = kDefaultMaxTrajectoryStates;
 
   /// No size limit, the budget fixed at `budget` seconds: for a worker, which runs what the front
   /// end has already checked against the server's limits.
@@ -79,8 +91,13 @@ void ToProto(const TrajectoryMetrics& metrics, v1::TrajectoryMetrics* out);
 /// A scene as sent: primitives, the obstacle cloud with its voxel size, the feature cloud (always
 /// present, so that it is used as is).
 void ToProto(const Scene& scene, v1::Scene* out);
-/// A built-in scene (builtin_scenes.h) as a request with every other field at its default.
-v1::PlanRequest ToPlanRequest(const BuiltinScene& scene);
+/// A plan request from `start` to `goal` in `scene`, every other field at its default.
+v1::PlanRequest ToPlanRequest(const Pose& start, const Eigen::Vector3d& goal, const Scene& scene);
+/// The same for anything with `start`, `goal` and `scene` members (a scenes' BuiltinScene).
+template <class Problem>
+v1::PlanRequest ToPlanRequest(const Problem& p) {
+  return ToPlanRequest(p.start, p.goal, p.scene);
+}
 /// Every field set, cameras included (the preset's name, "" for a custom robot).
 void ToProto(const RobotModel& robot, v1::Robot* out);
 
@@ -91,4 +108,4 @@ Eigen::Vector3d FromProto(const v1::Vector3& v);
 /// Quaternion all zero: identity. Otherwise must have unit norm within 1e-6.
 Status FromProto(const std::string& field, const v1::Pose& in, Pose* out);
 
-}  // namespace aquavis::service
+}  // namespace aquavis::convert

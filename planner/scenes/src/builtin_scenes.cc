@@ -1,16 +1,15 @@
-#include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/scenes/builtin_scenes.h"
 
 #include <cmath>
 #include <cstdint>
 
-#include "aquavis/planner/hard_scenes.h"
-#include "rng.h"
+#include "aquavis/planner/rng.h"
+#include "aquavis/scenes/hard_scenes.h"
 
 namespace aquavis {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-using internal::Rng;
 }  // namespace
 
 BuiltinScene PillarsScene() {
@@ -229,17 +228,6 @@ std::vector<std::string> BuiltinSceneNames() {
                                     "narrow_passage"};
   for (const std::string& h : HardSceneNames()) names.push_back(h);
   return names;
-}
-
-Trajectory StraightLine(const Pose& start, const Eigen::Vector3d& goal, int n) {
-  Trajectory t;
-  const Eigen::Vector3d d = goal - start.position;
-  const Eigen::Quaterniond facing = FacingAlong(d);
-  for (int i = 0; i < n; ++i) {
-    const double s = n > 1 ? double(i) / double(n - 1) : 0.0;
-    t.push_back(Pose(start.position + s * d, facing));
-  }
-  return t;
 }
 
 }  // namespace aquavis

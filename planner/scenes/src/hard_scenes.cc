@@ -1,16 +1,15 @@
-#include "aquavis/planner/hard_scenes.h"
+#include "aquavis/scenes/hard_scenes.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "rng.h"
+#include "aquavis/planner/rng.h"
 
 namespace aquavis {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kRoute = 16.0;      // metres along world x
 constexpr double kSeabedTop = -1.0;  // metres, below the path at z = 0
-using internal::Rng;
 
 Eigen::Isometry3d At(double x, double y, double z, double yaw = 0.0) {
   Eigen::Isometry3d p = Eigen::Isometry3d::Identity();

@@ -1,6 +1,4 @@
-#include "convert.h"
-
-#include "aquavis/planner/scene_cost.h"
+#include "aquavis/convert/convert.h"
 
 #include <cmath>
 #include <cstring>
@@ -8,37 +6,26 @@
 #include <set>
 #include <sstream>
 
-#include "aquavis/planner/builtin_scenes.h"
+#include "aquavis/planner/field_checks.h"
 #include "aquavis/planner/robot_model.h"
 #include "aquavis/planner/scene_cost.h"
 #include "aquavis/v1/eigen_conversions.h"
 
-namespace aquavis::service {
+namespace aquavis::convert {
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os.precision(6);
-  os << v;
-  return os.str();
-}
+using checks::Num;
 
 Status Invalid(const std::string& field, const std::string& reason) {
   return Status::InvalidArgument(field, reason);
 }
 
 Status CheckOptionalPositive(const std::string& field, bool has, double v) {
-  if (has && !(std::isfinite(v) && v > 0)) {
-    return Invalid(field, "must be finite and > 0, got " + Num(v));
-  }
-  return Status::Ok();
+  return has ? checks::CheckPositive(field, v) : Status::Ok();
 }
 
 Status CheckOptionalNonNegative(const std::string& field, bool has, double v) {
-  if (has && !(std::isfinite(v) && v >= 0)) {
-    return Invalid(field, "must be finite and >= 0, got " + Num(v));
-  }
-  return Status::Ok();
+  return has ? checks::CheckNonNegative(field, v) : Status::Ok();
 }
 
 Status RobotFromProto(bool present, const v1::Robot& in, RobotModel* out) {
@@ -298,21 +285,11 @@ Eigen::Vector3d FromProto(const v1::Vector3& v) { return v1::ToEigen(v); }
 
 Status FromProto(const std::string& field, const v1::Pose& in, Pose* out) {
   out->position = FromProto(in.position());
-  if (!out->position.allFinite()) {
-    return Invalid(field + ".position", "coordinates must be finite");
-  }
   const v1::Quaternion& q = in.orientation();
-  if (q.w() == 0 && q.x() == 0 && q.y() == 0 && q.z() == 0) {
-    out->orientation = Eigen::Quaterniond::Identity();
-    return Status::Ok();
-  }
-  const Eigen::Quaterniond e(q.w(), q.x(), q.y(), q.z());
-  const double norm = e.coeffs().norm();
-  if (!std::isfinite(norm) || std::abs(norm - 1.0) > 1e-6) {
-    return Invalid(field + ".orientation", "must be a unit quaternion, got norm " + Num(norm));
-  }
-  out->orientation = e;
-  return Status::Ok();
+  const bool unset = q.w() == 0 && q.x() == 0 && q.y() == 0 && q.z() == 0;
+  out->orientation =
+      unset ? Eigen::Quaterniond::Identity() : Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z());
+  return checks::CheckPose(field, *out);
 }
 
 std::size_t RequestPoints(const v1::PlanRequest& in) {
@@ -350,16 +327,11 @@ StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits)
 
   const v1::PlanOptions& o = in.options();
   if (o.has_states()) {
-    if (o.states() < 3 || o.states() > 500) {
-      return Invalid("options.states", "must be in [3, 500], got " + std::to_string(o.states()));
-    }
+    AQUAVIS_RETURN_IF_ERROR(checks::CheckStates("options.states", o.states()));
     r.optimizer.states = o.states();
   }
   if (o.has_time_budget()) {
-    if (!(std::isfinite(o.time_budget()) && o.time_budget() > 0 && o.time_budget() <= 3600)) {
-      return Invalid("options.time_budget",
-                     "must be in (0, 3600] seconds, got " + Num(o.time_budget()));
-    }
+    AQUAVIS_RETURN_IF_ERROR(checks::CheckTimeBudget("options.time_budget", o.time_budget()));
   }
   r.planner.time_budget =
       std::min(o.has_time_budget() ? o.time_budget() : limits.default_budget, limits.max_budget);
@@ -394,10 +366,8 @@ StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits)
       return Invalid("options.hessian", "unknown value " + std::to_string(o.hessian()));
   }
   if (o.has_max_iterations()) {
-    if (o.max_iterations() < 1 || o.max_iterations() > 100000) {
-      return Invalid("options.max_iterations",
-                     "must be in [1, 100000], got " + std::to_string(o.max_iterations()));
-    }
+    AQUAVIS_RETURN_IF_ERROR(
+        checks::CheckIterationCount("options.max_iterations", o.max_iterations()));
     r.optimizer.max_iterations = o.max_iterations();
   }
   AQUAVIS_RETURN_IF_ERROR(r.Validate());
@@ -590,12 +560,12 @@ void ToProto(const Scene& scene, v1::Scene* out) {
   out->mutable_feature_cloud()->set_xyz(EncodeCloud(scene.feature_cloud));
 }
 
-v1::PlanRequest ToPlanRequest(const BuiltinScene& scene) {
+v1::PlanRequest ToPlanRequest(const Pose& start, const Eigen::Vector3d& goal, const Scene& scene) {
   v1::PlanRequest r;
-  *r.mutable_start() = ToProto(scene.start);
-  *r.mutable_goal() = ToProto(scene.goal);
-  ToProto(scene.scene, r.mutable_scene());
+  *r.mutable_start() = ToProto(start);
+  *r.mutable_goal() = ToProto(goal);
+  ToProto(scene, r.mutable_scene());
   return r;
 }
 
-}  // namespace aquavis::service
+}  // namespace aquavis::convert

@@ -1,4 +1,8 @@
-// Small helpers that format "<field>: <reason>, got <value>" errors consistently.
+// The documented ranges of request fields, each checked by one function that takes the field's
+// name in the caller's spelling ("optimizer.states" in the planner, "options.states" in the
+// protobuf conversion), so that every layer that checks a field words the error the same way:
+// "<field>: <reason>, got <value>". The planner's Validate() methods and the conversion library
+// (proto/convert) both call these; a range is written once, here or in the type's Validate().
 #pragma once
 
 #include <Eigen/Geometry>
@@ -7,9 +11,10 @@
 #include <string>
 
 #include "aquavis/planner/point_cloud.h"
+#include "aquavis/planner/pose.h"
 #include "aquavis/planner/status.h"
 
-namespace aquavis::internal {
+namespace aquavis::checks {
 
 inline std::string Num(double v) {
   std::ostringstream os;
@@ -86,4 +91,49 @@ inline Status CheckRigid(const std::string& field, const Eigen::Isometry3d& t) {
   return Status::Ok();
 }
 
-}  // namespace aquavis::internal
+/// Trajectory states n (start and goal included): [kMinStates, kMaxStates].
+inline constexpr int kMinStates = 3;
+inline constexpr int kMaxStates = 500;
+/// A plan's time budget: (0, kMaxTimeBudget] seconds.
+inline constexpr double kMaxTimeBudget = 3600;
+/// Ipopt iterations per solve: [1, kMaxIterationCap].
+inline constexpr int kMaxIterationCap = 100000;
+
+/// OK when lo <= v <= hi, else "<field>: must be in [lo, hi], got v".
+inline Status CheckIntRange(const std::string& field, long long v, long long lo, long long hi) {
+  if (v < lo || v > hi) {
+    return Status::InvalidArgument(field, "must be in [" + std::to_string(lo) + ", " +
+                                              std::to_string(hi) + "], got " + std::to_string(v));
+  }
+  return Status::Ok();
+}
+
+inline Status CheckStates(const std::string& field, int states) {
+  return CheckIntRange(field, states, kMinStates, kMaxStates);
+}
+
+inline Status CheckTimeBudget(const std::string& field, double seconds) {
+  if (!(std::isfinite(seconds) && seconds > 0 && seconds <= kMaxTimeBudget)) {
+    return Status::InvalidArgument(
+        field, "must be in (0, " + Num(kMaxTimeBudget) + "] seconds, got " + Num(seconds));
+  }
+  return Status::Ok();
+}
+
+inline Status CheckIterationCount(const std::string& field, int iterations) {
+  return CheckIntRange(field, iterations, 1, kMaxIterationCap);
+}
+
+/// A pose: its position (CheckPosition, as `<field>.position`) and a unit quaternion within 1e-6
+/// (`<field>.orientation`).
+inline Status CheckPose(const std::string& field, const Pose& p) {
+  AQUAVIS_RETURN_IF_ERROR(CheckPosition(field + ".position", p.position));
+  const double qn = p.orientation.coeffs().norm();
+  if (!std::isfinite(qn) || std::abs(qn - 1.0) > 1e-6) {
+    return Status::InvalidArgument(field + ".orientation",
+                                   "must be a unit quaternion, got norm " + Num(qn));
+  }
+  return Status::Ok();
+}
+
+}  // namespace aquavis::checks

@@ -1,4 +1,5 @@
-// Built-in scenes, deterministic, for the demo, tests and benchmarks.
+// Built-in scenes, deterministic, for the demo, tests, benchmarks and experiments (the
+// aquavis::scenes library, beside the planner: the planner itself never includes a scene).
 #pragma once
 
 #include <Eigen/Core>
@@ -50,8 +51,5 @@ BuiltinScene NarrowPassageScene();
 /// name + ".cloud": its surface-cloud form, 5 cm samples, voxel 0.1 m); nullopt when unknown.
 std::optional<BuiltinScene> MakeBuiltinScene(std::string_view name);
 std::vector<std::string> BuiltinSceneNames();
-
-/// Straight line of `n` states from start to goal, every state facing the goal with zero roll.
-Trajectory StraightLine(const Pose& start, const Eigen::Vector3d& goal, int n);
 
 }  // namespace aquavis

@@ -1,10 +1,11 @@
 // SplitMix64: a tiny generator whose output is the same on every platform and standard library
-// (std:: distributions are not), so scenes and sampling are reproducible bit for bit.
+// (std:: distributions are not), so scenes and sampling are reproducible bit for bit. Used by the
+// planner's sampling (RRT-Connect) and by the built-in scenes (aquavis::scenes).
 #pragma once
 
 #include <cstdint>
 
-namespace aquavis::internal {
+namespace aquavis {
 
 class Rng {
  public:
@@ -22,4 +23,4 @@ class Rng {
   std::uint64_t s_;
 };
 
-}  // namespace aquavis::internal
+}  // namespace aquavis
