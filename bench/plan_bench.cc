@@ -104,58 +104,48 @@ OmplResult Ompl(const PlanRequest& req, const CollisionWorld& world, unsigned se
   return out;
 }
 
-void Distribution(int runs, bool with_ompl) {
-  std::printf("\n## Planning time, n = 30, 15 objectives (%d runs each)\n\n", runs);
-  std::printf(
-      "| scene | mode | safe | median ms | p95 ms | max ms | objectives ms | warm start ms | "
-      "optimization ms | evaluation ms | iterations (median) | M (median) |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  struct Row {
-    std::string scene, mode;
-    std::vector<double> t, obj, ws, opt, ev, it, m, len, clr;
-    int safe = 0;
-  };
-  std::vector<Row> rows;
-  std::vector<std::pair<std::string, OmplResult>> ompl_rows;
-  for (const char* scene_name : {"pillars", "shipwreck", "clutter"}) {
-    const std::string name = scene_name;
-    for (bool nav : {false, true}) {
-      Row row;
-      row.scene = name;
-      row.mode = nav ? "AquaNav" : "AquaVis";
-      for (int r = 0; r < runs; ++r) {
-        const BuiltinScene s = name == "clutter" ? ClutterScene(r + 1) : *MakeBuiltinScene(name);
-        PlanRequest req = Request(s);
-        req.aquanav_mode = nav;
-        const PlanResult p = Planner::Plan(req);
-        row.t.push_back(p.timings.total * 1e3);
-        row.obj.push_back(p.timings.objectives * 1e3);
-        row.ws.push_back(p.timings.warm_start * 1e3);
-        row.opt.push_back(p.timings.optimization * 1e3);
-        row.ev.push_back(p.timings.evaluation * 1e3);
-        row.it.push_back(p.iterations);
-        if (IsSafe(p.outcome)) {
-          ++row.safe;
-          row.m.push_back(p.metrics.m);
-          row.len.push_back(p.metrics.path_length);
-          row.clr.push_back(p.metrics.min_segment_clearance);
-        }
-        if (!nav && with_ompl && (name == "clutter" || r < 10)) {
-          auto world = CollisionWorld::Create(req.scene);
-          ompl_rows.emplace_back(name, Ompl(req, *world, 1000 + r));
-        }
-      }
-      const Stats st = Summarize(row.t);
-      auto med = [](const std::vector<double>& v) { return v.empty() ? NAN : Summarize(v).median; };
-      std::printf(
-          "| %s | %s | %d/%d | %.1f | %.1f | %.1f | %.2f | %.1f | %.1f | %.1f | %.0f | %.3f |\n",
-          row.scene.c_str(), row.mode.c_str(), row.safe, runs, st.median, st.p95, st.max,
-          med(row.obj), med(row.ws), med(row.opt), med(row.ev), med(row.it), med(row.m));
-      std::fflush(stdout);
-      rows.push_back(row);
+struct DistributionRow {
+  std::string scene, mode;
+  std::vector<double> t, obj, ws, opt, ev, it, m, len, clr;
+  int safe = 0;
+};
+using OmplRows = std::vector<std::pair<std::string, OmplResult>>;
+
+double MedianOf(const std::vector<double>& v) { return v.empty() ? NAN : Summarize(v).median; }
+
+// `runs` plans of one scene in one mode (clutter: seeds 1..runs), and OMPL beside the AquaVis
+// ones (every clutter seed, the first 10 runs of the others).
+DistributionRow RunScene(const std::string& name, bool nav, int runs, bool with_ompl,
+                         OmplRows* ompl_rows) {
+  DistributionRow row;
+  row.scene = name;
+  row.mode = nav ? "AquaNav" : "AquaVis";
+  for (int r = 0; r < runs; ++r) {
+    const BuiltinScene s = name == "clutter" ? ClutterScene(r + 1) : *MakeBuiltinScene(name);
+    PlanRequest req = Request(s);
+    req.aquanav_mode = nav;
+    const PlanResult p = Planner::Plan(req);
+    row.t.push_back(p.timings.total * 1e3);
+    row.obj.push_back(p.timings.objectives * 1e3);
+    row.ws.push_back(p.timings.warm_start * 1e3);
+    row.opt.push_back(p.timings.optimization * 1e3);
+    row.ev.push_back(p.timings.evaluation * 1e3);
+    row.it.push_back(p.iterations);
+    if (IsSafe(p.outcome)) {
+      ++row.safe;
+      row.m.push_back(p.metrics.m);
+      row.len.push_back(p.metrics.path_length);
+      row.clr.push_back(p.metrics.min_segment_clearance);
+    }
+    if (!nav && with_ompl && (name == "clutter" || r < 10)) {
+      auto world = CollisionWorld::Create(req.scene);
+      ompl_rows->emplace_back(name, Ompl(req, *world, 1000 + r));
     }
   }
-  if (!with_ompl) return;
+  return row;
+}
+
+void PrintOmplSideBySide(const std::vector<DistributionRow>& rows, const OmplRows& ompl_rows) {
   std::printf(
       "\n## Side by side: OMPL RRT-Connect + simplification versus the optimizer (medians)\n\n");
   std::printf(
@@ -176,16 +166,39 @@ void Distribution(int runs, bool with_ompl) {
         clr.push_back(o.metrics.min_segment_clearance);
       }
     }
-    auto med = [](const std::vector<double>& v) { return v.empty() ? NAN : Summarize(v).median; };
     std::printf("| %s | OMPL RRT-Connect | %d/%d | %.1f | %.2f | %.3f | %.3f |\n", name.c_str(),
-                solved, total, med(t), med(len), med(m), med(clr));
-    for (const Row& row : rows) {
+                solved, total, MedianOf(t), MedianOf(len), MedianOf(m), MedianOf(clr));
+    for (const DistributionRow& row : rows) {
       if (row.scene != name) continue;
       std::printf("| %s | %s | %d/%zu | %.1f | %.2f | %.3f | %.3f |\n", name.c_str(),
-                  row.mode.c_str(), row.safe, row.t.size(), med(row.t), med(row.len), med(row.m),
-                  med(row.clr));
+                  row.mode.c_str(), row.safe, row.t.size(), MedianOf(row.t), MedianOf(row.len),
+                  MedianOf(row.m), MedianOf(row.clr));
     }
   }
+}
+
+void Distribution(int runs, bool with_ompl) {
+  std::printf("\n## Planning time, n = 30, 15 objectives (%d runs each)\n\n", runs);
+  std::printf(
+      "| scene | mode | safe | median ms | p95 ms | max ms | objectives ms | warm start ms | "
+      "optimization ms | evaluation ms | iterations (median) | M (median) |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::vector<DistributionRow> rows;
+  OmplRows ompl_rows;
+  for (const char* scene_name : {"pillars", "shipwreck", "clutter"}) {
+    for (bool nav : {false, true}) {
+      const DistributionRow row = RunScene(scene_name, nav, runs, with_ompl, &ompl_rows);
+      const Stats st = Summarize(row.t);
+      std::printf(
+          "| %s | %s | %d/%d | %.1f | %.1f | %.1f | %.2f | %.1f | %.1f | %.1f | %.0f | %.3f |\n",
+          row.scene.c_str(), row.mode.c_str(), row.safe, runs, st.median, st.p95, st.max,
+          MedianOf(row.obj), MedianOf(row.ws), MedianOf(row.opt), MedianOf(row.ev),
+          MedianOf(row.it), MedianOf(row.m));
+      std::fflush(stdout);
+      rows.push_back(row);
+    }
+  }
+  if (with_ompl) PrintOmplSideBySide(rows, ompl_rows);
 }
 
 void States() {

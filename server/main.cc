@@ -139,19 +139,116 @@ void StopExposer(std::unique_ptr<prometheus::Exposer> exposer, const std::string
 
 }  // namespace
 
+namespace {
+
+// The same binary as a solver worker: `--worker FRONT_END_PID MEMORY_LIMIT`. The front end has
+// closed our pipe: exit at once (frames are written unbuffered), so that a draining server is
+// not kept waiting by static destructors or a sanitizer's exit checks.
+[[noreturn]] void RunAsWorker(const std::vector<std::string>& args) {
+  const long front_end = args.size() > 1 ? std::strtol(args[1].c_str(), nullptr, 10) : 0;
+  const long memory = args.size() > 2 ? std::strtol(args[2].c_str(), nullptr, 10) : 0;
+  std::_Exit(aquavis::service::RunWorker(0, 1, front_end, memory));
+}
+
+void LogStart() {
+  const aquavis::program::BuildInfo& b = aquavis::program::GetBuildInfo();
+  Log(LogLevel::kInfo, "aquavis-server " + aquavis::program::VersionTag() + " starting (gRPC " +
+                           b.grpc + ", protobuf " + b.protobuf + ", Ipopt " + b.ipopt + ", FCL " +
+                           b.fcl + ", PCL " + b.pcl + ")");
+}
+
+// The metrics endpoint (none with --metrics-address off); null with `error` when it cannot listen.
+std::unique_ptr<prometheus::Exposer> StartExposer(const aquavis::service::ServerOptions& opt,
+                                                  aquavis::service::Metrics* metrics, int* port,
+                                                  std::string* error) {
+  *port = 0;
+  if (opt.metrics_address == "off") return nullptr;
+  std::unique_ptr<prometheus::Exposer> exposer;
+  try {
+    exposer = std::make_unique<prometheus::Exposer>(opt.metrics_address);
+  } catch (const std::exception& e) {
+    *error = "--metrics-address " + opt.metrics_address + ": cannot listen (" + e.what() +
+             "); is the port taken?";
+    return nullptr;
+  }
+  exposer->RegisterCollectable(metrics->registry());
+  const std::vector<int> ports = exposer->GetListeningPorts();
+  *port = ports.empty() ? 0 : ports[0];
+  return exposer;
+}
+
+aquavis::service::PoolOptions PoolOptionsOf(const aquavis::service::ServerOptions& opt) {
+  aquavis::service::PoolOptions p;
+  p.workers = opt.workers;
+  p.queue = opt.queue;
+  p.hang_margin = opt.worker_hang_margin;
+  p.unbudgeted_limit = opt.max_budget;
+  p.executable = "/proc/self/exe";
+  p.args = {"aquavis-server", "--worker", std::to_string(::getpid()),
+            std::to_string(opt.worker_memory_limit)};
+  return p;
+}
+
+aquavis::convert::Limits LimitsOf(const aquavis::service::ServerOptions& opt) {
+  aquavis::convert::Limits l;
+  l.max_points = static_cast<std::size_t>(opt.max_points);
+  l.default_budget = opt.default_budget;
+  l.max_budget = opt.max_budget;
+  l.max_triangles = static_cast<std::size_t>(opt.max_triangles);
+  l.max_voxels = static_cast<std::size_t>(opt.max_voxels);
+  l.max_objectives = static_cast<std::size_t>(opt.max_objectives);
+  l.max_trajectory_states = static_cast<std::size_t>(opt.max_trajectory_states);
+  return l;
+}
+
+// --port-file, written atomically (a rename) once both ports are known.
+bool WritePortFile(const std::string& path, int port, int metrics_port) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << "grpc_port " << port << "\nmetrics_port " << metrics_port << "\n";
+  }
+  return std::rename(tmp.c_str(), path.c_str()) == 0;
+}
+
+std::unique_ptr<grpc::Server> BuildServer(const aquavis::service::ServerOptions& opt,
+                                          std::shared_ptr<grpc::ServerCredentials> creds,
+                                          grpc::Service* service, int* port) {
+  grpc::EnableDefaultHealthCheckService(true);
+  if (opt.reflection) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(opt.listen, std::move(creds), port);
+  builder.SetMaxReceiveMessageSize(opt.max_message_bytes);  // after decompression too
+  builder.SetMaxSendMessageSize(opt.max_message_bytes);
+  ApplyConnectionLimits(opt, &builder);
+  builder.RegisterService(service);
+  return builder.BuildAndStart();
+}
+
+// Waits for SIGTERM or SIGINT (blocked in every thread: sigwait, never a handler, since gRPC's
+// Shutdown must not run in one), then drains for --grace.
+void DrainOnSignal(const sigset_t& stop_signals, const aquavis::service::ServerOptions& opt,
+                   grpc::Server* server, aquavis::service::PlannerServiceImpl* service) {
+  int sig = 0;
+  sigwait(&stop_signals, &sig);
+  Log(LogLevel::kInfo, std::string("received ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") +
+                           "; draining for up to " + std::to_string(opt.grace) + " s");
+  server->GetHealthCheckService()->SetServingStatus(false);
+  service->SetDraining(true);
+  server->Shutdown(std::chrono::system_clock::now() +
+                   std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                       std::chrono::duration<double>(opt.grace)));
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   // Requests carry clouds of up to tens of MB. With glibc's defaults every such buffer is a fresh
   // mmap whose pages fault in one by one (expensive on VMs); kept in the heap, they are reused.
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (!args.empty() && args[0] == "--worker") {
-    // The front end has closed our pipe: exit at once (frames are written unbuffered), so that a
-    // draining server is not kept waiting by static destructors or a sanitizer's exit checks.
-    const long front_end = args.size() > 1 ? std::strtol(args[1].c_str(), nullptr, 10) : 0;
-    const long memory = args.size() > 2 ? std::strtol(args[2].c_str(), nullptr, 10) : 0;
-    std::_Exit(aquavis::service::RunWorker(0, 1, front_end, memory));
-  }
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args[0] == "--worker") RunAsWorker(args);
   aquavis::service::ServerOptions opt;
   const aquavis::program::FlagTable flags = aquavis::service::ServerOptions::Flags(&opt);
   flags.ParseOrExit(argc, argv);  // --help, --version and bad flags exit here
@@ -164,47 +261,15 @@ int main(int argc, char** argv) {
   sigaddset(&stop_signals, SIGINT);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
-
   aquavis::service::SetLogLevel(opt.log_level);
-  {
-    const aquavis::program::BuildInfo& b = aquavis::program::GetBuildInfo();
-    Log(LogLevel::kInfo, "aquavis-server " + aquavis::program::VersionTag() + " starting (gRPC " +
-                             b.grpc + ", protobuf " + b.protobuf + ", Ipopt " + b.ipopt + ", FCL " +
-                             b.fcl + ", PCL " + b.pcl + ")");
-  }
+  LogStart();
 
   aquavis::service::Metrics metrics;
-  std::unique_ptr<prometheus::Exposer> exposer;
+  std::string error;
   int metrics_port = 0;
-  if (opt.metrics_address != "off") {
-    try {
-      exposer = std::make_unique<prometheus::Exposer>(opt.metrics_address);
-    } catch (const std::exception& e) {
-      return Fail("--metrics-address " + opt.metrics_address + ": cannot listen (" + e.what() +
-                  "); is the port taken?");
-    }
-    exposer->RegisterCollectable(metrics.registry());
-    const std::vector<int> ports = exposer->GetListeningPorts();
-    metrics_port = ports.empty() ? 0 : ports[0];
-  }
-
-  aquavis::service::PoolOptions pool_options;
-  pool_options.workers = opt.workers;
-  pool_options.queue = opt.queue;
-  pool_options.hang_margin = opt.worker_hang_margin;
-  pool_options.unbudgeted_limit = opt.max_budget;
-  pool_options.executable = "/proc/self/exe";
-  pool_options.args = {"aquavis-server", "--worker", std::to_string(::getpid()),
-                       std::to_string(opt.worker_memory_limit)};
-  aquavis::service::WorkerPool pool(pool_options, &metrics);
-  aquavis::convert::Limits limits;
-  limits.max_points = static_cast<std::size_t>(opt.max_points);
-  limits.default_budget = opt.default_budget;
-  limits.max_budget = opt.max_budget;
-  limits.max_triangles = static_cast<std::size_t>(opt.max_triangles);
-  limits.max_voxels = static_cast<std::size_t>(opt.max_voxels);
-  limits.max_objectives = static_cast<std::size_t>(opt.max_objectives);
-  limits.max_trajectory_states = static_cast<std::size_t>(opt.max_trajectory_states);
+  std::unique_ptr<prometheus::Exposer> exposer = StartExposer(opt, &metrics, &metrics_port, &error);
+  if (!error.empty()) return Fail(error);
+  aquavis::service::WorkerPool pool(PoolOptionsOf(opt), &metrics);
   std::optional<aquavis::service::AuthzPolicy> policy;
   if (!opt.authz_policy.empty()) {
     std::string text;
@@ -216,38 +281,19 @@ int main(int argc, char** argv) {
     Log(LogLevel::kInfo,
         "authorization: " + std::to_string(policy->rules()) + " rules from " + opt.authz_policy);
   }
-  aquavis::service::PlannerServiceImpl service(&pool, &metrics, limits,
+  aquavis::service::PlannerServiceImpl service(&pool, &metrics, LimitsOf(opt),
                                                policy ? &*policy : nullptr);
-
-  std::string error;
   auto creds = Credentials(opt, &error);
   if (!creds) return Fail(error);
-  grpc::EnableDefaultHealthCheckService(true);
-  if (opt.reflection) grpc::reflection::InitProtoReflectionServerBuilderPlugin();
-  grpc::ServerBuilder builder;
   int port = 0;
-  builder.AddListeningPort(opt.listen, creds, &port);
-  builder.SetMaxReceiveMessageSize(opt.max_message_bytes);  // after decompression too
-  builder.SetMaxSendMessageSize(opt.max_message_bytes);
-  ApplyConnectionLimits(opt, &builder);
-  builder.RegisterService(&service);
-  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  std::unique_ptr<grpc::Server> server = BuildServer(opt, creds, &service, &port);
   if (!server || port == 0) return Fail("--listen " + opt.listen + ": cannot listen");
   grpc::HealthCheckServiceInterface* health = server->GetHealthCheckService();
   // NOT_SERVING until the workers are warm, for the server as a whole ("") and for the service.
-  const std::string service_name = aquavis::v1::PlannerService::service_full_name();
-  health->SetServingStatus(service_name, false);
+  health->SetServingStatus(aquavis::v1::PlannerService::service_full_name(), false);
   health->SetServingStatus(false);
-
-  if (!opt.port_file.empty()) {
-    const std::string tmp = opt.port_file + ".tmp";
-    {
-      std::ofstream out(tmp);
-      out << "grpc_port " << port << "\nmetrics_port " << metrics_port << "\n";
-    }
-    if (std::rename(tmp.c_str(), opt.port_file.c_str()) != 0) {
-      return Fail("--port-file " + opt.port_file + ": cannot write");
-    }
+  if (!opt.port_file.empty() && !WritePortFile(opt.port_file, port, metrics_port)) {
+    return Fail("--port-file " + opt.port_file + ": cannot write");
   }
   Log(LogLevel::kInfo, "listening on port " + std::to_string(port) + " (metrics port " +
                            std::to_string(metrics_port) + "); starting " +
@@ -263,18 +309,7 @@ int main(int argc, char** argv) {
                            (opt.tls_cert.empty()        ? "plaintext"
                             : opt.tls_client_ca.empty() ? "TLS"
                                                         : "mTLS"));
-
-  std::thread signals([&] {
-    int sig = 0;
-    sigwait(&stop_signals, &sig);
-    Log(LogLevel::kInfo, std::string("received ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") +
-                             "; draining for up to " + std::to_string(opt.grace) + " s");
-    health->SetServingStatus(false);
-    service.SetDraining(true);
-    server->Shutdown(std::chrono::system_clock::now() +
-                     std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                         std::chrono::duration<double>(opt.grace)));
-  });
+  std::thread signals([&] { DrainOnSignal(stop_signals, opt, server.get(), &service); });
   server->Wait();
   signals.join();
   pool.Stop();

@@ -11,105 +11,76 @@ const prometheus::Histogram::BucketBoundaries& TimeBuckets() {
   return b;
 }
 
+prometheus::Family<prometheus::Counter>& Counters(prometheus::Registry& r, const char* name,
+                                                  const char* help) {
+  return prometheus::BuildCounter().Name(name).Help(help).Register(r);
+}
+prometheus::Family<prometheus::Gauge>& Gauges(prometheus::Registry& r, const char* name,
+                                              const char* help) {
+  return prometheus::BuildGauge().Name(name).Help(help).Register(r);
+}
+prometheus::Family<prometheus::Histogram>& Histograms(prometheus::Registry& r, const char* name,
+                                                      const char* help) {
+  return prometheus::BuildHistogram().Name(name).Help(help).Register(r);
+}
+
 }  // namespace
 
 Metrics::Metrics() : registry_(std::make_shared<prometheus::Registry>()) {
   auto& r = *registry_;
-  requests_ = &prometheus::BuildCounter()
-                   .Name("aquavis_requests_total")
-                   .Help("Calls answered, by method and gRPC status code")
-                   .Register(r);
-  duration_ = &prometheus::BuildHistogram()
-                   .Name("aquavis_request_duration_seconds")
-                   .Help("Time from receipt to answer, by method")
-                   .Register(r);
-  stage_ = &prometheus::BuildHistogram()
-                .Name("aquavis_stage_duration_seconds")
-                .Help("Planning time per stage (objectives, warm_start, optimization, evaluation)")
-                .Register(r);
-  queue_wait_ = &prometheus::BuildHistogram()
-                     .Name("aquavis_queue_wait_seconds")
-                     .Help("Time calls waited for a solver worker")
-                     .Register(r)
-                     .Add({}, TimeBuckets());
-  in_flight_ = &prometheus::BuildGauge()
-                    .Name("aquavis_in_flight_requests")
-                    .Help("Calls running on a solver worker")
-                    .Register(r)
-                    .Add({});
-  queued_ = &prometheus::BuildGauge()
-                 .Name("aquavis_queued_requests")
-                 .Help("Calls waiting for a solver worker")
-                 .Register(r)
-                 .Add({});
-  points_ = &prometheus::BuildCounter()
-                 .Name("aquavis_points_received_total")
-                 .Help("Points over all clouds of accepted calls")
-                 .Register(r)
-                 .Add({});
-  bytes_ = &prometheus::BuildCounter()
-                .Name("aquavis_received_bytes_total")
-                .Help("Request message bytes received")
-                .Register(r)
-                .Add({});
-  objectives_ = &prometheus::BuildCounter()
-                     .Name("aquavis_objectives_extracted_total")
-                     .Help("Cluster centroids extracted by DBSCAN")
-                     .Register(r)
-                     .Add({});
-  m_ = &prometheus::BuildHistogram()
-            .Name("aquavis_visibility_ratio")
-            .Help("M (fraction of states seeing an objective) of answered plans and evaluations")
-            .Register(r)
+  requests_ =
+      &Counters(r, "aquavis_requests_total", "Calls answered, by method and gRPC status code");
+  duration_ =
+      &Histograms(r, "aquavis_request_duration_seconds", "Time from receipt to answer, by method");
+  stage_ =
+      &Histograms(r, "aquavis_stage_duration_seconds",
+                  "Planning time per stage (objectives, warm_start, optimization, evaluation)");
+  queue_wait_ =
+      &Histograms(r, "aquavis_queue_wait_seconds", "Time calls waited for a solver worker")
+           .Add({}, TimeBuckets());
+  in_flight_ = &Gauges(r, "aquavis_in_flight_requests", "Calls running on a solver worker").Add({});
+  queued_ = &Gauges(r, "aquavis_queued_requests", "Calls waiting for a solver worker").Add({});
+  points_ =
+      &Counters(r, "aquavis_points_received_total", "Points over all clouds of accepted calls")
+           .Add({});
+  bytes_ = &Counters(r, "aquavis_received_bytes_total", "Request message bytes received").Add({});
+  objectives_ =
+      &Counters(r, "aquavis_objectives_extracted_total", "Cluster centroids extracted by DBSCAN")
+           .Add({});
+  m_ = &Histograms(r, "aquavis_visibility_ratio",
+                   "M (fraction of states seeing an objective) of answered plans and evaluations")
             .Add({}, prometheus::Histogram::BucketBoundaries{0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8,
                                                              0.9, 0.95, 1.0});
   iterations_ =
-      &prometheus::BuildHistogram()
-           .Name("aquavis_solver_iterations")
-           .Help("Ipopt iterations per plan, over all initializations")
-           .Register(r)
+      &Histograms(r, "aquavis_solver_iterations",
+                  "Ipopt iterations per plan, over all initializations")
            .Add({}, prometheus::Histogram::BucketBoundaries{5, 10, 20, 50, 100, 200, 500, 1000});
-  outcomes_ = &prometheus::BuildCounter()
-                   .Name("aquavis_plan_outcomes_total")
-                   .Help("Answered plans by outcome (CONVERGED, NO_SAFE_TRAJECTORY, ...)")
-                   .Register(r);
-  rejected_ = &prometheus::BuildCounter()
-                   .Name("aquavis_rejected_requests_total")
-                   .Help("Calls refused before planning, by reason")
-                   .Register(r);
-  restarts_ = &prometheus::BuildCounter()
-                   .Name("aquavis_worker_restarts_total")
-                   .Help(
-                       "Solver worker processes replaced, by reason: died_running (during a "
-                       "call), died_idle (between calls, or before accepting one), hung "
-                       "(killed past its budget plus the hang margin)")
-                   .Register(r);
+  outcomes_ = &Counters(r, "aquavis_plan_outcomes_total",
+                        "Answered plans by outcome (CONVERGED, NO_SAFE_TRAJECTORY, ...)");
+  rejected_ =
+      &Counters(r, "aquavis_rejected_requests_total", "Calls refused before planning, by reason");
+  authz_ = &Counters(r, "aquavis_authz_decisions_total",
+                     "Calls checked against --authz-policy, by method and decision (allow, deny)");
+  RegisterWorkerMetrics(r);
+  const program::BuildInfo& b = program::GetBuildInfo();
+  Gauges(r, "aquavis_build_info", "Always 1; the labels say which build this server is")
+      .Add({{"version", b.version}, {"revision", b.revision}, {"grpc", b.grpc}, {"ipopt", b.ipopt}})
+      .Set(1);
+}
+
+void Metrics::RegisterWorkerMetrics(prometheus::Registry& r) {
+  restarts_ = &Counters(r, "aquavis_worker_restarts_total",
+                        "Solver worker processes replaced, by reason: died_running (during a "
+                        "call), died_idle (between calls, or before accepting one), hung "
+                        "(killed past its budget plus the hang margin)");
   for (const char* reason : {"died_running", "died_idle", "hung"}) {
     restarts_->Add({{"reason", reason}});  // exported at 0 from the start
   }
-  authz_ = &prometheus::BuildCounter()
-                .Name("aquavis_authz_decisions_total")
-                .Help("Calls checked against --authz-policy, by method and decision (allow, deny)")
-                .Register(r);
-  retries_ = &prometheus::BuildCounter()
-                  .Name("aquavis_worker_retries_total")
-                  .Help(
-                      "Calls sent again to a fresh worker because theirs died before "
-                      "accepting them")
-                  .Register(r)
+  retries_ = &Counters(r, "aquavis_worker_retries_total",
+                       "Calls sent again to a fresh worker because theirs died before accepting "
+                       "them")
                   .Add({});
-  const program::BuildInfo& b = program::GetBuildInfo();
-  prometheus::BuildGauge()
-      .Name("aquavis_build_info")
-      .Help("Always 1; the labels say which build this server is")
-      .Register(r)
-      .Add({{"version", b.version}, {"revision", b.revision}, {"grpc", b.grpc}, {"ipopt", b.ipopt}})
-      .Set(1);
-  workers_ = &prometheus::BuildGauge()
-                  .Name("aquavis_workers")
-                  .Help("Configured solver worker processes")
-                  .Register(r)
-                  .Add({});
+  workers_ = &Gauges(r, "aquavis_workers", "Configured solver worker processes").Add({});
 }
 
 void Metrics::Answered(const std::string& method, const char* code, double seconds) {

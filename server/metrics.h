@@ -60,6 +60,8 @@ class Metrics {
   void SetWorkers(int n);
 
  private:
+  void RegisterWorkerMetrics(prometheus::Registry& r);
+
   std::shared_ptr<prometheus::Registry> registry_;
   prometheus::Family<prometheus::Counter>* requests_;
   prometheus::Family<prometheus::Histogram>* duration_;

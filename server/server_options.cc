@@ -34,10 +34,10 @@ program::Setter Address(std::string* out, bool may_be_off) {
 
 }  // namespace
 
-FlagTable ServerOptions::Flags(ServerOptions* o) {
-  FlagTable t("aquavis-server",
-              "Perception-aware trajectory planning over gRPC (aquavis.v1.PlannerService), with "
-              "a pool of solver worker processes, Prometheus metrics, health and reflection.");
+namespace {
+
+// Where the server listens and how many workers it runs.
+void AddServingFlags(FlagTable& t, ServerOptions* o) {
   t.Custom("--listen", "HOST:PORT", "", "gRPC listen address (port 0: any free port)",
            Address(&o->listen, false))
       .Default(o->listen);
@@ -50,6 +50,10 @@ FlagTable ServerOptions::Flags(ServerOptions* o) {
   t.Int("--queue", &o->queue, 0, 100000, "N",
         "calls that may wait for a worker; beyond, RESOURCE_EXHAUSTED")
       .Default("2 x workers");
+}
+
+// What one request may ask for, and the time it gets.
+void AddLimitFlags(FlagTable& t, ServerOptions* o) {
   t.Int("--max-message-bytes", &o->max_message_bytes, 1024, 1L << 30, "BYTES",
         "largest request accepted");
   t.Int("--max-points", &o->max_points, 1, 100000000, "N", "points over all clouds of a request");
@@ -70,6 +74,10 @@ FlagTable ServerOptions::Flags(ServerOptions* o) {
            "planning time of a request that sets no time_budget (at most --max-budget)");
   t.Number("--max-budget", &o->max_budget, 0, 3600, true, "SECONDS",
            "cap on every request's planning time");
+}
+
+// Shutdown, hung workers and the connection limits (docs/hardening.md).
+void AddConnectionFlags(FlagTable& t, ServerOptions* o) {
   t.Number("--grace", &o->grace, 0, 3600, true, "SECONDS",
            "time in-flight calls get to finish after SIGTERM or SIGINT");
   t.Number("--worker-hang-margin", &o->worker_hang_margin, 0, 3600, true, "SECONDS",
@@ -90,6 +98,10 @@ FlagTable ServerOptions::Flags(ServerOptions* o) {
            "time the calls of an aged connection get to finish before it is closed");
   t.Int("--max-concurrent-streams", &o->max_concurrent_streams, 1, 100000, "N",
         "calls one connection may have open at once (more wait in the client)");
+}
+
+// Reflection, TLS, authorization and logging.
+void AddSecurityFlags(FlagTable& t, ServerOptions* o) {
   t.Bool("--reflection", &o->reflection, "serve gRPC server reflection (grpc.reflection.v1alpha)");
   t.String("--tls-cert", &o->tls_cert, "FILE", "PEM certificate chain: serve TLS (with --tls-key)");
   t.String("--tls-key", &o->tls_key, "FILE", "PEM private key of --tls-cert");
@@ -108,6 +120,18 @@ FlagTable ServerOptions::Flags(ServerOptions* o) {
              return std::string();
            })
       .Default(o->log_level);
+}
+
+}  // namespace
+
+FlagTable ServerOptions::Flags(ServerOptions* o) {
+  FlagTable t("aquavis-server",
+              "Perception-aware trajectory planning over gRPC (aquavis.v1.PlannerService), with "
+              "a pool of solver worker processes, Prometheus metrics, health and reflection.");
+  AddServingFlags(t, o);
+  AddLimitFlags(t, o);
+  AddConnectionFlags(t, o);
+  AddSecurityFlags(t, o);
   std::vector<program::Flag> flags = t.flags();
   for (const program::Flag& f : flags) {
     if (f.name != "--help" && f.name != "--version") t.SetEnv(f.name, EnvName(f.name));

@@ -47,6 +47,67 @@ aquavis::Trajectory Detour(const aquavis::BuiltinScene& s, int n) {
   return t;
 }
 
+int Fail(const std::string& m) {
+  std::fprintf(stderr, "aquavis-demo: %s\n", m.c_str());
+  return 1;
+}
+
+double Ms(std::chrono::steady_clock::duration d) {
+  return std::chrono::duration<double, std::milli>(d).count();
+}
+
+// The two hand-made trajectories scored by the evaluator; false (printed) on an error.
+bool ScoreHandMade(const aquavis::BuiltinScene& scene, const aquavis::RobotModel& robot,
+                   const aquavis::CollisionWorld& world,
+                   const std::vector<Eigen::Vector3d>& objectives, int states) {
+  aquavis::TrajectoryEvaluator evaluator(robot, world);
+  struct Row {
+    const char* name;
+    aquavis::Trajectory traj;
+  };
+  const Row rows[] = {{"straight", aquavis::StraightLine(scene.start, scene.goal, states)},
+                      {"detour", Detour(scene, states)}};
+  std::printf("%-10s %6s %10s %14s %14s %6s %10s %12s\n", "trajectory", "M", "length_m",
+              "min_state_m", "min_swept_m", "safe", "d_obj_m", "d_align_m");
+  for (const Row& r : rows) {
+    auto m = evaluator.Evaluate(r.traj, objectives);
+    if (!m.ok()) {
+      Fail(m.status().ToString());
+      return false;
+    }
+    std::printf("%-10s %6.3f %10.3f %14.3f %14.3f %6s %10.3f %12.4f\n", r.name, m->m,
+                m->path_length, m->min_state_clearance, m->min_segment_clearance,
+                m->collision_free ? "yes" : "NO", m->mean_d_obj, m->mean_d_align);
+  }
+  return true;
+}
+
+// The scene planned in AquaVis and AquaNav mode, one table row each.
+void PlanBothModes(const aquavis::BuiltinScene& scene, const aquavis::RobotModel& robot,
+                   int states) {
+  std::printf("\nplanned (Ipopt, %d states, clearance %.2f m over every swept segment):\n", states,
+              robot.clearance);
+  std::printf("%-8s %-22s %6s %10s %14s %10s %10s %9s  %s\n", "mode", "outcome", "M", "length_m",
+              "min_swept_m", "max_roll", "time_ms", "iters", "initialization");
+  for (bool nav : {false, true}) {
+    aquavis::PlanRequest req;
+    req.start = scene.start;
+    req.goal = scene.goal;
+    req.robot = robot;
+    req.scene = scene.scene;
+    req.optimizer.states = states;
+    req.aquanav_mode = nav;
+    const aquavis::PlanResult p = aquavis::Planner::Plan(req);
+    double roll = 0;
+    for (const auto& w : p.waypoints) roll = std::max(roll, std::abs(w.roll));
+    std::printf("%-8s %-22s %6.3f %10.3f %14.3f %9.0f° %10.1f %9d  %s\n",
+                nav ? "AquaNav" : "AquaVis", aquavis::ToString(p.outcome), p.metrics.m,
+                p.metrics.path_length, p.metrics.min_segment_clearance, roll * 180 / kPi,
+                p.timings.total * 1e3, p.iterations,
+                aquavis::IsSafe(p.outcome) ? p.initialization.c_str() : p.reason.c_str());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -66,17 +127,12 @@ int main(int argc, char** argv) {
   if (!scene) t.Fail("--scene: unknown scene '" + scene_name + "'");
   const auto robot = aquavis::RobotPreset(robot_name);
   if (!robot) t.Fail("--robot: unknown preset '" + robot_name + "'");
-  auto Fail = [](const std::string& m) {
-    std::fprintf(stderr, "aquavis-demo: %s\n", m.c_str());
-    return 1;
-  };
 
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   auto world = aquavis::CollisionWorld::Create(scene->scene);
   if (!world.ok()) return Fail(world.status().ToString());
   const auto t1 = Clock::now();
-
   aquavis::ObjectiveMemory memory;
   aquavis::ExtractionOptions ext;
   auto extracted = aquavis::ExtractObjectives(scene->scene.feature_cloud, ext, &memory);
@@ -87,54 +143,17 @@ int main(int argc, char** argv) {
   std::printf("scene %s: %s\n", scene->name.c_str(), scene->description.c_str());
   std::printf("  %zu primitives, %zu voxels (%.2f m) built in %.1f ms\n",
               scene->scene.obstacles.size(), world->num_voxels(), scene->scene.voxel_size,
-              std::chrono::duration<double, std::milli>(t1 - t0).count());
+              Ms(t1 - t0));
   std::printf("  DBSCAN eps %.2f m, min_points %d on %zu features: %zu objectives in %.2f ms\n",
               ext.dbscan.eps, ext.dbscan.min_points, scene->scene.feature_cloud.size(),
-              objectives.size(), std::chrono::duration<double, std::milli>(t2 - t1).count());
+              objectives.size(), Ms(t2 - t1));
   for (std::size_t k = 0; k < objectives.size(); ++k) {
     std::printf("    objective %zu: (%.2f, %.2f, %.2f), %d points\n", k, objectives[k].x(),
                 objectives[k].y(), objectives[k].z(), extracted->cluster_sizes[k]);
   }
   std::printf("robot %s: %zu camera(s), clearance %.2f m, d_vis %.2f m\n\n", robot->name.c_str(),
               robot->cameras.size(), robot->clearance, robot->d_vis);
-
-  aquavis::TrajectoryEvaluator evaluator(*robot, *world);
-  struct Row {
-    const char* name;
-    aquavis::Trajectory traj;
-  };
-  const Row rows[] = {{"straight", aquavis::StraightLine(scene->start, scene->goal, states)},
-                      {"detour", Detour(*scene, states)}};
-  std::printf("%-10s %6s %10s %14s %14s %6s %10s %12s\n", "trajectory", "M", "length_m",
-              "min_state_m", "min_swept_m", "safe", "d_obj_m", "d_align_m");
-  for (const Row& r : rows) {
-    auto m = evaluator.Evaluate(r.traj, objectives);
-    if (!m.ok()) return Fail(m.status().ToString());
-    std::printf("%-10s %6.3f %10.3f %14.3f %14.3f %6s %10.3f %12.4f\n", r.name, m->m,
-                m->path_length, m->min_state_clearance, m->min_segment_clearance,
-                m->collision_free ? "yes" : "NO", m->mean_d_obj, m->mean_d_align);
-  }
-
-  std::printf("\nplanned (Ipopt, %d states, clearance %.2f m over every swept segment):\n", states,
-              robot->clearance);
-  std::printf("%-8s %-22s %6s %10s %14s %10s %10s %9s  %s\n", "mode", "outcome", "M", "length_m",
-              "min_swept_m", "max_roll", "time_ms", "iters", "initialization");
-  for (bool nav : {false, true}) {
-    aquavis::PlanRequest req;
-    req.start = scene->start;
-    req.goal = scene->goal;
-    req.robot = *robot;
-    req.scene = scene->scene;
-    req.optimizer.states = states;
-    req.aquanav_mode = nav;
-    const aquavis::PlanResult p = aquavis::Planner::Plan(req);
-    double roll = 0;
-    for (const auto& w : p.waypoints) roll = std::max(roll, std::abs(w.roll));
-    std::printf("%-8s %-22s %6.3f %10.3f %14.3f %9.0f° %10.1f %9d  %s\n",
-                nav ? "AquaNav" : "AquaVis", aquavis::ToString(p.outcome), p.metrics.m,
-                p.metrics.path_length, p.metrics.min_segment_clearance, roll * 180 / kPi,
-                p.timings.total * 1e3, p.iterations,
-                aquavis::IsSafe(p.outcome) ? p.initialization.c_str() : p.reason.c_str());
-  }
+  if (!ScoreHandMade(*scene, *robot, *world, objectives, states)) return 1;
+  PlanBothModes(*scene, *robot, states);
   return 0;
 }

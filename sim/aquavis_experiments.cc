@@ -342,10 +342,11 @@ bool AllServing(const Args& args) {
     client::ClientOptions co;
     co.servers = {server};
     co.deadline = 10;
-    std::string error, health;
+    std::string health;
+    grpc::Status error;
     auto one = client::Client::Create(co, &error);
     const grpc::Status hs =
-        one ? one->Health(&health) : grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, error);
+        one ? one->Health(&health) : error;
     if (!hs.ok() || health != "SERVING") {
       std::fprintf(stderr, "aquavis-experiments: --server %s: not serving (%s)\n", server.c_str(),
                    hs.ok() ? health.c_str() : hs.error_message().c_str());
@@ -359,10 +360,10 @@ int Run(const Args& args) {
   client::ClientOptions co;
   co.servers = args.servers;
   co.deadline = 60;
-  std::string error;
+  grpc::Status error;
   auto client = client::Client::Create(co, &error);
   if (!client) {
-    std::fprintf(stderr, "aquavis-experiments: %s\n", error.c_str());
+    std::fprintf(stderr, "aquavis-experiments: %s\n", error.error_message().c_str());
     return 2;
   }
   if (!AllServing(args)) return 1;

@@ -30,6 +30,9 @@ struct Args {
   load::LoadOptions o;
 };
 
+void OutputFlags(aquavis::program::FlagTable* t, Args* a);
+
+// What to send, how, and for how long.
 void Flags(aquavis::program::FlagTable* t, Args* a) {
   t->Strings("--server", &a->servers, "HOST:PORT",
              "a server to load; several: the client library's round robin across them (or give "
@@ -76,6 +79,11 @@ void Flags(aquavis::program::FlagTable* t, Args* a) {
               return *end || v.empty() ? "expected a whole number, got '" + v + "'" : std::string();
             })
       .Default("1");
+  OutputFlags(t, a);
+}
+
+// Where the report goes, what is sampled on this host, TLS, and the exit codes.
+void OutputFlags(aquavis::program::FlagTable* t, Args* a) {
   t->String("--json", &a->json, "FILE", "write the report as JSON (docs/load.md); - for stdout");
   t->Switch("--json-calls", &a->json_calls,
             "add every call's record to the JSON report (times, code, outcome, server times)");
@@ -136,6 +144,56 @@ int Fail(const aquavis::Status& st) {
 
 }  // namespace
 
+// The client for --server (one attempt per call: the figures are the servers', not retries'),
+// connected within --connect-timeout; null with the reason printed otherwise.
+std::unique_ptr<aquavis::client::Client> Connect(const Args& a,
+                                                 const aquavis::program::FlagTable& t) {
+  aquavis::client::ClientOptions co;
+  co.servers = a.servers;
+  co.deadline = a.o.deadline;
+  co.max_attempts = 1;
+  co.ca_file = a.ca;
+  co.cert_file = a.cert;
+  co.key_file = a.key;
+  co.server_name = a.server_name;
+  grpc::Status error;
+  auto client = aquavis::client::Client::Create(co, &error);
+  if (!client) t.Fail(error.error_message());
+  const auto connect_by = std::chrono::system_clock::now() +
+                          std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                              std::chrono::duration<double>(a.connect_timeout));
+  if (!client->channel()->WaitForConnected(connect_by)) {
+    Fail(aquavis::Status::FailedPrecondition(
+        "--server: cannot connect to " + Join(a.servers) + " within " +
+        aquavis::program::FormatNumber(a.connect_timeout) + " s"));
+    return nullptr;
+  }
+  return client;
+}
+
+// The summary on stdout (stderr with --json -), the JSON report and the pictures.
+int WriteReports(const Args& a, const load::Workload& w, const load::LoadResult& result) {
+  const load::Report report = load::Summarize(result, w, a.o, Join(a.servers), a.rss_window);
+  std::fputs(load::SummaryText(report).c_str(), a.json == "-" ? stderr : stdout);
+  if (!a.json.empty()) {
+    const std::string json = load::ReportJson(report, result, a.json_calls);
+    if (a.json == "-") {
+      std::fputs(json.c_str(), stdout);
+    } else {
+      std::ofstream out(a.json);
+      if (!(out << json)) {
+        return Fail(aquavis::Status::InvalidArgument("--json", "cannot write '" + a.json + "'"));
+      }
+    }
+  }
+  if (!a.svg.empty()) {
+    if (const aquavis::Status s = load::WriteSvgs("--svg", a.svg, report, result); !s.ok()) {
+      return Fail(s);
+    }
+  }
+  return 0;
+}
+
 int main(int argc, char** argv) {
   Args a;
   aquavis::program::FlagTable t(
@@ -178,49 +236,13 @@ int main(int argc, char** argv) {
     if (w->default_load) a.o.load = *w->default_load;
   }
   if (const aquavis::Status st = a.o.Validate(); !st.ok()) t.Fail(st.message());
-
-  aquavis::client::ClientOptions co;
-  co.servers = a.servers;
-  co.deadline = a.o.deadline;
-  co.max_attempts = 1;  // one attempt per call: the figures are the servers', not retries'
-  co.ca_file = a.ca;
-  co.cert_file = a.cert;
-  co.key_file = a.key;
-  co.server_name = a.server_name;
-  std::string error;
-  auto client = aquavis::client::Client::Create(co, &error);
-  if (!client) t.Fail(error);
-  const auto connect_by = std::chrono::system_clock::now() +
-                          std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                              std::chrono::duration<double>(a.connect_timeout));
-  if (!client->channel()->WaitForConnected(connect_by)) {
-    return Fail(aquavis::Status::FailedPrecondition(
-        "--server: cannot connect to " + Join(a.servers) + " within " +
-        aquavis::program::FormatNumber(a.connect_timeout) + " s"));
-  }
+  const auto client = Connect(a, t);
+  if (!client) return 1;
   load::LoadResult result;
   const aquavis::Status st = load::RunLoad(
       client->channel(), *w, a.o,
       a.quiet ? std::function<void(const load::Progress&)>() : PrintProgress, &result);
   if (!a.quiet && ::isatty(2) == 1) std::fputc('\n', stderr);
   if (!st.ok()) return Fail(st);
-  const load::Report report = load::Summarize(result, *w, a.o, Join(a.servers), a.rss_window);
-  std::fputs(load::SummaryText(report).c_str(), a.json == "-" ? stderr : stdout);
-  if (!a.json.empty()) {
-    const std::string json = load::ReportJson(report, result, a.json_calls);
-    if (a.json == "-") {
-      std::fputs(json.c_str(), stdout);
-    } else {
-      std::ofstream out(a.json);
-      if (!(out << json)) {
-        return Fail(aquavis::Status::InvalidArgument("--json", "cannot write '" + a.json + "'"));
-      }
-    }
-  }
-  if (!a.svg.empty()) {
-    if (const aquavis::Status s = load::WriteSvgs("--svg", a.svg, report, result); !s.ok()) {
-      return Fail(s);
-    }
-  }
-  return 0;
+  return WriteReports(a, *w, result);
 }

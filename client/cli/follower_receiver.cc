@@ -49,53 +49,29 @@ bool Valid(const std::string& line, long* seq, std::string* why) {
   return true;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  std::string listen = "udp:127.0.0.1:0", port_file;
-  long count = 0;
-  double timeout = 60;
-  aquavis::program::FlagTable t(
-      "aquavis-follower-receiver",
-      "The reference receiver of aquavis follow messages, standing in for the vehicle's waypoint "
-      "follower: checks every message (JSON with seq going up by one, plan_id, stamp, waypoints "
-      "of x, y, z, roll) and prints it on stdout.");
-  t.String("--listen", &listen, "udp:HOST:PORT|tcp:HOST:PORT", "where to listen (port 0: any)");
-  t.String("--port-file", &port_file, "FILE", "once listening, write the port number here");
-  t.Int("--count", &count, 0, std::numeric_limits<long>::max(), "N",
-        "exit 0 once N messages arrived (0: run until the timeout or the TCP sender closes)");
-  t.Number("--timeout", &timeout, 0, 86400, true, "SECONDS", "give up after this long");
-  t.ExitCode(0, "--count messages arrived (without --count: the timeout, or the sender closed)");
-  t.ExitCode(1, "a malformed message, a socket error, or the timeout before --count messages");
-  t.ParseOrExit(argc, argv);
-  const bool udp = listen.rfind("udp:", 0) == 0;
-  if (!udp && listen.rfind("tcp:", 0) != 0)
-    t.Fail("--listen: expected udp:HOST:PORT or tcp:HOST:PORT");
+// "udp:HOST:PORT" or "tcp:HOST:PORT" as an IPv4 address; "" or the reason it is not one.
+std::string ParseListen(const std::string& listen, bool* udp, sockaddr_in* addr) {
+  *udp = listen.rfind("udp:", 0) == 0;
+  if (!*udp && listen.rfind("tcp:", 0) != 0) return "expected udp:HOST:PORT or tcp:HOST:PORT";
   const std::size_t colon = listen.rfind(':');
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
+  *addr = {};
+  addr->sin_family = AF_INET;
   char* port_end = nullptr;
   const long port = std::strtol(listen.c_str() + colon + 1, &port_end, 10);
   if (colon == std::string::npos || colon < 4 || *port_end != '\0' ||
       port_end == listen.c_str() + colon + 1 || port < 0 || port > 65535) {
-    t.Fail("--listen: expected a port in [0, 65535] after the last ':', got '" + listen + "'");
+    return "expected a port in [0, 65535] after the last ':', got '" + listen + "'";
   }
-  addr.sin_port = htons(static_cast<uint16_t>(port));
-  if (::inet_pton(AF_INET, listen.substr(4, colon - 4).c_str(), &addr.sin_addr) != 1) {
-    t.Fail("--listen: an IPv4 address is needed, got '" + listen + "'");
+  addr->sin_port = htons(static_cast<uint16_t>(port));
+  if (::inet_pton(AF_INET, listen.substr(4, colon - 4).c_str(), &addr->sin_addr) != 1) {
+    return "an IPv4 address is needed, got '" + listen + "'";
   }
-  const int fd = ::socket(AF_INET, udp ? SOCK_DGRAM : SOCK_STREAM, 0);
-  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    return Fail("--listen " + listen + ": cannot bind");
-  }
-  if (!udp) ::listen(fd, 1);
-  socklen_t len = sizeof addr;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  if (!port_file.empty()) {
-    std::ofstream(port_file + ".tmp") << ntohs(addr.sin_port) << "\n";
-    std::rename((port_file + ".tmp").c_str(), port_file.c_str());
-  }
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout);
+  return "";
+}
+
+// Receives until `count` messages (0: until the deadline or the TCP sender closes); each line is
+// checked and printed. Returns the messages received, or -1 (printed) on a malformed one.
+long Receive(int fd, bool udp, long count, std::chrono::steady_clock::time_point end) {
   int conn = -1;
   long seq = 0, got = 0;
   std::string buffer;
@@ -122,17 +98,57 @@ int main(int argc, char** argv) {
       buffer.erase(0, nl + 1);
       std::string why;
       if (!Valid(line, &seq, &why)) {
-        std::string m = "malformed message: ";
-        m += why;
-        m += ": ";
-        m += line;
-        return Fail(m);
+        Fail("malformed message: " + why + ": " + line);
+        return -1;
       }
       std::printf("%s\n", line.c_str());
       std::fflush(stdout);
       ++got;
     }
   }
+  return got;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string listen = "udp:127.0.0.1:0", port_file;
+  long count = 0;
+  double timeout = 60;
+  aquavis::program::FlagTable t(
+      "aquavis-follower-receiver",
+      "The reference receiver of aquavis follow messages, standing in for the vehicle's waypoint "
+      "follower: checks every message (JSON with seq going up by one, plan_id, stamp, waypoints "
+      "of x, y, z, roll) and prints it on stdout.");
+  t.String("--listen", &listen, "udp:HOST:PORT|tcp:HOST:PORT", "where to listen (port 0: any)");
+  t.String("--port-file", &port_file, "FILE", "once listening, write the port number here");
+  t.Int("--count", &count, 0, std::numeric_limits<long>::max(), "N",
+        "exit 0 once N messages arrived (0: run until the timeout or the TCP sender closes)");
+  t.Number("--timeout", &timeout, 0, 86400, true, "SECONDS", "give up after this long");
+  t.ExitCode(0, "--count messages arrived (without --count: the timeout, or the sender closed)");
+  t.ExitCode(1, "a malformed message, a socket error, or the timeout before --count messages");
+  t.ParseOrExit(argc, argv);
+  bool udp = false;
+  sockaddr_in addr{};
+  if (const std::string why = ParseListen(listen, &udp, &addr); !why.empty()) {
+    t.Fail("--listen: " + why);
+  }
+  const int fd = ::socket(AF_INET, udp ? SOCK_DGRAM : SOCK_STREAM, 0);
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    return Fail("--listen " + listen + ": cannot bind");
+  }
+  if (!udp) ::listen(fd, 1);
+  socklen_t len = sizeof addr;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  if (!port_file.empty()) {
+    std::ofstream(port_file + ".tmp") << ntohs(addr.sin_port) << "\n";
+    std::rename((port_file + ".tmp").c_str(), port_file.c_str());
+  }
+  const long got = Receive(fd, udp, count,
+                           std::chrono::steady_clock::now() +
+                               std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                   std::chrono::duration<double>(timeout)));
+  if (got < 0) return 1;
   if (count > 0 && got < count) {
     return Fail("timed out after " + std::to_string(got) + " of " + std::to_string(count) +
                 " messages");

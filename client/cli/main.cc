@@ -158,9 +158,9 @@ std::unique_ptr<aquavis::client::Client> Connect(const Connection& c) {
   o.cert_file = c.cert;
   o.key_file = c.key;
   o.server_name = c.server_name;
-  std::string error;
+  grpc::Status error;
   auto client = aquavis::client::Client::Create(o, &error);
-  if (!client) Usage(error);
+  if (!client) Usage(error.error_message());
   return client;
 }
 

@@ -62,9 +62,9 @@ int main(int argc, char** argv) {
   o.max_attempts = 1;
   o.ca_file = ca;
   o.server_name = server_name;
-  std::string error;
+  grpc::Status error;
   auto client = aquavis::client::Client::Create(o, &error);
-  if (!client) t.Fail(error);
+  if (!client) t.Fail(error.error_message());
   std::string status;
   const grpc::Status st = client->Health(&status, service);
   if (!st.ok()) {

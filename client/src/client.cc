@@ -56,40 +56,44 @@ std::string Seconds(double s) {
 
 }  // namespace
 
-std::string ClientOptions::Validate() const {
-  if (servers.empty()) return "servers: at least one host:port";
+grpc::Status ClientOptions::Validate() const {
+  const auto invalid = [](const std::string& m) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, m);
+  };
+  if (servers.empty()) return invalid("servers: at least one host:port");
   for (std::size_t i = 0; i < servers.size(); ++i) {
     const std::size_t colon = servers[i].rfind(':');
     if (colon == std::string::npos || colon == 0 || colon + 1 == servers[i].size()) {
-      return "servers[" + std::to_string(i) + "]: expected host:port, got '" + servers[i] + "'";
+      return invalid("servers[" + std::to_string(i) + "]: expected host:port, got '" + servers[i] + "'");
     }
   }
-  if (!(deadline > 0)) return "deadline: must be > 0 seconds";
-  if (max_attempts < 1 || max_attempts > 5) return "max_attempts: must be in [1, 5]";
+  if (!(deadline > 0)) return invalid("deadline: must be > 0 seconds");
+  if (max_attempts < 1 || max_attempts > 5) return invalid("max_attempts: must be in [1, 5]");
   if (!(initial_backoff > 0) || !(max_backoff >= initial_backoff)) {
-    return "initial_backoff, max_backoff: need 0 < initial_backoff <= max_backoff";
+    return invalid("initial_backoff, max_backoff: need 0 < initial_backoff <= max_backoff");
   }
   if ((!cert_file.empty() || !key_file.empty()) && ca_file.empty()) {
-    return "ca_file: a client certificate needs TLS (set ca_file)";
+    return invalid("ca_file: a client certificate needs TLS (set ca_file)");
   }
-  if (cert_file.empty() != key_file.empty()) return "cert_file, key_file: go together";
-  return "";
+  if (cert_file.empty() != key_file.empty()) return invalid("cert_file, key_file: go together");
+  return grpc::Status::OK;
 }
 
-std::unique_ptr<Client> Client::Create(const ClientOptions& o, std::string* error) {
-  *error = o.Validate();
-  if (!error->empty()) return nullptr;
+std::unique_ptr<Client> Client::Create(const ClientOptions& o, grpc::Status* status) {
+  *status = o.Validate();
+  if (!status->ok()) return nullptr;
   std::shared_ptr<grpc::ChannelCredentials> creds = grpc::InsecureChannelCredentials();
   grpc::ChannelArguments args;
   if (!o.ca_file.empty()) {
     grpc::SslCredentialsOptions ssl;
     if (!ReadFile(o.ca_file, &ssl.pem_root_certs)) {
-      *error = "ca_file: cannot read '" + o.ca_file + "'";
+      *status = {grpc::StatusCode::INVALID_ARGUMENT, "ca_file: cannot read '" + o.ca_file + "'"};
       return nullptr;
     }
     if (!o.cert_file.empty() && (!ReadFile(o.cert_file, &ssl.pem_cert_chain) ||
                                  !ReadFile(o.key_file, &ssl.pem_private_key))) {
-      *error = "cert_file, key_file: cannot read '" + o.cert_file + "' or '" + o.key_file + "'";
+      *status = {grpc::StatusCode::INVALID_ARGUMENT,
+                 "cert_file, key_file: cannot read '" + o.cert_file + "' or '" + o.key_file + "'"};
       return nullptr;
     }
     creds = grpc::SslCredentials(ssl);

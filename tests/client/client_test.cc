@@ -25,9 +25,9 @@ std::unique_ptr<Client> Connect(std::vector<std::string> servers, double deadlin
   ClientOptions o;
   o.servers = std::move(servers);
   o.deadline = deadline;
-  std::string error;
+  grpc::Status error;
   auto c = Client::Create(o, &error);
-  EXPECT_TRUE(c) << error;
+  EXPECT_TRUE(c) << error.error_message();
   return c;
 }
 
@@ -38,18 +38,22 @@ double PlansServed(const ServerProcess& s) {
 
 TEST(ClientTest, OptionsAreValidatedWithTheFieldNamed) {
   ClientOptions o;
-  std::string error;
+  grpc::Status error;
   o.servers = {"nohostport"};
+  EXPECT_EQ(o.Validate().error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(Client::Create(o, &error), nullptr);
-  EXPECT_EQ(error, "servers[0]: expected host:port, got 'nohostport'");
+  EXPECT_EQ(error.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(error.error_message(), "servers[0]: expected host:port, got 'nohostport'");
   o.servers = {"127.0.0.1:1"};
   o.deadline = 0;
   EXPECT_EQ(Client::Create(o, &error), nullptr);
-  EXPECT_EQ(error, "deadline: must be > 0 seconds");
+  EXPECT_EQ(error.error_message(), "deadline: must be > 0 seconds");
   o.deadline = 1;
+  EXPECT_TRUE(o.Validate().ok());
   o.ca_file = "/nonexistent.pem";
   EXPECT_EQ(Client::Create(o, &error), nullptr);
-  EXPECT_EQ(error, "ca_file: cannot read '/nonexistent.pem'");
+  EXPECT_EQ(error.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(error.error_message(), "ca_file: cannot read '/nonexistent.pem'");
 }
 
 TEST(ClientTest, PlanExtractEvaluateAndHealth) {

@@ -9,10 +9,10 @@ int main(int argc, char** argv) {
   if (argc != 2) return 2;
   aquavis::client::ClientOptions options;
   options.servers = {argv[1]};
-  std::string error;
+  grpc::Status error;
   auto client = aquavis::client::Client::Create(options, &error);
   if (!client) {
-    std::fprintf(stderr, "%s\n", error.c_str());
+    std::fprintf(stderr, "%s\n", error.error_message().c_str());
     return 1;
   }
   aquavis::v1::PlanRequest req;

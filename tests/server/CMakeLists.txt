@@ -9,7 +9,8 @@ target_compile_definitions(aquavis_server_testing PUBLIC
 
 # Each test starts its own server, most with one worker: they may run beside one another (ctest
 # -j2 on 2 cores).
-foreach(name server server_options shutdown tls status_mapping)
+foreach(name server round_trip bad_input admission observability server_options shutdown tls
+             status_mapping framing)
   add_executable(${name}_test ${name}_test.cc)
   target_link_libraries(${name}_test PRIVATE aquavis::service aquavis_server_testing
                         GTest::gtest_main aquavis_warnings)
@@ -17,6 +18,15 @@ foreach(name server server_options shutdown tls status_mapping)
   gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS server TIMEOUT 300 PROCESSORS 1)
 endforeach()
+
+# The worker pool against a fake worker (fake_worker.cc speaks the pipe protocol, plans nothing).
+add_executable(fake_worker fake_worker.cc)
+target_link_libraries(fake_worker PRIVATE aquavis::service aquavis_warnings)
+add_executable(worker_pool_test worker_pool_test.cc)
+target_link_libraries(worker_pool_test PRIVATE aquavis::service GTest::gtest_main aquavis_warnings)
+target_compile_definitions(worker_pool_test PRIVATE AQUAVIS_FAKE_WORKER="$<TARGET_FILE:fake_worker>")
+add_dependencies(worker_pool_test fake_worker)
+gtest_discover_tests(worker_pool_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS server TIMEOUT 120)
 
 # Hardening (docs/hardening.md): worker faults, cost and connection limits, the authorization
 # policy, randomized traffic with faults. One binary: fewer links in CI.

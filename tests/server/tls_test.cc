@@ -115,9 +115,9 @@ TEST_F(TlsTest, TheClientLibraryAndTheCliSpeakMutualTls) {
   o.key_file = File("client.key");
   o.server_name = "localhost";
   o.deadline = 60;
-  std::string error;
+  grpc::Status error;
   auto c = client::Client::Create(o, &error);
-  ASSERT_TRUE(c) << error;
+  ASSERT_TRUE(c) << error.error_message();
   std::string health;
   ASSERT_TRUE(c->Health(&health).ok());
   EXPECT_EQ(health, "SERVING");

@@ -15,9 +15,9 @@ std::unique_ptr<client::Client> Connect(const testing::ServerProcess& server) {
   client::ClientOptions o;
   o.servers = {server.address()};
   o.deadline = 60;
-  std::string error;
+  grpc::Status error;
   auto c = client::Client::Create(o, &error);
-  EXPECT_NE(c, nullptr) << error;
+  EXPECT_NE(c, nullptr) << error.error_message();
   return c;
 }
 
@@ -148,9 +148,9 @@ TEST(ClosedLoopTest, AnUnreachableServerIsNeverFollowedAndTheVehicleHolds) {
   o.servers = {address};
   o.deadline = 2;
   o.max_attempts = 1;
-  std::string error;
+  grpc::Status error;
   auto client = client::Client::Create(o, &error);
-  ASSERT_NE(client, nullptr) << error;
+  ASSERT_NE(client, nullptr) << error.error_message();
   ClosedLoopOptions lo;
   lo.timeout = 6;
   const ClosedLoopResult r = RunClosedLoop(client.get(), ShortPillars(), lo);

@@ -36,9 +36,9 @@ std::unique_ptr<client::Client> ClientOf(std::vector<std::string> servers) {
   client::ClientOptions o;
   o.servers = std::move(servers);
   o.deadline = 60;
-  std::string error;
+  grpc::Status error;
   auto c = client::Client::Create(o, &error);
-  EXPECT_NE(c, nullptr) << error;
+  EXPECT_NE(c, nullptr) << error.error_message();
   return c;
 }
 

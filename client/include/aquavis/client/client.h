@@ -34,8 +34,9 @@ struct ClientOptions {
   std::string ca_file, cert_file, key_file, server_name;
   int max_message_bytes = 64 << 20;  ///< largest request or response, bytes
 
-  /// "" when valid, else "<field>: <reason>".
-  std::string Validate() const;
+  /// OK when valid, else INVALID_ARGUMENT with "<field>: <reason>" (the planner's convention in
+  /// the client's own status type: the client library includes no planner header).
+  grpc::Status Validate() const;
 };
 
 /// A PlanResponse in Eigen types (the raw message stays available).
@@ -63,8 +64,9 @@ struct CallInfo {
 
 class Client {
  public:
-  /// Null with `error` set when the options are invalid or a TLS file cannot be read.
-  static std::unique_ptr<Client> Create(const ClientOptions& options, std::string* error);
+  /// Null with `status` INVALID_ARGUMENT ("<field>: <reason>") when the options are invalid or a
+  /// TLS file cannot be read; OK otherwise.
+  static std::unique_ptr<Client> Create(const ClientOptions& options, grpc::Status* status);
 
   /// `info`, when given, is filled in whatever the status.
   grpc::Status Plan(const v1::PlanRequest& request, v1::PlanResponse* response,
