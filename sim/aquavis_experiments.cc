@@ -345,8 +345,7 @@ bool AllServing(const Args& args) {
     std::string health;
     grpc::Status error;
     auto one = client::Client::Create(co, &error);
-    const grpc::Status hs =
-        one ? one->Health(&health) : error;
+    const grpc::Status hs = one ? one->Health(&health) : error;
     if (!hs.ok() || health != "SERVING") {
       std::fprintf(stderr, "aquavis-experiments: --server %s: not serving (%s)\n", server.c_str(),
                    hs.ok() ? health.c_str() : hs.error_message().c_str());

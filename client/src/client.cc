@@ -64,7 +64,8 @@ grpc::Status ClientOptions::Validate() const {
   for (std::size_t i = 0; i < servers.size(); ++i) {
     const std::size_t colon = servers[i].rfind(':');
     if (colon == std::string::npos || colon == 0 || colon + 1 == servers[i].size()) {
-      return invalid("servers[" + std::to_string(i) + "]: expected host:port, got '" + servers[i] + "'");
+      return invalid("servers[" + std::to_string(i) + "]: expected host:port, got '" + servers[i] +
+                     "'");
     }
   }
   if (!(deadline > 0)) return invalid("deadline: must be > 0 seconds");

@@ -51,7 +51,7 @@ inline double SecondsUntilIdle(const ServerProcess& s) {
 }
 
 inline grpc::Status Plan(v1::PlannerService::Stub* stub, const v1::PlanRequest& req,
-                  v1::PlanResponse* resp, double deadline_s = 300) {
+                         v1::PlanResponse* resp, double deadline_s = 300) {
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() +
                    std::chrono::duration_cast<std::chrono::system_clock::duration>(
@@ -88,6 +88,5 @@ inline void ExpectSafeThroughTheWire(const BuiltinScene& scene, const v1::PlanRe
   EXPECT_LT((t.back().position - scene.goal).norm(), 1e-12);
   EXPECT_NEAR(resp.trajectory(29).time(), m->path_length / robot.speed, 1e-9);
 }
-
 
 }  // namespace aquavis::testing

@@ -3,11 +3,13 @@
 // worker died before accepting it, a death while running, a hang, and Stop.
 #include "worker_pool.h"
 
+#include <grpcpp/support/status.h>
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <future>
 #include <string>
+#include <thread>
 
 namespace aquavis::service {
 namespace {
@@ -29,8 +31,8 @@ struct Answer {
 };
 
 // A job for `what` (fake_worker's request language), and the future of its answer.
-std::unique_ptr<Job> MakeJob(std::uint64_t id, const std::string& what,
-                             std::future<Answer>* answer, double budget = 5) {
+std::unique_ptr<Job> MakeJob(std::uint64_t id, const std::string& what, std::future<Answer>* answer,
+                             double budget = 5) {
   auto job = std::make_unique<Job>();
   job->id = id;
   job->request = what;
@@ -85,8 +87,8 @@ TEST(WorkerPoolTest, BeyondWorkersPlusQueueAJobIsRefusedAndAQueuedOneCanBeCancel
 }
 
 TEST(WorkerPoolTest, AJobWhoseWorkerDiedBeforeAcceptingItIsRetriedOnce) {
-  const std::string marker = ::testing::TempDir() + "/fake_worker_died_" +
-                             std::to_string(::getpid());
+  const std::string marker =
+      ::testing::TempDir() + "/fake_worker_died_" + std::to_string(::getpid());
   std::remove(marker.c_str());
   WorkerPool pool(Options(1, 1), nullptr);
   ASSERT_TRUE(pool.Start().ok());
