@@ -249,6 +249,12 @@ struct CollisionWorld::Impl {
   std::size_t num_closed_gaps = 0;
   Eigen::Vector3d scene_min = Eigen::Vector3d::Zero(), scene_max = Eigen::Vector3d::Zero();
 
+  // The steps of Create, in order: the cloud's boxes appended to the obstacles, the pieces (a
+  // mesh split into its triangles), the FCL objects and their broadphase.
+  Status AddCloudBoxes(const Scene& scene, const StopCondition& stop);
+  void SplitIntoPieces();
+  Status BuildObjects(const StopCondition& stop);
+
   QueryVolume BodyVolume(const Eigen::Vector3d& size, const Pose& pose) const {
     QueryVolume q;
     q.body_size = size;
@@ -565,46 +571,41 @@ Status Stopped(StopReason reason, const char* stage) {
 }
 }  // namespace
 
-StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
-                                                const CollisionWorldOptions& options,
-                                                const StopCondition& stop) {
-  if (Status s = scene.Validate("scene."); !s.ok()) return s;
-  auto impl = std::make_unique<Impl>();
-  impl->options = options;
-  impl->obstacles = scene.obstacles;
-
-  if (!scene.obstacle_cloud.empty()) {
-    const double v = scene.voxel_size;
-    StatusOr<internal::VoxelBoxes> cells = internal::VoxelizeCloud(
-        scene.obstacle_cloud, v, options.cloud == CloudRepresentation::kMergedBoxes,
-        options.close_single_voxel_gaps);
-    if (!cells.ok()) return cells.status();
-    if (const StopReason r = stop.Check(); r != StopReason::kNone) {
-      return Stopped(r, "after voxelizing the obstacle cloud");
-    }
-    impl->num_voxels = cells->num_voxels;
-    impl->num_closed_gaps = cells->filled;
-    impl->num_cloud_boxes = cells->boxes.size();
-    impl->obstacles.reserve(impl->obstacles.size() + cells->boxes.size());
-    for (const internal::VoxelBox& b : cells->boxes) {
-      Obstacle o;
-      o.type = ShapeType::kVoxel;
-      Eigen::Vector3d lo, hi;
-      for (int a = 0; a < 3; ++a) {
-        lo[a] = double(b.lo[a]) * v;
-        hi[a] = double(b.hi[a] + 1) * v;
-      }
-      o.size = hi - lo;
-      o.pose.translation() = 0.5 * (lo + hi);
-      impl->obstacles.push_back(o);
-    }
+Status CollisionWorld::Impl::AddCloudBoxes(const Scene& scene, const StopCondition& stop) {
+  if (scene.obstacle_cloud.empty()) return Status::Ok();
+  const double v = scene.voxel_size;
+  StatusOr<internal::VoxelBoxes> cells = internal::VoxelizeCloud(
+      scene.obstacle_cloud, v, options.cloud == CloudRepresentation::kMergedBoxes,
+      options.close_single_voxel_gaps);
+  if (!cells.ok()) return cells.status();
+  if (const StopReason r = stop.Check(); r != StopReason::kNone) {
+    return Stopped(r, "after voxelizing the obstacle cloud");
   }
+  num_voxels = cells->num_voxels;
+  num_closed_gaps = cells->filled;
+  num_cloud_boxes = cells->boxes.size();
+  obstacles.reserve(obstacles.size() + cells->boxes.size());
+  for (const internal::VoxelBox& b : cells->boxes) {
+    Obstacle o;
+    o.type = ShapeType::kVoxel;
+    Eigen::Vector3d lo, hi;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = double(b.lo[a]) * v;
+      hi[a] = double(b.hi[a] + 1) * v;
+    }
+    o.size = hi - lo;
+    o.pose.translation() = 0.5 * (lo + hi);
+    obstacles.push_back(o);
+  }
+  return Status::Ok();
+}
 
-  for (std::size_t i = 0; i < impl->obstacles.size(); ++i) {
-    const Obstacle& o = impl->obstacles[i];
+void CollisionWorld::Impl::SplitIntoPieces() {
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const Obstacle& o = obstacles[i];
     if (o.type != ShapeType::kMesh) {
-      impl->pieces.push_back(o);
-      impl->owner.push_back(i);
+      pieces.push_back(o);
+      owner.push_back(i);
       continue;
     }
     for (const Eigen::Vector3i& t : o.triangles) {
@@ -613,23 +614,25 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
       piece.pose = o.pose;
       piece.vertices = {o.vertices[t[0]], o.vertices[t[1]], o.vertices[t[2]]};
       piece.triangles = {Eigen::Vector3i(0, 1, 2)};
-      impl->pieces.push_back(std::move(piece));
-      impl->owner.push_back(i);
+      pieces.push_back(std::move(piece));
+      owner.push_back(i);
     }
   }
+}
+
+Status CollisionWorld::Impl::BuildObjects(const StopCondition& stop) {
   std::vector<CollisionObjectd*> raw;
-  raw.reserve(impl->pieces.size());
+  raw.reserve(pieces.size());
   // Boxes of equal extents share one geometry (thousands of single voxels; saves an allocation
   // each).
   std::map<std::tuple<double, double, double>, GeometryPtr> box_geometry;
-  bool first = true;
-  for (std::size_t i = 0; i < impl->pieces.size(); ++i) {
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
     if (i % kStopCheckEvery == kStopCheckEvery - 1) {
       if (const StopReason r = stop.Check(); r != StopReason::kNone) {
         return Stopped(r, "while building the collision objects");
       }
     }
-    const Obstacle& o = impl->pieces[i];
+    const Obstacle& o = pieces[i];
     GeometryPtr geometry;
     if (o.type == ShapeType::kMesh) {
       // A triangle as a three-vertex convex (FCL's TriangleP has no distance to boxes or convex
@@ -648,14 +651,26 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
     obj->setUserData(reinterpret_cast<void*>(static_cast<std::uintptr_t>(i)));
     obj->computeAABB();
     const fcl::AABBd& box = obj->getAABB();
-    impl->scene_min = first ? box.min_ : impl->scene_min.cwiseMin(box.min_);
-    impl->scene_max = first ? box.max_ : impl->scene_max.cwiseMax(box.max_);
-    first = false;
+    scene_min = i == 0 ? box.min_ : scene_min.cwiseMin(box.min_);
+    scene_max = i == 0 ? box.max_ : scene_max.cwiseMax(box.max_);
     raw.push_back(obj.get());
-    impl->objects.push_back(std::move(obj));
+    objects.push_back(std::move(obj));
   }
-  impl->manager.registerObjects(raw);
-  impl->manager.setup();
+  manager.registerObjects(raw);
+  manager.setup();
+  return Status::Ok();
+}
+
+StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
+                                                const CollisionWorldOptions& options,
+                                                const StopCondition& stop) {
+  if (Status s = scene.Validate("scene."); !s.ok()) return s;
+  auto impl = std::make_unique<Impl>();
+  impl->options = options;
+  impl->obstacles = scene.obstacles;
+  AQUAVIS_RETURN_IF_ERROR(impl->AddCloudBoxes(scene, stop));
+  impl->SplitIntoPieces();
+  AQUAVIS_RETURN_IF_ERROR(impl->BuildObjects(stop));
   return CollisionWorld(std::move(impl));
 }
 

@@ -226,21 +226,10 @@ const char* ToString(SolveStatus status) {
   return "unknown";
 }
 
-SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::VectorXd& x0,
-                               const IpoptSolverOptions& options, const StopCondition& stop) {
-  if (const Status valid = options.Validate(); !valid.ok()) {
-    SolveResult r;
-    r.ipopt_status = "Invalid_Options: " + valid.message();
-    r.x = x0;
-    return r;
-  }
-  std::lock_guard<std::mutex> lock(SolveMutex());
-  const bool gauss_newton = options.hessian == HessianMode::kGaussNewton;
-  Ipopt::SmartPtr<Nlp> nlp = new Nlp(problem, x0, stop, gauss_newton, options);
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  // Held by Ipopt's intrusive SmartPtr for the whole solve.
-  const Ipopt::SmartPtr<Ipopt::OptionsList> options_list = app->Options();
-  Ipopt::OptionsList& o = *options_list;
+namespace {
+
+// Every Ipopt option we set; nothing else reaches Ipopt (no ipopt.opt, no caller strings).
+void Configure(const IpoptSolverOptions& options, bool gauss_newton, Ipopt::OptionsList& o) {
   o.SetIntegerValue("print_level", 0);
   o.SetStringValue("sb", "yes");  // no banner
   o.SetStringValue("linear_solver", "mumps");
@@ -271,6 +260,23 @@ SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::Ve
     o.SetIntegerValue("file_print_level", 4);
     o.SetIntegerValue("max_iter", 0);
   }
+}
+
+}  // namespace
+
+SolveResult IpoptSolver::Solve(const TrajectoryProblem& problem, const Eigen::VectorXd& x0,
+                               const IpoptSolverOptions& options, const StopCondition& stop) {
+  if (const Status valid = options.Validate(); !valid.ok()) {
+    SolveResult r;
+    r.ipopt_status = "Invalid_Options: " + valid.message();
+    r.x = x0;
+    return r;
+  }
+  std::lock_guard<std::mutex> lock(SolveMutex());
+  const bool gauss_newton = options.hessian == HessianMode::kGaussNewton;
+  Ipopt::SmartPtr<Nlp> nlp = new Nlp(problem, x0, stop, gauss_newton, options);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Configure(options, gauss_newton, *app->Options());
   SolveResult r;
   // An empty file name: never read an ipopt.opt from the working directory (it could select a
   // linear solver that kills the process, or change results between machines).
