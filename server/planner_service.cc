@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <memory>
+#include <optional>
 
 #include "aquavis/program/build_info.h"
 #include "aquavis/v1/metadata.h"
@@ -130,6 +131,106 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::EvaluateTrajectory(
   return Handle(worker::WorkerRequest::EVALUATE_TRAJECTORY, context, request, response);
 }
 
+namespace {
+
+grpc::Status CheckRequest(worker::WorkerRequest::Method method, const std::string& bytes,
+                          const Limits& limits, std::size_t* points, double* budget) {
+  switch (method) {
+    case worker::WorkerRequest::PLAN:
+      return Check<v1::PlanRequest>(bytes, limits, points, budget);
+    case worker::WorkerRequest::EXTRACT_OBJECTIVES:
+      return Check<v1::ExtractObjectivesRequest>(bytes, limits, points, budget);
+    default:
+      return Check<v1::EvaluateTrajectoryRequest>(bytes, limits, points, budget);
+  }
+}
+
+// When the worker must stop: the call's deadline less the margin, on the steady clock of the
+// call's receipt t0; nullopt without a deadline.
+std::optional<Clock::time_point> StopAt(const grpc::CallbackServerContext* context,
+                                        Clock::time_point t0) {
+  const auto deadline = context->deadline();
+  if (deadline == std::chrono::system_clock::time_point::max()) return std::nullopt;
+  const auto left = deadline - std::chrono::system_clock::now();
+  return t0 + std::chrono::duration_cast<Clock::duration>(left) -
+         std::chrono::duration_cast<Clock::duration>(
+             std::chrono::duration<double>(PlannerServiceImpl::kDeadlineMargin));
+}
+
+// The worker's reply as the call's answer: logged, counted, and for Plan the queue time added.
+void Deliver(const worker::WorkerReply& reply, double queued_s, const std::string& name,
+             Clock::time_point t0, RequestLog entry, Metrics* metrics, CallReactor* reactor,
+             grpc::ByteBuffer* response) {
+  const auto code = static_cast<grpc::StatusCode>(reply.code());
+  entry.code = CodeName(code);
+  entry.message = code == grpc::StatusCode::OK ? "" : reply.message();
+  entry.outcome = reply.outcome();
+  entry.iterations = reply.iterations();
+  entry.queued_s = queued_s;
+  entry.worker_s = reply.total_s();
+  entry.objectives_s = reply.objectives_s();
+  entry.warm_start_s = reply.warm_start_s();
+  entry.optimization_s = reply.optimization_s();
+  entry.evaluation_s = reply.evaluation_s();
+  entry.total_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  metrics->Worked(name, reply, queued_s);
+  metrics->Answered(name, entry.code.c_str(), entry.total_s);
+  LogRequest(entry);
+  if (code != grpc::StatusCode::OK) {
+    reactor->Finish(grpc::Status(code, reply.message()));
+    return;
+  }
+  std::string bytes = reply.response();
+  if (name == "Plan") {
+    // The worker cannot know how long the plan waited for it: the front end adds
+    // timings.queued by appending a fragment, which protobuf's parsing merges into the
+    // worker's message (sub-messages merge, the scalar is set), without re-encoding it.
+    v1::PlanResponse queued;
+    queued.mutable_timings()->set_queued(queued_s);
+    bytes += queued.SerializeAsString();
+  }
+  grpc::Slice slice(bytes);
+  *response = grpc::ByteBuffer(&slice, 1);
+  reactor->Finish(grpc::Status::OK);
+}
+
+}  // namespace
+
+const char* PlannerServiceImpl::Refusal(grpc::CallbackServerContext* context,
+                                        const std::string& name, RequestLog* entry,
+                                        grpc::Status* status) const {
+  if (draining_) {
+    *status = {grpc::StatusCode::UNAVAILABLE, "the server is shutting down"};
+    return "shutting_down";
+  }
+  if (!ready_) {
+    *status = {grpc::StatusCode::UNAVAILABLE, "the server is warming up"};
+    return "not_ready";
+  }
+  if (policy_ != nullptr) {
+    const std::vector<std::string> ids = Identities(context->auth_context().get());
+    entry->identity = Join(ids);
+    const bool allowed = policy_->Allows(name, ids);
+    metrics_->AuthzDecision(name, allowed);
+    if (!allowed) {
+      *status = {grpc::StatusCode::PERMISSION_DENIED,
+                 "the client certificate (" +
+                     (ids.empty() ? std::string("none verified") : entry->identity) +
+                     ") is not allowed to call " + name + " by this server's --authz-policy"};
+      return "permission_denied";
+    }
+  }
+  // Shed load before any work: at capacity, parsing and validating a request that will be
+  // refused anyway would only slow the refusals (and the answers of the calls being served).
+  // So a request that is both invalid and over capacity is told RESOURCE_EXHAUSTED; retried
+  // later, it gets its INVALID_ARGUMENT.
+  if (pool_->Full()) {
+    *status = AtCapacity();
+    return "capacity";
+  }
+  return nullptr;
+}
+
 grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Method method,
                                                      grpc::CallbackServerContext* context,
                                                      const grpc::ByteBuffer* request,
@@ -147,7 +248,6 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Meth
   entry.peer = context->peer();
   entry.bytes = request->Length();
   metrics_->Received(request->Length());
-
   auto finish_now = [&](const grpc::Status& status, const char* reason) {
     entry.code = CodeName(status.error_code());
     entry.message = status.error_message();
@@ -158,49 +258,14 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Meth
     reactor->Finish(status);
     return reactor;
   };
-  if (draining_) {
-    return finish_now({grpc::StatusCode::UNAVAILABLE, "the server is shutting down"},
-                      "shutting_down");
+  grpc::Status refused;
+  if (const char* reason = Refusal(context, name, &entry, &refused)) {
+    return finish_now(refused, reason);
   }
-  if (!ready_) {
-    return finish_now({grpc::StatusCode::UNAVAILABLE, "the server is warming up"}, "not_ready");
-  }
-  if (policy_ != nullptr) {
-    const std::vector<std::string> ids = Identities(context->auth_context().get());
-    entry.identity = Join(ids);
-    const bool allowed = policy_->Allows(name, ids);
-    metrics_->AuthzDecision(name, allowed);
-    if (!allowed) {
-      return finish_now(
-          {grpc::StatusCode::PERMISSION_DENIED,
-           "the client certificate (" +
-               (ids.empty() ? std::string("none verified") : entry.identity) +
-               ") is not allowed to call " + name + " by this server's --authz-policy"},
-          "permission_denied");
-    }
-  }
-
-  // Shed load before any work: at capacity, parsing and validating a request that will be
-  // refused anyway would only slow the refusals (and the answers of the calls being served).
-  // So a request that is both invalid and over capacity is told RESOURCE_EXHAUSTED; retried
-  // later, it gets its INVALID_ARGUMENT.
-  if (pool_->Full()) return finish_now(AtCapacity(), "capacity");
-
   std::string bytes = Flatten(*request);
   std::size_t points = 0;
   double budget = 0;
-  grpc::Status checked;
-  switch (method) {
-    case worker::WorkerRequest::PLAN:
-      checked = Check<v1::PlanRequest>(bytes, limits_, &points, &budget);
-      break;
-    case worker::WorkerRequest::EXTRACT_OBJECTIVES:
-      checked = Check<v1::ExtractObjectivesRequest>(bytes, limits_, &points, &budget);
-      break;
-    default:
-      checked = Check<v1::EvaluateTrajectoryRequest>(bytes, limits_, &points, &budget);
-      break;
-  }
+  const grpc::Status checked = CheckRequest(method, bytes, limits_, &points, &budget);
   entry.points = points;
   entry.budget_s = budget;
   if (!checked.ok()) {
@@ -208,59 +273,21 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Meth
     return finish_now(checked, too_large ? "too_large" : "invalid");
   }
   metrics_->Points(points);
-
   auto job = std::make_unique<Job>();
   job->id = id;
   job->method = method;
   job->request = std::move(bytes);
   job->time_budget = budget;
   job->cancelled = reactor->cancelled();
-  const auto deadline = context->deadline();
-  if (deadline != std::chrono::system_clock::time_point::max()) {
-    const auto left = deadline - std::chrono::system_clock::now();
-    job->stop_at =
-        t0 + std::chrono::duration_cast<Clock::duration>(left) -
-        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(kDeadlineMargin));
-    if (*job->stop_at <= Clock::now()) {
-      return finish_now({grpc::StatusCode::DEADLINE_EXCEEDED,
-                         "the call's deadline leaves no time to work (margin 20 ms)"},
-                        nullptr);
-    }
+  job->stop_at = StopAt(context, t0);
+  if (job->stop_at && *job->stop_at <= Clock::now()) {
+    return finish_now({grpc::StatusCode::DEADLINE_EXCEEDED,
+                       "the call's deadline leaves no time to work (margin 20 ms)"},
+                      nullptr);
   }
-  Metrics* metrics = metrics_;
-  job->done = [reactor, response, entry, name, t0, metrics](const worker::WorkerReply& reply,
-                                                            double queued_s) mutable {
-    const auto code = static_cast<grpc::StatusCode>(reply.code());
-    entry.code = CodeName(code);
-    entry.message = code == grpc::StatusCode::OK ? "" : reply.message();
-    entry.outcome = reply.outcome();
-    entry.iterations = reply.iterations();
-    entry.queued_s = queued_s;
-    entry.worker_s = reply.total_s();
-    entry.objectives_s = reply.objectives_s();
-    entry.warm_start_s = reply.warm_start_s();
-    entry.optimization_s = reply.optimization_s();
-    entry.evaluation_s = reply.evaluation_s();
-    entry.total_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    metrics->Worked(name, reply, queued_s);
-    metrics->Answered(name, entry.code.c_str(), entry.total_s);
-    LogRequest(entry);
-    if (code == grpc::StatusCode::OK) {
-      std::string bytes = reply.response();
-      if (name == "Plan") {
-        // The worker cannot know how long the plan waited for it: the front end adds
-        // timings.queued by appending a fragment, which protobuf's parsing merges into the
-        // worker's message (sub-messages merge, the scalar is set), without re-encoding it.
-        v1::PlanResponse queued;
-        queued.mutable_timings()->set_queued(queued_s);
-        bytes += queued.SerializeAsString();
-      }
-      grpc::Slice slice(bytes);
-      *response = grpc::ByteBuffer(&slice, 1);
-      reactor->Finish(grpc::Status::OK);
-    } else {
-      reactor->Finish(grpc::Status(code, reply.message()));
-    }
+  job->done = [reactor, response, entry, name, t0, metrics = metrics_](
+                  const worker::WorkerReply& reply, double queued_s) {
+    Deliver(reply, queued_s, name, t0, entry, metrics, reactor, response);
   };
   switch (pool_->Submit(std::move(job))) {
     case WorkerPool::Admit::kAccepted:

@@ -13,6 +13,7 @@
 #include "aquavis/v1/planner_service.grpc.pb.h"
 #include "authz_policy.h"
 #include "metrics.h"
+#include "request_log.h"
 #include "worker_pool.h"
 
 namespace aquavis::service {
@@ -50,6 +51,10 @@ class PlannerServiceImpl final : public RawPlannerService {
                                    grpc::CallbackServerContext* context,
                                    const grpc::ByteBuffer* request, grpc::ByteBuffer* response);
   grpc::Status AtCapacity() const;  // the one RESOURCE_EXHAUSTED text for a full pool
+  /// Why a call is refused before its bytes are read (draining, warming up, the authorization
+  /// policy, a full pool): the rejection reason with `*status` set, or nullptr to go on.
+  const char* Refusal(grpc::CallbackServerContext* context, const std::string& method,
+                      RequestLog* entry, grpc::Status* status) const;
 
   WorkerPool* pool_;
   Metrics* metrics_;
