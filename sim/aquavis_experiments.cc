@@ -69,31 +69,31 @@ struct LoopRun {
   ClosedLoopResult result;
 };
 
-std::string ClosedLoopSection(client::Client* client, const Args& args, const std::string& pics,
-                              bool* ok) {
+// The four runs: both worlds, AquaNav then AquaVis in each.
+std::vector<LoopRun> RunLoops(client::Client* client, const Args& args) {
   std::vector<LoopRun> runs;
-  {
-    ProgressBar bar("closed-loop runs", 4);
-    for (const std::string world : {"pillars", "shipwreck"}) {
-      SimWorld w;
-      MakeWorld(world, &w);
-      for (const bool aquanav : {true, false}) {
-        ClosedLoopOptions o;
-        o.aquanav = aquanav;
-        o.v_w = args.v_w;
-        o.objectives_ahead_only = !args.all_objectives;
-        if (!args.dump.empty()) {
-          o.dump_dir = args.dump + "/" + world + (aquanav ? "_aquanav" : "_aquavis");
-          ::mkdir(args.dump.c_str(), 0755);
-          ::mkdir(o.dump_dir.c_str(), 0755);
-        }
-        runs.push_back({world, aquanav ? "AquaNav" : "AquaVis", RunClosedLoop(client, w, o)});
-        bar.Tick(world + (aquanav ? " AquaNav" : " AquaVis"));
+  ProgressBar bar("closed-loop runs", 4);
+  for (const std::string world : {"pillars", "shipwreck"}) {
+    SimWorld w;
+    MakeWorld(world, &w);
+    for (const bool aquanav : {true, false}) {
+      ClosedLoopOptions o;
+      o.aquanav = aquanav;
+      o.v_w = args.v_w;
+      o.objectives_ahead_only = !args.all_objectives;
+      if (!args.dump.empty()) {
+        o.dump_dir = args.dump + "/" + world + (aquanav ? "_aquanav" : "_aquavis");
+        ::mkdir(args.dump.c_str(), 0755);
+        ::mkdir(o.dump_dir.c_str(), 0755);
       }
+      runs.push_back({world, aquanav ? "AquaNav" : "AquaVis", RunClosedLoop(client, w, o)});
+      bar.Tick(world + (aquanav ? " AquaNav" : " AquaVis"));
     }
   }
-  std::ostringstream md;
-  const double clearance = 0.6;
+  return runs;
+}
+
+void LoopIntroduction(std::ostream& md) {
   md << "## Closed loop: Pillars and Shipwreck, AquaNav versus AquaVis\n\n"
      << "The simulated Aqua2 (0.4 m/s, bounded turn and roll rates) starts at (0, 0, 0) facing "
         "the goal (12, 0, 0). Every 0.5 s the lidar (120 x 90 degrees, tilted down 40 degrees, "
@@ -105,8 +105,12 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
         "*Feature M*: the fraction of scans that return at least 5 feature points (a trackable "
         "cluster). *Driven M*: the server's evaluator on the driven path (one state per scan) "
         "against the true centres of the feature regions, the paper's M. *Driven clearance*: the "
-        "evaluator's continuous swept-hull clearance of the driven path.\n\n"
-        "| world | mode | reached | time s | travelled m | replans | not followed (for the "
+        "evaluator's continuous swept-hull clearance of the driven path.\n\n";
+}
+
+// One table row per run; a run that ended in an error is printed to stderr and fails the command.
+void LoopTable(const std::vector<LoopRun>& runs, std::ostream& md, bool* ok) {
+  md << "| world | mode | reached | time s | travelled m | replans | not followed (for the "
         "predicted path) | feature M "
         "| driven M | driven clearance m | min planned clearance m | max roll deg | replan round "
         "trip median / max ms |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -114,7 +118,6 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
     const ClosedLoopResult& c = r.result;
     std::vector<double> rt;
     double min_planned = std::numeric_limits<double>::infinity();
-    const double max_roll = MaxRollDeg(c);
     for (const ReplanRecord& p : c.replans) {
       rt.push_back(1e3 * p.round_trip);
       if (p.followed) min_planned = std::min(min_planned, p.plan_clearance);
@@ -123,7 +126,7 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
        << Fixed(c.time, 1) << " | " << Fixed(c.travelled) << " | " << c.replans.size() << " | "
        << c.failed_replans << " (" << c.refused_tracking << ") | " << Fixed(c.feature_m) << " | "
        << Fixed(c.driven.m()) << " | " << Fixed(c.driven.min_segment_clearance(), 3) << " | "
-       << Fixed(min_planned, 3) << " | " << Fixed(max_roll, 0) << " | " << Fixed(Median(rt), 1)
+       << Fixed(min_planned, 3) << " | " << Fixed(MaxRollDeg(c), 0) << " | " << Fixed(Median(rt), 1)
        << " / " << Fixed(rt.empty() ? 0 : *std::max_element(rt.begin(), rt.end()), 1) << " |\n";
     if (!c.error.empty()) {
       std::fprintf(stderr, "aquavis-experiments: %s %s: %s\n", r.world.c_str(), r.mode.c_str(),
@@ -132,6 +135,11 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
     }
   }
   md << "\n";
+}
+
+// One line per world: AquaVis against AquaNav.
+void LoopComparison(const std::vector<LoopRun>& runs, std::ostream& md) {
+  const double clearance = 0.6;
   for (std::size_t i = 0; i + 1 < runs.size(); i += 2) {
     const LoopRun &nav = runs[i], &vis = runs[i + 1];
     md << "- **" << nav.world << "**: feature M " << Fixed(vis.result.feature_m) << " (AquaVis) "
@@ -144,6 +152,9 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
           "90-degree roll), AquaNav "
        << Fixed(MaxRollDeg(nav.result), 0) << ".\n";
   }
+}
+
+void LoopDeviations(const Args& args, std::ostream& md) {
   md << "\nWhere this differs from the paper's setup, and why:\n\n";
   if (args.all_objectives) {
     md << "- These runs use the paper's formulation as written (`--all-objectives`: every "
@@ -167,6 +178,26 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
         "and the comparison says little (the built-in planner scene keeps them there).\n"
         "- Planning takes no simulated time; obstacles come from a prior map, features only from "
         "the lidar.\n\n";
+}
+
+// The replans of one run, folded.
+void ReplanDetails(const LoopRun& r, std::ostream& md) {
+  md << "<details><summary>" << r.mode
+     << " replans</summary>\n\n| t s | code | outcome | "
+        "followed | objectives | map points | plan M | round trip ms | server ms |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  for (const ReplanRecord& p : r.result.replans) {
+    md << "| " << Fixed(p.time, 1) << " | " << p.code << " | " << p.outcome << " | "
+       << (p.followed ? "yes" : "no") << " | " << p.objectives << " | " << p.map_points << " | "
+       << Fixed(p.plan_m) << " | " << Fixed(1e3 * p.round_trip, 1) << " | "
+       << Fixed(1e3 * p.server_total, 1) << " |\n";
+  }
+  md << "\n</details>\n\n";
+}
+
+// Per world: the top view and the features-over-time figure, then each run's replans.
+void LoopPictures(const std::vector<LoopRun>& runs, const std::string& pics, std::ostream& md,
+                  bool* ok) {
   for (const std::string world : {"pillars", "shipwreck"}) {
     SimWorld w;
     MakeWorld(world, &w);
@@ -186,20 +217,20 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
        << (world == "pillars" ? "c" : "f") << "):\n\n![" << world << " features](experiments/"
        << feat << ")\n\n";
     for (const LoopRun& r : runs) {
-      if (r.world != world) continue;
-      md << "<details><summary>" << r.mode
-         << " replans</summary>\n\n| t s | code | outcome | "
-            "followed | objectives | map points | plan M | round trip ms | server ms |\n"
-            "|---|---|---|---|---|---|---|---|---|\n";
-      for (const ReplanRecord& p : r.result.replans) {
-        md << "| " << Fixed(p.time, 1) << " | " << p.code << " | " << p.outcome << " | "
-           << (p.followed ? "yes" : "no") << " | " << p.objectives << " | " << p.map_points << " | "
-           << Fixed(p.plan_m) << " | " << Fixed(1e3 * p.round_trip, 1) << " | "
-           << Fixed(1e3 * p.server_total, 1) << " |\n";
-      }
-      md << "\n</details>\n\n";
+      if (r.world == world) ReplanDetails(r, md);
     }
   }
+}
+
+std::string ClosedLoopSection(client::Client* client, const Args& args, const std::string& pics,
+                              bool* ok) {
+  const std::vector<LoopRun> runs = RunLoops(client, args);
+  std::ostringstream md;
+  LoopIntroduction(md);
+  LoopTable(runs, md, ok);
+  LoopComparison(runs, md);
+  LoopDeviations(args, md);
+  LoopPictures(runs, pics, md, ok);
   return md.str();
 }
 
@@ -238,22 +269,21 @@ const std::map<std::string, std::string>& Explanations() {
   return e;
 }
 
-std::string SensitivitySection(client::Client* client, const Args& args, const std::string& pics,
-                               bool* ok, bool* v_w_signs) {
-  SensitivityResult res;
-  {
-    ProgressBar bar("sensitivity plans", int(SensitivityEnvironments().size()) * args.sets);
-    res = RunSensitivity(
-        client, args.seed, args.sets, [&](const std::string& env) { bar.Tick(env); },
-        args.jobs > 0 ? args.jobs : int(args.servers.size()));
-  }
-  const std::vector<SensitivityRun>& runs = res.runs;
-  for (const SensitivityRun& r : runs) {
+SensitivityResult RunSensitivityPlans(client::Client* client, const Args& args) {
+  ProgressBar bar("sensitivity plans", int(SensitivityEnvironments().size()) * args.sets);
+  SensitivityResult res = RunSensitivity(
+      client, args.seed, args.sets, [&](const std::string& env) { bar.Tick(env); },
+      args.jobs > 0 ? args.jobs : int(args.servers.size()));
+  for (const SensitivityRun& r : res.runs) {
     if (r.code != "OK") {
       std::fprintf(stderr, "aquavis-experiments: %s set %d: %s %s\n", r.env.c_str(), r.set,
                    r.code.c_str(), r.message.c_str());
     }
   }
+  return res;
+}
+
+bool WriteRunsCsv(const std::vector<SensitivityRun>& runs, const std::string& path) {
   std::ostringstream csv;
   csv << "env,set,t_w,r_w,o_w,d_w,a_w,v_w,code,outcome,safe,d_obj,length,d_align,m\n";
   for (const SensitivityRun& r : runs) {
@@ -262,9 +292,10 @@ std::string SensitivitySection(client::Client* client, const Args& args, const s
     csv << "," << r.code << "," << r.outcome << "," << r.safe << "," << r.d_obj << "," << r.length
         << "," << r.d_align << "," << r.m << "\n";
   }
-  if (!WriteFile(pics + "/sensitivity_runs.csv", csv.str())) *ok = false;
+  return WriteFile(path, csv.str());
+}
 
-  std::ostringstream md;
+void SensitivityIntroduction(const Args& args, const SensitivityResult& res, std::ostream& md) {
   md << "## Sensitivity analysis (Table I)\n\n"
      << "Five environments (`blocks`: objectives 3 m to the left of the line with two boxes by "
         "it; `open`: the same objectives, no obstacles; `pillars`; `shipwreck`; `clutter`, seed "
@@ -274,12 +305,17 @@ std::string SensitivitySection(client::Client* client, const Args& args, const s
      << args.sets << " weight sets (seed " << args.seed
      << "): the service defaults (t_w r_w o_w d_w a_w v_w = 1 1 20 1 1 1), then the defaults "
         "times 10^u, u uniform in [-1, 1] per weight. "
-     << res.used << " of " << runs.size()
+     << res.used << " of " << res.runs.size()
      << " plans came back safe and enter the pooled least-squares fit K = Q^T W + b, W = "
         "log10 of the weights. Raw runs: [sensitivity_runs.csv](experiments/"
         "sensitivity_runs.csv).\n\n";
+}
+
+// Table I's rows, ours under the paper's, with the sign comparison; each disagreement goes to
+// *notes with its statistics and explanation. Returns the number of disagreements.
+int SensitivityTable(const SensitivityResult& res, std::ostream& md, std::ostream& notes, bool* ok,
+                     bool* v_w_signs) {
   int disagreements = 0;
-  std::ostringstream notes;
   md << "| K | source | t_w | r_w | o_w | d_w | a_w | v_w | b | R^2 |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n";
   const char* row_names[] = {"Vis. Obj. (d_obj)", "Traj. Len.", "Align Dis. (d_align)"};
@@ -301,18 +337,27 @@ std::string SensitivitySection(client::Client* client, const Args& args, const s
       const bool agree = (fit.q(j) > 0) == (kPaperTable[k][j] > 0);
       md << " " << (agree ? "yes" : "**no**") << " |";
       if (j == 5 && !agree) *v_w_signs = false;
-      if (!agree) {
-        ++disagreements;
-        const double t = fit.q(j) / fit.q_se(j);
-        notes << "- **" << kWeightNames[j] << " on " << kResponseNames[k] << "**: ours "
-              << Fixed(fit.q(j)) << " ± " << Fixed(fit.q_se(j)) << " (t = " << Fixed(t, 1)
-              << (std::abs(t) < 2 ? ", within two standard errors of zero" : ", significant")
-              << "), paper " << Fixed(kPaperTable[k][j]) << ". "
-              << Explanations().at(kWeightNames[j]) << "\n";
-      }
+      if (agree) continue;
+      ++disagreements;
+      const double t = fit.q(j) / fit.q_se(j);
+      notes << "- **" << kWeightNames[j] << " on " << kResponseNames[k] << "**: ours "
+            << Fixed(fit.q(j)) << " ± " << Fixed(fit.q_se(j)) << " (t = " << Fixed(t, 1)
+            << (std::abs(t) < 2 ? ", within two standard errors of zero" : ", significant")
+            << "), paper " << Fixed(kPaperTable[k][j]) << ". " << Explanations().at(kWeightNames[j])
+            << "\n";
     }
     md << " |\n";
   }
+  return disagreements;
+}
+
+std::string SensitivitySection(client::Client* client, const Args& args, const std::string& pics,
+                               bool* ok, bool* v_w_signs) {
+  const SensitivityResult res = RunSensitivityPlans(client, args);
+  if (!WriteRunsCsv(res.runs, pics + "/sensitivity_runs.csv")) *ok = false;
+  std::ostringstream md, notes;
+  SensitivityIntroduction(args, res, md);
+  const int disagreements = SensitivityTable(res, md, notes, ok, v_w_signs);
   md << "\n± is one standard error of the coefficient. The v_w column "
      << (*v_w_signs ? "has the paper's signs in every row"
                     : "does **not** have the paper's signs in every row")
@@ -326,7 +371,7 @@ std::string SensitivitySection(client::Client* client, const Args& args, const s
   // Per environment, the default weights, for orientation.
   md << "Per environment with the default weights (set 0):\n\n| env | outcome | M | d_obj m | "
         "length m | d_align m |\n|---|---|---|---|---|---|\n";
-  for (const SensitivityRun& r : runs) {
+  for (const SensitivityRun& r : res.runs) {
     if (r.set != 0) continue;
     md << "| " << r.env << " | " << r.outcome << " | " << Fixed(r.m) << " | " << Fixed(r.d_obj)
        << " | " << Fixed(r.length) << " | " << Fixed(r.d_align) << " |\n";

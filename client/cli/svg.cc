@@ -144,24 +144,26 @@ bool Write(const std::string& path, const std::string& text, std::string* error)
   return true;
 }
 
-}  // namespace
-
-bool WriteSvg(const v1::PlanRequest& req, const v1::PlanResponse& resp, const std::string& dir,
-              std::string* error) {
-  ::mkdir(dir.c_str(), 0755);
+// What the pictures show, gathered once from the request and the response.
+struct Picture {
   std::vector<Eigen::Vector3f> cloud;
-  v1::UnpackCloud(req.scene().obstacle_cloud().xyz(), &cloud);
   std::vector<Eigen::Isometry3d> poses;
-  for (const v1::TimedPose& t : resp.trajectory()) poses.push_back(v1::ToIsometry(t.pose()));
+  Eigen::Matrix3d camera = Eigen::Matrix3d::Identity();  // the first camera's axes in the body
+  Bounds bounds;
+};
+
+Picture Gather(const v1::PlanRequest& req, const v1::PlanResponse& resp) {
+  Picture pic;
+  v1::UnpackCloud(req.scene().obstacle_cloud().xyz(), &pic.cloud);
+  for (const v1::TimedPose& t : resp.trajectory()) pic.poses.push_back(v1::ToIsometry(t.pose()));
   // The camera direction of each state: the first camera's optical axis (body x if none).
-  Eigen::Matrix3d camera = Eigen::Matrix3d::Identity();
   if (resp.robot().cameras_size() > 0) {
-    camera = v1::ToIsometry(resp.robot().cameras(0).extrinsic()).linear();
+    pic.camera = v1::ToIsometry(resp.robot().cameras(0).extrinsic()).linear();
   }
-  Bounds b;
+  Bounds& b = pic.bounds;
   b.Add(v1::ToEigen(req.start().position()));
   b.Add(v1::ToEigen(req.goal()));
-  for (const auto& p : poses) b.Add(p.translation());
+  for (const auto& p : pic.poses) b.Add(p.translation());
   for (const v1::Vector3& o : resp.objectives()) b.Add(v1::ToEigen(o));
   for (const v1::Obstacle& o : req.scene().obstacles()) {
     const Eigen::Vector3d c = v1::ToEigen(o.pose().position());
@@ -171,49 +173,49 @@ bool WriteSvg(const v1::PlanRequest& req, const v1::PlanResponse& resp, const st
   }
   b.lo -= Eigen::Vector3d::Constant(1.0);
   b.hi += Eigen::Vector3d::Constant(1.0);
+  return pic;
+}
 
-  for (const View& v : {View{"top", 0, 1}, View{"side", 0, 2}}) {
-    Canvas c(v, b);
-    c.out() << "<g id=\"obstacles\">\n";
-    for (const v1::Obstacle& o : req.scene().obstacles()) DrawObstacle(o, v, &c);
-    c.out() << "</g>\n<g id=\"cloud\">\n";
-    const std::size_t step = std::max<std::size_t>(1, cloud.size() / kMaxPoints);
-    for (std::size_t i = 0; i < cloud.size(); i += step) {
-      const Eigen::Vector3d p = cloud[i].cast<double>();
-      c.out() << "<circle class=\"point\" cx=\"" << c.X(p) << "\" cy=\"" << c.Y(p)
-              << "\" r=\"1\" fill=\"#777\"/>\n";
-    }
-    c.out() << "</g>\n<g id=\"objectives\">\n";
-    for (const v1::Vector3& o : resp.objectives()) {
-      const Eigen::Vector3d p = v1::ToEigen(o);
-      c.out() << "<circle class=\"objective\" cx=\"" << c.X(p) << "\" cy=\"" << c.Y(p)
-              << "\" r=\"6\" fill=\"gold\" stroke=\"black\"/>\n";
-    }
-    c.out() << "</g>\n<g id=\"cameras\">\n";
-    for (std::size_t i = 0; i < poses.size(); ++i) {
-      const bool sees = static_cast<int>(i) < resp.metrics().states_size() &&
-                        resp.metrics().states(static_cast<int>(i)).visible_objectives_size() > 0;
-      const Eigen::Vector3d p = poses[i].translation();
-      const Eigen::Vector3d q = p + 0.6 * (poses[i].linear() * camera).col(0);
-      c.out() << "<line class=\"camera " << (sees ? "seeing" : "blind") << "\" x1=\"" << c.X(p)
-              << "\" y1=\"" << c.Y(p) << "\" x2=\"" << c.X(q) << "\" y2=\"" << c.Y(q)
-              << "\" stroke=\"" << (sees ? "green" : "red") << "\" stroke-width=\"2\"/>\n";
-    }
-    c.out() << "</g>\n<polyline id=\"trajectory\" fill=\"none\" stroke=\"blue\" stroke-width=\"2\" "
-               "points=\"";
-    for (const auto& p : poses)
-      c.out() << c.X(p.translation()) << "," << c.Y(p.translation()) << " ";
-    c.out() << "\"/>\n";
-    if (!Write(dir + "/" + v.name + ".svg",
-               c.Finish(std::string(v.name) +
-                        " view: " + v1::PlanResponse::Outcome_Name(resp.outcome()) + ", M " +
-                        std::to_string(resp.metrics().m())),
-               error)) {
-      return false;
-    }
+// One view: obstacles, cloud points, objectives, camera directions, the trajectory.
+std::string DrawView(const View& v, const Picture& pic, const v1::PlanRequest& req,
+                     const v1::PlanResponse& resp) {
+  Canvas c(v, pic.bounds);
+  c.out() << "<g id=\"obstacles\">\n";
+  for (const v1::Obstacle& o : req.scene().obstacles()) DrawObstacle(o, v, &c);
+  c.out() << "</g>\n<g id=\"cloud\">\n";
+  const std::size_t step = std::max<std::size_t>(1, pic.cloud.size() / kMaxPoints);
+  for (std::size_t i = 0; i < pic.cloud.size(); i += step) {
+    const Eigen::Vector3d p = pic.cloud[i].cast<double>();
+    c.out() << "<circle class=\"point\" cx=\"" << c.X(p) << "\" cy=\"" << c.Y(p)
+            << "\" r=\"1\" fill=\"#777\"/>\n";
   }
+  c.out() << "</g>\n<g id=\"objectives\">\n";
+  for (const v1::Vector3& o : resp.objectives()) {
+    const Eigen::Vector3d p = v1::ToEigen(o);
+    c.out() << "<circle class=\"objective\" cx=\"" << c.X(p) << "\" cy=\"" << c.Y(p)
+            << "\" r=\"6\" fill=\"gold\" stroke=\"black\"/>\n";
+  }
+  c.out() << "</g>\n<g id=\"cameras\">\n";
+  for (std::size_t i = 0; i < pic.poses.size(); ++i) {
+    const bool sees = static_cast<int>(i) < resp.metrics().states_size() &&
+                      resp.metrics().states(static_cast<int>(i)).visible_objectives_size() > 0;
+    const Eigen::Vector3d p = pic.poses[i].translation();
+    const Eigen::Vector3d q = p + 0.6 * (pic.poses[i].linear() * pic.camera).col(0);
+    c.out() << "<line class=\"camera " << (sees ? "seeing" : "blind") << "\" x1=\"" << c.X(p)
+            << "\" y1=\"" << c.Y(p) << "\" x2=\"" << c.X(q) << "\" y2=\"" << c.Y(q)
+            << "\" stroke=\"" << (sees ? "green" : "red") << "\" stroke-width=\"2\"/>\n";
+  }
+  c.out() << "</g>\n<polyline id=\"trajectory\" fill=\"none\" stroke=\"blue\" stroke-width=\"2\" "
+             "points=\"";
+  for (const auto& p : pic.poses)
+    c.out() << c.X(p.translation()) << "," << c.Y(p.translation()) << " ";
+  c.out() << "\"/>\n";
+  return c.Finish(std::string(v.name) + " view: " + v1::PlanResponse::Outcome_Name(resp.outcome()) +
+                  ", M " + std::to_string(resp.metrics().m()));
+}
 
-  // Visible objectives per state (the paper's Fig. 7c and 7f).
+// Visible objectives per state (the paper's Fig. 7c and 7f).
+std::string VisibilityChart(const v1::PlanResponse& resp) {
   const int n = resp.metrics().states_size();
   int most = 1;
   for (const v1::StateMetrics& s : resp.metrics().states())
@@ -232,7 +234,19 @@ bool WriteSvg(const v1::PlanRequest& req, const v1::PlanResponse& resp, const st
   }
   s << "<line x1=\"" << kMargin << "\" y1=\"" << kMargin + ch << "\" x2=\"" << w - kMargin
     << "\" y2=\"" << kMargin + ch << "\" stroke=\"black\"/>\n</svg>\n";
-  return Write(dir + "/visibility.svg", s.str(), error);
+  return s.str();
+}
+
+}  // namespace
+
+bool WriteSvg(const v1::PlanRequest& req, const v1::PlanResponse& resp, const std::string& dir,
+              std::string* error) {
+  ::mkdir(dir.c_str(), 0755);
+  const Picture pic = Gather(req, resp);
+  for (const View& v : {View{"top", 0, 1}, View{"side", 0, 2}}) {
+    if (!Write(dir + "/" + v.name + ".svg", DrawView(v, pic, req, resp), error)) return false;
+  }
+  return Write(dir + "/visibility.svg", VisibilityChart(resp), error);
 }
 
 }  // namespace aquavis::cli

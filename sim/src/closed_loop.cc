@@ -81,6 +81,108 @@ v1::PlanRequest BaseRequest(const SimWorld& world, const ClosedLoopOptions& opti
   return r;
 }
 
+namespace {
+
+// The request of one replan, as JSON, into options.dump_dir (plan_NNN.json): what the server saw.
+void DumpRequest(const v1::PlanRequest& base, const client::ReplanningSession& session,
+                 const Pose& pose, const Eigen::Vector3d& goal,
+                 const std::vector<Eigen::Vector3f>& obstacles,
+                 const std::vector<Eigen::Vector3f>& features, const std::string& dir,
+                 std::size_t index) {
+  v1::PlanRequest req = base;
+  *req.mutable_start() = v1::ToProto(pose.position, pose.orientation);
+  *req.mutable_goal() = v1::ToProto(goal);
+  req.mutable_scene()->mutable_obstacle_cloud()->set_xyz(v1::PackCloud(obstacles));
+  req.mutable_scene()->mutable_feature_cloud()->set_xyz(v1::PackCloud(features));
+  *req.mutable_memory() = session.memory();
+  std::string json;
+  (void)google::protobuf::util::MessageToJsonString(req, &json);
+  char name[32];
+  std::snprintf(name, sizeof name, "/plan_%03zu.json", index);
+  std::ofstream(dir + name) << json;
+}
+
+// Hands a plan the server reported safe to the vehicle, unless its predicted tracking fails
+// (options.check_tracking). Fills rec's predicted clearance and its followed/refused flags.
+void FollowIfSafe(client::Client* client, const v1::PlanRequest& base,
+                  const ClosedLoopOptions& options, const client::Plan& plan,
+                  const v1::PlanResponse& response, Vehicle* vehicle, ReplanRecord* rec) {
+  // Only a plan the evaluator passed is followed (nothing unsafe is ever executed).
+  if (!plan.safe || !response.metrics().collision_free() || plan.waypoints.size() < 2) return;
+  std::vector<Waypoint> wps;
+  for (std::size_t i = 1; i < plan.waypoints.size(); ++i) {
+    wps.push_back({plan.waypoints[i].position, plan.waypoints[i].roll});
+  }
+  const std::vector<Waypoint> spaced = SpaceWaypoints(wps, options.waypoint_spacing);
+  rec->predicted_clearance = std::numeric_limits<double>::infinity();
+  if (options.check_tracking) {
+    rec->predicted_clearance = PredictedClearance(client, base, options, *vehicle, spaced);
+    rec->refused_tracking = !(rec->predicted_clearance >= options.clearance);
+  }
+  if (rec->refused_tracking) return;
+  vehicle->Follow(spaced);
+  rec->followed = true;
+}
+
+// One replan from the vehicle's pose at time t with the map's features; the vehicle follows the
+// answer when it is safe.
+ReplanRecord Replan(client::Client* client, client::ReplanningSession* session,
+                    const v1::PlanRequest& base, const ClosedLoopOptions& options, double t,
+                    const Eigen::Vector3d& goal, const std::vector<Eigen::Vector3f>& obstacles,
+                    const std::vector<Eigen::Vector3f>& features, Vehicle* vehicle) {
+  const Pose pose = vehicle->pose();
+  v1::PlanResponse response;
+  const auto t0 = std::chrono::steady_clock::now();
+  const grpc::Status st =
+      session->Plan(pose.position, pose.orientation, goal, obstacles, &features, &response);
+  ReplanRecord rec;
+  rec.time = t;
+  rec.start = pose;
+  rec.round_trip = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rec.code = v1::CodeName(st.error_code());
+  rec.map_points = int(features.size());
+  if (!st.ok()) return rec;
+  const client::Plan plan = client::Client::Decode(response);
+  rec.outcome = plan.outcome;
+  rec.server_total = response.timings().total();
+  rec.plan_m = response.metrics().m();
+  rec.plan_clearance = response.metrics().min_segment_clearance();
+  rec.objectives = response.objectives_size();
+  for (const auto& w : plan.waypoints) rec.waypoints.push_back({w.position, w.roll});
+  FollowIfSafe(client, base, options, plan, response, vehicle, &rec);
+  return rec;
+}
+
+// The driven path (one state per scan), scored by the server against the ground-truth feature
+// centres at d_safe itself, into result->driven. Returns the error, empty when the call worked.
+std::string ScoreDrivenPath(client::Client* client, const v1::PlanRequest& base,
+                            const ClosedLoopOptions& options, const SimWorld& world,
+                            ClosedLoopResult* result) {
+  v1::EvaluateTrajectoryRequest eval;
+  *eval.mutable_robot() = base.robot();
+  eval.mutable_robot()->set_clearance(options.clearance);
+  *eval.mutable_scene() = base.scene();
+  eval.mutable_scene()->clear_feature_cloud();
+  for (const ClosedLoopSample& s : result->samples) {
+    *eval.add_trajectory() = v1::ToProto(s.pose.position, s.pose.orientation);
+  }
+  for (const Eigen::Vector3d& c : world.feature_centres) *eval.add_objectives() = v1::ToProto(c);
+  if (eval.trajectory_size() < 2) {
+    const v1::Pose only = eval.trajectory(0);
+    *eval.add_trajectory() = only;
+  }
+  v1::EvaluateTrajectoryResponse er;
+  const grpc::Status st = client->EvaluateTrajectory(eval, &er);
+  if (!st.ok()) {
+    return std::string("EvaluateTrajectory: ") + v1::CodeName(st.error_code()) + ": " +
+           st.error_message();
+  }
+  result->driven = er.metrics();
+  return "";
+}
+
+}  // namespace
+
 ClosedLoopResult RunClosedLoop(client::Client* client, const SimWorld& world,
                                const ClosedLoopOptions& options) {
   ClosedLoopResult result;
@@ -118,57 +220,13 @@ ClosedLoopResult RunClosedLoop(client::Client* client, const SimWorld& world,
     if (due && to_goal > options.final_approach) {
       const std::vector<Eigen::Vector3f> features = map.Points();
       if (!options.dump_dir.empty()) {
-        v1::PlanRequest req = base;
-        *req.mutable_start() = v1::ToProto(pose.position, pose.orientation);
-        *req.mutable_goal() = v1::ToProto(goal);
-        req.mutable_scene()->mutable_obstacle_cloud()->set_xyz(v1::PackCloud(floor_cloud));
-        req.mutable_scene()->mutable_feature_cloud()->set_xyz(v1::PackCloud(features));
-        *req.mutable_memory() = session.memory();
-        std::string json;
-        (void)google::protobuf::util::MessageToJsonString(req, &json);
-        char name[32];
-        std::snprintf(name, sizeof name, "/plan_%03zu.json", result.replans.size());
-        std::ofstream(options.dump_dir + name) << json;
+        DumpRequest(base, session, pose, goal, floor_cloud, features, options.dump_dir,
+                    result.replans.size());
       }
-      v1::PlanResponse response;
-      const auto t0 = std::chrono::steady_clock::now();
-      const grpc::Status st =
-          session.Plan(pose.position, pose.orientation, goal, floor_cloud, &features, &response);
-      ReplanRecord rec;
-      rec.time = t;
-      rec.start = pose;
-      rec.round_trip = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      rec.code = v1::CodeName(st.error_code());
-      rec.map_points = int(features.size());
-      if (st.ok()) {
-        const client::Plan plan = client::Client::Decode(response);
-        rec.outcome = plan.outcome;
-        rec.server_total = response.timings().total();
-        rec.plan_m = response.metrics().m();
-        rec.plan_clearance = response.metrics().min_segment_clearance();
-        rec.objectives = response.objectives_size();
-        for (const auto& w : plan.waypoints) rec.waypoints.push_back({w.position, w.roll});
-        // Only a plan the evaluator passed is followed (nothing unsafe is ever executed).
-        if (plan.safe && response.metrics().collision_free() && plan.waypoints.size() >= 2) {
-          std::vector<Waypoint> wps;
-          for (std::size_t i = 1; i < plan.waypoints.size(); ++i) {
-            wps.push_back({plan.waypoints[i].position, plan.waypoints[i].roll});
-          }
-          const std::vector<Waypoint> spaced = SpaceWaypoints(wps, options.waypoint_spacing);
-          rec.predicted_clearance = std::numeric_limits<double>::infinity();
-          if (options.check_tracking) {
-            rec.predicted_clearance = PredictedClearance(client, base, options, vehicle, spaced);
-            rec.refused_tracking = !(rec.predicted_clearance >= options.clearance);
-          }
-          if (!rec.refused_tracking) {
-            vehicle.Follow(spaced);
-            have_plan = true;
-            rec.followed = true;
-          } else {
-            ++result.refused_tracking;
-          }
-        }
-      }
+      const ReplanRecord rec =
+          Replan(client, &session, base, options, t, goal, floor_cloud, features, &vehicle);
+      have_plan = have_plan || rec.followed;
+      if (rec.refused_tracking) ++result.refused_tracking;
       if (!rec.followed) ++result.failed_replans;
       result.replans.push_back(rec);
     }
@@ -177,29 +235,7 @@ ClosedLoopResult RunClosedLoop(client::Client* client, const SimWorld& world,
   result.travelled = vehicle.travelled();
   result.feature_m = result.samples.empty() ? 0.0 : double(seeing) / result.samples.size();
   result.memory = session.memory();
-
-  // The driven path, scored by the server against the ground-truth feature centres.
-  v1::EvaluateTrajectoryRequest eval;
-  *eval.mutable_robot() = base.robot();
-  eval.mutable_robot()->set_clearance(options.clearance);  // judged at d_safe itself
-  *eval.mutable_scene() = base.scene();
-  eval.mutable_scene()->clear_feature_cloud();
-  for (const ClosedLoopSample& s : result.samples) {
-    *eval.add_trajectory() = v1::ToProto(s.pose.position, s.pose.orientation);
-  }
-  for (const Eigen::Vector3d& c : world.feature_centres) *eval.add_objectives() = v1::ToProto(c);
-  if (eval.trajectory_size() < 2) {
-    const v1::Pose only = eval.trajectory(0);
-    *eval.add_trajectory() = only;
-  }
-  v1::EvaluateTrajectoryResponse er;
-  const grpc::Status st = client->EvaluateTrajectory(eval, &er);
-  if (!st.ok()) {
-    result.error = std::string("EvaluateTrajectory: ") + v1::CodeName(st.error_code()) + ": " +
-                   st.error_message();
-  } else {
-    result.driven = er.metrics();
-  }
+  result.error = ScoreDrivenPath(client, base, options, world, &result);
   return result;
 }
 

@@ -348,39 +348,42 @@ std::vector<std::string> SplitCommas(const std::string& s) {
 
 }  // namespace
 
-FlagTable::Result FlagTable::Parse(const std::vector<std::string>& args,
-                                   const Environment& env) const {
-  // Phase 1: names and arity only; nothing is stored yet.
+struct FlagTable::Scanned {
   std::vector<Given> given;
   std::vector<std::string> positional;
   bool help = false, version = false, list = false;
+};
+
+// Phase 1: names and arity only; nothing is stored yet. A subcommand's name ends the scan.
+FlagTable::Result FlagTable::Scan(const std::vector<std::string>& args, Scanned* out) const {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--") {
-      positional.insert(positional.end(), args.begin() + static_cast<long>(i) + 1, args.end());
+      out->positional.insert(out->positional.end(), args.begin() + static_cast<long>(i) + 1,
+                             args.end());
       break;
     }
     if (a.size() < 2 || a[0] != '-') {
-      if (command_ != nullptr) {
-        bool known = false;
-        std::string names;
-        for (const auto& c : commands_) {
-          known = known || c.first == a;
-          names += (names.empty() ? "" : ", ") + c.first;
-        }
-        if (!known) return Error("'" + a + "': unknown command (" + names + ")");
-        *command_ = a;
-        command_rest_->assign(args.begin() + static_cast<long>(i) + 1, args.end());
-        break;
+      if (command_ == nullptr) {
+        out->positional.push_back(a);
+        continue;
       }
-      positional.push_back(a);
-      continue;
+      bool known = false;
+      std::string names;
+      for (const auto& c : commands_) {
+        known = known || c.first == a;
+        names += (names.empty() ? "" : ", ") + c.first;
+      }
+      if (!known) return Error("'" + a + "': unknown command (" + names + ")");
+      *command_ = a;
+      command_rest_->assign(args.begin() + static_cast<long>(i) + 1, args.end());
+      break;
     }
     const std::size_t eq = a.find('=');
     const std::string name = a.substr(0, eq);
     const bool has_value = eq != std::string::npos;
     if (name == "--list-flags") {
-      list = true;
+      out->list = true;
       continue;
     }
     bool negated = false;
@@ -394,21 +397,22 @@ FlagTable::Result FlagTable::Parse(const std::vector<std::string>& args,
       if (i + 1 >= args.size()) return Error(name + ": needs a value (" + f->value_name + ")");
       value = args[++i];
     }
-    if (f->name == "--help") help = true;
-    if (f->name == "--version") version = true;
-    given.push_back({f, value});
+    out->help = out->help || f->name == "--help";
+    out->version = out->version || f->name == "--version";
+    out->given.push_back({f, value});
   }
-  // Phase 2.
-  if (list) return {Action::kList, ""};
-  if (help) return {Action::kHelp, ""};
-  if (version) return {Action::kVersion, ""};
+  return {};
+}
+
+// Phases 2 to 4: repeats refused, the environment for flags not on the command line, then the
+// command line's values.
+FlagTable::Result FlagTable::Store(const Scanned& scanned, const Environment& env) const {
   std::set<const Flag*> seen;
-  for (const Given& g : given) {
+  for (const Given& g : scanned.given) {
     if (!seen.insert(g.flag).second && !g.flag->repeatable) {
       return Error(g.flag->name + ": given more than once");
     }
   }
-  // Phase 3: the environment, for flags not on the command line.
   for (const Flag& f : flags_) {
     if (f.env.empty() || seen.count(&f) > 0) continue;
     const std::optional<std::string> v = env(f.env);
@@ -417,11 +421,14 @@ FlagTable::Result FlagTable::Parse(const std::vector<std::string>& args,
       if (std::string e = f.set(part); !e.empty()) return Error(f.env + ": " + e);
     }
   }
-  // Phase 4.
-  for (const Given& g : given) {
+  for (const Given& g : scanned.given) {
     if (std::string e = g.flag->set(g.value); !e.empty()) return Error(g.flag->name + ": " + e);
   }
-  // Phase 5.
+  return {};
+}
+
+// Phase 5: the positional arguments, then the rest.
+FlagTable::Result FlagTable::StorePositionals(const std::vector<std::string>& positional) const {
   std::size_t k = 0;
   for (const PositionalArg& p : positionals_) {
     if (k < positional.size()) {
@@ -435,6 +442,17 @@ FlagTable::Result FlagTable::Parse(const std::vector<std::string>& args,
     rest_->assign(positional.begin() + static_cast<long>(k), positional.end());
   }
   return {};
+}
+
+FlagTable::Result FlagTable::Parse(const std::vector<std::string>& args,
+                                   const Environment& env) const {
+  Scanned scanned;
+  if (Result r = Scan(args, &scanned); r.action == Action::kError) return r;
+  if (scanned.list) return {Action::kList, ""};
+  if (scanned.help) return {Action::kHelp, ""};
+  if (scanned.version) return {Action::kVersion, ""};
+  if (Result r = Store(scanned, env); r.action == Action::kError) return r;
+  return StorePositionals(scanned.positional);
 }
 
 std::string FlagTable::Help(bool nested) const {

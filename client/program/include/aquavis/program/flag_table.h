@@ -150,8 +150,12 @@ class FlagTable {
     std::string* out;
     bool required;
   };
+  struct Scanned;  // what phase 1 read from the command line (flag_table.cc)
   Flag& AddFlag(Flag flag);
   const Flag* Find(const std::string& name, bool* negated) const;
+  Result Scan(const std::vector<std::string>& args, Scanned* out) const;
+  Result Store(const Scanned& scanned, const Environment& env) const;
+  Result StorePositionals(const std::vector<std::string>& positional) const;
 
   std::string program_, summary_;
   std::vector<Flag> flags_;
