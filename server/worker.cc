@@ -73,7 +73,7 @@ void Plan(const worker::WorkerRequest& job, const std::atomic<bool>* cancel,
   const PlanResult res = Planner::Plan(*req, stop);
   const grpc::Status status = PlanCallStatus(res, deadline_binding);
   SetStatus(status, reply);
-  reply->set_outcome(ToString(res.outcome));
+  reply->set_outcome(convert::OutcomeName(res.outcome));
   reply->set_iterations(res.iterations);
   reply->set_objectives(static_cast<int>(res.objectives.size()));
   reply->set_objectives_s(res.timings.objectives);

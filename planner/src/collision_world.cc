@@ -548,9 +548,9 @@ struct CollisionWorld::Impl {
 const char* ToString(CloudRepresentation r) {
   switch (r) {
     case CloudRepresentation::kMergedBoxes:
-      return "MERGED_BOXES";
+      return "merged_boxes";
     case CloudRepresentation::kVoxelBoxes:
-      return "VOXEL_BOXES";
+      return "voxel_boxes";
   }
   return "UNKNOWN";
 }

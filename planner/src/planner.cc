@@ -30,23 +30,23 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 const char* ToString(PlanOutcome o) {
   switch (o) {
     case PlanOutcome::kConverged:
-      return "CONVERGED";
+      return "converged";
     case PlanOutcome::kConvergedAfterRetry:
-      return "CONVERGED_AFTER_RETRY";
+      return "converged_after_retry";
     case PlanOutcome::kIterationLimitSafe:
-      return "ITERATION_LIMIT_SAFE";
+      return "iteration_limit_safe";
     case PlanOutcome::kTimeLimitSafe:
-      return "TIME_LIMIT_SAFE";
+      return "time_limit_safe";
     case PlanOutcome::kNoSafeTrajectory:
-      return "NO_SAFE_TRAJECTORY";
+      return "no_safe_trajectory";
     case PlanOutcome::kStartInCollision:
-      return "START_IN_COLLISION";
+      return "start_in_collision";
     case PlanOutcome::kGoalInCollision:
-      return "GOAL_IN_COLLISION";
+      return "goal_in_collision";
     case PlanOutcome::kInvalidInput:
-      return "INVALID_INPUT";
+      return "invalid_input";
   }
-  return "UNKNOWN";
+  return "unknown";
 }
 
 bool IsSafe(PlanOutcome o) {

@@ -8,23 +8,23 @@ namespace aquavis {
 const char* ToString(StatusCode code) {
   switch (code) {
     case StatusCode::kOk:
-      return "OK";
+      return "ok";
     case StatusCode::kInvalidArgument:
-      return "INVALID_ARGUMENT";
+      return "invalid_argument";
     case StatusCode::kFailedPrecondition:
-      return "FAILED_PRECONDITION";
+      return "failed_precondition";
     case StatusCode::kResourceExhausted:
-      return "RESOURCE_EXHAUSTED";
+      return "resource_exhausted";
     case StatusCode::kInternal:
-      return "INTERNAL";
+      return "internal";
     case StatusCode::kCancelled:
-      return "CANCELLED";
+      return "cancelled";
   }
-  return "UNKNOWN";
+  return "unknown";
 }
 
 std::string Status::ToString() const {
-  if (ok()) return "OK";
+  if (ok()) return "ok";
   return std::string(aquavis::ToString(code_)) + ": " + message_;
 }
 

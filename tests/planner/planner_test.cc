@@ -419,8 +419,8 @@ TEST(PlannerTest, AheadOnlyLeavesPassedObjectivesToTheMemory) {
 }
 
 TEST(PlannerTest, OutcomeNames) {
-  EXPECT_STREQ(ToString(PlanOutcome::kConvergedAfterRetry), "CONVERGED_AFTER_RETRY");
-  EXPECT_STREQ(ToString(PlanOutcome::kNoSafeTrajectory), "NO_SAFE_TRAJECTORY");
+  EXPECT_STREQ(ToString(PlanOutcome::kConvergedAfterRetry), "converged_after_retry");
+  EXPECT_STREQ(ToString(PlanOutcome::kNoSafeTrajectory), "no_safe_trajectory");
   EXPECT_TRUE(IsSafe(PlanOutcome::kTimeLimitSafe));
   EXPECT_FALSE(IsSafe(PlanOutcome::kGoalInCollision));
 }

@@ -200,5 +200,19 @@ TEST(ConvertTest, PlanResultsMapToResponsesAndCodes) {
   EXPECT_EQ(out.time_budget(), 2.0);
 }
 
+// The service's outcome names (metric labels, logs) are the response enum's for every answer.
+TEST(ConvertTest, OutcomeNamesAreTheResponseEnumsNames) {
+  for (const PlanOutcome o : {PlanOutcome::kConverged, PlanOutcome::kConvergedAfterRetry,
+                              PlanOutcome::kIterationLimitSafe, PlanOutcome::kTimeLimitSafe,
+                              PlanOutcome::kNoSafeTrajectory}) {
+    PlanResult res;
+    res.outcome = o;
+    v1::PlanResponse out;
+    ToProto(res, 1.0, &out);
+    EXPECT_EQ(OutcomeName(o), v1::PlanResponse::Outcome_Name(out.outcome())) << ToString(o);
+  }
+  EXPECT_EQ(OutcomeName(PlanOutcome::kStartInCollision), "START_IN_COLLISION");
+}
+
 }  // namespace
 }  // namespace aquavis::convert

@@ -1,5 +1,6 @@
 #include "aquavis/convert/convert.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -266,6 +267,12 @@ v1::PlanResponse::Outcome OutcomeToProto(PlanOutcome o) {
 }
 
 }  // namespace
+
+std::string OutcomeName(PlanOutcome outcome) {
+  std::string name = ToString(outcome);
+  for (char& c : name) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return name;
+}
 
 Status DecodeCloud(const std::string& field, const std::string& bytes, PointCloud* out) {
   if (!v1::UnpackCloud(bytes, out)) {

@@ -91,6 +91,7 @@ enum class CloudRepresentation {
   /// Every occupied voxel its own cube: the reference the merged boxes are tested against.
   kVoxelBoxes,
 };
+/// "merged_boxes", "voxel_boxes" (every planner enum's ToString is lower_snake_case).
 const char* ToString(CloudRepresentation representation);
 
 struct CollisionWorldOptions {

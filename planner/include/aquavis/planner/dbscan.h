@@ -29,6 +29,7 @@ enum class NeighborIndex {
   kBruteForce,  ///< O(n^2), the reference for tests
 };
 
+/// "grid", "pcl_kdtree", "brute_force".
 const char* ToString(NeighborIndex index);
 
 struct DbscanResult {

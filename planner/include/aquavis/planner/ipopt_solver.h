@@ -27,6 +27,7 @@ enum class SolveStatus {
   kInfeasible,      ///< Infeasible_Problem_Detected or restoration failure
   kFailed,          ///< any other Ipopt return (numerical trouble, invalid numbers, ...)
 };
+/// "converged", "acceptable", "iteration_limit", "stopped", "infeasible", "failed".
 const char* ToString(SolveStatus status);
 
 struct IpoptSolverOptions {

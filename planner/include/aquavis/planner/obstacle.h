@@ -20,6 +20,7 @@ enum class ShapeType {
   kVoxel,  ///< axis-aligned box of occupied voxels from an obstacle cloud, extents `size`
 };
 
+/// "box", "sphere", "cylinder", "mesh", "voxel".
 const char* ToString(ShapeType type);
 
 struct Obstacle {

@@ -33,6 +33,8 @@ enum class PlanOutcome {
   kGoalInCollision,      ///< the body at the goal is closer than the clearance to an obstacle
   kInvalidInput,         ///< `status` says which field and why
 };
+/// lower_snake_case, e.g. "converged_after_retry" (as every planner enum's ToString). The
+/// service reports the proto's upper-case names (PlanResponse.Outcome, metric labels).
 const char* ToString(PlanOutcome outcome);
 /// True for the outcomes that return a trajectory that passed the safety check.
 bool IsSafe(PlanOutcome outcome);

@@ -18,7 +18,8 @@ enum class StatusCode {
   kCancelled,           ///< The stop condition fired before the work finished (not an error).
 };
 
-/// Stable upper-case name of the code, e.g. "INVALID_ARGUMENT".
+/// Stable lower-case name of the code, e.g. "invalid_argument" (every planner enum's ToString
+/// is lower_snake_case; the service edge speaks gRPC's code names).
 const char* ToString(StatusCode code);
 
 class Status {

@@ -12,6 +12,7 @@
 namespace aquavis {
 
 enum class StopReason { kNone = 0, kDeadline, kCancelled, kShutdown };
+/// "none", "deadline", "cancelled", "shutdown".
 const char* ToString(StopReason reason);
 
 class StopCondition {

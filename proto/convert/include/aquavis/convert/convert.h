@@ -83,6 +83,10 @@ std::size_t RequestPoints(const v1::PlanRequest& in);
 std::size_t RequestPoints(const v1::ExtractObjectivesRequest& in);
 std::size_t RequestPoints(const v1::EvaluateTrajectoryRequest& in);
 
+/// The outcome as the service names it (metric labels, logs, the worker's reply): upper snake
+/// case, the PlanResponse.Outcome name for every outcome that is an answer ("CONVERGED"), the
+/// same spelling for those that become errors ("START_IN_COLLISION").
+std::string OutcomeName(PlanOutcome outcome);
 /// A safe or no-safe plan result as a response (outcomes that are errors never get here).
 void ToProto(const PlanResult& result, double time_budget, v1::PlanResponse* out);
 void ToProto(const ExtractionResult& result, const std::vector<StoredObjective>& memory,
