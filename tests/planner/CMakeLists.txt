@@ -1,18 +1,17 @@
-# One test binary per planner source module; ctest sees every gtest case.
+# The planner's tests: one source per planner module (the tree mirrored), one binary (one link and
+# one test discovery instead of 21 in CI); ctest sees every gtest case. The internal units' tests
+# (voxel_boxes, answer_choice, attempt_runner, cost_terms) include headers under planner/src.
 include(GoogleTest)
-foreach(name collision_world scene_cost dbscan objective_memory objective_extractor trajectory_evaluator
-             trajectory_problem planner rrt_connect
-             robot_model pose builtin_scenes hard_scenes motion_clearance warm_starts stop_condition
-             ipopt_solver)
-  add_executable(${name}_test ${name}_test.cc)
-  target_link_libraries(${name}_test PRIVATE aquavis::scenes GTest::gtest_main aquavis_warnings)
-  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS planner)
-endforeach()
-
-# Internal units of the planner (headers under planner/src).
-foreach(name voxel_boxes answer_choice attempt_runner cost_terms)
-  add_executable(${name}_test ${name}_test.cc)
-  target_include_directories(${name}_test PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
-  target_link_libraries(${name}_test PRIVATE aquavis::scenes GTest::gtest_main aquavis_warnings)
-  gtest_discover_tests(${name}_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS planner)
-endforeach()
+set(_planner_tests
+  collision_world scene_cost dbscan objective_memory objective_extractor trajectory_evaluator
+  trajectory_problem planner rrt_connect robot_model pose builtin_scenes hard_scenes
+  motion_clearance warm_starts stop_condition ipopt_solver
+  voxel_boxes answer_choice attempt_runner cost_terms)
+list(TRANSFORM _planner_tests APPEND _test.cc)
+add_executable(planner_tests ${_planner_tests})
+target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
+target_link_libraries(planner_tests PRIVATE aquavis::scenes GTest::gtest_main aquavis_warnings)
+# Every test source parses these; compiled once.
+target_precompile_headers(planner_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>
+                          <vector> <string>)
+gtest_discover_tests(planner_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS planner)
