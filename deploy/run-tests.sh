@@ -19,11 +19,4 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 cmake --build "$build" -j "$(nproc)"
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-# A fresh build has no test times, and ctest then runs the tests in the order they are declared: a
-# long test started last holds one core alone at the end. deploy/ctest-costs.txt (seconds per test
-# from a sanitized run, CTestCostData.txt's format) lets it start the longest first; a build with
-# its own times keeps them. Refresh: copy BUILD/Testing/Temporary/CTestCostData.txt over it.
-mkdir -p "$build/Testing/Temporary"
-[ -s "$build/Testing/Temporary/CTestCostData.txt" ] ||
-  cp "$root/deploy/ctest-costs.txt" "$build/Testing/Temporary/CTestCostData.txt"
 ctest --test-dir "$build" --output-on-failure -j "$(nproc)"

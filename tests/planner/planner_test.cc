@@ -111,9 +111,9 @@ TEST(PlannerTest, PillarsAquaVisRollsTowardsThePillars) {
 
 class ClutterTest : public ::testing::TestWithParam<int> {};
 
-// 50 seeds in five shards of ten: at least 95% solved safely overall (at most one failure per
-// shard of ten is allowed here, and the sum is asserted by the bench in docs/benchmarks.md);
-// every failure comes back with the right outcome and no trajectory.
+// 30 seeds in three shards of ten (CI's time; the 50-seed figure, at least 95 % solved safely, is
+// plan_bench's in docs/benchmarks.md): at most one failure per shard of ten; every failure comes
+// back with the right outcome and no trajectory.
 TEST_P(ClutterTest, SolvedSafelyOrHonestlyRefused) {
   int solved = 0;
   for (int k = 0; k < 10; ++k) {
@@ -132,7 +132,7 @@ TEST_P(ClutterTest, SolvedSafelyOrHonestlyRefused) {
   }
   EXPECT_GE(solved, 9) << "shard " << GetParam();
 }
-INSTANTIATE_TEST_SUITE_P(Seeds, ClutterTest, ::testing::Range(0, 5));
+INSTANTIATE_TEST_SUITE_P(Seeds, ClutterTest, ::testing::Range(0, 3));
 
 // The narrow passage (a cup in front of a wall whose only window is 4.5 m off the line) is solved
 // safely in both modes, whichever initialization it takes.

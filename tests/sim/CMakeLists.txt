@@ -4,13 +4,19 @@ add_executable(sim_tests feature_map_test.cc lidar_test.cc vehicle_test.cc regre
 target_link_libraries(sim_tests PRIVATE aquavis::sim GTest::gtest_main aquavis_warnings)
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS sim)
 
-# The closed loop and the sensitivity runs against the real aquavis-server on loopback.
-add_executable(sim_loop_tests closed_loop_test.cc sensitivity_test.cc)
-target_link_libraries(sim_loop_tests PRIVATE aquavis::sim_loop aquavis_server_testing
-                      GTest::gtest_main aquavis_warnings)
-add_dependencies(sim_loop_tests aquavis-server)
-gtest_discover_tests(sim_loop_tests DISCOVERY_TIMEOUT 120
-  PROPERTIES LABELS sim TIMEOUT 300 RUN_SERIAL TRUE)
+# The closed loop and the sensitivity runs against the real aquavis-server on loopback. The
+# closed-loop tests start one server with one worker and plan one call at a time (one core; they
+# fix the planning latency where they compare runs); the sensitivity fan-out starts two.
+foreach(name closed_loop sensitivity)
+  add_executable(${name}_test ${name}_test.cc)
+  target_link_libraries(${name}_test PRIVATE aquavis::sim_loop aquavis_server_testing
+                        GTest::gtest_main aquavis_warnings)
+  add_dependencies(${name}_test aquavis-server)
+endforeach()
+gtest_discover_tests(closed_loop_test DISCOVERY_TIMEOUT 120
+  PROPERTIES LABELS sim TIMEOUT 300 PROCESSORS 1)
+gtest_discover_tests(sensitivity_test DISCOVERY_TIMEOUT 120
+  PROPERTIES LABELS sim TIMEOUT 300 PROCESSORS 2)
 
 # The experiments command end to end on built binaries (deploy/experiments.sh without the build).
 add_test(NAME sim.experiments
