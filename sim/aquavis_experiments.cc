@@ -29,9 +29,15 @@ struct Args {
   std::string out, part = "all", dump;
   int jobs = 0;  // sensitivity plans in flight; 0: one per server
   std::uint64_t seed = 2021;
-  int sets = 10;
+  int sets = 20;         // weight sets per environment
+  int sweep_seeds = 20;  // seeds of the sweep (0: no sweep)
+  std::uint64_t sweep_first = 1;
   double v_w = ClosedLoopOptions().v_w;
-  bool all_objectives = false;  // --all-objectives: the paper's formulation, no ahead-only filter
+  double timeout = ClosedLoopOptions().timeout;
+  std::vector<std::string> worlds = WorldNames();
+  bool paper_formulation = true;  // also run AquaVis with every remembered objective
+  std::vector<int> power_sets = {4,
+                                 8};  // the sweep again at these set counts (how many are enough)
 };
 
 std::string Fixed(double v, int digits = 2) {
@@ -66,68 +72,111 @@ double MaxRollDeg(const ClosedLoopResult& r) {
 
 struct LoopRun {
   std::string world, mode;
+  bool all_objectives = false;  // the paper's formulation as written
   ClosedLoopResult result;
 };
 
-// The four runs: both worlds, AquaNav then AquaVis in each.
+ClosedLoopOptions LoopOptions(const Args& args, const std::string& world, bool aquanav,
+                              bool all_objectives) {
+  ClosedLoopOptions o;
+  o.aquanav = aquanav;
+  o.v_w = args.v_w;
+  o.objectives_ahead_only = !all_objectives;
+  o.timeout = args.timeout;
+  if (!args.dump.empty()) {
+    o.dump_dir = args.dump + "/" + world + (aquanav ? "_aquanav" : "_aquavis") +
+                 (all_objectives ? "_all" : "");
+    ::mkdir(args.dump.c_str(), 0755);
+    ::mkdir(o.dump_dir.c_str(), 0755);
+  }
+  return o;
+}
+
+// Every world, AquaNav then AquaVis; then, for the paper's formulation, AquaVis with every
+// remembered objective in the worlds of the paper.
 std::vector<LoopRun> RunLoops(client::Client* client, const Args& args) {
+  std::vector<std::tuple<std::string, bool, bool>> plan;  // world, aquanav, all objectives
+  for (const std::string& world : args.worlds) {
+    plan.emplace_back(world, true, false);
+    plan.emplace_back(world, false, false);
+  }
+  if (args.paper_formulation) {
+    for (const std::string& world : args.worlds) {
+      if (world != "pillars_level") plan.emplace_back(world, false, true);
+    }
+  }
   std::vector<LoopRun> runs;
-  ProgressBar bar("closed-loop runs", 4);
-  for (const std::string world : {"pillars", "shipwreck"}) {
+  ProgressBar bar("closed-loop runs", int(plan.size()));
+  for (const auto& [world, aquanav, all] : plan) {
     SimWorld w;
     MakeWorld(world, &w);
-    for (const bool aquanav : {true, false}) {
-      ClosedLoopOptions o;
-      o.aquanav = aquanav;
-      o.v_w = args.v_w;
-      o.objectives_ahead_only = !args.all_objectives;
-      if (!args.dump.empty()) {
-        o.dump_dir = args.dump + "/" + world + (aquanav ? "_aquanav" : "_aquavis");
-        ::mkdir(args.dump.c_str(), 0755);
-        ::mkdir(o.dump_dir.c_str(), 0755);
-      }
-      runs.push_back({world, aquanav ? "AquaNav" : "AquaVis", RunClosedLoop(client, w, o)});
-      bar.Tick(world + (aquanav ? " AquaNav" : " AquaVis"));
-    }
+    runs.push_back({world, aquanav ? "AquaNav" : "AquaVis", all,
+                    RunClosedLoop(client, w, LoopOptions(args, world, aquanav, all))});
+    bar.Tick(world + (aquanav ? " AquaNav" : " AquaVis") + (all ? " (all objectives)" : ""));
   }
   return runs;
 }
 
 void LoopIntroduction(std::ostream& md) {
-  md << "## Closed loop: Pillars and Shipwreck, AquaNav versus AquaVis\n\n"
-     << "The simulated Aqua2 (0.4 m/s, bounded turn and roll rates) starts at (0, 0, 0) facing "
-        "the goal (12, 0, 0). Every 0.5 s the lidar (120 x 90 degrees, tilted down 40 degrees, "
-        "100 x 75 rays, 6 m) scans; hits on feature-rich surfaces enter a voxel map (0.05 m, at "
-        "most 60000 points). Every 2 s the map goes to the server through a `ReplanningSession` "
-        "(DBSCAN 0.2 m / 5 points, 15 objectives, 0.5 m merge; the memory travels in the "
-        "messages), and the vehicle follows the new plan if the server reports it safe. "
-        "Obstacles are known to the planner (the prior map); features only as sensed.\n\n"
+  md << "## Closed loop in unknown environments: AquaNav versus AquaVis\n\n"
+     << "The simulated Aqua2 (0.4 m/s, bounded turn and roll rates) drives each world's legs in "
+        "turn. Every 0.5 s the lidar (120 x 90 degrees, tilted down 40 degrees, 100 x 75 rays, "
+        "6 m) scans. The planner never sees the world: every surface hit enters the vehicle's "
+        "obstacle map (0.1 m voxels, at most 60000 points, the oldest dropped first), sent as "
+        "the request's obstacle cloud; hits on feature-rich surfaces enter the feature map "
+        "(0.05 m, at most 60000 points), sent as its feature cloud. Every 2 s a replan goes to "
+        "the server through a `ReplanningSession` (DBSCAN 0.2 m / 5 points, 15 objectives, "
+        "0.5 m merge; the memory travels in the messages). Planning takes time: the plan starts "
+        "from the pose the vehicle is predicted to have when the answer arrives (the previous "
+        "round trip ahead), the vehicle keeps following its current plan during the call, and "
+        "the answer is adopted after the call's measured round trip in simulated time. A plan "
+        "is followed only if the server reports it safe and the follower's predicted path for "
+        "it keeps d_safe against what the vehicle has sensed. The replanning period, 2 s, is "
+        "ours: the paper gives none; it is longer than every measured round trip, so a plan "
+        "always arrives before the next is asked for, and a plan is at most 0.8 m of travel "
+        "old.\n\n"
         "*Feature M*: the fraction of scans that return at least 5 feature points (a trackable "
-        "cluster). *Driven M*: the server's evaluator on the driven path (one state per scan) "
-        "against the true centres of the feature regions, the paper's M. *Driven clearance*: the "
-        "evaluator's continuous swept-hull clearance of the driven path.\n\n";
+        "cluster); *pass*: only the scans of the pass leg (the paper counts Shipwreck \"excluding "
+        "ascent and descent\"). *Driven M*: the server's evaluator on the driven path (one state "
+        "per scan) against the true centres of the feature regions, the paper's M. *Driven "
+        "clearance*: the evaluator's continuous swept-hull clearance of the driven path against "
+        "the true solids. *Latency*: the simulated seconds from a replan's request to its "
+        "adoption (the measured round trip); *start error*: how far the vehicle was from the "
+        "predicted start when the answer came.\n\n";
+}
+
+double PassM(const ClosedLoopResult& c, bool driven) {
+  for (const LegStats& l : c.legs) {
+    if (l.name == "pass") return driven ? l.driven_m : l.feature_m;
+  }
+  return std::nan("");
 }
 
 // One table row per run; a run that ended in an error is printed to stderr and fails the command.
-void LoopTable(const std::vector<LoopRun>& runs, std::ostream& md, bool* ok) {
+void LoopTable(const std::vector<LoopRun>& runs, bool all_objectives, std::ostream& md, bool* ok) {
   md << "| world | mode | reached | time s | travelled m | replans | not followed (for the "
-        "predicted path) | feature M "
-        "| driven M | driven clearance m | min planned clearance m | max roll deg | replan round "
-        "trip median / max ms |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "predicted path) | feature M all / pass | driven M all / pass | driven clearance m | min "
+        "planned clearance m | max roll deg | latency median / max s | max start error m | "
+        "obstacle points (last) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const LoopRun& r : runs) {
+    if (r.all_objectives != all_objectives) continue;
     const ClosedLoopResult& c = r.result;
-    std::vector<double> rt;
-    double min_planned = std::numeric_limits<double>::infinity();
+    std::vector<double> lat;
+    double min_planned = std::numeric_limits<double>::infinity(), start_error = 0;
     for (const ReplanRecord& p : c.replans) {
-      rt.push_back(1e3 * p.round_trip);
+      lat.push_back(p.latency);
+      start_error = std::max(start_error, p.start_error);
       if (p.followed) min_planned = std::min(min_planned, p.plan_clearance);
     }
     md << "| " << r.world << " | " << r.mode << " | " << (c.reached ? "yes" : "**no**") << " | "
        << Fixed(c.time, 1) << " | " << Fixed(c.travelled) << " | " << c.replans.size() << " | "
-       << c.failed_replans << " (" << c.refused_tracking << ") | " << Fixed(c.feature_m) << " | "
-       << Fixed(c.driven.m()) << " | " << Fixed(c.driven.min_segment_clearance(), 3) << " | "
-       << Fixed(min_planned, 3) << " | " << Fixed(MaxRollDeg(c), 0) << " | " << Fixed(Median(rt), 1)
-       << " / " << Fixed(rt.empty() ? 0 : *std::max_element(rt.begin(), rt.end()), 1) << " |\n";
+       << c.failed_replans << " (" << c.refused_tracking << ") | " << Fixed(c.feature_m) << " / "
+       << Fixed(PassM(c, false)) << " | " << Fixed(c.driven.m()) << " / " << Fixed(PassM(c, true))
+       << " | " << Fixed(c.driven.min_segment_clearance(), 3) << " | " << Fixed(min_planned, 3)
+       << " | " << Fixed(MaxRollDeg(c), 0) << " | " << Fixed(Median(lat), 3) << " / "
+       << Fixed(lat.empty() ? 0 : *std::max_element(lat.begin(), lat.end()), 3) << " | "
+       << Fixed(start_error, 3) << " | "
+       << (c.replans.empty() ? 0 : c.replans.back().obstacle_points) << " |\n";
     if (!c.error.empty()) {
       std::fprintf(stderr, "aquavis-experiments: %s %s: %s\n", r.world.c_str(), r.mode.c_str(),
                    c.error.c_str());
@@ -137,73 +186,79 @@ void LoopTable(const std::vector<LoopRun>& runs, std::ostream& md, bool* ok) {
   md << "\n";
 }
 
-// One line per world: AquaVis against AquaNav.
-void LoopComparison(const std::vector<LoopRun>& runs, std::ostream& md) {
-  const double clearance = 0.6;
-  for (std::size_t i = 0; i + 1 < runs.size(); i += 2) {
+// One line per world: AquaVis against AquaNav (the default formulation).
+void LoopComparison(const std::vector<LoopRun>& runs, double clearance, std::ostream& md) {
+  for (std::size_t i = 0; i + 1 < runs.size(); ++i) {
     const LoopRun &nav = runs[i], &vis = runs[i + 1];
-    md << "- **" << nav.world << "**: feature M " << Fixed(vis.result.feature_m) << " (AquaVis) "
-       << "versus " << Fixed(nav.result.feature_m) << " (AquaNav); driven M "
+    if (nav.all_objectives || vis.all_objectives || nav.world != vis.world) continue;
+    md << "- **" << nav.world << "**: feature M (pass) " << Fixed(PassM(vis.result, false))
+       << " (AquaVis) versus " << Fixed(PassM(nav.result, false)) << " (AquaNav); driven M "
        << Fixed(vis.result.driven.m()) << " versus " << Fixed(nav.result.driven.m())
        << "; driven clearance " << Fixed(vis.result.driven.min_segment_clearance(), 3) << " / "
-       << Fixed(nav.result.driven.min_segment_clearance(), 3) << " m (requested " << clearance
-       << " m); AquaVis rolls up to " << Fixed(MaxRollDeg(vis.result), 0)
-       << " degrees to bring the features into the down-tilted camera's view (the paper's "
-          "90-degree roll), AquaNav "
+       << Fixed(nav.result.driven.min_segment_clearance(), 3) << " m (d_safe " << clearance
+       << " m); AquaVis rolls up to " << Fixed(MaxRollDeg(vis.result), 0) << " degrees, AquaNav "
        << Fixed(MaxRollDeg(nav.result), 0) << ".\n";
   }
+  md << "\n";
 }
 
-void LoopDeviations(const Args& args, std::ostream& md) {
-  md << "\nWhere this differs from the paper's setup, and why:\n\n";
-  if (args.all_objectives) {
-    md << "- These runs use the paper's formulation as written (`--all-objectives`: every "
-          "remembered objective pulls every state, no `objectives_ahead_only`). A run that does "
-          "not reach its goal lingers by objectives already passed: the greedy visibility cost "
-          "outweighs the few metres back.\n";
-  } else {
-    md << "- Plans use `objectives_ahead_only`. With the paper's formulation alone (every "
-          "remembered objective pulls every state), the replanning vehicle lingered at the last "
-          "pillar until the 120 s timeout: the greedy visibility cost outweighs the few metres "
-          "back, so each new plan turned towards the objective just passed "
-          "(`aquavis-experiments --all-objectives` reproduces it).\n";
-  }
-  md << "- Plans keep d_safe plus a 0.15 m tracking margin (0.75 m): the vehicle cuts corners and "
-        "lags a new plan by its turn rate, and the driven path is what must keep 0.6 m.\n"
+void PaperFormulation(const std::vector<LoopRun>& runs, std::ostream& md, bool* ok) {
+  bool any = false;
+  for (const LoopRun& r : runs) any = any || r.all_objectives;
+  if (!any) return;
+  md << "### The paper's formulation as written\n\nAquaVis with every remembered objective "
+        "pulling every state (no `objectives_ahead_only`), beside the default above:\n\n";
+  LoopTable(runs, true, md, ok);
+  md << "A run that does not reach its goal lingers by objectives it has passed: the visibility "
+        "cost of the greedy formulation outweighs the metres back, so each new plan turns "
+        "towards the objective just behind. This is why the default plans only for objectives "
+        "ahead (`PlanOptions.objectives_ahead_only`).\n\n";
+}
+
+void LoopDeviations(std::ostream& md) {
+  md << "Where this differs from the paper's setup (each measured where it can be):\n\n"
+        "- Plans use `objectives_ahead_only` (the paper's formulation: the table above).\n"
+        "- Plans keep d_safe plus a 0.15 m tracking margin (0.75 m): the vehicle cuts corners "
+        "and lags a new plan by its turn rate, and the driven path is what must keep 0.6 m.\n"
         "- Waypoints closer than 0.3 m along a plan are merged before the vehicle gets them: the "
         "optimizer bunches states where it lingers in view of an objective, and a follower "
         "circles bunched waypoints.\n"
-        "- The Shipwreck world's side features sit on the upper strip of the hull (0.1 to 0.6 m "
-        "above the path): with features lower on the side the straight AquaNav pass sees them too "
-        "and the comparison says little (the built-in planner scene keeps them there).\n"
-        "- Planning takes no simulated time; obstacles come from a prior map, features only from "
-        "the lidar.\n\n";
+        "- The paper does not give its features' heights. Pillars' patches sit 0.9 to 1.5 m "
+        "above the path, where a level, down-tilted camera cannot see them; `pillars_level` "
+        "puts them at path height (the rows above: there AquaNav's straight pass sees them "
+        "too). The Shipwreck's side features sit on the hull's upper strip (0.1 to 0.6 m above "
+        "the pass).\n"
+        "- The obstacle map comes from the same simulated lidar as the features (the paper's "
+        "AquaNav maps from SVIn2's point cloud); odometry is exact.\n"
+        "- The alignment term is squared (`a_w * sum ||p_k + av(S) - p_(k+1)||^2`); the paper's "
+        "Eq. spec_align is the unsquared norm, available as `PlanOptions.alignment = NORM`; "
+        "Table I under both is compared in the sensitivity section below.\n\n";
 }
 
 // The replans of one run, folded.
 void ReplanDetails(const LoopRun& r, std::ostream& md) {
-  md << "<details><summary>" << r.mode
-     << " replans</summary>\n\n| t s | code | outcome | "
-        "followed | objectives | map points | plan M | round trip ms | server ms |\n"
-        "|---|---|---|---|---|---|---|---|---|\n";
+  md << "<details><summary>" << r.mode << (r.all_objectives ? " (all objectives)" : "")
+     << " replans</summary>\n\n| t s | leg | code | outcome | followed | objectives | feature "
+        "points | obstacle points | plan M | latency s | start error m | server ms |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ReplanRecord& p : r.result.replans) {
-    md << "| " << Fixed(p.time, 1) << " | " << p.code << " | " << p.outcome << " | "
-       << (p.followed ? "yes" : "no") << " | " << p.objectives << " | " << p.map_points << " | "
-       << Fixed(p.plan_m) << " | " << Fixed(1e3 * p.round_trip, 1) << " | "
-       << Fixed(1e3 * p.server_total, 1) << " |\n";
+    md << "| " << Fixed(p.time, 1) << " | " << p.leg << " | " << p.code << " | " << p.outcome
+       << " | " << (p.followed ? "yes" : "no") << " | " << p.objectives << " | " << p.map_points
+       << " | " << p.obstacle_points << " | " << Fixed(p.plan_m) << " | " << Fixed(p.latency, 3)
+       << " | " << Fixed(p.start_error, 3) << " | " << Fixed(1e3 * p.server_total, 1) << " |\n";
   }
   md << "\n</details>\n\n";
 }
 
 // Per world: the top view and the features-over-time figure, then each run's replans.
-void LoopPictures(const std::vector<LoopRun>& runs, const std::string& pics, std::ostream& md,
-                  bool* ok) {
-  for (const std::string world : {"pillars", "shipwreck"}) {
+void LoopPictures(const std::vector<LoopRun>& runs, const Args& args, const std::string& pics,
+                  std::ostream& md, bool* ok) {
+  for (const std::string& world : args.worlds) {
     SimWorld w;
     MakeWorld(world, &w);
     std::vector<NamedRun> named;
     for (const LoopRun& r : runs) {
-      if (r.world == world) named.push_back({r.mode, &r.result});
+      if (r.world == world && !r.all_objectives) named.push_back({r.mode, &r.result});
     }
     const std::string top = world + "_top.svg", feat = world + "_features.svg";
     const std::string dir = pics + "/";
@@ -211,11 +266,12 @@ void LoopPictures(const std::vector<LoopRun>& runs, const std::string& pics, std
         !WriteFile(dir + feat, FeaturesOverTimeSvg(named))) {
       *ok = false;
     }
-    md << "### " << world << "\n\nTop view (obstacles red, feature regions blue, a dot per scan, "
-       << "filled when the scan observed features):\n\n![" << world << " top view](experiments/"
-       << top << ")\n\nFeatures observed per scan over time (the paper's Figure 7"
-       << (world == "pillars" ? "c" : "f") << "):\n\n![" << world << " features](experiments/"
-       << feat << ")\n\n";
+    md << "### " << world << "\n\n"
+       << w.description << ". Top view (obstacles red, feature "
+       << "regions blue, a dot per scan, filled when the scan observed features):\n\n![" << world
+       << " top view](experiments/" << top << ")\n\nFeatures observed per scan over time (the "
+       << "paper's Figure 7" << (world == "shipwreck" ? "f" : "c") << "):\n\n![" << world
+       << " features](experiments/" << feat << ")\n\n";
     for (const LoopRun& r : runs) {
       if (r.world == world) ReplanDetails(r, md);
     }
@@ -227,10 +283,11 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
   const std::vector<LoopRun> runs = RunLoops(client, args);
   std::ostringstream md;
   LoopIntroduction(md);
-  LoopTable(runs, md, ok);
-  LoopComparison(runs, md);
-  LoopDeviations(args, md);
-  LoopPictures(runs, pics, md, ok);
+  LoopTable(runs, false, md, ok);
+  LoopComparison(runs, ClosedLoopOptions().clearance, md);
+  PaperFormulation(runs, md, ok);
+  LoopDeviations(md);
+  LoopPictures(runs, args, pics, md, ok);
   return md.str();
 }
 
@@ -246,8 +303,9 @@ const std::map<std::string, std::string>& Explanations() {
        "with the trajectory pinned at 12 m the effect on d_obj and d_align is small and its sign "
        "follows the noise of the other weights."},
       {"r_w",
-       "r_w weighs rotation changes; the paper's coefficients for it are the smallest in every "
-       "row (|q| <= 0.32), i.e. barely distinguishable from zero there as well."},
+       "r_w weighs rotation changes. In Table I its length and d_align coefficients (-0.06, "
+       "-0.03) are the smallest of their rows, its d_obj one (0.32) is not; the paper gives no "
+       "standard errors, so whether its small ones are distinguishable from zero is unknown."},
       {"o_w",
        "o_w acts only in the l1 penalty form and only while a segment is closer than d_safe: "
        "where every segment keeps its clearance (always in `open`, which has no obstacles, and "
@@ -269,15 +327,18 @@ const std::map<std::string, std::string>& Explanations() {
   return e;
 }
 
-SensitivityResult RunSensitivityPlans(client::Client* client, const Args& args) {
-  ProgressBar bar("sensitivity plans", int(SensitivityEnvironments().size()) * args.sets);
+SensitivityResult RunSensitivityPlans(
+    client::Client* client, const Args& args, std::uint64_t seed, const std::string& label,
+    v1::PlanOptions::AlignmentForm alignment = v1::PlanOptions::SQUARED) {
+  ProgressBar bar(label, int(SensitivityEnvironments().size()) * args.sets);
   SensitivityResult res = RunSensitivity(
-      client, args.seed, args.sets, [&](const std::string& env) { bar.Tick(env); },
-      args.jobs > 0 ? args.jobs : int(args.servers.size()));
+      client, seed, args.sets, [&](const std::string& env) { bar.Tick(env); },
+      args.jobs > 0 ? args.jobs : int(args.servers.size()), alignment);
   for (const SensitivityRun& r : res.runs) {
     if (r.code != "OK") {
-      std::fprintf(stderr, "aquavis-experiments: %s set %d: %s %s\n", r.env.c_str(), r.set,
-                   r.code.c_str(), r.message.c_str());
+      std::fprintf(stderr, "aquavis-experiments: seed %llu %s set %d: %s %s\n",
+                   static_cast<unsigned long long>(seed), r.env.c_str(), r.set, r.code.c_str(),
+                   r.message.c_str());
     }
   }
   return res;
@@ -296,79 +357,78 @@ bool WriteRunsCsv(const std::vector<SensitivityRun>& runs, const std::string& pa
 }
 
 void SensitivityIntroduction(const Args& args, const SensitivityResult& res, std::ostream& md) {
+  const std::size_t envs = SensitivityEnvironments().size();
   md << "## Sensitivity analysis (Table I)\n\n"
      << "Five environments (`blocks`: objectives 3 m to the left of the line with two boxes by "
         "it; `open`: the same objectives, no obstacles; `pillars`; `shipwreck`; `clutter`, seed "
         "3), each from the 12 m straight line only (no detours, no sampling), the penalty "
         "collision form so that o_w acts, objectives extracted by the server from each scene's "
-        "feature cloud. "
-     << args.sets << " weight sets (seed " << args.seed
+        "feature cloud. Per environment "
+     << args.sets << " weight sets of its own (seed " << args.seed
      << "): the service defaults (t_w r_w o_w d_w a_w v_w = 1 1 20 1 1 1), then the defaults "
-        "times 10^u, u uniform in [-1, 1] per weight. "
+        "times 10^u, u uniform in [-1, 1] per weight, drawn independently for each environment. "
      << res.used << " of " << res.runs.size()
-     << " plans came back safe and enter the pooled least-squares fit K = Q^T W + b, W = "
-        "log10 of the weights. Raw runs: [sensitivity_runs.csv](experiments/"
+     << " plans came back safe and enter the least-squares fit K = Q^T W + b_env, W = log10 of "
+        "the weights, one intercept per environment (fixed effects: the environments differ in "
+        "their lengths and distances, which is not the weights' doing); "
+     << res.fits[0].dof << " residual degrees of freedom (" << res.used << " runs, 6 coefficients, "
+     << envs
+     << " intercepts). Raw runs: [sensitivity_runs.csv](experiments/"
         "sensitivity_runs.csv).\n\n";
 }
 
-// Table I's rows, ours under the paper's, with the sign comparison; each disagreement goes to
-// *notes with its statistics and explanation. Returns the number of disagreements.
-int SensitivityTable(const SensitivityResult& res, std::ostream& md, std::ostream& notes, bool* ok,
-                     bool* v_w_signs) {
-  int disagreements = 0;
+std::string Cell(const LinearFit& fit, int j) {
+  return Fixed(fit.q(j)) + " ± " + Fixed(fit.q_se(j)) + " (t " + Fixed(fit.t(j), 1) + ")";
+}
+
+// Table I's rows, ours under the paper's, with each sign's verdict; each determined disagreement
+// goes to *notes with its statistics and the reason we see for it.
+void SensitivityTable(const SensitivityResult& res, std::ostream& md, std::ostream& notes,
+                      bool* ok) {
   md << "| K | source | t_w | r_w | o_w | d_w | a_w | v_w | b | R^2 |\n"
         "|---|---|---|---|---|---|---|---|---|---|\n";
   const char* row_names[] = {"Vis. Obj. (d_obj)", "Traj. Len.", "Align Dis. (d_align)"};
-  *v_w_signs = true;
   for (int k = 0; k < 3; ++k) {
-    const LinearFit& fit = res.fits[k];
+    const LinearFit& fit = res.fits[std::size_t(k)];
     if (!fit.error.empty()) {
       md << "| " << row_names[k] << " | ours | " << fit.error << " |||||||\n";
       *ok = false;
-      *v_w_signs = false;
       continue;
     }
     md << "| " << row_names[k] << " | paper |";
     for (int j = 0; j < 7; ++j) md << " " << Fixed(kPaperTable[k][j]) << " |";
     md << " |\n| | ours |";
-    for (int j = 0; j < 6; ++j) md << " " << Fixed(fit.q(j)) << " ± " << Fixed(fit.q_se(j)) << " |";
-    md << " " << Fixed(fit.b) << " | " << Fixed(fit.r2) << " |\n| | sign agrees |";
+    for (int j = 0; j < 6; ++j) md << " " << Cell(fit, j) << " |";
+    md << " " << Fixed(fit.b) << " (mean of " << fit.b_groups.size() << ") | " << Fixed(fit.r2)
+       << " |\n| | sign |";
     for (int j = 0; j < 6; ++j) {
-      const bool agree = (fit.q(j) > 0) == (kPaperTable[k][j] > 0);
-      md << " " << (agree ? "yes" : "**no**") << " |";
-      if (j == 5 && !agree) *v_w_signs = false;
-      if (agree) continue;
-      ++disagreements;
-      const double t = fit.q(j) / fit.q_se(j);
-      notes << "- **" << kWeightNames[j] << " on " << kResponseNames[k] << "**: ours "
-            << Fixed(fit.q(j)) << " ± " << Fixed(fit.q_se(j)) << " (t = " << Fixed(t, 1)
-            << (std::abs(t) < 2 ? ", within two standard errors of zero" : ", significant")
-            << "), paper " << Fixed(kPaperTable[k][j]) << ". " << Explanations().at(kWeightNames[j])
-            << "\n";
+      const SignVerdict v = res.verdicts[std::size_t(k)][std::size_t(j)];
+      md << " " << (v == SignVerdict::kDisagrees ? "**disagrees**" : ToString(v)) << " |";
+      if (v != SignVerdict::kDisagrees) continue;
+      notes << "- **" << kWeightNames[std::size_t(j)] << " on " << kResponseNames[std::size_t(k)]
+            << "**: ours " << Cell(fit, j) << ", paper " << Fixed(kPaperTable[k][j]) << ". "
+            << Explanations().at(kWeightNames[std::size_t(j)]) << "\n";
     }
-    md << " |\n";
+    md << " | |\n";
   }
-  return disagreements;
 }
 
-std::string SensitivitySection(client::Client* client, const Args& args, const std::string& pics,
-                               bool* ok, bool* v_w_signs) {
-  const SensitivityResult res = RunSensitivityPlans(client, args);
+std::string SensitivitySection(const SensitivityResult& res, const Args& args,
+                               const std::string& pics, bool* ok) {
   if (!WriteRunsCsv(res.runs, pics + "/sensitivity_runs.csv")) *ok = false;
   std::ostringstream md, notes;
   SensitivityIntroduction(args, res, md);
-  const int disagreements = SensitivityTable(res, md, notes, ok, v_w_signs);
-  md << "\n± is one standard error of the coefficient. The v_w column "
-     << (*v_w_signs ? "has the paper's signs in every row"
-                    : "does **not** have the paper's signs in every row")
+  SensitivityTable(res, md, notes, ok);
+  md << "\n± is one standard error, t the coefficient over it. A sign is counted only where "
+        "|t| >= 2 (*agrees* or *disagrees* with Table I); below that the data do not determine "
+        "it (*undetermined*), whatever its point estimate. Of the 18 coefficients: **"
+     << res.counts.agree << " agree, " << res.counts.disagree << " disagree, "
+     << res.counts.undetermined << " undetermined**. The v_w column "
+     << (res.v_w_agrees ? "agrees with the paper in every row"
+                        : "does **not** agree with the paper in every row")
      << " (negative for d_obj, positive for length and d_align).\n\n";
-  md << "### Disagreements with Table I (" << disagreements << ")\n\n";
-  if (disagreements == 0) {
-    md << "None: every coefficient has the paper's sign.\n\n";
-  } else {
-    md << notes.str() << "\n";
-  }
-  // Per environment, the default weights, for orientation.
+  md << "### Determined disagreements with Table I (" << res.counts.disagree << ")\n\n";
+  md << (res.counts.disagree == 0 ? std::string("None.\n\n") : notes.str() + "\n");
   md << "Per environment with the default weights (set 0):\n\n| env | outcome | M | d_obj m | "
         "length m | d_align m |\n|---|---|---|---|---|---|\n";
   for (const SensitivityRun& r : res.runs) {
@@ -378,6 +438,179 @@ std::string SensitivitySection(client::Client* client, const Args& args, const s
   }
   md << "\n";
   return md.str();
+}
+
+// The same seed's analysis with the alignment term as the paper writes it (the unsquared norm):
+// the coefficients side by side, and the verdict counts of each.
+std::string AlignmentSection(const SensitivityResult& squared, const SensitivityResult& norm) {
+  std::ostringstream md;
+  md << "### The paper's alignment term (Eq. spec_align unsquared)\n\nThe same weight sets and "
+        "seed, every plan with `PlanOptions.alignment = NORM` (a_w sum |r_i|, smoothed by 1 cm "
+        "at 0) instead of our squared default. "
+     << norm.used << " of " << norm.runs.size() << " plans safe. Coefficients, squared / norm:\n\n"
+     << "| K | t_w | r_w | o_w | d_w | a_w | v_w |\n|---|---|---|---|---|---|---|\n";
+  for (int k = 0; k < 3; ++k) {
+    const LinearFit &a = squared.fits[std::size_t(k)], &b = norm.fits[std::size_t(k)];
+    md << "| " << kResponseNames[std::size_t(k)] << " |";
+    for (int j = 0; j < 6; ++j) {
+      if (!a.error.empty() || !b.error.empty()) {
+        md << " - |";
+        continue;
+      }
+      md << " " << Fixed(a.q(j)) << " (t " << Fixed(a.t(j), 1) << ") / " << Fixed(b.q(j)) << " (t "
+         << Fixed(b.t(j), 1) << ") |";
+    }
+    md << "\n";
+  }
+  md << "\nSigns against Table I: squared " << squared.counts.agree << " agree, "
+     << squared.counts.disagree << " disagree, " << squared.counts.undetermined
+     << " undetermined; norm " << norm.counts.agree << " agree, " << norm.counts.disagree
+     << " disagree, " << norm.counts.undetermined << " undetermined. The v_w column "
+     << (norm.v_w_agrees ? "agrees" : "does not agree")
+     << " under the norm. With the norm, a_w "
+        "pulls each misaligned segment with a constant force instead of one proportional to "
+        "its misalignment, so its coefficients need not keep their size or sign.\n\n";
+  return md.str();
+}
+
+// ---------------------------------------------------------------- seed sweep
+
+struct Sweep {
+  std::vector<std::uint64_t> seeds;
+  std::vector<SensitivityResult> results;
+};
+
+Sweep RunSweep(client::Client* client, const Args& args) {
+  Sweep sw;
+  for (int i = 0; i < args.sweep_seeds; ++i) {
+    const std::uint64_t seed = args.sweep_first + std::uint64_t(i);
+    sw.seeds.push_back(seed);
+    sw.results.push_back(
+        RunSensitivityPlans(client, args, seed, "sweep seed " + std::to_string(seed)));
+  }
+  return sw;
+}
+
+std::string Distribution(std::vector<int> v) {
+  std::sort(v.begin(), v.end());
+  std::map<int, int> histogram;
+  for (int x : v) ++histogram[x];
+  std::ostringstream s;
+  s << v.front() << " / " << v[v.size() / 2] << " / " << v.back() << " (";
+  bool first = true;
+  for (const auto& [value, n] : histogram) {
+    s << (first ? "" : ", ") << value << ": " << n;
+    first = false;
+  }
+  s << ")";
+  return s.str();
+}
+
+void SweepCsv(const Sweep& sw, const std::string& path, bool* ok) {
+  std::ostringstream csv;
+  csv << "seed,response,weight,q,se,t,verdict\n";
+  for (std::size_t i = 0; i < sw.seeds.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const LinearFit& fit = sw.results[i].fits[std::size_t(k)];
+      for (int j = 0; j < 6 && fit.error.empty(); ++j) {
+        csv << sw.seeds[i] << "," << kResponseNames[std::size_t(k)] << ","
+            << kWeightNames[std::size_t(j)] << "," << fit.q(j) << "," << fit.q_se(j) << ","
+            << fit.t(j) << "," << ToString(sw.results[i].verdicts[std::size_t(k)][std::size_t(j)])
+            << "\n";
+      }
+    }
+  }
+  if (!WriteFile(path, csv.str())) *ok = false;
+}
+
+std::string SweepSection(const Sweep& sw, const Args& args, const std::string& pics, bool* ok) {
+  SweepCsv(sw, pics + "/sensitivity_sweep.csv", ok);
+  std::vector<int> agree, disagree, undetermined;
+  int v_w_all = 0;
+  std::array<std::array<std::array<int, 3>, 6>, 3> cells{};  // [k][j][verdict]
+  for (const SensitivityResult& r : sw.results) {
+    agree.push_back(r.counts.agree);
+    disagree.push_back(r.counts.disagree);
+    undetermined.push_back(r.counts.undetermined);
+    v_w_all += r.v_w_agrees;
+    for (int k = 0; k < 3; ++k) {
+      for (int j = 0; j < 6; ++j)
+        ++cells[std::size_t(k)][std::size_t(j)][int(r.verdicts[std::size_t(k)][std::size_t(j)])];
+    }
+  }
+  std::ostringstream md;
+  md << "### Over " << sw.seeds.size() << " seeds (" << sw.seeds.front() << " to "
+     << sw.seeds.back() << ")\n\nThe same analysis, " << args.sets
+     << " weight sets per environment, for each seed: what one seed's table says is one draw of "
+        "these. Counts of the 18 signs, min / median / max (value: seeds):\n\n"
+     << "| verdict | min / median / max (distribution) |\n|---|---|\n"
+     << "| agrees | " << Distribution(agree) << " |\n| disagrees | " << Distribution(disagree)
+     << " |\n| undetermined | " << Distribution(undetermined) << " |\n\n"
+     << "All three v_w signs determined and the paper's: **" << v_w_all << " of " << sw.seeds.size()
+     << " seeds**.\n\nPer coefficient, seeds where its sign agrees / "
+        "disagrees / is undetermined:\n\n| K | t_w | r_w | o_w | d_w | a_w | v_w |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (int k = 0; k < 3; ++k) {
+    md << "| " << kResponseNames[std::size_t(k)] << " |";
+    for (int j = 0; j < 6; ++j) {
+      const auto& c = cells[std::size_t(k)][std::size_t(j)];
+      md << " " << c[0] << " / " << c[1] << " / " << c[2] << " |";
+    }
+    md << "\n";
+  }
+  md << "\nEvery seed's coefficients: [sensitivity_sweep.csv](experiments/sensitivity_sweep.csv)."
+        "\n\n";
+  return md.str();
+}
+
+// The sweep at each of args.power_sets (and at args.sets, already run): how many weight sets per
+// environment determine the v_w row, measured over the same seeds.
+std::string PowerSection(client::Client* client, const Args& args, const Sweep& at_sets) {
+  std::ostringstream md;
+  md << "### How many weight sets\n\nThe v_w row determined (all three v_w signs |t| >= 2 and "
+        "the paper's) over the same "
+     << at_sets.seeds.size() << " seeds, by the number of weight sets per environment:\n\n"
+     << "| sets per environment | runs | v_w row determined and the paper's | agree (median) | "
+        "undetermined (median) |\n|---|---|---|---|---|\n";
+  auto row = [&](int sets, const Sweep& sw) {
+    int v_w = 0;
+    std::vector<int> agree, undetermined;
+    for (const SensitivityResult& r : sw.results) {
+      v_w += r.v_w_agrees;
+      agree.push_back(r.counts.agree);
+      undetermined.push_back(r.counts.undetermined);
+    }
+    std::sort(agree.begin(), agree.end());
+    std::sort(undetermined.begin(), undetermined.end());
+    md << "| " << sets << " | " << sets * int(SensitivityEnvironments().size()) << " | " << v_w
+       << " of " << sw.seeds.size() << " | " << agree[agree.size() / 2] << " | "
+       << undetermined[undetermined.size() / 2] << " |\n";
+  };
+  for (int sets : args.power_sets) {
+    Args fewer = args;
+    fewer.sets = sets;
+    row(sets, RunSweep(client, fewer));
+  }
+  row(args.sets, at_sets);
+  md << "\nThe table and the sweep above use " << args.sets
+     << " weight sets per environment. A count at which the v_w row is determined in fewer than "
+        "all seeds cannot support the paper's v_w claim from one table; more sets shrink every "
+        "standard error by about the square root of their ratio and turn more of the small "
+        "coefficients from undetermined to determined.\n\n";
+  return md.str();
+}
+
+std::string HowToRead() {
+  return "**How to read these numbers.** The closed-loop rows are single runs: one world, one "
+         "mode, deterministic but for the planning latency, so a difference of a few hundredths "
+         "in M between AquaVis and AquaNav is one run's, not a population's; the per-scan "
+         "figures and the replans under each world show where it comes from. A driven "
+         "clearance is the minimum over the whole driven path against the true solids: the "
+         "guarantee is that it is at least d_safe (0.6 m). In the sensitivity analysis every "
+         "coefficient comes with its standard error and t; its sign means something only where "
+         "|t| >= 2, and the counts of agreeing and disagreeing signs count only those. One "
+         "seed's table is one draw: the sweep over seeds shows how much the counts move from "
+         "draw to draw, which is the measure of what a single table can claim.\n\n";
 }
 
 // Every server must be SERVING before the experiments start (a balanced client would hide one
@@ -414,25 +647,43 @@ int Run(const Args& args) {
   const std::string pics = args.out + "/experiments";
   ::mkdir(args.out.c_str(), 0755);
   ::mkdir(pics.c_str(), 0755);
-  bool ok = true, v_w_signs = true;
+  bool ok = true, v_w = true;
   std::ostringstream md;
   md << "# Experiments\n\nThe paper's experiments (\"Experimental Results\") end to end through a "
         "real `aquavis-server` on loopback. Produced by `deploy/experiments.sh` (which builds, "
         "starts the server and runs `aquavis-experiments --server ADDRESS --out docs`); every "
-        "run is seeded and repeatable: only the times change between runs.\n\n";
-  if (args.part == "all" || args.part == "closed-loop")
+        "run is seeded. The closed loop's plans depend on the measured round trips (planning "
+        "takes simulated time), so its figures vary a little between runs and machines; the "
+        "sensitivity analysis does not depend on time.\n\n"
+     << HowToRead();
+  if (args.part == "all" || args.part == "closed-loop") {
     md << ClosedLoopSection(client.get(), args, pics, &ok);
+  }
   if (args.part == "all" || args.part == "sensitivity") {
-    md << SensitivitySection(client.get(), args, pics, &ok, &v_w_signs);
+    const SensitivityResult res =
+        RunSensitivityPlans(client.get(), args, args.seed, "sensitivity plans");
+    v_w = res.v_w_agrees;
+    md << SensitivitySection(res, args, pics, &ok);
+    if (args.paper_formulation) {
+      md << AlignmentSection(
+          res, RunSensitivityPlans(client.get(), args, args.seed,
+                                   "sensitivity plans (norm alignment)", v1::PlanOptions::NORM));
+    }
+    if (args.sweep_seeds > 0) {
+      const Sweep sweep = RunSweep(client.get(), args);
+      md << SweepSection(sweep, args, pics, &ok);
+      if (!args.power_sets.empty()) md << PowerSection(client.get(), args, sweep);
+    }
   }
   if (!WriteFile(args.out + "/experiments.md", md.str())) {
     std::fprintf(stderr, "aquavis-experiments: --out %s: cannot write\n", args.out.c_str());
     return 1;
   }
-  std::printf("wrote %s/experiments.md%s\n", args.out.c_str(),
-              args.part != "closed-loop"
-                  ? (v_w_signs ? " (v_w signs: paper's)" : " (v_w signs: DIFFER from paper)")
-                  : "");
+  std::printf(
+      "wrote %s/experiments.md%s\n", args.out.c_str(),
+      args.part != "closed-loop"
+          ? (v_w ? " (v_w signs: paper's)" : " (v_w signs: not all determined and the paper's)")
+          : "");
   return ok ? 0 : 1;
 }
 
@@ -464,17 +715,44 @@ int main(int argc, char** argv) {
              return std::string();
            })
       .Default(a.part);
-  long seed = static_cast<long>(a.seed);
+  std::string worlds;
+  t.String("--worlds", &worlds, "LIST",
+           "closed-loop worlds, comma-separated, of pillars, pillars_level, shipwreck")
+      .Default("all three");
+  long seed = static_cast<long>(a.seed), first = static_cast<long>(a.sweep_first);
   t.Int("--seed", &seed, 0, std::numeric_limits<long>::max(), "N",
-        "seed of the sensitivity analysis' weight sets");
-  t.Int("--sets", &a.sets, 8, 1000, "N",
-        "weight sets of the sensitivity analysis (at least 8: 7 coefficients)");
+        "seed of the sensitivity analysis' weight sets (the table)");
+  t.Int("--sets", &a.sets, 3, 1000, "N",
+        "weight sets per environment (5 environments; 6 coefficients and 5 intercepts need "
+        "at least 12 runs in all)");
+  t.Int("--sweep-seeds", &a.sweep_seeds, 0, 1000, "N",
+        "seeds of the sweep that repeats the analysis (0: none)");
+  t.Int("--sweep-first", &first, 0, std::numeric_limits<long>::max(), "N",
+        "the sweep's first seed");
+  t.Custom("--power-sets", "LIST", "whole numbers in [3, 1000], comma-separated, or empty",
+           "repeat the sweep at these weight-set counts: how many sets determine the v_w row",
+           [&a](const std::string& v) {
+             a.power_sets.clear();
+             std::stringstream list(v);
+             for (std::string n; std::getline(list, n, ',');) {
+               char* end = nullptr;
+               const long k = std::strtol(n.c_str(), &end, 10);
+               if (n.empty() || *end != '\0' || k < 3 || k > 1000) {
+                 return "'" + n + "' is not a whole number in [3, 1000]";
+               }
+               a.power_sets.push_back(int(k));
+             }
+             return std::string();
+           })
+      .Default("4,8");
   t.Number("--v-w", &a.v_w, -std::numeric_limits<double>::infinity(),
            std::numeric_limits<double>::infinity(), false, "W",
            "the closed loop's visibility weight v_w (the server checks its range)");
-  t.Switch("--all-objectives", &a.all_objectives,
-           "plan the closed loop against every remembered objective (the paper's formulation as "
-           "written; no objectives_ahead_only)");
+  t.Number("--timeout", &a.timeout, 1, 3600, false, "SECONDS",
+           "simulated seconds a closed-loop run may take");
+  t.Bool("--paper-formulation", &a.paper_formulation,
+         "also run AquaVis with every remembered objective pulling every state (the paper's "
+         "formulation as written) in pillars and shipwreck");
   t.String("--dump", &a.dump, "DIR",
            "write every closed-loop plan request as JSON under DIR/<world>_<mode>/ (replayable "
            "with aquavis plan --request)");
@@ -485,5 +763,15 @@ int main(int argc, char** argv) {
   if (a.servers.empty()) t.Fail("--server: needed (HOST:PORT)");
   if (a.out.empty()) t.Fail("--out: needed (a directory)");
   a.seed = static_cast<std::uint64_t>(seed);
+  a.sweep_first = static_cast<std::uint64_t>(first);
+  if (!worlds.empty()) {
+    a.worlds.clear();
+    std::stringstream list(worlds);
+    for (std::string w; std::getline(list, w, ',');) {
+      aquavis::sim::SimWorld unused;
+      if (!aquavis::sim::MakeWorld(w, &unused)) t.Fail("--worlds: unknown world '" + w + "'");
+      a.worlds.push_back(w);
+    }
+  }
   return aquavis::sim::Run(a);
 }

@@ -48,7 +48,7 @@ std::string TopViewSvg(const SimWorld& world, const std::vector<NamedRun>& runs,
     }
   }
   std::ostringstream o;
-  o << Header(f.W(), f.H() + 20, "top view: " + world.plan.name);
+  o << Header(f.W(), f.H() + 20, "top view: " + world.name);
   for (const Obstacle& ob : world.sim.obstacles) {
     if (IsFloor(ob)) continue;
     if (ob.type == ShapeType::kCylinder || ob.type == ShapeType::kSphere) {
@@ -69,7 +69,7 @@ std::string TopViewSvg(const SimWorld& world, const std::vector<NamedRun>& runs,
     o << "<rect class=\"objective\" x=\"" << f.X(c.x()) - 5 << "\" y=\"" << f.Y(c.y()) - 5
       << "\" width=\"10\" height=\"10\" fill=\"#1f77b4\"/>\n";
   }
-  const Eigen::Vector3d g = world.plan.goal;
+  const Eigen::Vector3d g = world.goal();
   o << "<circle class=\"goal\" cx=\"" << f.X(g.x()) << "\" cy=\"" << f.Y(g.y())
     << "\" r=\"6\" fill=\"none\" stroke=\"black\" stroke-width=\"2\"/>\n";
   int k = 0;

@@ -111,20 +111,23 @@ class UniformityTerm : public CostTerm {
   double w_;
 };
 
-// a_w sum_{i<n-1} |p_i + (av(S) - eps) R_i e_x - p_{i+1}|^2 (Eq. spec_align, squared).
+// a_w sum_{i<n-1} f(|p_i + (av(S) - eps) R_i e_x - p_{i+1}|) (Eq. spec_align): f(x) = x^2
+// (squared) or sqrt(x^2 + delta^2) (the paper's norm, smoothed). Both are phi(|r|^2), so the
+// gradient is 2 w phi'(|r|^2) r: phi' = 1 squared, 1 / (2 sqrt(|r|^2 + delta^2)) for the norm.
 class AlignmentTerm : public CostTerm {
  public:
-  AlignmentTerm(double w, double epsilon) : w_(w), eps_(epsilon) {}
-  const char* name() const override { return "alignment"; }
+  AlignmentTerm(double w, double epsilon, AlignmentForm form)
+      : w_(w), eps_(epsilon), norm_(form == AlignmentForm::kNorm) {}
+  const char* name() const override { return norm_ ? "alignment (norm)" : "alignment"; }
   double Value(const TrajectoryStates& s, const PathGeometry& geo,
                StateGradient* g) const override {
     const Eigen::Vector3d b(geo.av - eps_, 0, 0);
     double c = 0, dc_dav = 0;
     for (int i = 0; i + 1 < s.size(); ++i) {
       const Eigen::Vector3d r = s.p[i] + s.r[i] * b - s.p[i + 1];
-      c += w_ * r.squaredNorm();
+      c += w_ * Phi(r.squaredNorm());
       if (!g) continue;
-      const Eigen::Vector3d gr = 2 * w_ * r;
+      const Eigen::Vector3d gr = 2 * w_ * DPhi(r.squaredNorm()) * r;
       g->p[i] += gr;
       g->p[i + 1] -= gr;
       g->d[i] += b.cross(s.r[i].transpose() * gr);
@@ -145,11 +148,21 @@ class AlignmentTerm : public CostTerm {
     j.block<3, 3>(0, 0) = kEye;
     j.block<3, 3>(0, 3) = -s.r[k] * Skew(b);
     j.block<3, 3>(0, 6) = -kEye;
-    AddWeighted(j, 2 * w_, h);
+    // Squared: the exact Gauss-Newton block 2 w J^T J. Norm: iteratively reweighted least squares,
+    // the weight phi' at the current residual (positive, so the block stays PSD).
+    const Eigen::Vector3d r = s.p[k] + s.r[k] * b - s.p[k + 1];
+    AddWeighted(j, 2 * w_ * DPhi(r.squaredNorm()), h);
   }
 
  private:
+  double Phi(double r2) const {
+    return norm_ ? std::sqrt(r2 + kAlignmentSmoothing * kAlignmentSmoothing) : r2;
+  }
+  double DPhi(double r2) const {
+    return norm_ ? 0.5 / std::sqrt(r2 + kAlignmentSmoothing * kAlignmentSmoothing) : 1.0;
+  }
   double w_, eps_;
+  bool norm_;
 };
 
 // v_w sum_{i>=1} smin_tau { |p_i + R_i q_c - v| : c in C, v in V } (Eqs. gen_vis, spec_vis), with
@@ -234,12 +247,13 @@ PathGeometry PathGeometry::Of(const TrajectoryStates& s) {
 }
 
 std::vector<std::unique_ptr<CostTerm>> MakeCostTerms(const CostWeights& w, double align_epsilon,
-                                                     const VisibilityInputs& visibility) {
+                                                     const VisibilityInputs& visibility,
+                                                     AlignmentForm alignment) {
   std::vector<std::unique_ptr<CostTerm>> terms;
   if (w.t_w > 0) terms.push_back(std::make_unique<TranslationTerm>(w.t_w));
   if (w.r_w > 0) terms.push_back(std::make_unique<RotationTerm>(w.r_w));
   if (w.d_w > 0) terms.push_back(std::make_unique<UniformityTerm>(w.d_w));
-  if (w.a_w > 0) terms.push_back(std::make_unique<AlignmentTerm>(w.a_w, align_epsilon));
+  if (w.a_w > 0) terms.push_back(std::make_unique<AlignmentTerm>(w.a_w, align_epsilon, alignment));
   if (w.v_w > 0 && !visibility.objectives.empty() && !visibility.camera_points.empty()) {
     terms.push_back(std::make_unique<VisibilityTerm>(w.v_w, visibility));
   }

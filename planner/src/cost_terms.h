@@ -51,8 +51,8 @@ struct VisibilityInputs {
 
 /// The terms of `weights` that act (weight > 0; visibility also needs cameras and objectives), in
 /// the order translation, rotation, uniformity, alignment, visibility.
-std::vector<std::unique_ptr<CostTerm>> MakeCostTerms(const CostWeights& weights,
-                                                     double align_epsilon,
-                                                     const VisibilityInputs& visibility);
+std::vector<std::unique_ptr<CostTerm>> MakeCostTerms(
+    const CostWeights& weights, double align_epsilon, const VisibilityInputs& visibility,
+    AlignmentForm alignment = AlignmentForm::kSquared);
 
 }  // namespace aquavis::internal

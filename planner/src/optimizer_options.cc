@@ -20,6 +20,16 @@ const char* ToString(HessianMode mode) {
   return "unknown";
 }
 
+const char* ToString(AlignmentForm form) {
+  switch (form) {
+    case AlignmentForm::kSquared:
+      return "squared";
+    case AlignmentForm::kNorm:
+      return "norm";
+  }
+  return "unknown";
+}
+
 StallOptions StallOptions::Off() {
   StallOptions s;
   s.iterations = 0;

@@ -66,7 +66,7 @@ TrajectoryProblem::Impl::Impl(const RobotModel& robot, const CollisionWorld& wor
   }
   vis.objectives = std::move(objectives);
   vis.temperature = options.visibility_temperature;
-  terms = internal::MakeCostTerms(weights, options.align_epsilon, vis);
+  terms = internal::MakeCostTerms(weights, options.align_epsilon, vis, options.alignment);
   BuildJacobianStructure();
   BuildHessianStructure();
 }

@@ -39,8 +39,8 @@ namespace {
 // The follower's predicted path for `waypoints`, scored by the server at d_safe itself: its
 // minimum segment clearance (-infinity when the call fails: refused, never followed blind).
 double PredictedClearance(client::Client* client, const v1::PlanRequest& base,
-                          const ClosedLoopOptions& options, const Vehicle& vehicle,
-                          const std::vector<Waypoint>& waypoints) {
+                          const v1::Scene& known, const ClosedLoopOptions& options,
+                          const Vehicle& vehicle, const std::vector<Waypoint>& waypoints) {
   // Long enough for the whole plan at cruise speed, with room for turns.
   double length = 0;
   Eigen::Vector3d at = vehicle.pose().position;
@@ -54,7 +54,7 @@ double PredictedClearance(client::Client* client, const v1::PlanRequest& base,
   v1::EvaluateTrajectoryRequest eval;
   *eval.mutable_robot() = base.robot();
   eval.mutable_robot()->set_clearance(options.clearance);
-  *eval.mutable_scene() = base.scene();
+  *eval.mutable_scene() = known;
   eval.mutable_scene()->clear_feature_cloud();
   for (const Pose& p : path) *eval.add_trajectory() = v1::ToProto(p.position, p.orientation);
   if (eval.trajectory_size() < 2) *eval.add_trajectory() = eval.trajectory(0);
@@ -67,7 +67,15 @@ double PredictedClearance(client::Client* client, const v1::PlanRequest& base,
 }  // namespace
 
 v1::PlanRequest BaseRequest(const SimWorld& world, const ClosedLoopOptions& options) {
-  v1::PlanRequest r = convert::ToPlanRequest(world.plan);
+  Scene planned;
+  if (options.known_obstacles) {
+    planned = world.prior;
+  } else {
+    planned.voxel_size = options.obstacle_voxel;
+  }
+  v1::PlanRequest r = convert::ToPlanRequest(world.start, world.goal(), planned);
+  r.mutable_scene()->clear_feature_cloud();  // the sensed features are set per call
+  if (!options.known_obstacles) r.mutable_scene()->set_voxel_size(options.obstacle_voxel);
   r.mutable_robot()->set_preset("aqua2");
   r.mutable_robot()->set_clearance(options.clearance + options.tracking_margin);
   v1::ExtractionOptions* e = r.mutable_extraction();
@@ -102,21 +110,72 @@ void DumpRequest(const v1::PlanRequest& base, const client::ReplanningSession& s
   std::ofstream(dir + name) << json;
 }
 
-// Hands a plan the server reported safe to the vehicle, unless its predicted tracking fails
-// (options.check_tracking). Fills rec's predicted clearance and its followed/refused flags.
+// The vehicle's pose `seconds` from now if it keeps following what it follows (its own model).
+Pose PoseAfter(const Vehicle& vehicle, double seconds, double dt) {
+  Vehicle v = vehicle;
+  const int steps = int(std::lround(seconds / dt));
+  for (int i = 0; i < steps && !v.done(); ++i) v.Step(dt);
+  return v.pose();
+}
+
+// A plan on its way: the answer to a call made at `rec.time`, adopted at `ready_at`.
+struct Pending {
+  bool active = false;
+  double ready_at = 0;
+  ReplanRecord rec;
+  client::Plan plan;
+  bool collision_free = false;
+  v1::Scene known;  // what the vehicle knew when it asked (for the tracking check)
+};
+
+// What the loop carries from step to step.
+struct LoopState {
+  LoopState(client::Client* client, const SimWorld& world, const ClosedLoopOptions& options)
+      : base(BaseRequest(world, options)),
+        session(client, base),
+        lidar(options.lidar),
+        vehicle(world.start, options.vehicle),
+        features(options.map_voxel, options.max_map_points),
+        obstacles(options.obstacle_voxel, options.max_obstacle_points),
+        prior_cloud(world.prior.obstacle_cloud.begin(), world.prior.obstacle_cloud.end()),
+        expected_latency(options.latency >= 0 ? options.latency : options.first_latency_guess) {}
+  v1::PlanRequest base;
+  client::ReplanningSession session;
+  Lidar lidar;
+  Vehicle vehicle;
+  FeatureMap features, obstacles;
+  std::vector<Eigen::Vector3f> prior_cloud;
+  double expected_latency;
+  std::size_t leg = 0;
+  bool have_plan = false;
+  double next_plan_at = 0;
+  Pending pending;
+};
+
+// The scene the vehicle knows: the base request's (primitives of the prior map, or none) with
+// `cloud` as its obstacle cloud.
+v1::Scene KnownScene(const v1::PlanRequest& base, const std::vector<Eigen::Vector3f>& cloud) {
+  v1::Scene s = base.scene();
+  s.mutable_obstacle_cloud()->set_xyz(v1::PackCloud(cloud));
+  s.clear_feature_cloud();
+  return s;
+}
+
+// Hands an arrived plan to the vehicle if the server reported it safe and its predicted tracking
+// passes (options.check_tracking). Fills rec's predicted clearance and followed/refused flags.
 void FollowIfSafe(client::Client* client, const v1::PlanRequest& base,
-                  const ClosedLoopOptions& options, const client::Plan& plan,
-                  const v1::PlanResponse& response, Vehicle* vehicle, ReplanRecord* rec) {
+                  const ClosedLoopOptions& options, const Pending& p, Vehicle* vehicle,
+                  ReplanRecord* rec) {
   // Only a plan the evaluator passed is followed (nothing unsafe is ever executed).
-  if (!plan.safe || !response.metrics().collision_free() || plan.waypoints.size() < 2) return;
+  if (!p.plan.safe || !p.collision_free || p.plan.waypoints.size() < 2) return;
   std::vector<Waypoint> wps;
-  for (std::size_t i = 1; i < plan.waypoints.size(); ++i) {
-    wps.push_back({plan.waypoints[i].position, plan.waypoints[i].roll});
+  for (std::size_t i = 1; i < p.plan.waypoints.size(); ++i) {
+    wps.push_back({p.plan.waypoints[i].position, p.plan.waypoints[i].roll});
   }
   const std::vector<Waypoint> spaced = SpaceWaypoints(wps, options.waypoint_spacing);
   rec->predicted_clearance = std::numeric_limits<double>::infinity();
   if (options.check_tracking) {
-    rec->predicted_clearance = PredictedClearance(client, base, options, *vehicle, spaced);
+    rec->predicted_clearance = PredictedClearance(client, base, p.known, options, *vehicle, spaced);
     rec->refused_tracking = !(rec->predicted_clearance >= options.clearance);
   }
   if (rec->refused_tracking) return;
@@ -124,44 +183,58 @@ void FollowIfSafe(client::Client* client, const v1::PlanRequest& base,
   rec->followed = true;
 }
 
-// One replan from the vehicle's pose at time t with the map's features; the vehicle follows the
-// answer when it is safe.
-ReplanRecord Replan(client::Client* client, client::ReplanningSession* session,
-                    const v1::PlanRequest& base, const ClosedLoopOptions& options, double t,
-                    const Eigen::Vector3d& goal, const std::vector<Eigen::Vector3f>& obstacles,
-                    const std::vector<Eigen::Vector3f>& features, Vehicle* vehicle) {
-  const Pose pose = vehicle->pose();
+// Sends one replan at time t for the current leg, from the pose predicted for the answer's
+// arrival; the answer becomes `st->pending`, adopted when the simulated clock reaches it.
+void StartReplan(const SimWorld& world, const ClosedLoopOptions& options, double t,
+                 std::size_t replans, LoopState* st) {
+  const Pose from = PoseAfter(st->vehicle, st->expected_latency, options.dt);
+  const Eigen::Vector3d goal = world.legs[st->leg].goal;
+  const std::vector<Eigen::Vector3f> features = st->features.Points();
+  const std::vector<Eigen::Vector3f> obstacles =
+      options.known_obstacles ? st->prior_cloud : st->obstacles.Points();
+  if (!options.dump_dir.empty()) {
+    DumpRequest(st->base, st->session, from, goal, obstacles, features, options.dump_dir, replans);
+  }
   v1::PlanResponse response;
   const auto t0 = std::chrono::steady_clock::now();
-  const grpc::Status st =
-      session->Plan(pose.position, pose.orientation, goal, obstacles, &features, &response);
-  ReplanRecord rec;
+  const grpc::Status status =
+      st->session.Plan(from.position, from.orientation, goal, obstacles, &features, &response);
+  Pending& p = st->pending;
+  p = Pending();
+  p.active = true;
+  ReplanRecord& rec = p.rec;
   rec.time = t;
-  rec.start = pose;
+  rec.start = from;
+  rec.leg = int(st->leg);
   rec.round_trip = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  rec.code = v1::CodeName(st.error_code());
+  rec.latency = options.latency >= 0 ? options.latency : rec.round_trip;
+  rec.code = v1::CodeName(status.error_code());
   rec.map_points = int(features.size());
-  if (!st.ok()) return rec;
-  const client::Plan plan = client::Client::Decode(response);
-  rec.outcome = plan.outcome;
+  rec.obstacle_points = options.known_obstacles ? 0 : int(obstacles.size());
+  p.ready_at = t + rec.latency;
+  p.known = KnownScene(st->base, obstacles);
+  st->expected_latency = rec.latency;
+  if (!status.ok()) return;
+  p.plan = client::Client::Decode(response);
+  p.collision_free = response.metrics().collision_free();
+  rec.outcome = p.plan.outcome;
   rec.server_total = response.timings().total();
   rec.plan_m = response.metrics().m();
   rec.plan_clearance = response.metrics().min_segment_clearance();
   rec.objectives = response.objectives_size();
-  for (const auto& w : plan.waypoints) rec.waypoints.push_back({w.position, w.roll});
-  FollowIfSafe(client, base, options, plan, response, vehicle, &rec);
-  return rec;
+  for (const auto& w : p.plan.waypoints) rec.waypoints.push_back({w.position, w.roll});
 }
 
-// The driven path (one state per scan), scored by the server against the ground-truth feature
-// centres at d_safe itself, into result->driven. Returns the error, empty when the call worked.
+// The driven path (one state per scan), scored by the server against the ground truth (every
+// solid, the feature regions' centres as objectives) at d_safe itself, into result->driven.
+// Returns the error, empty when the call worked.
 std::string ScoreDrivenPath(client::Client* client, const v1::PlanRequest& base,
                             const ClosedLoopOptions& options, const SimWorld& world,
                             ClosedLoopResult* result) {
   v1::EvaluateTrajectoryRequest eval;
   *eval.mutable_robot() = base.robot();
   eval.mutable_robot()->set_clearance(options.clearance);
-  *eval.mutable_scene() = base.scene();
+  convert::ToProto(world.Truth(), eval.mutable_scene());
   eval.mutable_scene()->clear_feature_cloud();
   for (const ClosedLoopSample& s : result->samples) {
     *eval.add_trajectory() = v1::ToProto(s.pose.position, s.pose.orientation);
@@ -181,61 +254,101 @@ std::string ScoreDrivenPath(client::Client* client, const v1::PlanRequest& base,
   return "";
 }
 
+// Feature M and driven M per leg name, from the samples and the driven path's states.
+std::vector<LegStats> LegFigures(const SimWorld& world, const ClosedLoopResult& r) {
+  std::vector<LegStats> out;
+  for (const Leg& leg : world.legs) {
+    bool seen = false;
+    for (const LegStats& l : out) seen = seen || l.name == leg.name;
+    if (seen) continue;
+    LegStats l;
+    l.name = leg.name;
+    int observes = 0, sees = 0;
+    for (std::size_t i = 0; i < r.samples.size(); ++i) {
+      if (world.legs[r.samples[i].leg].name != leg.name) continue;
+      ++l.samples;
+      observes += r.samples[i].observes;
+      sees +=
+          int(i) < r.driven.states_size() && r.driven.states(int(i)).visible_objectives_size() > 0;
+    }
+    l.feature_m = l.samples > 0 ? double(observes) / l.samples : 0.0;
+    l.driven_m = l.samples > 0 ? double(sees) / l.samples : 0.0;
+    out.push_back(l);
+  }
+  return out;
+}
+
+// One scan from the vehicle's pose into both maps, recorded as a sample.
+void ScanInto(const SimWorld& world, const ClosedLoopOptions& options, double t, LoopState* st,
+              ClosedLoopResult* result) {
+  const Pose& pose = st->vehicle.pose();
+  const PointCloud scan = st->lidar.Scan(world.sim, pose);
+  st->features.Add(scan);
+  if (!options.known_obstacles) st->obstacles.Add(st->lidar.ScanSurfaces(world.sim, pose));
+  const bool observes = int(scan.size()) >= options.min_features;
+  result->samples.push_back({t, pose, int(scan.size()), int(st->leg), observes});
+}
+
+// Adopts the pending answer once the simulated clock has reached its arrival.
+void AdoptIfArrived(client::Client* client, const ClosedLoopOptions& options, double t,
+                    LoopState* st, ClosedLoopResult* result) {
+  Pending& p = st->pending;
+  if (!p.active || t + 1e-9 < p.ready_at) return;
+  p.active = false;
+  p.rec.start_error = (p.rec.start.position - st->vehicle.pose().position).norm();
+  FollowIfSafe(client, st->base, options, p, &st->vehicle, &p.rec);
+  st->have_plan = st->have_plan || p.rec.followed;
+  if (p.rec.refused_tracking) ++result->refused_tracking;
+  if (!p.rec.followed) ++result->failed_replans;
+  result->replans.push_back(p.rec);
+}
+
 }  // namespace
 
 ClosedLoopResult RunClosedLoop(client::Client* client, const SimWorld& world,
                                const ClosedLoopOptions& options) {
   ClosedLoopResult result;
-  const v1::PlanRequest base = BaseRequest(world, options);
-  std::vector<Eigen::Vector3f> floor_cloud(world.plan.scene.obstacle_cloud.begin(),
-                                           world.plan.scene.obstacle_cloud.end());
-  client::ReplanningSession session(client, base);
-  const Lidar lidar(options.lidar);
-  Vehicle vehicle(world.plan.start, options.vehicle);
-  FeatureMap map(options.map_voxel, options.max_map_points);
-  const Eigen::Vector3d goal = world.plan.goal;
-
+  LoopState st(client, world, options);
   const int steps_per_scan = std::max(1, int(std::lround(options.scan_period / options.dt)));
-  const int steps_per_plan = std::max(1, int(std::lround(options.replan_period / options.dt)));
   const int max_steps = int(std::ceil(options.timeout / options.dt));
-  bool have_plan = false;
-  int seeing = 0;
+  const std::size_t last = world.legs.size() - 1;
   for (int step = 0;; ++step) {
     const double t = step * options.dt;
-    const Pose& pose = vehicle.pose();
-    const double to_goal = (pose.position - goal).norm();
-    const bool reached = to_goal < options.goal_radius;
-    if (step % steps_per_scan == 0 || reached) {
-      const PointCloud scan = lidar.Scan(world.sim, pose);
-      map.Add(scan);
-      result.samples.push_back({t, pose, int(scan.size())});
-      if (int(scan.size()) >= options.min_features) ++seeing;
+    bool leg_done = false;
+    while (st.leg < last &&
+           (st.vehicle.pose().position - world.legs[st.leg].goal).norm() < options.leg_radius) {
+      ++st.leg;  // the next leg's plan is due at once
+      leg_done = true;
     }
+    const double to_goal = (st.vehicle.pose().position - world.goal()).norm();
+    const bool reached = st.leg == last && to_goal < options.goal_radius;
+    if (step % steps_per_scan == 0 || reached) ScanInto(world, options, t, &st, &result);
     if (reached || step >= max_steps) {
       result.reached = reached;
       result.time = t;
       break;
     }
-    const bool due = step % steps_per_plan == 0 || (!have_plan && vehicle.done());
-    if (due && to_goal > options.final_approach) {
-      const std::vector<Eigen::Vector3f> features = map.Points();
-      if (!options.dump_dir.empty()) {
-        DumpRequest(base, session, pose, goal, floor_cloud, features, options.dump_dir,
-                    result.replans.size());
-      }
-      const ReplanRecord rec =
-          Replan(client, &session, base, options, t, goal, floor_cloud, features, &vehicle);
-      have_plan = have_plan || rec.followed;
-      if (rec.refused_tracking) ++result.refused_tracking;
-      if (!rec.followed) ++result.failed_replans;
-      result.replans.push_back(rec);
+    AdoptIfArrived(client, options, t, &st, &result);
+    const bool due =
+        t + 1e-9 >= st.next_plan_at || leg_done || (!st.have_plan && st.vehicle.done());
+    if (!st.pending.active && due && (st.leg < last || to_goal > options.final_approach)) {
+      StartReplan(world, options, t, result.replans.size(), &st);
+      st.next_plan_at = t + options.replan_period;
+      AdoptIfArrived(client, options, t, &st, &result);  // a zero latency arrives at once
     }
-    vehicle.Step(options.dt);
+    st.vehicle.Step(options.dt);
   }
-  result.travelled = vehicle.travelled();
+  if (st.pending.active) {  // asked, and the run ended before the answer arrived
+    ++result.failed_replans;
+    result.replans.push_back(st.pending.rec);
+  }
+  result.travelled = st.vehicle.travelled();
+  int seeing = 0;
+  for (const ClosedLoopSample& s : result.samples) seeing += s.observes;
   result.feature_m = result.samples.empty() ? 0.0 : double(seeing) / result.samples.size();
-  result.memory = session.memory();
-  result.error = ScoreDrivenPath(client, base, options, world, &result);
+  result.memory = st.session.memory();
+  result.error = ScoreDrivenPath(client, st.base, options, world, &result);
+  result.legs = LegFigures(world, result);
   return result;
 }
 

@@ -51,16 +51,25 @@ std::vector<Weights6> SensitivityWeightSets(std::uint64_t seed, int count) {
   return sets;
 }
 
+std::vector<Weights6> SensitivityWeightSets(std::uint64_t seed, int env, int count) {
+  // A stream per (seed, environment): SplitMix64's finalizer over the pair, so that nearby seeds
+  // and environments get unrelated streams.
+  std::uint64_t z = seed * 0x9E3779B97F4A7C15ull + std::uint64_t(env + 1) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return SensitivityWeightSets(z ^ (z >> 31), count);
+}
+
 namespace {
 
-SensitivityRun PlanOne(client::Client* client, const BuiltinScene& env, int set,
-                       const Weights6& w) {
+SensitivityRun PlanOne(client::Client* client, const BuiltinScene& env, int set, const Weights6& w,
+                       v1::PlanOptions::AlignmentForm alignment) {
   SensitivityRun r;
   r.env = env.name;
   r.set = set;
   r.w = w;
   v1::PlanResponse resp;
-  const grpc::Status st = client->Plan(SensitivityRequest(env, w), &resp);
+  const grpc::Status st = client->Plan(SensitivityRequest(env, w, alignment), &resp);
   r.code = v1::CodeName(st.error_code());
   r.message = st.error_message();
   if (st.ok()) {
@@ -78,12 +87,15 @@ SensitivityRun PlanOne(client::Client* client, const BuiltinScene& env, int set,
 }  // namespace
 
 SensitivityResult RunSensitivity(client::Client* client, std::uint64_t seed, int sets,
-                                 const std::function<void(const std::string&)>& progress,
-                                 int jobs) {
+                                 const std::function<void(const std::string&)>& progress, int jobs,
+                                 v1::PlanOptions::AlignmentForm alignment) {
   SensitivityResult out;
   const std::vector<BuiltinScene> envs = SensitivityEnvironments();
-  const std::vector<Weights6> weight_sets = SensitivityWeightSets(seed, sets);
-  const std::size_t n = envs.size() * weight_sets.size();
+  std::vector<std::vector<Weights6>> weight_sets;
+  for (std::size_t e = 0; e < envs.size(); ++e) {
+    weight_sets.push_back(SensitivityWeightSets(seed, int(e), sets));
+  }
+  const std::size_t per_env = std::size_t(std::max(sets, 0)), n = envs.size() * per_env;
   out.runs.resize(n);
   // Run i: environment i / sets, weight set i % sets; each thread takes the next index, so the
   // runs land in their fixed places whatever the order they finish in.
@@ -91,8 +103,8 @@ SensitivityResult RunSensitivity(client::Client* client, std::uint64_t seed, int
   std::mutex progress_mu;
   auto work = [&] {
     for (std::size_t i; (i = next++) < n;) {
-      const std::size_t e = i / weight_sets.size(), s = i % weight_sets.size();
-      out.runs[i] = PlanOne(client, envs[e], int(s), weight_sets[s]);
+      const std::size_t e = i / per_env, s = i % per_env;
+      out.runs[i] = PlanOne(client, envs[e], int(s), weight_sets[e][s], alignment);
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mu);
         progress(envs[e].name);
@@ -103,23 +115,49 @@ SensitivityResult RunSensitivity(client::Client* client, std::uint64_t seed, int
   for (int j = 1; j < std::max(1, jobs); ++j) threads.emplace_back(work);
   work();
   for (std::thread& t : threads) t.join();
-  std::vector<const SensitivityRun*> used;
-  for (const SensitivityRun& r : out.runs) {
-    if (r.safe && std::isfinite(r.d_obj) && std::isfinite(r.d_align)) used.push_back(&r);
-  }
-  out.used = int(used.size());
-  Eigen::MatrixXd w(used.size(), 6), k(used.size(), 3);
-  for (std::size_t i = 0; i < used.size(); ++i) {
-    for (int j = 0; j < 6; ++j) w(i, j) = std::log10(used[i]->w[j]);
-    k(i, 0) = used[i]->d_obj;
-    k(i, 1) = used[i]->length;
-    k(i, 2) = used[i]->d_align;
-  }
-  for (int r = 0; r < 3; ++r) out.fits[r] = FitLinear(w, k.col(r));
+  FitTable(&out);
   return out;
 }
 
-v1::PlanRequest SensitivityRequest(const BuiltinScene& env, const Weights6& weights) {
+void FitTable(SensitivityResult* out) {
+  std::vector<const SensitivityRun*> used;
+  std::vector<int> group;
+  const std::vector<BuiltinScene> envs = SensitivityEnvironments();
+  for (const SensitivityRun& r : out->runs) {
+    if (!r.safe || !std::isfinite(r.d_obj) || !std::isfinite(r.d_align)) continue;
+    used.push_back(&r);
+    int g = 0;
+    while (g < int(envs.size()) && envs[std::size_t(g)].name != r.env) ++g;
+    group.push_back(g);
+  }
+  out->used = int(used.size());
+  Eigen::MatrixXd w(used.size(), 6), k(used.size(), 3);
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    for (int j = 0; j < 6; ++j) w(Eigen::Index(i), j) = std::log10(used[i]->w[std::size_t(j)]);
+    k(Eigen::Index(i), 0) = used[i]->d_obj;
+    k(Eigen::Index(i), 1) = used[i]->length;
+    k(Eigen::Index(i), 2) = used[i]->d_align;
+  }
+  out->counts = SignCounts();
+  out->v_w_agrees = true;
+  for (int r = 0; r < 3; ++r) {
+    LinearFit& fit = out->fits[std::size_t(r)];
+    fit = FitLinear(w, k.col(r), group, int(envs.size()));
+    for (int j = 0; j < 6; ++j) {
+      const SignVerdict v = fit.error.empty()
+                                ? CompareSign(fit.q(j), fit.q_se(j), kPaperTable[r][j])
+                                : SignVerdict::kUndetermined;
+      out->verdicts[std::size_t(r)][std::size_t(j)] = v;
+      out->counts.agree += v == SignVerdict::kAgrees;
+      out->counts.disagree += v == SignVerdict::kDisagrees;
+      out->counts.undetermined += v == SignVerdict::kUndetermined;
+      if (j == 5 && v != SignVerdict::kAgrees) out->v_w_agrees = false;
+    }
+  }
+}
+
+v1::PlanRequest SensitivityRequest(const BuiltinScene& env, const Weights6& weights,
+                                   v1::PlanOptions::AlignmentForm alignment) {
   v1::PlanRequest r = convert::ToPlanRequest(env);
   r.mutable_robot()->set_preset("aqua2");
   v1::Weights* w = r.mutable_weights();
@@ -133,6 +171,7 @@ v1::PlanRequest SensitivityRequest(const BuiltinScene& env, const Weights6& weig
   o->set_collision(v1::PlanOptions::PENALTY);
   o->set_sampling_warm_start(false);
   o->set_detours(false);
+  o->set_alignment(alignment);
   return r;
 }
 

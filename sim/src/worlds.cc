@@ -3,11 +3,11 @@
 namespace aquavis::sim {
 namespace {
 
-// The floor box whose top face is at z = top, under the scene's extent.
+// The floor box whose top face is at z = top, under the whole mission.
 Obstacle FloorBox(double top) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(6, 0, top - 0.5);
-  return Obstacle::Box(pose, Eigen::Vector3d(40, 40, 1.0));
+  return Obstacle::Box(pose, Eigen::Vector3d(60, 40, 1.0));
 }
 
 void AddRegion(SimWorld* w, std::size_t obstacle, const Eigen::Vector3d& lo,
@@ -16,29 +16,54 @@ void AddRegion(SimWorld* w, std::size_t obstacle, const Eigen::Vector3d& lo,
   w->feature_centres.push_back(w->sim.obstacles[obstacle].pose * (0.5 * (lo + hi)));
 }
 
-}  // namespace
-
-SimWorld PillarsWorld() {
+// The parts every world takes from its built-in scene: name, start, the prior map, the solids.
+SimWorld FromScene(const BuiltinScene& b) {
   SimWorld w;
-  w.plan = PillarsScene();
-  w.plan.scene.feature_cloud.clear();
-  w.sim.obstacles = w.plan.scene.obstacles;  // three cylinders, centred at z = 1.2
+  w.name = b.name;
+  w.description = b.description;
+  w.start = b.start;
+  w.legs = {{b.goal, "pass"}};
+  w.prior = b.scene;
+  w.prior.feature_cloud.clear();
+  w.sim.obstacles = b.scene.obstacles;
+  return w;
+}
+
+// Pillars with the feature patches `z_lo` to `z_hi` metres about the cylinders' centres (z = 1.2).
+SimWorld Pillars(double z_lo, double z_hi) {
+  SimWorld w = FromScene(PillarsScene());
   for (std::size_t i = 0; i < w.sim.obstacles.size(); ++i) {
-    // The built-in patch: +-50 degrees of arc towards -y, world z in [0.9, 1.5]; in the
-    // cylinder's frame (centre at z = 1.2) the face region y < -0.4 cos 50 = -0.257.
-    AddRegion(&w, i, {-0.32, -0.45, -0.3}, {0.32, -0.25, 0.3});
+    // +-50 degrees of arc towards -y: in the cylinder's frame the face region y < -0.4 cos 50.
+    AddRegion(&w, i, {-0.32, -0.45, z_lo}, {0.32, -0.25, z_hi});
   }
   w.sim.obstacles.push_back(FloorBox(-1.6));
   return w;
 }
 
+}  // namespace
+
+Scene SimWorld::Truth() const {
+  Scene s;
+  s.obstacles = sim.obstacles;
+  return s;
+}
+
+SimWorld PillarsWorld() {
+  // The built-in patches: world z in [0.9, 1.5], the cylinders centred at z = 1.2.
+  return Pillars(-0.3, 0.3);
+}
+
+SimWorld PillarsLevelWorld() {
+  SimWorld w = Pillars(-1.5, -0.9);  // world z in [-0.3, 0.3]: the path's height
+  w.name = "pillars_level";
+  w.description = "Pillars with the feature patches at path height";
+  return w;
+}
+
 SimWorld ShipwreckWorld() {
-  SimWorld w;
-  w.plan = ShipwreckScene();
-  w.plan.scene.feature_cloud.clear();
-  w.sim.obstacles = w.plan.scene.obstacles;  // hull (index 0), keel, deckhouse
-  // The hull: centre (6, 3.4, -0.15), extents 9 x 2.4 x 1.5; its side facing the path is y = -1.2
-  // in its frame, its deck z = 0.75.
+  SimWorld w = FromScene(ShipwreckScene());
+  // The hull: centre (6, 3.4, -0.15), extents 9 x 2.4 x 1.5; its side facing the path is
+  // y = -1.2 in its frame, its deck z = 0.75.
   for (double x : {2.5, 4.5, 6.5, 8.5}) {
     AddRegion(&w, 0, {x - 6 - 0.3, -1.25, 0.25}, {x - 6 + 0.3, -1.15, 0.75});
   }
@@ -46,12 +71,22 @@ SimWorld ShipwreckWorld() {
     AddRegion(&w, 0, {x - 6 - 0.3, -1.1, 0.7}, {x - 6 + 0.3, -0.7, 0.8});
   }
   w.sim.obstacles.push_back(FloorBox(-1.8));
+  // Down from 2.5 m above the pass, along the wreck's side, up again after it.
+  w.start = Pose::FromXyzRpy(-4, 0, 2.5, 0, 0, 0);
+  w.legs = {{Eigen::Vector3d(1, 0, 0), "descent"},
+            {Eigen::Vector3d(11, 0, 0), "pass"},
+            {Eigen::Vector3d(16, 0, 2.5), "ascent"}};
+  w.description = "a 9 m hull on the floor: descent to it, a pass along its side, ascent after it";
   return w;
 }
+
+std::vector<std::string> WorldNames() { return {"pillars", "pillars_level", "shipwreck"}; }
 
 bool MakeWorld(const std::string& name, SimWorld* world) {
   if (name == "pillars") {
     *world = PillarsWorld();
+  } else if (name == "pillars_level") {
+    *world = PillarsLevelWorld();
   } else if (name == "shipwreck") {
     *world = ShipwreckWorld();
   } else {

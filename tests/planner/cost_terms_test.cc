@@ -62,6 +62,17 @@ std::vector<std::unique_ptr<CostTerm>> AllTerms() {
   return MakeCostTerms(w, 0.05, TwoCamerasThreeObjectives());
 }
 
+// Every term, and the alignment in the paper's unsquared form too.
+std::vector<std::unique_ptr<CostTerm>> AllTermsBothAlignments() {
+  auto terms = AllTerms();
+  CostWeights only_a;
+  only_a.t_w = only_a.r_w = only_a.d_w = only_a.v_w = 0;
+  only_a.a_w = 0.9;
+  auto norm = MakeCostTerms(only_a, 0.05, {}, AlignmentForm::kNorm);
+  terms.push_back(std::move(norm.at(0)));
+  return terms;
+}
+
 TEST(CostTermsTest, EveryWeightedTermIsMadeInOrderAndZeroWeightsAreLeftOut) {
   const auto all = AllTerms();
   ASSERT_EQ(all.size(), 5u);
@@ -77,7 +88,7 @@ TEST(CostTermsTest, EveryWeightedTermIsMadeInOrderAndZeroWeightsAreLeftOut) {
 TEST(CostTermsTest, EachGradientMatchesFiniteDifferences) {
   const TrajectoryStates s = WavyStates(9);
   constexpr double h = 1e-6;
-  for (const auto& term : AllTerms()) {
+  for (const auto& term : AllTermsBothAlignments()) {
     StateGradient g(s.size());
     const double v = term->Value(s, PathGeometry::Of(s), &g);
     EXPECT_NEAR(v, ValueAt(*term, s), 1e-12 * std::abs(v)) << term->name();
@@ -100,7 +111,7 @@ TEST(CostTermsTest, GaussNewtonBlocksAreSymmetricPositiveSemiDefiniteAndNotEmpty
   double av = 0;
   for (int i = 0; i + 1 < s.size(); ++i) av += (s.p[i + 1] - s.p[i]).norm();
   av /= s.size() - 1;
-  for (const auto& term : AllTerms()) {
+  for (const auto& term : AllTermsBothAlignments()) {
     for (int k = 0; k + 1 < s.size(); ++k) {
       Block12 h = Block12::Zero();
       term->AddGaussNewton(s, av, k, &h);
@@ -110,6 +121,30 @@ TEST(CostTermsTest, GaussNewtonBlocksAreSymmetricPositiveSemiDefiniteAndNotEmpty
       EXPECT_GT(h.norm(), 0) << term->name() << " " << k;
     }
   }
+}
+
+// The norm form is the paper's |r| within a_w delta per segment, and grows linearly, not
+// quadratically, with the misalignment.
+TEST(CostTermsTest, TheNormAlignmentIsTheUnsquaredDistance) {
+  CostWeights only_a;
+  only_a.t_w = only_a.r_w = only_a.d_w = only_a.v_w = 0;
+  only_a.a_w = 1.0;
+  const auto sq = MakeCostTerms(only_a, 0.05, {}, AlignmentForm::kSquared);
+  const auto nm = MakeCostTerms(only_a, 0.05, {}, AlignmentForm::kNorm);
+  ASSERT_EQ(nm.size(), 1u);
+  EXPECT_STREQ(nm[0]->name(), "alignment (norm)");
+  const TrajectoryStates s = WavyStates(9);
+  const PathGeometry geo = PathGeometry::Of(s);
+  double exact = 0, squared = 0;
+  for (int i = 0; i + 1 < s.size(); ++i) {
+    const Eigen::Vector3d r = s.p[i] + s.r[i] * Eigen::Vector3d(geo.av - 0.05, 0, 0) - s.p[i + 1];
+    exact += r.norm();
+    squared += r.squaredNorm();
+  }
+  EXPECT_NEAR(ValueAt(*sq[0], s), squared, 1e-9 * squared);
+  EXPECT_GE(ValueAt(*nm[0], s), exact);
+  EXPECT_LE(ValueAt(*nm[0], s), exact + (s.size() - 1) * kAlignmentSmoothing);
+  EXPECT_STREQ(ToString(AlignmentForm::kNorm), "norm");
 }
 
 // For the translation term (quadratic), the Gauss-Newton block is its exact Hessian: the second

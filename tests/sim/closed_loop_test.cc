@@ -24,7 +24,7 @@ std::unique_ptr<client::Client> Connect(const testing::ServerProcess& server) {
 // Pillars cut short: the goal 5 m along the line, past the first pillar.
 SimWorld ShortPillars() {
   SimWorld w = PillarsWorld();
-  w.plan.goal = Eigen::Vector3d(5, 0, 0);
+  w.legs = {{Eigen::Vector3d(5, 0, 0), "pass"}};
   return w;
 }
 
@@ -125,7 +125,8 @@ TEST(ClosedLoopTest, RunsAreRepeatable) {
   auto client = Connect(server);
   ASSERT_NE(client, nullptr);
   ClosedLoopOptions o;
-  o.timeout = 12;  // a part of the run is enough: every plan of it must repeat
+  o.timeout = 12;    // a part of the run is enough: every plan of it must repeat
+  o.latency = 0.25;  // a fixed planning time: the measured one differs from run to run
   const ClosedLoopResult a = RunClosedLoop(client.get(), ShortPillars(), o);
   const ClosedLoopResult b = RunClosedLoop(client.get(), ShortPillars(), o);
   ASSERT_EQ(a.samples.size(), b.samples.size());
@@ -135,6 +136,61 @@ TEST(ClosedLoopTest, RunsAreRepeatable) {
   }
   ASSERT_EQ(a.replans.size(), b.replans.size());
   EXPECT_EQ(a.memory.SerializeAsString(), b.memory.SerializeAsString());
+}
+
+// Unknown environments: the requests carry no primitive and no prior cloud, only what the lidar
+// returned, and the map grows as the vehicle drives; the prior map is there only when asked for.
+TEST(ClosedLoopTest, ThePlannerSeesOnlyWhatTheVehicleSensed) {
+  const SimWorld w = ShortPillars();
+  ClosedLoopOptions o;
+  EXPECT_EQ(BaseRequest(w, o).scene().obstacles_size(), 0);
+  EXPECT_TRUE(BaseRequest(w, o).scene().obstacle_cloud().xyz().empty());
+  EXPECT_EQ(BaseRequest(w, o).scene().voxel_size(), o.obstacle_voxel);
+  o.known_obstacles = true;
+  EXPECT_EQ(BaseRequest(w, o).scene().obstacles_size(), int(w.prior.obstacles.size()));
+
+  testing::ServerProcess server({"--workers", "1"});
+  auto client = Connect(server);
+  ASSERT_NE(client, nullptr);
+  ClosedLoopOptions sensed;
+  sensed.timeout = 8;
+  sensed.latency = 0.2;
+  const ClosedLoopResult r = RunClosedLoop(client.get(), w, sensed);
+  ASSERT_GE(r.replans.size(), 3u);
+  EXPECT_GT(r.replans.front().obstacle_points, 0);  // the first scan came before the first plan
+  EXPECT_GT(r.replans.back().obstacle_points, r.replans.front().obstacle_points);
+  EXPECT_LE(std::size_t(r.replans.back().obstacle_points), sensed.max_obstacle_points);
+  EXPECT_GE(r.driven.min_segment_clearance(), sensed.clearance - 1e-9);
+}
+
+// Planning takes time: a plan asked for at t starts from the pose predicted for t + latency and
+// is adopted then; the vehicle moved on its current plan in between, exactly as predicted.
+TEST(ClosedLoopTest, PlansStartWhereTheVehicleWillBeWhenTheyArrive) {
+  testing::ServerProcess server({"--workers", "1"});
+  auto client = Connect(server);
+  ASSERT_NE(client, nullptr);
+  ClosedLoopOptions o;
+  o.timeout = 15;
+  o.latency = 1.0;
+  const ClosedLoopResult r = RunClosedLoop(client.get(), ShortPillars(), o);
+  ASSERT_GE(r.replans.size(), 4u);
+  int moved = 0;
+  for (const ReplanRecord& p : r.replans) {
+    EXPECT_EQ(p.latency, 1.0);
+    EXPECT_LT(p.start_error, 1e-9) << "t = " << p.time;
+    // The sample at the request's time (scans every 0.5 s, replans on 2 s marks).
+    for (const ClosedLoopSample& s : r.samples) {
+      if (std::abs(s.time - p.time) < 1e-9)
+        moved += (s.pose.position - p.start.position).norm() > 0.2;
+    }
+  }
+  EXPECT_GE(moved, int(r.replans.size()) - 2);  // all but the first (the vehicle held still)
+  // The measured round trip is what enters simulated time by default.
+  ClosedLoopOptions measured;
+  measured.timeout = 4;
+  const ClosedLoopResult m = RunClosedLoop(client.get(), ShortPillars(), measured);
+  ASSERT_FALSE(m.replans.empty());
+  for (const ReplanRecord& p : m.replans) EXPECT_EQ(p.latency, p.round_trip);
 }
 
 TEST(ClosedLoopTest, AnUnreachableServerIsNeverFollowedAndTheVehicleHolds) {

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The one-command experiments on built binaries: aquavis-server on loopback, aquavis-experiments
-# against it; checks what it writes (the report's tables, the sign verdict, parseable pictures).
+# The one-command experiments, a short version on built binaries: aquavis-server on loopback,
+# aquavis-experiments against it with Pillars and Shipwreck in unknown environments, a small
+# sensitivity analysis and a three-seed sweep; checks what it writes (the closed loop's rows and
+# guarantees, Table I with t and verdicts, the sweep's counts, parseable pictures and CSVs).
 # Usage: experiments_test.sh SERVER_BINARY EXPERIMENTS_BINARY WORK_DIR
 set -euo pipefail
 server_bin=$1 experiments_bin=$2 work=$3
@@ -12,17 +14,32 @@ fail() { echo "experiments test: $*" >&2; exit 1; }
 set +e
 "$experiments_bin" --server "127.0.0.1:$port" --out "$work/out" --part nope 2>"$work/err"
 [ $? -eq 2 ] && grep -q -- "--part" "$work/err" || fail "a bad --part is not refused by name"
+"$experiments_bin" --server "127.0.0.1:$port" --out "$work/out" --worlds pillars,atlantis 2>"$work/err"
+[ $? -eq 2 ] && grep -q -- "--worlds: unknown world 'atlantis'" "$work/err" || fail "a bad world is not refused"
 set -e
 # Two sensitivity plans in flight (the server has a worker per core): the --jobs path end to end.
-"$experiments_bin" --server "127.0.0.1:$port" --jobs 2 --out "$work/out" >"$work/stdout" 2>"$work/progress"
-grep -q "v_w signs: paper's" "$work/stdout" || fail "v_w signs differ: $(cat "$work/stdout")"
-grep -q "50/50 sensitivity plans" "$work/progress" || fail "no progress bar"
+"$experiments_bin" --server "127.0.0.1:$port" --jobs 2 --out "$work/out" --worlds pillars,shipwreck \
+  --no-paper-formulation --sets 3 --sweep-seeds 3 --power-sets= >"$work/stdout" 2>"$work/progress" ||
+  fail "the run failed: $(tail -5 "$work/progress")"
+grep -q "15/15 sensitivity plans" "$work/progress" || fail "no progress bar"
 md="$work/out/experiments.md"
+/usr/bin/python3 - "$md" <<'PY' || fail "the closed loop's table does not hold"
+import sys
+rows = [l.split("|")[1:-1] for l in open(sys.argv[1], encoding="utf-8") if l.startswith("| pillars |") or l.startswith("| shipwreck |")]
+rows = [[c.strip() for c in r] for r in rows if len(r) == 15]
+seen = {(r[0], r[1]) for r in rows}
+assert seen == {(w, m) for w in ("pillars", "shipwreck") for m in ("AquaNav", "AquaVis")}, seen
+for r in rows:
+    assert r[2] == "yes", ("did not reach its goal", r)
+    assert float(r[9]) >= 0.6 - 1e-9, ("driven clearance below d_safe", r)
+    lat_med, lat_max = (float(x) for x in r[12].split("/"))
+    assert 0 < lat_med <= lat_max, ("no planning latency in simulated time", r)
+    assert int(r[14]) > 0, ("no sensed obstacle points were sent", r)
+    fm_all, fm_pass = (float(x) for x in r[7].split("/"))
+    dm_all, dm_pass = (float(x) for x in r[8].split("/"))
+    assert 0 <= fm_all <= 1 and 0 <= fm_pass <= 1 and 0 <= dm_all <= 1 and 0 <= dm_pass <= 1, r
+PY
 for world in pillars shipwreck; do
-  for mode in AquaNav AquaVis; do
-    # Every closed-loop run reaches its goal.
-    grep -q "^| $world | $mode | yes |" "$md" || fail "$world $mode did not reach its goal"
-  done
   for pic in top features; do
     /usr/bin/python3 -c "import sys, xml.dom.minidom as m; d = m.parse(sys.argv[1]); \
       assert d.getElementsByTagName('polyline'), 'no lines'" "$work/out/experiments/${world}_$pic.svg" ||
@@ -30,15 +47,45 @@ for world in pillars shipwreck; do
   done
 done
 grep -q "^| Traj. Len. | paper |" "$md" || fail "no Table I beside ours"
-# The v_w signs are determined: each of the three fits' v_w coefficient is two standard errors away
-# from zero (the "ours" rows: "| | ours | q ± se | ... |", v_w the sixth weight).
-/usr/bin/python3 - "$md" <<'PY' || fail "a v_w coefficient is within two standard errors of 0"
-import sys
-rows = [l for l in open(sys.argv[1], encoding="utf-8") if l.startswith("| | ours |")]
-assert len(rows) == 3, rows
-for row in rows:
-    q, se = (float(x) for x in row.split("|")[8].split("±"))
-    assert abs(q) > 2 * se, row
+# Every "ours" cell is q ± se (t t); every "sign" cell a verdict that follows |t| >= 2; the counts
+# add up to 18 and match the cells.
+/usr/bin/python3 - "$md" <<'PY' || fail "Table I's cells or verdicts do not hold"
+import re, sys
+lines = open(sys.argv[1], encoding="utf-8").read().splitlines()
+ours = [l for l in lines if l.startswith("| | ours |")]
+signs = [l for l in lines if l.startswith("| | sign |")]
+assert len(ours) == 3 and len(signs) == 3, (ours, signs)
+counts = {"agrees": 0, "disagrees": 0, "undetermined": 0}
+for o, s in zip(ours, signs):
+    cells = o.split("|")[3:9]
+    verdicts = [v.strip().strip("*") for v in s.split("|")[3:9]]
+    for c, v in zip(cells, verdicts):
+        m = re.fullmatch(r"\s*(-?[\d.]+) ± ([\d.na]+) \(t (-?[\d.na]+|-?inf)\)\s*", c)
+        assert m, c
+        t = float(m.group(3))
+        if abs(abs(t) - 2) > 0.05:  # t is printed rounded to 0.1
+            assert (v == "undetermined") == (not abs(t) >= 2), (c, v)
+        counts[v] += 1
+text = "\n".join(lines)
+m = re.search(r"\*\*(\d+) agree, (\d+) disagree, (\d+) undetermined\*\*", text)
+assert m and tuple(map(int, m.groups())) == (counts["agrees"], counts["disagrees"], counts["undetermined"]), (m and m.groups(), counts)
+assert "### Over 3 seeds (1 to 3)" in text
+sweep = [l for l in lines if re.match(r"\| (d_obj|length|d_align) \|( \d+ / \d+ / \d+ \|){6}$", l)]
+assert len(sweep) == 3, sweep
+for l in sweep:  # every cell's three counts add up to the seeds
+    for cell in l.split("|")[2:8]:
+        assert sum(int(x) for x in cell.split("/")) == 3, l
 PY
-[ "$(wc -l <"$work/out/experiments/sensitivity_runs.csv")" -eq 51 ] || fail "not 50 runs in the CSV"
+# Across the sweep's seeds: no v_w coefficient is ever determined with the sign opposite to the
+# paper's (the full 20-seed sweep in docs/experiments.md has all three determined and the paper's
+# in every seed; three sets per environment are too few to determine them all).
+/usr/bin/python3 - "$work/out/experiments/sensitivity_sweep.csv" <<'PY' || fail "a v_w sign is determined against the paper in some seed"
+import csv, sys
+rows = [r for r in csv.DictReader(open(sys.argv[1])) if r["weight"] == "v_w"]
+assert len(rows) == 9, len(rows)
+bad = [r for r in rows if r["verdict"] == "disagrees"]
+assert not bad, bad
+PY
+[ "$(wc -l <"$work/out/experiments/sensitivity_runs.csv")" -eq 16 ] || fail "not 15 runs in the CSV"
+[ "$(wc -l <"$work/out/experiments/sensitivity_sweep.csv")" -eq 55 ] || fail "not 3 x 18 coefficients in the sweep CSV"
 echo "experiments test: ok"

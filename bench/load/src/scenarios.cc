@@ -121,8 +121,9 @@ Workload EvaluateWorkload() {
   const sim::SimWorld world = sim::ShipwreckWorld();
   v1::EvaluateTrajectoryRequest req;
   req.mutable_robot()->set_preset("aqua2");
-  *req.mutable_scene() = convert::ToPlanRequest(world.plan).scene();
-  for (const Pose& p : StraightLine(world.plan.start, world.plan.goal, 30)) {
+  const BuiltinScene prior = ShipwreckScene();  // the pass of the built-in scene, its prior map
+  *req.mutable_scene() = convert::ToPlanRequest(prior).scene();
+  for (const Pose& p : StraightLine(prior.start, prior.goal, 30)) {
     *req.add_trajectory() = convert::ToProto(p);
   }
   for (const Eigen::Vector3d& c : world.feature_centres)
@@ -130,7 +131,7 @@ Workload EvaluateWorkload() {
   return Finish("evaluate",
                 "EvaluateTrajectory: a 30-state straight line past the Shipwreck, " +
                     std::to_string(world.feature_centres.size()) + " objectives",
-                Method::kEvaluateTrajectory, req, world.plan.scene.obstacle_cloud.size());
+                Method::kEvaluateTrajectory, req, prior.scene.obstacle_cloud.size());
 }
 
 }  // namespace

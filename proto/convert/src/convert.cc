@@ -358,6 +358,17 @@ StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits)
     default:
       return Invalid("options.collision", "unknown value " + std::to_string(o.collision()));
   }
+  switch (o.alignment()) {
+    case v1::PlanOptions::ALIGNMENT_FORM_UNSPECIFIED:
+    case v1::PlanOptions::SQUARED:
+      r.optimizer.alignment = AlignmentForm::kSquared;
+      break;
+    case v1::PlanOptions::NORM:
+      r.optimizer.alignment = AlignmentForm::kNorm;
+      break;
+    default:
+      return Invalid("options.alignment", "unknown value " + std::to_string(o.alignment()));
+  }
   switch (o.hessian()) {
     case v1::PlanOptions::HESSIAN_MODE_UNSPECIFIED:
     case v1::PlanOptions::HYBRID:

@@ -27,6 +27,21 @@ enum class CollisionForm {
 };
 const char* ToString(CollisionForm form);
 
+/// How the alignment term (Eq. spec_align) measures r_i = p_i + (av(S) - eps) R_i e_x - p_{i+1}.
+enum class AlignmentForm {
+  /// a_w sum |r_i|^2 (default): smooth, its Gauss-Newton block exact; what the measured
+  /// defaults and benchmarks use.
+  kSquared,
+  /// a_w sum sqrt(|r_i|^2 + delta^2), delta = kAlignmentSmoothing: the paper's unsquared norm,
+  /// smoothed at 0 so that Ipopt sees a twice-differentiable cost (within a_w delta per segment of
+  /// the exact norm). Gauss-Newton by iteratively reweighted least squares.
+  kNorm,
+};
+/// "squared", "norm".
+const char* ToString(AlignmentForm form);
+/// delta of AlignmentForm::kNorm, metres.
+inline constexpr double kAlignmentSmoothing = 1e-2;
+
 /// The Hessian Ipopt works with.
 enum class HessianMode {
   /// Default: Gauss-Newton for the first `gauss_newton_iterations`, then L-BFGS from that point.
@@ -95,6 +110,7 @@ struct OptimizerOptions {
   /// Vis = -tau log sum_j exp(-d_j / tau), within tau log(#pairs) of the exact min.
   double visibility_temperature = 0.1;
   double align_epsilon = 0.05;  ///< the paper's epsilon in av(S) - epsilon, metres, >= 0
+  AlignmentForm alignment = AlignmentForm::kSquared;
   int max_iterations = kDefaultMaxIterations;  ///< Ipopt iterations per solve, in [1, 100000]
   /// Ipopt tol, > 0 (acceptable: kAcceptableToleranceFactor x, or a stalled cost).
   double tolerance = kDefaultTolerance;

@@ -1,20 +1,29 @@
 // The paper's planning cycle in simulation, against a real aquavis-server through the client
-// library: sense (lidar scan every scan_period), accumulate a bounded voxel-filtered feature map,
-// replan every replan_period through a ReplanningSession (the objective memory travels in the
-// requests and responses), follow the newest safe plan, repeat until the goal or the timeout.
+// library: sense (a lidar scan every scan_period), map, replan every replan_period through a
+// ReplanningSession (the objective memory travels in the requests and responses), follow the
+// newest safe plan, drive the world's legs in turn until the last goal or the timeout.
 //
-// Time: simulated seconds. Planning is assumed instantaneous in simulated time (the vehicle keeps
-// following the previous plan in reality; at 0.4 m/s a 50 ms plan is 2 cm); wall-clock round-trip
-// times are recorded per replan.
-// Obstacles: known to the planner from the world's prior map (SimWorld::plan: primitives and the
-// floor cloud); features: only what the lidar has sensed.
+// Unknown environments (the default): the planner never sees the world's prior map. Every scan
+// returns the first surface hit of each ray within range; all of them enter the vehicle's
+// obstacle map (voxelized, bounded: the oldest voxels go first), sent as the request's
+// obstacle_cloud, and those on feature-rich regions the feature map, sent as its feature_cloud
+// (the paper's lidar standing in for stereo-VIO features). known_obstacles gives the planner the
+// prior map instead, for comparison.
+//
+// Planning takes time (simulated seconds): a replan at t is planned from the pose the vehicle is
+// predicted to have when the answer arrives (its own model, following the current plan, for the
+// latency expected: the previous replan's), the vehicle keeps following the current plan while
+// the call runs, and the answer is adopted at t + latency, the call's measured round trip (or the
+// fixed `latency`, for repeatable runs).
+//
 // A plan that is not safe, or a failed call, is never followed: the vehicle keeps the last safe
 // plan (or holds still before the first). Tracking safety: what the vehicle will drive, not only
 // the plan, must keep d_safe. Before a plan is followed, the follower's path for its waypoints is
-// predicted from the vehicle's current state with the vehicle model itself (the simulation is
+// predicted from the vehicle's state at adoption with the vehicle model itself (the simulation is
 // deterministic, so the prediction is what will be driven until the next plan) and scored by the
-// server's evaluator at d_safe; a plan whose predicted path comes closer is refused, and the
-// vehicle keeps the plan it has (whose own prediction passed) or holds still.
+// server's evaluator at d_safe against what the vehicle knows (its obstacle map, or the prior
+// map); a plan whose predicted path comes closer is refused. The driven path is judged at the
+// end against the ground truth (SimWorld::Truth).
 #pragma once
 
 #include <string>
@@ -57,6 +66,18 @@ struct ClosedLoopOptions {
   /// always kept): states the optimizer bunches up where it lingers in view of an objective
   /// become one waypoint, so the follower makes progress instead of circling them.
   double waypoint_spacing = 0.3;
+  /// The planner's obstacles: false (the paper's unknown environments) the vehicle's obstacle
+  /// map only; true the world's prior map (SimWorld::prior).
+  bool known_obstacles = false;
+  double obstacle_voxel = 0.1;              ///< obstacle map voxel edge (and the cloud's), m, > 0
+  std::size_t max_obstacle_points = 60000;  ///< the obstacle map's bound
+  /// Simulated seconds a plan takes: < 0 (default) the call's measured round trip; >= 0 fixed
+  /// (repeatable runs; 0: instantaneous planning).
+  double latency = -1;
+  /// The latency expected for the first replan (later: the previous one's), seconds, >= 0.
+  double first_latency_guess = 0.3;
+  /// Metres: an intermediate leg's goal counts as reached within this (the next leg starts).
+  double leg_radius = 1.0;
   /// When set, every plan request is written there as plan_NNN.json (protobuf's JSON mapping),
   /// replayable with `aquavis plan --request FILE`.
   std::string dump_dir;
@@ -67,15 +88,31 @@ struct ClosedLoopOptions {
 struct ClosedLoopSample {
   double time = 0;  ///< simulated seconds
   Pose pose;
-  int features = 0;  ///< feature points in this scan
+  int features = 0;       ///< feature points in this scan
+  int leg = 0;            ///< index into SimWorld::legs being driven
+  bool observes = false;  ///< features >= min_features: a trackable cluster in view
+};
+
+/// The figures of the legs that share a name (SimWorld::Leg::name), in order of first appearance.
+struct LegStats {
+  std::string name;
+  int samples = 0;       ///< scans on these legs
+  double feature_m = 0;  ///< fraction of those scans that observe features
+  double driven_m = 0;   ///< fraction of those driven states that see a true feature centre
 };
 
 struct ReplanRecord {
-  double time = 0;            ///< simulated seconds
-  std::string code;           ///< gRPC status code name, "OK" for an answer
-  std::string outcome;        ///< PlanResponse.Outcome name ("" when the call failed)
-  bool followed = false;      ///< safe, and handed to the vehicle
-  double round_trip = 0;      ///< wall seconds of the call
+  double time = 0;          ///< simulated seconds
+  std::string code;         ///< gRPC status code name, "OK" for an answer
+  std::string outcome;      ///< PlanResponse.Outcome name ("" when the call failed)
+  bool followed = false;    ///< safe, and handed to the vehicle
+  double round_trip = 0;    ///< wall seconds of the call
+  double latency = 0;       ///< simulated seconds until the answer was adopted
+  int leg = 0;              ///< the leg planned for
+  int obstacle_points = 0;  ///< obstacle points sent (0 with known_obstacles)
+  /// Metres between the pose planned from (predicted for the answer's arrival) and the vehicle's
+  /// pose when the answer arrived.
+  double start_error = 0;
   double server_total = 0;    ///< the plan's time in the worker, seconds
   double plan_m = 0;          ///< M of the plan as planned
   double plan_clearance = 0;  ///< min segment clearance of the plan, metres
@@ -85,7 +122,7 @@ struct ReplanRecord {
   /// not predicted: the plan was not safe, or check_tracking is off).
   double predicted_clearance = 0;
   bool refused_tracking = false;    ///< safe as planned, refused for its predicted path
-  Pose start;                       ///< the vehicle's pose the plan started from
+  Pose start;                       ///< the pose the plan started from (predicted)
   std::vector<Waypoint> waypoints;  ///< the plan's waypoints (empty without a trajectory)
 };
 
@@ -100,6 +137,7 @@ struct ClosedLoopResult {
   int refused_tracking = 0;  ///< safe plans refused because their predicted path was not
   /// Fraction of scans with at least min_features points (the paper's Figure 7c/f, as a number).
   double feature_m = 0;
+  std::vector<LegStats> legs;  ///< per leg name ("pass", "descent", ...)
   /// The driven path (every scan pose) scored by the server's evaluator against the world's
   /// ground-truth feature centres: M, clearance over the swept segments, length.
   v1::TrajectoryMetrics driven;
@@ -108,8 +146,9 @@ struct ClosedLoopResult {
 };
 
 /// The fixed part of the plan requests for `world`: robot preset aqua2 with clearance d_safe +
-/// tracking margin, v_w, objectives_ahead_only, the obstacles and floor cloud, the paper's
-/// extraction (DBSCAN 0.2 m / 5 points, 15 objectives, 0.5 m merge), AquaNav mode when asked.
+/// tracking margin, v_w, objectives_ahead_only, the paper's extraction (DBSCAN 0.2 m / 5 points,
+/// 15 objectives, 0.5 m merge), AquaNav mode when asked; the scene empty but for the cloud's
+/// voxel size (the prior map's primitives with known_obstacles).
 v1::PlanRequest BaseRequest(const SimWorld& world, const ClosedLoopOptions& options);
 
 /// The follower's path for `waypoints` from `vehicle`'s current state: the pose every `step`

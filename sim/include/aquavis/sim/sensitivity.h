@@ -1,7 +1,9 @@
 // The sensitivity analysis of the paper ("Sensitivity Analysis", Table I): five environments,
-// each planned from a 12 m straight initial trajectory with ten weight sets over the six weights;
-// the mean distance to the nearest objective (d_obj), the trajectory length and the mean
-// alignment distance (d_align) regressed on the base-10 logarithms of the weights.
+// each planned from a 12 m straight initial trajectory with its own weight sets over the six
+// weights (drawn independently per environment); the mean distance to the nearest objective
+// (d_obj), the trajectory length and the mean alignment distance (d_align) regressed on the
+// base-10 logarithms of the weights with one intercept per environment (fixed effects), each
+// coefficient's sign compared with Table I's only where |t| >= 2.
 #pragma once
 
 #include <array>
@@ -42,10 +44,15 @@ std::vector<BuiltinScene> SensitivityEnvironments();
 /// `count` weight sets: the first the defaults, the others the defaults times 10^u with each u
 /// uniform in [-1, 1], from `seed` (deterministic).
 std::vector<Weights6> SensitivityWeightSets(std::uint64_t seed, int count);
+/// The sets of environment `env` (an index into SensitivityEnvironments()): the same rule from a
+/// stream of their own, so that no two environments share a design point but the defaults.
+std::vector<Weights6> SensitivityWeightSets(std::uint64_t seed, int env, int count);
 
 /// The plan request for one run: the penalty collision form (o_w acts only there), the straight
 /// line as the only initial trajectory (no detours, no sampling), `weights`.
-v1::PlanRequest SensitivityRequest(const BuiltinScene& env, const Weights6& weights);
+v1::PlanRequest SensitivityRequest(
+    const BuiltinScene& env, const Weights6& weights,
+    v1::PlanOptions::AlignmentForm alignment = v1::PlanOptions::SQUARED);
 
 struct SensitivityRun {
   std::string env;
@@ -58,21 +65,38 @@ struct SensitivityRun {
   double d_obj = 0, length = 0, d_align = 0, m = 0;
 };
 
+/// Table I's 18 coefficients by verdict (SignVerdict).
+struct SignCounts {
+  int agree = 0, disagree = 0, undetermined = 0;
+};
+
 struct SensitivityResult {
   std::vector<SensitivityRun> runs;
   int used = 0;  ///< safe runs with finite metrics, entering the fits
-  /// One fit per response, in kResponseNames order.
+  /// One fit per response, in kResponseNames order, with environment fixed effects.
   std::array<LinearFit, 3> fits;
+  /// verdicts[k][j]: the sign of fits[k].q(j) against kPaperTable[k][j] (undetermined for a
+  /// failed fit).
+  std::array<std::array<SignVerdict, 6>, 3> verdicts{};
+  SignCounts counts;
+  /// All three v_w coefficients agree with Table I (each determined).
+  bool v_w_agrees = false;
 };
 
-/// Plans every environment with every weight set through `client` and fits Table I. `progress`
-/// (may be empty) is called after each plan with the environment's name (one call at a time).
-/// `jobs` (>= 1) plans are in flight at once: a client of several servers spreads them with its
-/// round robin. The plans are deterministic and their order in `runs` fixed (environment, then
+/// Plans every environment with its `sets` weight sets through `client` and fits Table I.
+/// `progress` (may be empty) is called after each plan with the environment's name (one call at a
+/// time). `jobs` (>= 1) plans are in flight at once: a client of several servers spreads them with
+/// its round robin. The plans are deterministic and their order in `runs` fixed (environment, then
 /// set), so the result is the same for any `jobs`; only the time differs. A server must admit
 /// `jobs` calls at once (its workers plus queue), or the excess comes back RESOURCE_EXHAUSTED.
-SensitivityResult RunSensitivity(client::Client* client, std::uint64_t seed, int sets,
-                                 const std::function<void(const std::string&)>& progress = {},
-                                 int jobs = 1);
+/// `alignment`: the alignment term's form of every plan (the paper's is NORM).
+SensitivityResult RunSensitivity(
+    client::Client* client, std::uint64_t seed, int sets,
+    const std::function<void(const std::string&)>& progress = {}, int jobs = 1,
+    v1::PlanOptions::AlignmentForm alignment = v1::PlanOptions::SQUARED);
+
+/// Fits Table I from result->runs (the safe ones with finite metrics; one intercept per
+/// environment of SensitivityEnvironments(), by name) and sets fits, verdicts, counts, v_w_agrees.
+void FitTable(SensitivityResult* result);
 
 }  // namespace aquavis::sim

@@ -1,40 +1,65 @@
-// The simulated worlds of the experiments (paper, "Experimental Results"): each one is the
-// planner's view (a built-in scene: obstacle primitives and the obstacle cloud, the start and the
-// goal) plus the simulator's view (the same solids for ray casting, a sea floor box where the
-// scene has a floor cloud, and the feature-rich regions the lidar returns points from).
+// The simulated worlds of the experiments (paper, "Experimental Results"). Each is the ground
+// truth the simulator ray-casts and the evaluator judges driven paths against (solids, a sea
+// floor box, the feature-rich regions), the mission (a start and legs, each a goal reached in
+// turn), and a prior map (a built-in scene's primitives and floor cloud) that only the
+// known-obstacles variant of the closed loop gives the planner: by default the planner sees only
+// what the vehicle has sensed, as in the paper's unknown environments.
 #pragma once
 
 #include <string>
 #include <vector>
 
+#include "aquavis/planner/scene.h"
 #include "aquavis/scenes/builtin_scenes.h"
 #include "aquavis/sim/lidar.h"
 
 namespace aquavis::sim {
 
+/// One leg of a mission: drive to `goal`. `name` groups the legs in the report ("pass" is where
+/// the features are; "descent" and "ascent" the paper's Shipwreck run excludes from its count).
+struct Leg {
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+  std::string name;
+};
+
 struct SimWorld {
-  /// What the planner is told: obstacles known from a prior map; the feature cloud is empty (the
-  /// lidar senses the features in the closed loop).
-  BuiltinScene plan;
-  /// What the lidar sees.
+  std::string name;
+  std::string description;
+  Pose start;
+  /// Driven in order; the last one's goal is the mission's goal. At least one.
+  std::vector<Leg> legs;
+  /// The prior map (the built-in scene's obstacles and floor cloud; its feature cloud is empty):
+  /// given to the planner only with ClosedLoopOptions::known_obstacles.
+  Scene prior;
+  /// What the lidar sees, and what the evaluator judges the driven path against.
   SimScene sim;
   /// Objectives' ground truth: the centres of the feature regions, world frame.
   std::vector<Eigen::Vector3d> feature_centres;
+
+  const Eigen::Vector3d& goal() const { return legs.back().goal; }
+  /// The ground truth as a planner scene: every solid of `sim` (the floor box included).
+  Scene Truth() const;
 };
 
-/// The paper's Pillars: the built-in "pillars" scene; features on each pillar's face towards the
-/// path, 0.9 to 1.5 m above it; the sea floor at z = -1.6 (a box for the lidar, the floor cloud for
-/// the planner).
+/// The paper's Pillars: three cylinders beside a 12 m line, sparse feature-rich patches on each
+/// pillar's face towards the path 0.9 to 1.5 m above it (a level, down-tilted camera cannot see
+/// them: the straight-line AquaNav disregards them, AquaVis rolls to bring them into view); the
+/// sea floor at z = -1.6. One leg, "pass".
 SimWorld PillarsWorld();
 
-/// The paper's Shipwreck: the built-in "shipwreck" scene's solids; features on four patches along
-/// the upper strip of the hull's side facing the path (0.1 to 0.6 m above the path, just over the
-/// upper edge of a level vehicle's down-tilted view) and two on its deck edge; the sea floor at
-/// z = -1.8. (The built-in scene's feature cloud sits lower on the side, where the straight line
-/// sees much of it: that scene is the planner's test, this one the paper's experiment.)
+/// Pillars with the patches at path height (-0.3 to 0.3 m about it), reported beside the paper's
+/// variant: there a straight pass sees them too.
+SimWorld PillarsLevelWorld();
+
+/// The paper's Shipwreck: a 9 m hull (keel, deckhouse) on the floor at z = -1.8, features on four
+/// patches along the upper strip of the hull's side facing the path and two on its deck edge. The
+/// mission as the paper's run: from 2.5 m above the pass, a descent to the wreck ("descent"), a
+/// pass along its side ("pass"), an ascent after it ("ascent").
 SimWorld ShipwreckWorld();
 
-/// "pillars" or "shipwreck"; false for another name.
+/// The names MakeWorld knows, in report order.
+std::vector<std::string> WorldNames();
+/// "pillars", "pillars_level" or "shipwreck"; false for another name.
 bool MakeWorld(const std::string& name, SimWorld* world);
 
 }  // namespace aquavis::sim
