@@ -216,23 +216,27 @@ void PaperFormulation(const std::vector<LoopRun>& runs, std::ostream& md, bool* 
 }
 
 void LoopDeviations(std::ostream& md) {
-  md << "Where this differs from the paper's setup (each measured where it can be):\n\n"
-        "- Plans use `objectives_ahead_only` (the paper's formulation: the table above).\n"
-        "- Plans keep d_safe plus a 0.15 m tracking margin (0.75 m): the vehicle cuts corners "
-        "and lags a new plan by its turn rate, and the driven path is what must keep 0.6 m.\n"
-        "- Waypoints closer than 0.3 m along a plan are merged before the vehicle gets them: the "
-        "optimizer bunches states where it lingers in view of an objective, and a follower "
-        "circles bunched waypoints.\n"
+  md << "Where this differs from the paper's setup; measured where the rows above measure it:\n\n"
+        "- Plans use `objectives_ahead_only`. Measured: the paper's formulation as written (the "
+        "table above) reaches neither goal in the time given.\n"
         "- The paper does not give its features' heights. Pillars' patches sit 0.9 to 1.5 m "
-        "above the path, where a level, down-tilted camera cannot see them; `pillars_level` "
-        "puts them at path height (the rows above: there AquaNav's straight pass sees them "
-        "too). The Shipwreck's side features sit on the hull's upper strip (0.1 to 0.6 m above "
-        "the pass).\n"
-        "- The obstacle map comes from the same simulated lidar as the features (the paper's "
-        "AquaNav maps from SVIn2's point cloud); odometry is exact.\n"
-        "- The alignment term is squared (`a_w * sum ||p_k + av(S) - p_(k+1)||^2`); the paper's "
-        "Eq. spec_align is the unsquared norm, available as `PlanOptions.alignment = NORM`; "
-        "Table I under both is compared in the sensitivity section below.\n\n";
+        "above the path, where a level, down-tilted camera cannot see them. Measured: "
+        "`pillars_level` puts them at path height, and there AquaNav's straight pass sees them "
+        "too (its rows above).\n"
+        "- The Shipwreck's side features sit on the hull's upper strip (0.1 to 0.6 m above the "
+        "pass); the legs (descent from 2.5 m above the pass, ascent after it) are ours, the "
+        "paper shows them only in its figure. Feature M is given over the whole run and over the "
+        "pass alone, the paper's \"excluding ascent and descent\".\n"
+        "- The alignment term is squared; the paper's Eq. spec_align is the unsquared norm, "
+        "available as `PlanOptions.alignment = NORM`. Measured on Table I in the sensitivity "
+        "section below; the closed loop uses the squared term.\n"
+        "- Not measured here: plans keep d_safe plus a 0.15 m tracking margin (0.75 m), because "
+        "the vehicle cuts corners and lags a new plan by its turn rate and the driven path is "
+        "what must keep 0.6 m; waypoints closer than 0.3 m along a plan are merged before the "
+        "vehicle gets them (the optimizer bunches states where it lingers in view of an "
+        "objective, and a follower circles bunched waypoints); the obstacle map comes from the "
+        "same simulated lidar as the features (the paper's AquaNav maps from SVIn2's point "
+        "cloud); odometry is exact; the replanning period (2 s) is ours.\n\n";
 }
 
 // The replans of one run, folded.

@@ -80,6 +80,16 @@ TEST(PlannerTest, EveryBuiltinSceneIsSafeInBothModes) {
   }
 }
 
+// The paper's unsquared alignment term (Eq. spec_align) plans as safely, and still sees.
+TEST(PlannerTest, ThePapersUnsquaredAlignmentPlansSafely) {
+  PlanRequest req = RequestFor(PillarsScene());
+  req.optimizer.alignment = AlignmentForm::kNorm;
+  const PlanResult res = Planner::Plan(req);
+  ASSERT_TRUE(IsSafe(res.outcome)) << res.reason;
+  ExpectHonest(req, res);
+  EXPECT_GT(res.metrics.m, 0.5);
+}
+
 // The paper's claim: AquaVis observes objectives at markedly more states than AquaNav.
 TEST(PlannerTest, AquaVisSeesMoreThanAquaNavOnPillarsAndShipwreck) {
   for (const char* name : {"pillars", "shipwreck"}) {

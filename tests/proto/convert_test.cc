@@ -58,6 +58,19 @@ TEST(ConvertTest, AbsentFieldsTakeTheDocumentedDefaults) {
   EXPECT_TRUE(r->start.orientation.isApprox(Eigen::Quaterniond::Identity()));
 }
 
+// PlanOptions.alignment: absent is the squared term, NORM the paper's, anything else refused by
+// name.
+TEST(ConvertTest, TheAlignmentFormMapsAndAnUnknownOneIsRefused) {
+  EXPECT_EQ(FromProto(Minimal(), Limits())->optimizer.alignment, AlignmentForm::kSquared);
+  v1::PlanRequest req = Minimal();
+  req.mutable_options()->set_alignment(v1::PlanOptions::NORM);
+  EXPECT_EQ(FromProto(req, Limits())->optimizer.alignment, AlignmentForm::kNorm);
+  req.mutable_options()->set_alignment(static_cast<v1::PlanOptions::AlignmentForm>(7));
+  const auto bad = FromProto(req, Limits());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().message(), "options.alignment: unknown value 7");
+}
+
 TEST(ConvertTest, FeatureCloudDefaultsToTheObstacleCloud) {
   v1::PlanRequest in = Minimal();
   in.mutable_scene()->mutable_obstacle_cloud()->set_xyz(EncodeCloud({{3, 3, 3}, {3, 3, 3.05f}}));
