@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <limits>
 #include <map>
@@ -36,6 +37,7 @@ struct Args {
   double timeout = ClosedLoopOptions().timeout;
   std::vector<std::string> worlds = WorldNames();
   bool paper_formulation = true;  // also run AquaVis with every remembered objective
+  bool deviations = true;         // measure our choices: AquaVis with each one undone
   std::vector<int> power_sets = {4,
                                  8};  // the sweep again at these set counts (how many are enough)
 };
@@ -230,13 +232,15 @@ void LoopDeviations(std::ostream& md) {
         "- The alignment term is squared; the paper's Eq. spec_align is the unsquared norm, "
         "available as `PlanOptions.alignment = NORM`. Measured on Table I in the sensitivity "
         "section below; the closed loop uses the squared term.\n"
-        "- Not measured here: plans keep d_safe plus a 0.15 m tracking margin (0.75 m), because "
-        "the vehicle cuts corners and lags a new plan by its turn rate and the driven path is "
-        "what must keep 0.6 m; waypoints closer than 0.3 m along a plan are merged before the "
-        "vehicle gets them (the optimizer bunches states where it lingers in view of an "
-        "objective, and a follower circles bunched waypoints); the obstacle map comes from the "
-        "same simulated lidar as the features (the paper's AquaNav maps from SVIn2's point "
-        "cloud); odometry is exact; the replanning period (2 s) is ours.\n\n";
+        "- Plans keep d_safe plus a 0.15 m tracking margin (0.75 m), and a plan whose predicted "
+        "path comes closer than d_safe is not followed: the vehicle cuts corners and lags a new "
+        "plan by its turn rate, and the driven path is what must keep 0.6 m. Waypoints closer "
+        "than 0.3 m along a plan are merged before the vehicle gets them (the optimizer bunches "
+        "states where it lingers in view of an objective, and a follower circles bunched "
+        "waypoints). The replanning period (2 s) is ours. Measured: each undone in the table "
+        "\"Our choices, each undone\" below, with the obstacles known beside.\n"
+        "- Not measured: the obstacle map comes from the same simulated lidar as the features "
+        "(the paper's AquaNav maps from SVIn2's point cloud); odometry is exact.\n\n";
 }
 
 // The replans of one run, folded.
@@ -282,6 +286,56 @@ void LoopPictures(const std::vector<LoopRun>& runs, const Args& args, const std:
   }
 }
 
+// Our choices in the closed loop, each undone in turn for AquaVis in the paper's worlds: what
+// each one buys, measured rather than asserted.
+std::string DeviationSection(client::Client* client, const Args& args, bool* ok) {
+  struct Variant {
+    const char* name;
+    std::function<void(ClosedLoopOptions*)> apply;
+  };
+  const std::vector<Variant> variants = {
+      {"as above", [](ClosedLoopOptions*) {}},
+      {"no tracking margin (plans at d_safe)",
+       [](ClosedLoopOptions* o) { o->tracking_margin = 0; }},
+      {"no tracking check", [](ClosedLoopOptions* o) { o->check_tracking = false; }},
+      {"no waypoint merging", [](ClosedLoopOptions* o) { o->waypoint_spacing = 0; }},
+      {"replanning every 1 s", [](ClosedLoopOptions* o) { o->replan_period = 1.0; }},
+      {"obstacles known (the prior map)", [](ClosedLoopOptions* o) { o->known_obstacles = true; }},
+  };
+  std::vector<std::string> worlds;
+  for (const std::string& w : args.worlds) {
+    if (w != "pillars_level") worlds.push_back(w);
+  }
+  std::ostringstream md;
+  md << "### Our choices, each undone\n\nAquaVis in each world with one of our choices taken "
+        "back (the driven clearance must stay at least d_safe = 0.6 m; the planned one is what "
+        "the plans were asked to keep):\n\n| world | variant | reached | time s | driven "
+        "clearance m | not followed (for the predicted path) | feature M pass | driven M |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  ProgressBar bar("closed-loop variants", int(worlds.size() * variants.size()));
+  for (const std::string& world : worlds) {
+    SimWorld w;
+    MakeWorld(world, &w);
+    for (const Variant& v : variants) {
+      ClosedLoopOptions o = LoopOptions(args, world, false, false);
+      o.dump_dir.clear();
+      v.apply(&o);
+      const ClosedLoopResult c = RunClosedLoop(client, w, o);
+      bar.Tick(world + " " + v.name);
+      if (!c.error.empty()) *ok = false;
+      const double clearance = c.driven.min_segment_clearance();
+      md << "| " << world << " | " << v.name << " | " << (c.reached ? "yes" : "**no**") << " | "
+         << Fixed(c.time, 1) << " | "
+         << (clearance < o.clearance ? "**" + Fixed(clearance, 3) + "**" : Fixed(clearance, 3))
+         << " | " << c.failed_replans << " (" << c.refused_tracking << ") | "
+         << Fixed(PassM(c, false)) << " | " << Fixed(c.driven.m()) << " |\n";
+    }
+  }
+  md << "\nA driven clearance in bold is below d_safe: the choice it undoes is what kept the "
+        "vehicle clear.\n\n";
+  return md.str();
+}
+
 std::string ClosedLoopSection(client::Client* client, const Args& args, const std::string& pics,
                               bool* ok) {
   const std::vector<LoopRun> runs = RunLoops(client, args);
@@ -291,6 +345,7 @@ std::string ClosedLoopSection(client::Client* client, const Args& args, const st
   LoopComparison(runs, ClosedLoopOptions().clearance, md);
   PaperFormulation(runs, md, ok);
   LoopDeviations(md);
+  if (args.deviations) md << DeviationSection(client, args, ok);
   LoopPictures(runs, args, pics, md, ok);
   return md.str();
 }
@@ -757,6 +812,9 @@ int main(int argc, char** argv) {
   t.Bool("--paper-formulation", &a.paper_formulation,
          "also run AquaVis with every remembered objective pulling every state (the paper's "
          "formulation as written) in pillars and shipwreck");
+  t.Bool("--deviations", &a.deviations,
+         "also run AquaVis with each of our closed-loop choices undone (tracking margin and "
+         "check, waypoint merging, replanning period, unknown obstacles)");
   t.String("--dump", &a.dump, "DIR",
            "write every closed-loop plan request as JSON under DIR/<world>_<mode>/ (replayable "
            "with aquavis plan --request)");

@@ -84,6 +84,7 @@ v1::PlanRequest BaseRequest(const SimWorld& world, const ClosedLoopOptions& opti
   e->set_memory_capacity(15);
   e->set_merge_radius(0.5);
   r.mutable_options()->set_aquanav_mode(options.aquanav);
+  if (options.plan_budget > 0) r.mutable_options()->set_time_budget(options.plan_budget);
   r.mutable_options()->set_objectives_ahead_only(options.objectives_ahead_only);
   r.mutable_weights()->set_v_w(options.v_w);
   return r;

@@ -125,8 +125,9 @@ TEST(ClosedLoopTest, RunsAreRepeatable) {
   auto client = Connect(server);
   ASSERT_NE(client, nullptr);
   ClosedLoopOptions o;
-  o.timeout = 12;    // a part of the run is enough: every plan of it must repeat
-  o.latency = 0.25;  // a fixed planning time: the measured one differs from run to run
+  o.timeout = 12;      // a part of the run is enough: every plan of it must repeat
+  o.latency = 0.25;    // a fixed planning time: the measured one differs from run to run
+  o.plan_budget = 30;  // no plan may stop at its budget (a loaded, sanitized build is slow)
   const ClosedLoopResult a = RunClosedLoop(client.get(), ShortPillars(), o);
   const ClosedLoopResult b = RunClosedLoop(client.get(), ShortPillars(), o);
   ASSERT_EQ(a.samples.size(), b.samples.size());

@@ -19,7 +19,7 @@ set +e
 set -e
 # Two sensitivity plans in flight (the server has a worker per core): the --jobs path end to end.
 "$experiments_bin" --server "127.0.0.1:$port" --jobs 2 --out "$work/out" --worlds pillars,shipwreck \
-  --no-paper-formulation --sets 3 --sweep-seeds 3 --power-sets= >"$work/stdout" 2>"$work/progress" ||
+  --no-paper-formulation --no-deviations --sets 3 --sweep-seeds 3 --power-sets= >"$work/stdout" 2>"$work/progress" ||
   fail "the run failed: $(tail -5 "$work/progress")"
 grep -q "15/15 sensitivity plans" "$work/progress" || fail "no progress bar"
 md="$work/out/experiments.md"

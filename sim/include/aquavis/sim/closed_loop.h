@@ -53,7 +53,10 @@ struct ClosedLoopOptions {
   double map_voxel = 0.05;             ///< feature map voxel edge, metres
   std::size_t max_map_points = 60000;  ///< the map's bound: the oldest voxels go first
   double plan_deadline = 10.0;         ///< seconds per Plan call
-  int min_features = 5;                ///< a scan with this many points "observes features"
+  /// PlanOptions.time_budget of every plan, seconds; 0: the server's default. A plan that runs
+  /// out of its budget depends on the machine's speed: repeatable runs set a generous one.
+  double plan_budget = 0;
+  int min_features = 5;  ///< a scan with this many points "observes features"
   /// The clearance the run must keep (d_safe, metres); plans are requested with d_safe plus
   /// tracking_margin, since the vehicle cuts corners and lags a new plan by its turn rate.
   double clearance = 0.6;
