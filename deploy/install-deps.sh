@@ -16,8 +16,9 @@ PACKAGES=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libompl-dev
   python3-sklearn python3-numpy
-  # the second-language client test (Debian python only: /usr/bin/python3), certificates
-  python3-grpcio python3-protobuf openssl
+  # the second-language client test and the Python package (client/python: a venv over
+  # Debian's python only, /usr/bin/python3), certificates
+  python3-grpcio python3-protobuf python3-venv python3-pip python3-setuptools python3-wheel openssl
   # looking at the CLI's pictures as PNG (rsvg-convert)
   librsvg2-bin
   # man pages from --help (help2man), reading them (man-db), the bash completion's test

@@ -12,3 +12,11 @@ target_precompile_headers(client_tests PRIVATE <gtest/gtest.h> <grpcpp/grpcpp.h>
 add_dependencies(client_tests aquavis-server aquavis aquavis-follower-receiver)
 gtest_discover_tests(client_tests DISCOVERY_TIMEOUT 120
   PROPERTIES LABELS client TIMEOUT 300 PROCESSORS 1)
+
+# The Python package (client/python): installed from this checkout into a fresh venv (stubs
+# generated at build time), its tests against this build's server.
+add_test(NAME client.python_package
+  COMMAND ${PROJECT_SOURCE_DIR}/client/python/tests/run.sh $<TARGET_FILE:aquavis-server>
+          ${CMAKE_CURRENT_BINARY_DIR}/python_package)
+set_tests_properties(client.python_package PROPERTIES LABELS client TIMEOUT 300 PROCESSORS 1
+  PASS_REGULAR_EXPRESSION "python package: ok")
