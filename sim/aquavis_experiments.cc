@@ -313,6 +313,7 @@ std::string DeviationSection(client::Client* client, const Args& args, bool* ok)
         "clearance m | not followed (for the predicted path) | feature M pass | driven M |\n"
         "|---|---|---|---|---|---|---|---|\n";
   ProgressBar bar("closed-loop variants", int(worlds.size() * variants.size()));
+  bool any_below = false;
   for (const std::string& world : worlds) {
     SimWorld w;
     MakeWorld(world, &w);
@@ -324,6 +325,7 @@ std::string DeviationSection(client::Client* client, const Args& args, bool* ok)
       bar.Tick(world + " " + v.name);
       if (!c.error.empty()) *ok = false;
       const double clearance = c.driven.min_segment_clearance();
+      any_below = any_below || !(clearance >= o.clearance);
       md << "| " << world << " | " << v.name << " | " << (c.reached ? "yes" : "**no**") << " | "
          << Fixed(c.time, 1) << " | "
          << (clearance < o.clearance ? "**" + Fixed(clearance, 3) + "**" : Fixed(clearance, 3))
@@ -331,8 +333,15 @@ std::string DeviationSection(client::Client* client, const Args& args, bool* ok)
          << Fixed(PassM(c, false)) << " | " << Fixed(c.driven.m()) << " |\n";
     }
   }
-  md << "\nA driven clearance in bold is below d_safe: the choice it undoes is what kept the "
-        "vehicle clear.\n\n";
+  md << "\n"
+     << (any_below
+             ? "A driven clearance in bold is below d_safe: the choice it undoes is what kept the "
+               "vehicle clear.\n\n"
+             : "None of these runs comes below d_safe: in the default formulation the choices are "
+               "margins here, not what keeps the vehicle clear. They were made for the plans that "
+               "pull the vehicle back and forth (the paper's formulation above; "
+               "`TrackingSafetyTest`, where the driven clearance was 0.579 m before the tracking "
+               "check).\n\n");
   return md.str();
 }
 
