@@ -52,7 +52,6 @@ struct ClosedLoopOptions {
   double final_approach = 1.0;         ///< metres: no replanning this close to the goal
   double map_voxel = 0.05;             ///< feature map voxel edge, metres
   std::size_t max_map_points = 60000;  ///< the map's bound: the oldest voxels go first
-  double plan_deadline = 10.0;         ///< seconds per Plan call
   /// PlanOptions.time_budget of every plan, seconds; 0: the server's default. A plan that runs
   /// out of its budget depends on the machine's speed: repeatable runs set a generous one.
   double plan_budget = 0;
