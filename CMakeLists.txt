@@ -8,6 +8,8 @@ option(AQUAVIS_BUILD_BENCH "Build benchmarks" ON)
 set(AQUAVIS_SANITIZE "" CACHE STRING
     "Comma-separated sanitizers for every target, e.g. address,undefined (empty: none)")
 option(AQUAVIS_FUZZ "Build the libFuzzer targets (clang only; tests/fuzz/fuzz.sh)" OFF)
+set(AQUAVIS_BUILD_ROS AUTO CACHE STRING
+    "The ROS 1 bridge (client/ros): ON, OFF, or AUTO (built where roscpp is found)")
 set(AQUAVIS_TEST_CXX_FLAGS "" CACHE STRING
     "Extra compile flags for the test code under tests/ only, e.g. -Og (empty: the build type's)")
 
@@ -51,6 +53,27 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 find_package(Protobuf 3.21 REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 find_package(prometheus-cpp CONFIG REQUIRED)
+# The ROS 1 bridge only: roscpp and the message headers from Debian (pkg-config, not catkin).
+set(AQUAVIS_ROS_FOUND OFF)
+if(NOT AQUAVIS_BUILD_ROS STREQUAL "OFF")
+  set(_ros_required "")
+  if(AQUAVIS_BUILD_ROS STREQUAL "ON")
+    set(_ros_required REQUIRED)
+  endif()
+  pkg_check_modules(ROSCPP ${_ros_required} IMPORTED_TARGET roscpp)
+  find_path(AQUAVIS_ROS_MSGS nav_msgs/Path.h visualization_msgs/MarkerArray.h)
+  if(ROSCPP_FOUND AND EXISTS ${AQUAVIS_ROS_MSGS}/nav_msgs/Path.h
+     AND EXISTS ${AQUAVIS_ROS_MSGS}/visualization_msgs/MarkerArray.h
+     AND EXISTS ${AQUAVIS_ROS_MSGS}/diagnostic_msgs/DiagnosticArray.h)
+    set(AQUAVIS_ROS_FOUND ON)
+    message(STATUS "AquaVis: the ROS 1 bridge is built (roscpp ${ROSCPP_VERSION})")
+  elseif(AQUAVIS_BUILD_ROS STREQUAL "ON")
+    message(FATAL_ERROR "AQUAVIS_BUILD_ROS=ON: the ROS message headers are missing "
+                        "(deploy/install-deps.sh installs them)")
+  else()
+    message(STATUS "AquaVis: no ROS 1 bridge (roscpp or message headers not found)")
+  endif()
+endif()
 
 add_subdirectory(planner)
 add_subdirectory(proto)

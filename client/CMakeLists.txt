@@ -43,3 +43,7 @@ install(TARGETS aquavis-follower-receiver RUNTIME DESTINATION ${CMAKE_INSTALL_BI
 add_executable(aquavis-probe cli/probe.cc)
 target_link_libraries(aquavis-probe PRIVATE aquavis::client aquavis::program aquavis_warnings)
 install(TARGETS aquavis-probe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(AQUAVIS_ROS_FOUND)
+  add_subdirectory(ros)
+endif()

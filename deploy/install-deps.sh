@@ -19,6 +19,10 @@ PACKAGES=(
   # the second-language client test and the Python package (client/python: a venv over
   # Debian's python only, /usr/bin/python3), certificates
   python3-grpcio python3-protobuf python3-venv python3-pip python3-setuptools python3-wheel openssl
+  # the ROS 1 bridge (client/ros, AQUAVIS_BUILD_ROS) and its test: roscpp, the messages it
+  # speaks, roslaunch (which starts a roscore)
+  libroscpp-dev libnav-msgs-dev libsensor-msgs-dev libgeometry-msgs-dev
+  libvisualization-msgs-dev libdiagnostic-msgs-dev python3-roslaunch
   # looking at the CLI's pictures as PNG (rsvg-convert)
   librsvg2-bin
   # man pages from --help (help2man), reading them (man-db), the bash completion's test

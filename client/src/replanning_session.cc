@@ -9,12 +9,11 @@ ReplanningSession::ReplanningSession(Client* client, v1::PlanRequest base)
   memory_ = base_.memory();
 }
 
-grpc::Status ReplanningSession::Plan(const Eigen::Vector3d& position,
-                                     const Eigen::Quaterniond& orientation,
-                                     const Eigen::Vector3d& goal,
-                                     const std::vector<Eigen::Vector3f>& obstacles,
-                                     const std::vector<Eigen::Vector3f>* features,
-                                     v1::PlanResponse* response) {
+v1::PlanRequest ReplanningSession::Request(const Eigen::Vector3d& position,
+                                           const Eigen::Quaterniond& orientation,
+                                           const Eigen::Vector3d& goal,
+                                           const std::vector<Eigen::Vector3f>& obstacles,
+                                           const std::vector<Eigen::Vector3f>* features) const {
   v1::PlanRequest req = base_;
   *req.mutable_start() = v1::ToProto(position, orientation);
   *req.mutable_goal() = v1::ToProto(goal);
@@ -25,7 +24,17 @@ grpc::Status ReplanningSession::Plan(const Eigen::Vector3d& position,
     req.mutable_scene()->clear_feature_cloud();
   }
   *req.mutable_memory() = memory_;
-  grpc::Status st = client_->Plan(req, response);
+  return req;
+}
+
+grpc::Status ReplanningSession::Plan(const Eigen::Vector3d& position,
+                                     const Eigen::Quaterniond& orientation,
+                                     const Eigen::Vector3d& goal,
+                                     const std::vector<Eigen::Vector3f>& obstacles,
+                                     const std::vector<Eigen::Vector3f>* features,
+                                     v1::PlanResponse* response, CallInfo* info) {
+  const v1::PlanRequest req = Request(position, orientation, goal, obstacles, features);
+  grpc::Status st = client_->Plan(req, response, std::nullopt, info);
   ++plans_;
   if (st.ok()) memory_ = response->memory();
   return st;

@@ -20,3 +20,23 @@ add_test(NAME client.python_package
           ${CMAKE_CURRENT_BINARY_DIR}/python_package)
 set_tests_properties(client.python_package PROPERTIES LABELS client TIMEOUT 300 PROCESSORS 1
   PASS_REGULAR_EXPRESSION "python package: ok")
+
+# The ROS 1 bridge (client/ros): its conversions alone, then the node through its launch file
+# with a roscore on loopback (ros_bridge_test.sh). Where ROS is not installed the test says so
+# and is skipped (exit 77).
+if(AQUAVIS_ROS_FOUND)
+  add_executable(ros_bridge_tests ros_bridge_test.cc)
+  target_link_libraries(ros_bridge_tests PRIVATE aquavis_ros_messages aquavis::client GTest::gtest
+                        aquavis_warnings)
+  add_dependencies(ros_bridge_tests aquavis_ros_bridge aquavis-server)
+  add_test(NAME client.ros_bridge
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros_bridge_test.sh $<TARGET_FILE:ros_bridge_tests>
+            $<TARGET_FILE:aquavis-server> ${PROJECT_BINARY_DIR}/ros
+            ${CMAKE_CURRENT_BINARY_DIR}/ros_bridge)
+else()
+  add_test(NAME client.ros_bridge
+    COMMAND sh -c "echo 'client.ros_bridge: skipped, ROS 1 (roscpp and the message headers) is \
+not installed here: deploy/install-deps.sh installs it, then configure again'; exit 77")
+endif()
+set_tests_properties(client.ros_bridge PROPERTIES LABELS client TIMEOUT 300 PROCESSORS 1
+  SKIP_RETURN_CODE 77)

@@ -18,10 +18,18 @@ class ReplanningSession {
 
   /// Plans from the current pose to `goal` with the latest clouds (features: nullptr means "the
   /// obstacle cloud", the paper's setting). On OK the returned memory replaces the session's;
-  /// on an error the memory is kept unchanged.
+  /// on an error the memory is kept unchanged. `info`, when given, says which server answered.
   grpc::Status Plan(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
                     const Eigen::Vector3d& goal, const std::vector<Eigen::Vector3f>& obstacles,
-                    const std::vector<Eigen::Vector3f>* features, v1::PlanResponse* response);
+                    const std::vector<Eigen::Vector3f>* features, v1::PlanResponse* response,
+                    CallInfo* info = nullptr);
+
+  /// The request Plan() sends for these arguments (the base, the pose, goal, clouds and the
+  /// session's memory), without sending it.
+  v1::PlanRequest Request(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
+                          const Eigen::Vector3d& goal,
+                          const std::vector<Eigen::Vector3f>& obstacles,
+                          const std::vector<Eigen::Vector3f>* features) const;
 
   const v1::ObjectiveMemory& memory() const { return memory_; }
   int plans() const { return plans_; }

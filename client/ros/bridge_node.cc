@@ -1,0 +1,326 @@
+// aquavis_ros_bridge: the ROS 1 node between a vehicle's navigation stack and the planning
+// service. It subscribes to
+//   odom            nav_msgs/Odometry       the vehicle's pose (header.frame_id = ~frame_id)
+//   map/obstacles   sensor_msgs/PointCloud2 the obstacle map (each message replaces the last)
+//   map/features    sensor_msgs/PointCloud2 the feature map; never received: the obstacle map is
+//                                           used (the paper's setting, one stereo-VIO map)
+//   goal            geometry_msgs/PoseStamped the goal position (its orientation is not used)
+// replans through the client library's ReplanningSession (the objective memory carried from
+// plan to plan) at a new goal, every ~period seconds and after ~replan_distance metres, and
+// publishes ~plan, ~waypoints, ~markers (latched) and /diagnostics (ros_messages.h says what each
+// holds). A failed or unsafe plan publishes nothing but its diagnostics: the follower keeps the
+// last safe plan. Parameters: bridge_options.h; the launch file: launch/aquavis_ros_bridge.launch.
+// Invalid parameters end the node at start with "~<param>: <reason>" and exit status 2.
+#include <diagnostic_msgs/DiagnosticStatus.h>
+#include <google/protobuf/util/json_util.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <sstream>
+
+#include "aquavis/client/replanning_session.h"
+#include "bridge_options.h"
+#include "ros_messages.h"
+
+namespace aquavis::ros_bridge {
+namespace {
+
+using diagnostic_msgs::DiagnosticStatus;
+
+class BridgeNode {
+ public:
+  BridgeNode(ros::NodeHandle nh, ros::NodeHandle pnh, const BridgeOptions& options,
+             client::Client* client, v1::PlanRequest base)
+      : options_(options), clock_(options_), session_(client, std::move(base)) {
+    plan_pub_ = pnh.advertise<nav_msgs::Path>("plan", 1, true);
+    waypoints_pub_ = pnh.advertise<geometry_msgs::PoseArray>("waypoints", 1, true);
+    markers_pub_ = pnh.advertise<visualization_msgs::MarkerArray>("markers", 1, true);
+    diagnostics_pub_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+    subs_.push_back(nh.subscribe("odom", 1, &BridgeNode::OnOdometry, this));
+    subs_.push_back(nh.subscribe("map/obstacles", 1, &BridgeNode::OnObstacles, this));
+    subs_.push_back(nh.subscribe("map/features", 1, &BridgeNode::OnFeatures, this));
+    subs_.push_back(nh.subscribe("goal", 1, &BridgeNode::OnGoal, this));
+    timer_ = nh.createTimer(ros::Duration(kDefaultTick), &BridgeNode::OnTick, this);
+  }
+
+ private:
+  std_msgs::Header Header() const {
+    std_msgs::Header h;
+    h.stamp = ros::Time::now();
+    h.frame_id = options_.frame_id;
+    return h;
+  }
+
+  void State(unsigned char level, const std::string& message) {
+    if (message == last_state_) return;  // said once, not at every tick
+    last_state_ = message;
+    if (level == DiagnosticStatus::OK) {
+      ROS_INFO("%s", message.c_str());
+    } else {
+      ROS_WARN("%s", message.c_str());
+    }
+    diagnostics_pub_.publish(StateMsg(level, message, Header()));
+  }
+
+  bool InFrame(const std_msgs::Header& h, const std::string& topic) {
+    if (h.frame_id == options_.frame_id) return true;
+    State(DiagnosticStatus::WARN, topic + ": refused, header.frame_id '" + h.frame_id +
+                                      "' is not ~frame_id '" + options_.frame_id + "'");
+    return false;
+  }
+
+  void OnOdometry(const nav_msgs::Odometry::ConstPtr& m) {
+    if (!InFrame(m->header, "odom")) return;
+    const auto& p = m->pose.pose;
+    Eigen::Quaterniond q(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
+    // ROS quaternions often come through float32 stages: within 1e-3 of unit they are
+    // normalized here; farther off they are refused (the service rejects non-unit quaternions).
+    if (!(std::abs(q.norm() - 1) <= 1e-3)) {
+      State(DiagnosticStatus::WARN,
+            "odom: refused, pose.pose.orientation is not a unit quaternion (norm " +
+                std::to_string(q.norm()) + ")");
+      return;
+    }
+    const Eigen::Vector3d position(p.position.x, p.position.y, p.position.z);
+    if (!position.allFinite()) {
+      State(DiagnosticStatus::WARN, "odom: refused, pose.pose.position is not finite");
+      return;
+    }
+    position_ = position;
+    orientation_ = q.normalized();
+  }
+
+  void ReadCloud(const sensor_msgs::PointCloud2& m, const std::string& topic,
+                 std::optional<std::vector<Eigen::Vector3f>>* into, std::size_t* dropped) {
+    if (!InFrame(m.header, topic)) return;
+    std::vector<Eigen::Vector3f> points;
+    std::string why;
+    if (!PointsFromCloud(m, &points, dropped, &why)) {
+      State(DiagnosticStatus::WARN, topic + ": refused, " + why);
+      return;
+    }
+    *into = std::move(points);
+  }
+  void OnObstacles(const sensor_msgs::PointCloud2::ConstPtr& m) {
+    ReadCloud(*m, "map/obstacles", &obstacles_, &obstacles_dropped_);
+  }
+  void OnFeatures(const sensor_msgs::PointCloud2::ConstPtr& m) {
+    ReadCloud(*m, "map/features", &features_, &features_dropped_);
+  }
+
+  void OnGoal(const geometry_msgs::PoseStamped::ConstPtr& m) {
+    if (!InFrame(m->header, "goal")) return;
+    const Eigen::Vector3d g(m->pose.position.x, m->pose.position.y, m->pose.position.z);
+    if (!g.allFinite()) {
+      State(DiagnosticStatus::WARN, "goal: refused, pose.position is not finite");
+      return;
+    }
+    clock_.NewGoal(g);
+  }
+
+  void OnTick(const ros::TimerEvent&) {
+    if (!position_) return State(DiagnosticStatus::OK, "waiting for odometry on odom");
+    if (!obstacles_) return State(DiagnosticStatus::OK, "waiting for a map on map/obstacles");
+    if (!clock_.has_goal()) return State(DiagnosticStatus::OK, "waiting for a goal on goal");
+    if (clock_.Reached(*position_)) return State(DiagnosticStatus::OK, "goal reached");
+    const std::string trigger = clock_.Due(ros::Time::now().toSec(), *position_);
+    if (!trigger.empty()) Replan(trigger);
+  }
+
+  void Replan(const std::string& trigger) {
+    clock_.Planned(ros::Time::now().toSec(), *position_);
+    const ros::Time stamp = ros::Time::now();
+    v1::PlanResponse response;
+    client::CallInfo info;
+    const auto t0 = std::chrono::steady_clock::now();
+    const grpc::Status st = session_.Plan(*position_, orientation_, clock_.goal(), *obstacles_,
+                                          features_ ? &*features_ : nullptr, &response, &info);
+    Report rep;
+    rep.round_trip = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rep.trigger = trigger;
+    rep.code = st.ok() ? "OK" : CodeName(st.error_code());
+    rep.message = st.error_message();
+    rep.obstacle_points = obstacles_->size();
+    rep.feature_points = features_ ? features_->size() : obstacles_->size();
+    rep.dropped_points = obstacles_dropped_ + (features_ ? features_dropped_ : 0);
+    rep.server_version = info.server_version;
+    const bool safe = st.ok() && response.trajectory_size() > 0;
+    if (st.ok()) rep.response = &response;
+    ++plans_;
+    if (!safe) ++failures_;
+    rep.plans = plans_;
+    rep.failures = failures_;
+    if (safe) Publish(response, stamp);
+    last_state_.clear();
+    diagnostics_pub_.publish(DiagnosticsMsg(rep, Header()));
+    ROS_INFO("plan %d (%s): %s, %.3f s", plans_, trigger.c_str(),
+             st.ok() ? v1::PlanResponse::Outcome_Name(response.outcome()).c_str()
+                     : (rep.code + ": " + rep.message).c_str(),
+             rep.round_trip);
+  }
+
+  static std::string CodeName(grpc::StatusCode c) {
+    static const char* names[] = {"OK",
+                                  "CANCELLED",
+                                  "UNKNOWN",
+                                  "INVALID_ARGUMENT",
+                                  "DEADLINE_EXCEEDED",
+                                  "NOT_FOUND",
+                                  "ALREADY_EXISTS",
+                                  "PERMISSION_DENIED",
+                                  "RESOURCE_EXHAUSTED",
+                                  "FAILED_PRECONDITION",
+                                  "ABORTED",
+                                  "OUT_OF_RANGE",
+                                  "UNIMPLEMENTED",
+                                  "INTERNAL",
+                                  "UNAVAILABLE",
+                                  "DATA_LOSS",
+                                  "UNAUTHENTICATED"};
+    const int i = static_cast<int>(c);
+    return i >= 0 && i < 17 ? names[i] : std::to_string(i);
+  }
+
+  void Publish(const v1::PlanResponse& r, const ros::Time& stamp) {
+    std_msgs::Header h = Header();
+    h.stamp = stamp;
+    plan_pub_.publish(PathMsg(r, h));
+    waypoints_pub_.publish(WaypointsMsg(r, h));
+    markers_pub_.publish(MarkersMsg(r, h, options_.frustum_range));
+  }
+
+  const BridgeOptions options_;
+  ReplanClock clock_;
+  client::ReplanningSession session_;
+  ros::Publisher plan_pub_, waypoints_pub_, markers_pub_, diagnostics_pub_;
+  std::vector<ros::Subscriber> subs_;
+  ros::Timer timer_;
+  std::optional<Eigen::Vector3d> position_;
+  Eigen::Quaterniond orientation_ = Eigen::Quaterniond::Identity();
+  std::optional<std::vector<Eigen::Vector3f>> obstacles_, features_;
+  std::size_t obstacles_dropped_ = 0, features_dropped_ = 0;
+  int plans_ = 0, failures_ = 0;
+  std::string last_state_;
+};
+
+// A parameter that is set must have the right type: a wrong one is an error, never a default.
+template <typename T>
+bool Param(const ros::NodeHandle& pnh, const std::string& name, const char* type, T* out,
+           std::string* error) {
+  if (!pnh.hasParam(name)) return true;
+  if (!pnh.getParam(name, *out)) {
+    *error = "~" + name + ": must be " + type;
+    return false;
+  }
+  return true;
+}
+
+template <typename T>
+bool Optional(const ros::NodeHandle& pnh, const std::string& name, const char* type,
+              std::optional<T>* out, std::string* error) {
+  if (!pnh.hasParam(name)) return true;
+  T v{};
+  if (!Param(pnh, name, type, &v, error)) return false;
+  *out = v;
+  return true;
+}
+
+std::vector<std::string> Split(const std::string& s) {
+  std::vector<std::string> parts;
+  std::stringstream ss(s);
+  for (std::string p; std::getline(ss, p, ',');) parts.push_back(p);
+  return parts;
+}
+
+bool ReadOptions(const ros::NodeHandle& pnh, BridgeOptions* o, std::string* error) {
+  std::string servers;
+  const bool ok =
+      Param(pnh, "server", "a string", &servers, error) &&
+      Param(pnh, "ca_file", "a string", &o->ca_file, error) &&
+      Param(pnh, "cert_file", "a string", &o->cert_file, error) &&
+      Param(pnh, "key_file", "a string", &o->key_file, error) &&
+      Param(pnh, "server_name", "a string", &o->server_name, error) &&
+      Param(pnh, "deadline", "a number", &o->deadline, error) &&
+      Param(pnh, "frame_id", "a string", &o->frame_id, error) &&
+      Param(pnh, "period", "a number", &o->period, error) &&
+      Param(pnh, "replan_distance", "a number", &o->replan_distance, error) &&
+      Param(pnh, "goal_tolerance", "a number", &o->goal_tolerance, error) &&
+      Param(pnh, "frustum_range", "a number", &o->frustum_range, error) &&
+      Param(pnh, "request", "a string", &o->request_file, error) &&
+      Optional(pnh, "robot", "a string", &o->robot, error) &&
+      Optional(pnh, "aquanav_mode", "a bool", &o->aquanav_mode, error) &&
+      Optional(pnh, "states", "an integer", &o->states, error) &&
+      Optional(pnh, "time_budget", "a number", &o->time_budget, error) &&
+      Optional(pnh, "objectives_ahead_only", "a bool", &o->objectives_ahead_only, error) &&
+      Optional(pnh, "voxel_size", "a number", &o->voxel_size, error);
+  if (!ok) return false;
+  if (pnh.hasParam("server")) o->servers = Split(servers);
+  *error = o->Validate();
+  return error->empty();
+}
+
+// The fixed part of every request: ~request's file, then the parameters that are set.
+bool BaseRequest(const BridgeOptions& o, v1::PlanRequest* base, std::string* error) {
+  if (!o.request_file.empty()) {
+    std::ifstream in(o.request_file);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    if (!in) return *error = "~request: cannot read " + o.request_file, false;
+    const auto st = google::protobuf::util::JsonStringToMessage(ss.str(), base);
+    if (!st.ok()) {
+      return *error = "~request: " + o.request_file + " is not a PlanRequest: " + st.ToString(),
+             false;
+    }
+  }
+  if (o.robot) base->mutable_robot()->set_preset(*o.robot);
+  v1::PlanOptions* opt = base->mutable_options();
+  if (o.aquanav_mode) opt->set_aquanav_mode(*o.aquanav_mode);
+  if (o.states) opt->set_states(*o.states);
+  if (o.time_budget) opt->set_time_budget(*o.time_budget);
+  if (o.objectives_ahead_only) opt->set_objectives_ahead_only(*o.objectives_ahead_only);
+  if (o.voxel_size) base->mutable_scene()->set_voxel_size(*o.voxel_size);
+  return true;
+}
+
+std::unique_ptr<client::Client> Connect(const BridgeOptions& o, std::string* error) {
+  client::ClientOptions c;
+  c.servers = o.servers;
+  c.deadline = o.deadline;
+  c.ca_file = o.ca_file;
+  c.cert_file = o.cert_file;
+  c.key_file = o.key_file;
+  c.server_name = o.server_name;
+  grpc::Status st;
+  auto client = client::Client::Create(c, &st);
+  if (!client) *error = st.error_message();
+  return client;
+}
+
+}  // namespace
+}  // namespace aquavis::ros_bridge
+
+int main(int argc, char** argv) {
+  using namespace aquavis::ros_bridge;
+  // Line by line under roslaunch too (stdout is a pipe there): the log shows each plan as it ends.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  ros::init(argc, argv, "aquavis_ros_bridge");
+  ros::NodeHandle nh, pnh("~");
+  BridgeOptions options;
+  aquavis::v1::PlanRequest base;
+  std::string error;
+  std::unique_ptr<aquavis::client::Client> client;
+  if (!ReadOptions(pnh, &options, &error) || !BaseRequest(options, &base, &error) ||
+      !(client = Connect(options, &error))) {
+    ROS_FATAL("%s", error.c_str());
+    return 2;
+  }
+  BridgeNode node(nh, pnh, options, client.get(), std::move(base));
+  ROS_INFO("aquavis_ros_bridge: planning with %s in frame '%s'", options.servers.front().c_str(),
+           options.frame_id.c_str());
+  ros::spin();
+  return 0;
+}

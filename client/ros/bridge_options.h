@@ -1,0 +1,73 @@
+// aquavis_ros_bridge: what the node reads from the ROS parameter server (its private namespace,
+// ~name), with the documented defaults as named constants, validated once in Validate(); and
+// ReplanClock, the node's decision of when to replan.
+//
+// Frames: every message the bridge takes or gives is in one world frame, `frame_id` (default
+// "map"; right-handed, z up, as the service's world frame). The bridge does no tf lookups: a
+// message stamped in another frame is refused (a throttled warning and a diagnostics line say so).
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aquavis::ros_bridge {
+
+inline constexpr char kDefaultServer[] = "127.0.0.1:50051";
+inline constexpr char kDefaultFrame[] = "map";
+inline constexpr double kDefaultDeadline = 10.0;       ///< seconds per Plan call
+inline constexpr double kDefaultPeriod = 2.0;          ///< seconds between replans
+inline constexpr double kDefaultReplanDistance = 1.0;  ///< metres travelled that trigger one
+inline constexpr double kDefaultGoalTolerance = 0.3;   ///< metres: the goal counts as reached
+inline constexpr double kDefaultFrustumRange = 1.0;    ///< metres: drawn frustum depth (RViz)
+inline constexpr double kDefaultTick = 0.1;            ///< seconds between trigger checks
+
+struct BridgeOptions {
+  std::vector<std::string> servers = {kDefaultServer};    ///< ~server: "host:port[,host:port]"
+  std::string ca_file, cert_file, key_file, server_name;  ///< ~ca_file ...: TLS as the CLI's
+  double deadline = kDefaultDeadline;                     ///< ~deadline, > 0
+  std::string frame_id = kDefaultFrame;                   ///< ~frame_id, non-empty
+  double period = kDefaultPeriod;                         ///< ~period, > 0
+  double replan_distance = kDefaultReplanDistance;        ///< ~replan_distance, > 0
+  double goal_tolerance = kDefaultGoalTolerance;          ///< ~goal_tolerance, >= 0
+  double frustum_range = kDefaultFrustumRange;            ///< ~frustum_range, > 0
+  /// ~request: a PlanRequest in protobuf JSON for the fixed parts (robot, weights, extraction,
+  /// options, scene primitives); "" none. The parameters below, when set, override it.
+  std::string request_file;
+  std::optional<std::string> robot;           ///< ~robot: a preset name (absent: aqua2)
+  std::optional<bool> aquanav_mode;           ///< ~aquanav_mode
+  std::optional<int> states;                  ///< ~states (the server checks the range)
+  std::optional<double> time_budget;          ///< ~time_budget, seconds
+  std::optional<bool> objectives_ahead_only;  ///< ~objectives_ahead_only
+  std::optional<double> voxel_size;           ///< ~voxel_size, metres
+
+  /// "" when valid, else "~<param>: <reason>" for the first invalid parameter.
+  std::string Validate() const;
+};
+
+/// When to replan: at a new goal, when `period` seconds have passed since the last plan, or when
+/// the vehicle has moved `replan_distance` metres from where the last plan started. Never while
+/// the goal is reached (within goal_tolerance). Times are ROS times in seconds.
+class ReplanClock {
+ public:
+  explicit ReplanClock(const BridgeOptions& options) : options_(options) {}
+
+  void NewGoal(const Eigen::Vector3d& goal);
+  /// Why a replan is due now ("new goal", "period", "progress"), or "" when none is.
+  std::string Due(double now, const Eigen::Vector3d& position) const;
+  /// A plan was asked for at `now` from `position` (whatever its outcome).
+  void Planned(double now, const Eigen::Vector3d& position);
+  bool Reached(const Eigen::Vector3d& position) const;
+  bool has_goal() const { return goal_.has_value(); }
+  const Eigen::Vector3d& goal() const { return *goal_; }
+
+ private:
+  const BridgeOptions& options_;
+  std::optional<Eigen::Vector3d> goal_;
+  bool goal_new_ = false;
+  std::optional<double> last_time_;
+  Eigen::Vector3d last_position_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace aquavis::ros_bridge

@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The ROS 1 bridge end to end: an aquavis-server on 127.0.0.1:0, then roslaunch (which starts a
+# roscore on a free loopback port) with the bridge's launch file from the build tree's package,
+# then ros_bridge_tests (the units, and RosLoopback against the node).
+# Usage: ros_bridge_test.sh TEST_BINARY SERVER_BINARY ROS_PACKAGE_DIR WORK_DIR
+# Exit 77 (skipped) with the reason when roslaunch is missing.
+set -euo pipefail
+test_bin=$1 server_bin=$2 packages=$3 work=$4
+if ! command -v roslaunch >/dev/null; then
+  echo "client.ros_bridge: skipped, roslaunch is not installed (deploy/install-deps.sh)"
+  exit 77
+fi
+rm -rf "$work" && mkdir -p "$work"
+here=$(cd "$(dirname "$0")/../.." && pwd)
+source "$here/deploy/server-lib.sh"
+start_server "$server_bin" "$work" --workers 1
+# roscore takes no port 0: ask the kernel for a free one (a small window before roslaunch binds).
+rport=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1",0)); print(s.getsockname()[1])')
+export ROS_HOME=$work/ros ROS_LOG_DIR=$work/ros/log ROS_IP=127.0.0.1 ROS_HOSTNAME=127.0.0.1
+export ROS_MASTER_URI=http://127.0.0.1:$rport ROS_PACKAGE_PATH=$packages
+# Triggers by goal only (period and distance out of reach): each plan is the one the test asks
+# for; the clock's period and progress triggers are the units' (ReplanClockTest).
+roslaunch -p "$rport" aquavis_ros_bridge aquavis_ros_bridge.launch server:=127.0.0.1:$port \
+  states:=20 time_budget:=8 deadline:=60 period:=100000 replan_distance:=100000 \
+  >"$work/roslaunch.log" 2>&1 &
+launch=$!
+trap 'kill -INT $launch 2>/dev/null; wait $launch 2>/dev/null; kill -TERM $server 2>/dev/null || true; wait $server 2>/dev/null || true' EXIT
+for _ in $(seq 300); do
+  grep -q "planning with" "$work/roslaunch.log" && break
+  kill -0 $launch 2>/dev/null || { cat "$work/roslaunch.log"; exit 1; }
+  sleep 0.1
+done
+grep -q "planning with" "$work/roslaunch.log" || { cat "$work/roslaunch.log"; exit 1; }
+status=0
+AQUAVIS_ROS_SERVER=127.0.0.1:$port "$test_bin" || status=$?
+if [ $status != 0 ]; then
+  echo "--- roslaunch.log"; tail -40 "$work/roslaunch.log"
+  echo "--- server.log"; tail -20 "$work/server.log"
+fi
+exit $status
