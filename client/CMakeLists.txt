@@ -24,10 +24,19 @@ install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT AquaVisclientTargets NAMESPACE AquaVis::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AquaVis)
 
+# aquavis::plot — readable SVG figures (axes, ticks, legend, title, scale bar); the CLI's pictures
+# and the experiments' figures share it. Strings and doubles only.
+add_library(aquavis_plot STATIC plot/src/figure.cc)
+add_library(aquavis::plot ALIAS aquavis_plot)
+target_include_directories(aquavis_plot PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plot/include>)
+target_link_libraries(aquavis_plot PRIVATE aquavis_warnings)
+set_target_properties(aquavis_plot PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # The `aquavis` CLI. PCL's readers (PCD, PLY) stay in cloud_files.cc, the one PCL translation unit.
 find_package(PCL 1.12 REQUIRED COMPONENTS io)
 add_executable(aquavis cli/main.cc cli/cloud_files.cc cli/completion.cc cli/follow.cc cli/svg.cc)
-target_link_libraries(aquavis PRIVATE aquavis::client aquavis::program ${PCL_IO_LIBRARIES}
+target_link_libraries(aquavis PRIVATE aquavis::client aquavis::program aquavis::plot
+                      ${PCL_IO_LIBRARIES}
                       ${PCL_COMMON_LIBRARIES} aquavis_warnings)
 target_include_directories(aquavis SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(aquavis PRIVATE ${PCL_DEFINITIONS})

@@ -28,5 +28,6 @@ target_link_libraries(aquavis_sim_loop PUBLIC aquavis::sim aquavis::client PRIVA
 # aquavis-experiments: the paper's experiments end to end; deploy/experiments.sh runs it against a
 # server it starts and writes docs/experiments.md and its pictures.
 add_executable(aquavis-experiments aquavis_experiments.cc experiment_report.cc)
-target_link_libraries(aquavis-experiments PRIVATE aquavis::sim_loop aquavis::program aquavis_warnings)
+target_link_libraries(aquavis-experiments PRIVATE aquavis::sim_loop aquavis::program aquavis::plot
+                      aquavis_warnings)
 install(TARGETS aquavis-experiments RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

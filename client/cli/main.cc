@@ -113,14 +113,21 @@ void AddPlanFlags(FlagTable* t, PlanFlags* p) {
 }
 
 struct OutputFlags {
-  std::optional<std::string> out, csv, svg;
+  std::optional<std::string> out, csv, svg, title;
+  bool compare = false;
 };
 
 void AddOutputFlags(FlagTable* t, OutputFlags* o, bool pictures) {
   t->String("--out", &o->out, "FILE", "write the response (protobuf JSON) here, not to stdout");
   if (!pictures) return;
   t->String("--csv", &o->csv, "FILE", "write the waypoints as CSV (index,time,x,y,z,roll)");
-  t->String("--svg", &o->svg, "DIR", "write top and side views and the visibility chart as SVG");
+  t->String("--svg", &o->svg, "DIR",
+            "write top and side views and the visibility chart as SVG (axes in metres, legend)");
+  t->Switch("--compare", &o->compare,
+            "also plan the other mode (AquaNav for an AquaVis request, and the reverse) and "
+            "overlay it, dashed, in the pictures; its summary line on stderr too");
+  t->String("--title", &o->title, "TEXT",
+            "the scene's name in the pictures' titles (default: the --request file's name)");
 }
 
 void ServerExitCodes(FlagTable* t) {
@@ -266,18 +273,42 @@ class PlanCommand : public Command {
     if (!st.ok()) return Fail(st);
     Output(o_, resp);
     if (o_.csv) WriteCsv(*o_.csv, resp);
+    Summary("", resp, info);
+    v1::PlanResponse other;
+    aquavis::cli::PictureOptions pictures;
+    pictures.title = o_.title ? *o_.title : SceneName(p_);
+    if (o_.compare) {
+      v1::PlanRequest flipped = req;
+      flipped.mutable_options()->set_aquanav_mode(!req.options().aquanav_mode());
+      const grpc::Status st2 = client->Plan(flipped, &other, std::nullopt, &info);
+      if (!st2.ok()) return Fail(st2);
+      Summary(flipped.options().aquanav_mode() ? "compare, AquaNav: " : "compare, AquaVis: ", other,
+              info);
+      pictures.compare = &other;
+    }
     if (o_.svg) {
       std::string error;
-      if (!aquavis::cli::WriteSvg(req, resp, *o_.svg, &error)) Usage("--svg " + error);
+      if (!aquavis::cli::WriteSvg(req, resp, *o_.svg, pictures, &error)) Usage("--svg " + error);
     }
+    return 0;
+  }
+
+  static std::string SceneName(const PlanFlags& p) {
+    if (!p.request) return "plan";
+    std::string name = p.request->substr(p.request->find_last_of('/') + 1);
+    const std::size_t dot = name.find('.');
+    return dot == 0 || dot == std::string::npos ? name : name.substr(0, dot);
+  }
+
+  static void Summary(const char* what, const v1::PlanResponse& resp,
+                      const aquavis::client::CallInfo& info) {
     std::fprintf(stderr,
-                 "aquavis: %s, M %.3f, length %.2f m, min clearance %.3f m, %.1f ms "
+                 "aquavis: %s%s, M %.3f, length %.2f m, min clearance %.3f m, %.1f ms "
                  "(aquavis-server %s)\n",
-                 v1::PlanResponse::Outcome_Name(resp.outcome()).c_str(), resp.metrics().m(),
+                 what, v1::PlanResponse::Outcome_Name(resp.outcome()).c_str(), resp.metrics().m(),
                  resp.metrics().path_length(), resp.metrics().min_segment_clearance(),
                  resp.timings().total() * 1e3,
                  info.server_version.empty() ? "version unknown" : info.server_version.c_str());
-    return 0;
   }
 
  private:

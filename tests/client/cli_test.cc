@@ -62,14 +62,25 @@ class CliTest : public ::testing::Test {
 struct Element {
   std::string tag;
   std::map<std::string, std::string> attr;
+  std::string text;  // the character data right after the start tag
+  bool Has(const std::string& cls) const {
+    const auto it = attr.find("class");
+    if (it == attr.end()) return false;
+    std::istringstream words(it->second);
+    for (std::string w; words >> w;) {
+      if (w == cls) return true;
+    }
+    return false;
+  }
 };
 std::vector<Element> ParseSvg(const std::string& text) {
   std::vector<Element> out;
-  const std::regex tag(R"re(<([a-z]+)((?:\s+[a-zA-Z0-9:_-]+="[^"]*")*)\s*/?>)re");
+  const std::regex tag(R"re(<([a-zA-Z]+)((?:\s+[a-zA-Z0-9:_-]+="[^"]*")*)\s*/?>([^<]*))re");
   const std::regex attr(R"re(([a-zA-Z0-9:_-]+)="([^"]*)")re");
   for (std::sregex_iterator it(text.begin(), text.end(), tag), end; it != end; ++it) {
     Element e;
     e.tag = (*it)[1];
+    e.text = (*it)[3];
     const std::string attrs = (*it)[2];
     for (std::sregex_iterator a(attrs.begin(), attrs.end(), attr); a != end; ++a) {
       e.attr[(*a)[1]] = (*a)[2];
@@ -125,7 +136,9 @@ TEST_F(CliTest, PlanWritesJsonCsvAndPictures) {
     EXPECT_EQ(Count(els, "line", "camera"), 30) << view;
     EXPECT_EQ(Count(els, "circle", "objective"), resp.objectives_size()) << view;
     EXPECT_GE(Count(els, "circle", "obstacle") + Count(els, "polygon", "obstacle"), 3) << view;
-    seeing_total = Count(els, "line", "seeing");
+    seeing_total = 0;
+    for (const Element& e : els)
+      seeing_total += e.tag == "line" && e.Has("camera") && e.Has("seeing");
   }
   EXPECT_EQ(seeing_total, resp.metrics().states_seeing());
   const auto bars = ParseSvg(Read(dir_ + "/svg/visibility.svg"));
@@ -137,6 +150,109 @@ TEST_F(CliTest, PlanWritesJsonCsvAndPictures) {
     }
   }
   EXPECT_EQ(visible, resp.metrics().states_seeing());
+}
+
+// The pixel -> data map of an axis, read back from two of its tick labels (value and position).
+struct AxisMap {
+  double a = 0, b = 0;  // value = a + b * pixel
+  double operator()(double pixel) const { return a + b * pixel; }
+};
+AxisMap ReadAxis(const std::vector<Element>& els, const std::string& axis) {
+  std::vector<std::pair<double, double>> ticks;  // (pixel, value)
+  for (const Element& e : els) {
+    if (e.tag != "text" || !e.Has("tick") || !e.Has(axis)) continue;
+    EXPECT_NEAR(std::stod(e.text), std::stod(e.attr.at("data-value")), 1e-9) << e.text;
+    ticks.emplace_back(std::stod(e.attr.at(axis == "x" ? "x" : "y")), std::stod(e.text));
+  }
+  AxisMap m;
+  if (ticks.size() < 2) {
+    ADD_FAILURE() << "fewer than 2 ticks on " << axis;
+    return m;
+  }
+  const auto& [p0, v0] = ticks.front();
+  const auto& [p1, v1] = ticks.back();
+  m.b = (v1 - v0) / (p1 - p0);
+  m.a = v0 - m.b * p0;
+  if (axis == "y") m.a += m.b * 4;  // the y labels sit 4 px below their tick (baseline)
+  return m;
+}
+
+std::string TextOf(const std::vector<Element>& els, const std::string& a, const std::string& b) {
+  std::string out;
+  for (const Element& e : els) {
+    if (e.tag == "text" && e.Has(a) && (b.empty() || e.Has(b))) out += e.text + "\n";
+  }
+  return out;
+}
+
+TEST_F(CliTest, PicturesHaveAxesInMetresALegendATitleAndTheComparedPlan) {
+  const CliRun r = Cli("plan " + Conn() + " --request " + dir_ + "/pillars.json --out " + dir_ +
+                       "/plan.json --svg " + dir_ + "/svg --compare");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("compare, AquaNav: CONVERGED"), std::string::npos) << r.out;
+  v1::PlanResponse resp;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(Read(dir_ + "/plan.json"), &resp).ok());
+  const std::map<std::string, std::string> up = {{"top", "y (m)"}, {"side", "z (m)"}};
+  for (const auto& [view, up_label] : up) {
+    SCOPED_TRACE(view);
+    const auto els = ParseSvg(Read(dir_ + "/svg/" + view + ".svg"));
+    EXPECT_EQ(TextOf(els, "axis-label", "x"), "x (m)\n");
+    EXPECT_EQ(TextOf(els, "axis-label", "y"), up_label + "\n");
+    const std::string title = TextOf(els, "title", "");
+    EXPECT_EQ(title.rfind("pillars — " + view + " view\nAquaVis: CONVERGED, M ", 0), 0U) << title;
+    EXPECT_NE(title.find("length " + std::to_string(resp.metrics().path_length()).substr(0, 4)),
+              std::string::npos)
+        << title;
+    EXPECT_NE(title.find("\nAquaNav: CONVERGED, M 0.00"), std::string::npos) << title;
+    EXPECT_NE(title.find("clearance 0."), std::string::npos) << title;
+    // The ticks say metres: the trajectory's pixels, read back through them, are its positions.
+    const AxisMap x = ReadAxis(els, "x"), y = ReadAxis(els, "y");
+    const int up_axis = view == "top" ? 1 : 2;
+    for (const Element& e : els) {
+      if (e.tag != "polyline" || e.attr.count("id") == 0 || e.attr.at("id") != "trajectory") {
+        continue;
+      }
+      std::istringstream pts(e.attr.at("points"));
+      int i = 0;
+      for (std::string xy; pts >> xy; ++i) {
+        ASSERT_LT(i, resp.trajectory_size());
+        const double px = std::stod(xy.substr(0, xy.find(','))),
+                     py = std::stod(xy.substr(xy.find(',') + 1));
+        const v1::Vector3& p = resp.trajectory(i).pose().position();
+        EXPECT_NEAR(x(px), p.x(), 0.01) << i;
+        EXPECT_NEAR(y(py), up_axis == 1 ? p.y() : p.z(), 0.01) << i;
+      }
+      EXPECT_EQ(i, resp.trajectory_size());
+    }
+    int legend = 0, compare = 0, seeing = 0, scale = 0;
+    for (const Element& e : els) {
+      legend += e.tag == "g" && e.Has("legend-entry");
+      compare +=
+          e.tag == "polyline" && e.attr.count("id") && e.attr.at("id") == "trajectory-compare";
+      seeing += e.tag == "line" && e.Has("segment") && e.Has("seeing") && !e.Has("compare");
+      scale += e.tag == "g" && e.Has("scale-bar");
+    }
+    EXPECT_GE(legend, 7);
+    EXPECT_EQ(compare, 1);
+    EXPECT_EQ(scale, 1);
+    EXPECT_GT(seeing, 0);
+  }
+  const auto chart = ParseSvg(Read(dir_ + "/svg/visibility.svg"));
+  EXPECT_EQ(TextOf(chart, "axis-label", "y"), "visible objectives\n");
+  EXPECT_EQ(TextOf(chart, "axis-label", "x"), "state (index along the trajectory)\n");
+  for (const Element& e : chart) {  // counts: whole-number ticks only
+    if (e.tag == "text" && e.Has("tick")) {
+      EXPECT_EQ(e.text.find('.'), std::string::npos) << e.text;
+    }
+  }
+  // Every picture renders (rsvg-convert, librsvg) to a PNG.
+  for (const char* pic : {"top", "side", "visibility"}) {
+    const std::string png = dir_ + "/" + pic + ".png";
+    ASSERT_EQ(std::system(("rsvg-convert -o " + png + " " + dir_ + "/svg/" + pic + ".svg").c_str()),
+              0)
+        << pic;
+    EXPECT_EQ(Read(png).substr(1, 3), "PNG") << pic;
+  }
 }
 
 TEST_F(CliTest, PlanFromFlagsWithPcdAndPlyClouds) {
