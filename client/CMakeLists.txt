@@ -34,7 +34,13 @@ set_target_properties(aquavis_plot PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The `aquavis` CLI. PCL's readers (PCD, PLY) stay in cloud_files.cc, the one PCL translation unit.
 find_package(PCL 1.12 REQUIRED COMPONENTS io)
-add_executable(aquavis cli/main.cc cli/cloud_files.cc cli/completion.cc cli/follow.cc cli/svg.cc)
+# The 3D viewer's script goes into the binary (cli/html_viewer.h): the HTML it writes needs nothing
+# else.
+file(READ cli/viewer/viewer.js AQUAVIS_VIEWER_JS)
+configure_file(cli/viewer/viewer_js.cc.in ${CMAKE_CURRENT_BINARY_DIR}/viewer_js.cc @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS cli/viewer/viewer.js)
+add_executable(aquavis cli/main.cc cli/cloud_files.cc cli/completion.cc cli/follow.cc cli/svg.cc
+               cli/html_viewer.cc ${CMAKE_CURRENT_BINARY_DIR}/viewer_js.cc)
 target_link_libraries(aquavis PRIVATE aquavis::client aquavis::program aquavis::plot
                       ${PCL_IO_LIBRARIES}
                       ${PCL_COMMON_LIBRARIES} aquavis_warnings)

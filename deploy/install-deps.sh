@@ -23,8 +23,9 @@ PACKAGES=(
   # speaks, roslaunch (which starts a roscore)
   libroscpp-dev libnav-msgs-dev libsensor-msgs-dev libgeometry-msgs-dev
   libvisualization-msgs-dev libdiagnostic-msgs-dev python3-roslaunch
-  # looking at the CLI's pictures as PNG (rsvg-convert)
-  librsvg2-bin
+  # looking at the CLI's pictures as PNG (rsvg-convert); the 3D viewer's test and screenshots
+  # (headless chromium)
+  librsvg2-bin chromium
   # man pages from --help (help2man), reading them (man-db), the bash completion's test
   # (bash-completion), `promtool check metrics` on the server's /metrics (prometheus)
   help2man man-db bash-completion prometheus

@@ -24,6 +24,7 @@
 #include "cloud_files.h"
 #include "completion.h"
 #include "follow.h"
+#include "html_viewer.h"
 #include "svg.h"
 
 namespace {
@@ -113,7 +114,7 @@ void AddPlanFlags(FlagTable* t, PlanFlags* p) {
 }
 
 struct OutputFlags {
-  std::optional<std::string> out, csv, svg, title;
+  std::optional<std::string> out, csv, svg, html, title;
   bool compare = false;
 };
 
@@ -123,6 +124,9 @@ void AddOutputFlags(FlagTable* t, OutputFlags* o, bool pictures) {
   t->String("--csv", &o->csv, "FILE", "write the waypoints as CSV (index,time,x,y,z,roll)");
   t->String("--svg", &o->svg, "DIR",
             "write top and side views and the visibility chart as SVG (axes in metres, legend)");
+  t->String("--html", &o->html, "FILE",
+            "write a self-contained 3D viewer of the plan (scene, objectives, bodies, frusta, "
+            "metrics; no network needed to view it)");
   t->Switch("--compare", &o->compare,
             "also plan the other mode (AquaNav for an AquaVis request, and the reverse) and "
             "overlay it, dashed, in the pictures; its summary line on stderr too");
@@ -289,6 +293,12 @@ class PlanCommand : public Command {
     if (o_.svg) {
       std::string error;
       if (!aquavis::cli::WriteSvg(req, resp, *o_.svg, pictures, &error)) Usage("--svg " + error);
+    }
+    if (o_.html) {
+      std::string error;
+      if (!aquavis::cli::WriteHtml(req, resp, *o_.html, pictures, &error)) {
+        Usage("--html " + error);
+      }
     }
     return 0;
   }

@@ -148,6 +148,34 @@ struct Picture {
 
 std::string Mode(bool aquanav) { return aquanav ? "AquaNav" : "AquaVis"; }
 
+// An obstacle's extent: the corners of its box (a cylinder's bounding box), a sphere's centre
+// plus or minus its radius, a mesh's vertices.
+void AddObstacle(const v1::Obstacle& o, Bounds* b) {
+  const Eigen::Isometry3d t = v1::ToIsometry(o.pose());
+  Eigen::Vector3d half;
+  switch (o.type()) {
+    case v1::Obstacle::BOX:
+      half = 0.5 * v1::ToEigen(o.size());
+      break;
+    case v1::Obstacle::CYLINDER:
+      half = Eigen::Vector3d(o.radius(), o.radius(), 0.5 * o.length());
+      break;
+    case v1::Obstacle::SPHERE:
+      b->Add(t.translation() + Eigen::Vector3d::Constant(o.radius()));
+      b->Add(t.translation() - Eigen::Vector3d::Constant(o.radius()));
+      return;
+    case v1::Obstacle::MESH:
+      for (const v1::Vector3& v : o.vertices()) b->Add(t * v1::ToEigen(v));
+      return;
+    default:
+      return;
+  }
+  for (int i = 0; i < 8; ++i) {
+    b->Add(t * Eigen::Vector3d(i & 1 ? half.x() : -half.x(), i & 2 ? half.y() : -half.y(),
+                               i & 4 ? half.z() : -half.z()));
+  }
+}
+
 Picture Gather(const v1::PlanRequest& req, const v1::PlanResponse& resp,
                const PictureOptions& options) {
   Picture pic;
@@ -170,12 +198,7 @@ Picture Gather(const v1::PlanRequest& req, const v1::PlanResponse& resp,
   b.Add(v1::ToEigen(req.start().position()));
   b.Add(v1::ToEigen(req.goal()));
   for (const v1::Vector3& o : resp.objectives()) b.Add(v1::ToEigen(o));
-  for (const v1::Obstacle& o : req.scene().obstacles()) {
-    const Eigen::Vector3d c = v1::ToEigen(o.pose().position());
-    const double r = std::max({o.radius(), 0.5 * o.length(), 0.5 * v1::ToEigen(o.size()).norm()});
-    b.Add(c + Eigen::Vector3d::Constant(r));
-    b.Add(c - Eigen::Vector3d::Constant(r));
-  }
+  for (const v1::Obstacle& o : req.scene().obstacles()) AddObstacle(o, &b);
   b.lo -= Eigen::Vector3d::Constant(1.0);
   b.hi += Eigen::Vector3d::Constant(1.0);
   return pic;

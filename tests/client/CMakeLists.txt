@@ -42,3 +42,12 @@ not installed here: deploy/install-deps.sh installs it, then configure again'; e
 endif()
 set_tests_properties(client.ros_bridge PROPERTIES LABELS client TIMEOUT 300 PROCESSORS 1
   SKIP_RETURN_CODE 77)
+
+# The 3D viewer (aquavis plan --html) in headless Chromium: loads without errors, the screenshot
+# shows the trajectory's colours. Skipped (77) with the reason where chromium is missing.
+add_test(NAME client.viewer
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/viewer_test.py
+          --server $<TARGET_FILE:aquavis-server> --cli $<TARGET_FILE:aquavis>
+          --scene $<TARGET_FILE:aquavis-scene> --work ${CMAKE_CURRENT_BINARY_DIR}/viewer)
+set_tests_properties(client.viewer PROPERTIES LABELS client TIMEOUT 300 PROCESSORS 1
+  SKIP_RETURN_CODE 77)

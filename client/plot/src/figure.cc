@@ -156,7 +156,9 @@ std::string Figure::LegendSvg() const {
 }
 
 std::string Figure::Svg() const {
-  const double w = left_ + width_ + right_, h = top_ + height_ + bottom_;
+  const double w = left_ + width_ + right_,
+               h = std::max(top_ + height_ + bottom_,
+                            top_ + 20 * static_cast<double>(legend_.size()) + 20);
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h
     << "\" viewBox=\"0 0 " << w << " " << h << "\">\n<title>"
