@@ -298,6 +298,14 @@ class RosLoopback : public ::testing::Test {
     odom_ = nh.advertise<nav_msgs::Odometry>("/odom", 1, true);
     map_ = nh.advertise<sensor_msgs::PointCloud2>("/map/obstacles", 1, true);
     goal_ = nh.advertise<geometry_msgs::PoseStamped>("/goal", 1, true);
+    // The node connected to each of this test's publishers before anything is published: messages
+    // on separate topics are not ordered, so a goal must not overtake the map it is meant for.
+    ASSERT_TRUE(SpinUntil(
+        [&] {
+          return odom_.getNumSubscribers() > 0 && map_.getNumSubscribers() > 0 &&
+                 goal_.getNumSubscribers() > 0;
+        },
+        30));
   }
 
   void Odometry(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
