@@ -271,7 +271,7 @@ void LoopPictures(const std::vector<LoopRun>& runs, const Args& args, const std:
     const std::string top = world + "_top.svg", feat = world + "_features.svg";
     const std::string dir = pics + "/";
     if (!WriteFile(dir + top, TopViewSvg(w, named, 5)) ||
-        !WriteFile(dir + feat, FeaturesOverTimeSvg(named))) {
+        !WriteFile(dir + feat, FeaturesOverTimeSvg(w, named))) {
       *ok = false;
     }
     md << "### " << world << "\n\n"

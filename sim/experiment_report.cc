@@ -93,7 +93,7 @@ std::string TopViewSvg(const SimWorld& world, const std::vector<NamedRun>& runs,
   return f.Svg();
 }
 
-std::string FeaturesOverTimeSvg(const std::vector<NamedRun>& runs) {
+std::string FeaturesOverTimeSvg(const SimWorld& world, const std::vector<NamedRun>& runs) {
   double t_max = 1, n_max = 10;
   for (const auto& [name, r] : runs) {
     for (const ClosedLoopSample& s : r->samples) {
@@ -101,9 +101,9 @@ std::string FeaturesOverTimeSvg(const std::vector<NamedRun>& runs) {
       n_max = std::max(n_max, double(s.features));
     }
   }
-  plot::Figure f =
-      plot::Figure::Chart({"feature points observed per scan, over time"}, {0, t_max, "time (s)"},
-                          {0, n_max * 1.05, "feature points per scan", true}, 560, 240);
+  plot::Figure f = plot::Figure::Chart(
+      {world.name + " — feature points observed per scan, over time"}, {0, t_max, "time (s)"},
+      {0, n_max * 1.05, "feature points per scan", true}, 560, 240);
   int k = 0;
   for (const auto& [name, r] : runs) {
     const char* col = kColours[k % 4];

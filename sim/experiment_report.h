@@ -13,11 +13,13 @@ namespace aquavis::sim {
 
 using NamedRun = std::pair<std::string, const ClosedLoopResult*>;
 
-/// Top view (x right, y up): obstacles (floor boxes left out), feature regions (blue squares),
-/// each run's driven path with a dot per scan (filled: the scan observed features).
+/// Top view (x right, y up), drawn with aquavis::plot (axes in metres, legend, scale bar, a
+/// title with each run's outcome, feature M and driven clearance): obstacles (floor boxes left
+/// out), feature clusters (gold), each run's driven path with a dot per scan (filled: the scan
+/// observed at least min_features features).
 std::string TopViewSvg(const SimWorld& world, const std::vector<NamedRun>& runs, int min_features);
-/// Feature points per scan against simulated time, one line per run.
-std::string FeaturesOverTimeSvg(const std::vector<NamedRun>& runs);
+/// Feature points per scan against simulated time, one line per run, with axes and a legend.
+std::string FeaturesOverTimeSvg(const SimWorld& world, const std::vector<NamedRun>& runs);
 
 /// "[#######.......]  7/20 label" on stderr, redrawn in place on a terminal, else a line per 10%.
 class ProgressBar {

@@ -9,7 +9,10 @@
 // plan to plan) at a new goal, every ~period seconds and after ~replan_distance metres, and
 // publishes ~plan, ~waypoints, ~markers (latched) and /diagnostics (ros_messages.h says what each
 // holds). A failed or unsafe plan publishes nothing but its diagnostics: the follower keeps the
-// last safe plan. Parameters: bridge_options.h; the launch file: launch/aquavis_ros_bridge.launch.
+// last safe plan. A plan is asked for synchronously in the node's one spinner thread: messages
+// arriving meanwhile wait (queues of one keep only the newest odometry, map and goal), and the
+// call is bounded by ~deadline. Parameters: bridge_options.h; the launch file:
+// launch/aquavis_ros_bridge.launch.
 // Invalid parameters end the node at start with "~<param>: <reason>" and exit status 2.
 #include <diagnostic_msgs/DiagnosticStatus.h>
 #include <google/protobuf/util/json_util.h>
