@@ -235,7 +235,10 @@ bool Optional(const ros::NodeHandle& pnh, const std::string& name, const char* t
 std::vector<std::string> Split(const std::string& s) {
   std::vector<std::string> parts;
   std::stringstream ss(s);
-  for (std::string p; std::getline(ss, p, ',');) parts.push_back(p);
+  for (std::string p; std::getline(ss, p, ',');) {
+    const std::size_t a = p.find_first_not_of(" \t"), b = p.find_last_not_of(" \t");
+    parts.push_back(a == std::string::npos ? "" : p.substr(a, b - a + 1));  // "a:1, b:2"
+  }
   return parts;
 }
 
