@@ -19,8 +19,15 @@ gtest_discover_tests(sensitivity_test DISCOVERY_TIMEOUT 120
   PROPERTIES LABELS sim TIMEOUT 300 PROCESSORS 2)
 
 # The experiments command end to end on built binaries (deploy/experiments.sh without the build).
-add_test(NAME sim.experiments
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/experiments_test.sh $<TARGET_FILE:aquavis-server>
-          $<TARGET_FILE:aquavis-experiments> ${CMAKE_CURRENT_BINARY_DIR}/experiments)
-set_tests_properties(sim.experiments PROPERTIES LABELS sim TIMEOUT 600 RUN_SERIAL TRUE
-  PASS_REGULAR_EXPRESSION "experiments test: ok")
+# Two parts: the closed loop (one plan at a time: one core, beside other tests; its checks hold
+# whatever the measured latencies) and the sensitivity analysis (two plans in flight).
+foreach(part closed-loop sensitivity)
+  add_test(NAME sim.experiments.${part}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/experiments_test.sh $<TARGET_FILE:aquavis-server>
+            $<TARGET_FILE:aquavis-experiments> ${CMAKE_CURRENT_BINARY_DIR}/experiments-${part}
+            ${part})
+  set_tests_properties(sim.experiments.${part} PROPERTIES LABELS sim TIMEOUT 600
+    PASS_REGULAR_EXPRESSION "experiments test: ok")
+endforeach()
+set_tests_properties(sim.experiments.closed-loop PROPERTIES PROCESSORS 1)
+set_tests_properties(sim.experiments.sensitivity PROPERTIES PROCESSORS 2)

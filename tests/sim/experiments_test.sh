@@ -3,25 +3,19 @@
 # aquavis-experiments against it with Pillars and Shipwreck in unknown environments, a small
 # sensitivity analysis and a three-seed sweep; checks what it writes (the closed loop's rows and
 # guarantees, Table I with t and verdicts, the sweep's counts, parseable pictures and CSVs).
-# Usage: experiments_test.sh SERVER_BINARY EXPERIMENTS_BINARY WORK_DIR
+# PART: closed-loop or sensitivity (two ctests: the closed loop takes one core beside other tests,
+# the sensitivity plans two).
+# Usage: experiments_test.sh SERVER_BINARY EXPERIMENTS_BINARY WORK_DIR PART
 set -euo pipefail
-server_bin=$1 experiments_bin=$2 work=$3
+server_bin=$1 experiments_bin=$2 work=$3 part=$4
 rm -rf "$work" && mkdir -p "$work"
 . "$(dirname "$0")/../../deploy/server-lib.sh"
 start_server "$server_bin" "$work"
 fail() { echo "experiments test: $*" >&2; exit 1; }
-# Bad flags are named and exit 2.
-set +e
-"$experiments_bin" --server "127.0.0.1:$port" --out "$work/out" --part nope 2>"$work/err"
-[ $? -eq 2 ] && grep -q -- "--part" "$work/err" || fail "a bad --part is not refused by name"
-"$experiments_bin" --server "127.0.0.1:$port" --out "$work/out" --worlds pillars,atlantis 2>"$work/err"
-[ $? -eq 2 ] && grep -q -- "--worlds: unknown world 'atlantis'" "$work/err" || fail "a bad world is not refused"
-set -e
-# Two sensitivity plans in flight (the server has a worker per core): the --jobs path end to end.
-"$experiments_bin" --server "127.0.0.1:$port" --jobs 2 --out "$work/out" --worlds pillars,shipwreck \
-  --no-paper-formulation --no-deviations --sets 3 --sweep-seeds 3 --power-sets= >"$work/stdout" 2>"$work/progress" ||
+if [ "$part" = closed-loop ]; then
+"$experiments_bin" --server "127.0.0.1:$port" --out "$work/out" --part closed-loop \
+  --worlds pillars,shipwreck --no-paper-formulation --no-deviations >"$work/stdout" 2>"$work/progress" ||
   fail "the run failed: $(tail -5 "$work/progress")"
-grep -q "15/15 sensitivity plans" "$work/progress" || fail "no progress bar"
 md="$work/out/experiments.md"
 /usr/bin/python3 - "$md" <<'PY' || fail "the closed loop's table does not hold"
 import sys
@@ -41,11 +35,37 @@ for r in rows:
 PY
 for world in pillars shipwreck; do
   for pic in top features; do
+    x_label=$([ $pic = top ] && echo "x (m)" || echo "time (s)")
     /usr/bin/python3 -c "import sys, xml.dom.minidom as m; d = m.parse(sys.argv[1]); \
-      assert d.getElementsByTagName('polyline'), 'no lines'" "$work/out/experiments/${world}_$pic.svg" ||
-      fail "${world}_$pic.svg does not parse"
+      assert d.getElementsByTagName('polyline'), 'no lines'; \
+      labels = [t.firstChild.data for t in d.getElementsByTagName('text') \
+                if t.getAttribute('class') == 'axis-label x']; \
+      assert labels == [sys.argv[2]], labels; \
+      assert [t for t in d.getElementsByTagName('text') if t.getAttribute('class') == 'title' \
+              and t.firstChild.data.startswith(sys.argv[3])], 'no title naming the world'" \
+      "$work/out/experiments/${world}_$pic.svg" "$x_label" "$world" ||
+      fail "${world}_$pic.svg does not parse or has no axes and title"
   done
 done
+grep -q "## Sensitivity" "$md" && fail "--part closed-loop ran the sensitivity analysis too"
+echo "experiments test: ok"
+exit 0
+fi
+
+[ "$part" = sensitivity ] || fail "PART: closed-loop or sensitivity, got '$part'"
+# Bad flags are named and exit 2.
+set +e
+"$experiments_bin" --server "127.0.0.1:$port" --out "$work/out" --part nope 2>"$work/err"
+[ $? -eq 2 ] && grep -q -- "--part" "$work/err" || fail "a bad --part is not refused by name"
+"$experiments_bin" --server "127.0.0.1:$port" --out "$work/out" --worlds pillars,atlantis 2>"$work/err"
+[ $? -eq 2 ] && grep -q -- "--worlds: unknown world 'atlantis'" "$work/err" || fail "a bad world is not refused"
+set -e
+# Two sensitivity plans in flight (the server has a worker per core): the --jobs path end to end.
+"$experiments_bin" --server "127.0.0.1:$port" --jobs 2 --out "$work/out" --part sensitivity \
+  --sets 3 --sweep-seeds 3 --power-sets= >"$work/stdout" 2>"$work/progress" ||
+  fail "the run failed: $(tail -5 "$work/progress")"
+grep -q "15/15 sensitivity plans" "$work/progress" || fail "no progress bar"
+md="$work/out/experiments.md"
 grep -q "^| Traj. Len. | paper |" "$md" || fail "no Table I beside ours"
 # Every "ours" cell is q ± se (t t); every "sign" cell a verdict that follows |t| >= 2; the counts
 # add up to 18 and match the cells.
