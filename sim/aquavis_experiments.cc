@@ -755,6 +755,77 @@ int Run(const Args& args) {
   return ok ? 0 : 1;
 }
 
+void AddRunFlags(program::FlagTable* t, Args* a, std::string* worlds) {
+  t->Strings("--server", &a->servers, "HOST:PORT",
+             "a server that plans (needed); several: the plans are spread across them (the "
+             "client's round robin) and the sensitivity plans run --jobs at a time")
+      .Env("AQUAVIS_SERVER");
+  t->Int("--jobs", &a->jobs, 1, 1024, "N",
+         "sensitivity plans in flight at once; each server must admit its share (workers plus "
+         "queue). The results do not depend on it")
+      .Default("one per --server");
+  t->String("--out", &a->out, "DIR", "where experiments.md and experiments/ go (needed)");
+  t->Custom("--part", "PART", "all, closed-loop or sensitivity", "which experiments to run",
+            [a](const std::string& v) {
+              if (v != "all" && v != "closed-loop" && v != "sensitivity") {
+                return "must be all, closed-loop or sensitivity, got '" + v + "'";
+              }
+              a->part = v;
+              return std::string();
+            })
+      .Default(a->part);
+  t->String("--worlds", worlds, "LIST",
+            "closed-loop worlds, comma-separated, of pillars, pillars_level, shipwreck")
+      .Default("all three");
+}
+
+// The sensitivity analysis and its sweep; the seeds go through `seed` and `first` (FlagTable::Int
+// is long).
+void AddSensitivityFlags(program::FlagTable* t, Args* a, long* seed, long* first) {
+  t->Int("--seed", seed, 0, std::numeric_limits<long>::max(), "N",
+         "seed of the sensitivity analysis' weight sets (the table)");
+  t->Int("--sets", &a->sets, 3, 1000, "N",
+         "weight sets per environment (5 environments; 6 coefficients and 5 intercepts need "
+         "at least 12 runs in all)");
+  t->Int("--sweep-seeds", &a->sweep_seeds, 0, 1000, "N",
+         "seeds of the sweep that repeats the analysis (0: none)");
+  t->Int("--sweep-first", first, 0, std::numeric_limits<long>::max(), "N",
+         "the sweep's first seed");
+  t->Custom("--power-sets", "LIST", "whole numbers in [3, 1000], comma-separated, or empty",
+            "repeat the sweep at these weight-set counts: how many sets determine the v_w row",
+            [a](const std::string& v) {
+              a->power_sets.clear();
+              std::stringstream list(v);
+              for (std::string n; std::getline(list, n, ',');) {
+                char* end = nullptr;
+                const long k = std::strtol(n.c_str(), &end, 10);
+                if (n.empty() || *end != '\0' || k < 3 || k > 1000) {
+                  return "'" + n + "' is not a whole number in [3, 1000]";
+                }
+                a->power_sets.push_back(int(k));
+              }
+              return std::string();
+            })
+      .Default("4,8");
+}
+
+void AddLoopFlags(program::FlagTable* t, Args* a) {
+  t->Number("--v-w", &a->v_w, -std::numeric_limits<double>::infinity(),
+            std::numeric_limits<double>::infinity(), false, "W",
+            "the closed loop's visibility weight v_w (the server checks its range)");
+  t->Number("--timeout", &a->timeout, 1, 3600, false, "SECONDS",
+            "simulated seconds a closed-loop run may take");
+  t->Bool("--paper-formulation", &a->paper_formulation,
+          "also run AquaVis with every remembered objective pulling every state (the paper's "
+          "formulation as written) in pillars and shipwreck");
+  t->Bool("--deviations", &a->deviations,
+          "also run AquaVis with each of our closed-loop choices undone (tracking margin and "
+          "check, waypoint merging, replanning period, unknown obstacles)");
+  t->String("--dump", &a->dump, "DIR",
+            "write every closed-loop plan request as JSON under DIR/<world>_<mode>/ (replayable "
+            "with aquavis plan --request)");
+}
+
 }  // namespace
 }  // namespace aquavis::sim
 
@@ -765,68 +836,11 @@ int main(int argc, char** argv) {
       "The paper's experiments end to end against a running aquavis-server: the closed loop in "
       "both worlds (AquaVis and AquaNav) and the weight sensitivity analysis (Table I). Writes "
       "DIR/experiments.md, its pictures and the raw runs as CSV under DIR/experiments/.");
-  t.Strings("--server", &a.servers, "HOST:PORT",
-            "a server that plans (needed); several: the plans are spread across them (the "
-            "client's round robin) and the sensitivity plans run --jobs at a time")
-      .Env("AQUAVIS_SERVER");
-  t.Int("--jobs", &a.jobs, 1, 1024, "N",
-        "sensitivity plans in flight at once; each server must admit its share (workers plus "
-        "queue). The results do not depend on it")
-      .Default("one per --server");
-  t.String("--out", &a.out, "DIR", "where experiments.md and experiments/ go (needed)");
-  t.Custom("--part", "PART", "all, closed-loop or sensitivity", "which experiments to run",
-           [&a](const std::string& v) {
-             if (v != "all" && v != "closed-loop" && v != "sensitivity") {
-               return "must be all, closed-loop or sensitivity, got '" + v + "'";
-             }
-             a.part = v;
-             return std::string();
-           })
-      .Default(a.part);
   std::string worlds;
-  t.String("--worlds", &worlds, "LIST",
-           "closed-loop worlds, comma-separated, of pillars, pillars_level, shipwreck")
-      .Default("all three");
   long seed = static_cast<long>(a.seed), first = static_cast<long>(a.sweep_first);
-  t.Int("--seed", &seed, 0, std::numeric_limits<long>::max(), "N",
-        "seed of the sensitivity analysis' weight sets (the table)");
-  t.Int("--sets", &a.sets, 3, 1000, "N",
-        "weight sets per environment (5 environments; 6 coefficients and 5 intercepts need "
-        "at least 12 runs in all)");
-  t.Int("--sweep-seeds", &a.sweep_seeds, 0, 1000, "N",
-        "seeds of the sweep that repeats the analysis (0: none)");
-  t.Int("--sweep-first", &first, 0, std::numeric_limits<long>::max(), "N",
-        "the sweep's first seed");
-  t.Custom("--power-sets", "LIST", "whole numbers in [3, 1000], comma-separated, or empty",
-           "repeat the sweep at these weight-set counts: how many sets determine the v_w row",
-           [&a](const std::string& v) {
-             a.power_sets.clear();
-             std::stringstream list(v);
-             for (std::string n; std::getline(list, n, ',');) {
-               char* end = nullptr;
-               const long k = std::strtol(n.c_str(), &end, 10);
-               if (n.empty() || *end != '\0' || k < 3 || k > 1000) {
-                 return "'" + n + "' is not a whole number in [3, 1000]";
-               }
-               a.power_sets.push_back(int(k));
-             }
-             return std::string();
-           })
-      .Default("4,8");
-  t.Number("--v-w", &a.v_w, -std::numeric_limits<double>::infinity(),
-           std::numeric_limits<double>::infinity(), false, "W",
-           "the closed loop's visibility weight v_w (the server checks its range)");
-  t.Number("--timeout", &a.timeout, 1, 3600, false, "SECONDS",
-           "simulated seconds a closed-loop run may take");
-  t.Bool("--paper-formulation", &a.paper_formulation,
-         "also run AquaVis with every remembered objective pulling every state (the paper's "
-         "formulation as written) in pillars and shipwreck");
-  t.Bool("--deviations", &a.deviations,
-         "also run AquaVis with each of our closed-loop choices undone (tracking margin and "
-         "check, waypoint merging, replanning period, unknown obstacles)");
-  t.String("--dump", &a.dump, "DIR",
-           "write every closed-loop plan request as JSON under DIR/<world>_<mode>/ (replayable "
-           "with aquavis plan --request)");
+  aquavis::sim::AddRunFlags(&t, &a, &worlds);
+  aquavis::sim::AddSensitivityFlags(&t, &a, &seed, &first);
+  aquavis::sim::AddLoopFlags(&t, &a);
   t.ExitCode(0, "every experiment ran and its checks passed");
   t.ExitCode(1, "a check failed or the server failed (the report says which)");
   t.Section("Examples", "deploy/experiments.sh    (starts a server on loopback, writes docs/)");

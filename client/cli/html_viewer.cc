@@ -8,10 +8,13 @@
 #include <sstream>
 #include <vector>
 
+#include "aquavis/plot/figure.h"
 #include "aquavis/v1/eigen_conversions.h"
 
 namespace aquavis::cli {
 namespace {
+
+using plot::Escape;  // text for HTML as for SVG
 
 // A minimal JSON writer for the viewer's data: numbers rounded to the millimetre where they are
 // coordinates, non-finite numbers as null (JSON has no infinity), strings escaped so that the
@@ -182,22 +185,6 @@ std::string Data(const v1::PlanRequest& req, const v1::PlanResponse& resp,
   }
   j.Raw("]}");
   return j.str();
-}
-
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') {
-      out += "&lt;";
-    } else if (c == '>') {
-      out += "&gt;";
-    } else if (c == '&') {
-      out += "&amp;";
-    } else {
-      out += c;
-    }
-  }
-  return out;
 }
 
 std::string Number(double v, int decimals) {

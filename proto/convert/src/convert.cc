@@ -309,6 +309,47 @@ std::size_t RequestPoints(const v1::EvaluateTrajectoryRequest& in) {
   return CloudPoints(in.scene().obstacle_cloud()) + CloudPoints(in.scene().feature_cloud());
 }
 
+// The optimizer's forms: collision, alignment, Hessian (UNSPECIFIED: each one's default).
+Status FormsFromProto(const v1::PlanOptions& o, OptimizerOptions* opt) {
+  switch (o.collision()) {
+    case v1::PlanOptions::COLLISION_FORM_UNSPECIFIED:
+    case v1::PlanOptions::CONSTRAINT:
+      opt->collision = CollisionForm::kConstraint;
+      break;
+    case v1::PlanOptions::PENALTY:
+      opt->collision = CollisionForm::kPenalty;
+      break;
+    default:
+      return Invalid("options.collision", "unknown value " + std::to_string(o.collision()));
+  }
+  switch (o.alignment()) {
+    case v1::PlanOptions::ALIGNMENT_FORM_UNSPECIFIED:
+    case v1::PlanOptions::SQUARED:
+      opt->alignment = AlignmentForm::kSquared;
+      break;
+    case v1::PlanOptions::NORM:
+      opt->alignment = AlignmentForm::kNorm;
+      break;
+    default:
+      return Invalid("options.alignment", "unknown value " + std::to_string(o.alignment()));
+  }
+  switch (o.hessian()) {
+    case v1::PlanOptions::HESSIAN_MODE_UNSPECIFIED:
+    case v1::PlanOptions::HYBRID:
+      opt->hessian = HessianMode::kHybrid;
+      break;
+    case v1::PlanOptions::LIMITED_MEMORY:
+      opt->hessian = HessianMode::kLimitedMemory;
+      break;
+    case v1::PlanOptions::GAUSS_NEWTON:
+      opt->hessian = HessianMode::kGaussNewton;
+      break;
+    default:
+      return Invalid("options.hessian", "unknown value " + std::to_string(o.hessian()));
+  }
+  return Status::Ok();
+}
+
 StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits) {
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.obstacle_cloud", in.scene().obstacle_cloud()));
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.feature_cloud", in.scene().feature_cloud()));
@@ -347,42 +388,7 @@ StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits)
   if (o.has_sampling_warm_start()) r.planner.sampling_warm_start = o.sampling_warm_start();
   if (o.has_detours()) r.planner.detours = o.detours();
   if (o.has_objectives_ahead_only()) r.planner.objectives_ahead_only = o.objectives_ahead_only();
-  switch (o.collision()) {
-    case v1::PlanOptions::COLLISION_FORM_UNSPECIFIED:
-    case v1::PlanOptions::CONSTRAINT:
-      r.optimizer.collision = CollisionForm::kConstraint;
-      break;
-    case v1::PlanOptions::PENALTY:
-      r.optimizer.collision = CollisionForm::kPenalty;
-      break;
-    default:
-      return Invalid("options.collision", "unknown value " + std::to_string(o.collision()));
-  }
-  switch (o.alignment()) {
-    case v1::PlanOptions::ALIGNMENT_FORM_UNSPECIFIED:
-    case v1::PlanOptions::SQUARED:
-      r.optimizer.alignment = AlignmentForm::kSquared;
-      break;
-    case v1::PlanOptions::NORM:
-      r.optimizer.alignment = AlignmentForm::kNorm;
-      break;
-    default:
-      return Invalid("options.alignment", "unknown value " + std::to_string(o.alignment()));
-  }
-  switch (o.hessian()) {
-    case v1::PlanOptions::HESSIAN_MODE_UNSPECIFIED:
-    case v1::PlanOptions::HYBRID:
-      r.optimizer.hessian = HessianMode::kHybrid;
-      break;
-    case v1::PlanOptions::LIMITED_MEMORY:
-      r.optimizer.hessian = HessianMode::kLimitedMemory;
-      break;
-    case v1::PlanOptions::GAUSS_NEWTON:
-      r.optimizer.hessian = HessianMode::kGaussNewton;
-      break;
-    default:
-      return Invalid("options.hessian", "unknown value " + std::to_string(o.hessian()));
-  }
+  AQUAVIS_RETURN_IF_ERROR(FormsFromProto(o, &r.optimizer));
   if (o.has_max_iterations()) {
     AQUAVIS_RETURN_IF_ERROR(
         checks::CheckIterationCount("options.max_iterations", o.max_iterations()));
