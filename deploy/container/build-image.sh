@@ -22,12 +22,17 @@ if [ "$mode" = --prebuilt ]; then
   # The Debian packages of every shared library the host's binaries load (a sanitized or
   # differently configured build may need more than the runtime stage has); those the stage has
   # already are no-ops.
-  for exe in "$work/context/prebuilt/bin/"*; do
-    LD_LIBRARY_PATH="$work/context/prebuilt/lib" ldd "$exe" | awk '/=> \// {print $3}'
-  done | grep -v libaquavis_ | sort -u | while read -r lib; do
+  # One dpkg -S for all of them (each path as loaded, and with /usr added or taken away for the
+  # merged-/usr aliases): a call per library took half a minute on a machine with many packages.
+  paths=()
+  while read -r lib; do
     real=$(readlink -f "$lib")
-    dpkg -S "$real" 2>/dev/null || dpkg -S "/usr$real" 2>/dev/null || dpkg -S "${real#/usr}" 2>/dev/null || true
-  done | cut -d: -f1 | sort -u >"$work/context/prebuilt/extra-packages"
+    paths+=("$real" "/usr$real" "${real#/usr}")
+  done < <(for exe in "$work/context/prebuilt/bin/"*; do
+    LD_LIBRARY_PATH="$work/context/prebuilt/lib" ldd "$exe" | awk '/=> \// {print $3}'
+  done | grep -v libaquavis_ | sort -u)
+  { dpkg -S "${paths[@]}" 2>/dev/null || true; } | cut -d: -f1 | sort -u \
+    >"$work/context/prebuilt/extra-packages"
   target=prebuilt context=$work/context
 else
   target=runtime context=$root
