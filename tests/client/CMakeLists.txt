@@ -35,6 +35,9 @@ if(AQUAVIS_ROS_FOUND)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros_bridge_test.sh $<TARGET_FILE:ros_bridge_tests>
             $<TARGET_FILE:aquavis-server> ${PROJECT_BINARY_DIR}/ros
             ${CMAKE_CURRENT_BINARY_DIR}/ros_bridge)
+elseif(AQUAVIS_BUILD_ROS STREQUAL "OFF")
+  add_test(NAME client.ros_bridge
+    COMMAND sh -c "echo 'client.ros_bridge: skipped, the bridge is not built (AQUAVIS_BUILD_ROS=OFF)'; exit 77")
 else()
   add_test(NAME client.ros_bridge
     COMMAND sh -c "echo 'client.ros_bridge: skipped, ROS 1 (roscpp and the message headers) is \
