@@ -34,6 +34,11 @@ TEST(ClosedLoopTest, AShortRunReachesItsGoalSafelyAndSensesObjectives) {
   ASSERT_NE(client, nullptr);
   ClosedLoopOptions o;
   o.timeout = 60;
+  // A fixed planning time and a generous budget, as in RunsAreRepeatable: with the measured
+  // round trip, a CI machine under load once predicted starts inside the tracking margin (twice
+  // FAILED_PRECONDITION, the driven path still clear); the measured latency has its own test below.
+  o.latency = 0.25;
+  o.plan_budget = 30;
   const ClosedLoopResult r = RunClosedLoop(client.get(), ShortPillars(), o);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_TRUE(r.reached) << "at t = " << r.time << " s, travelled " << r.travelled << " m";
