@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include "aquavis/client/replanning_session.h"
+#include "aquavis/v1/status_names.h"
 #include "bridge_options.h"
 #include "ros_messages.h"
 
@@ -145,7 +146,7 @@ class BridgeNode {
     Report rep;
     rep.round_trip = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rep.trigger = trigger;
-    rep.code = st.ok() ? "OK" : CodeName(st.error_code());
+    rep.code = v1::CodeName(st.error_code());
     rep.message = st.error_message();
     rep.obstacle_points = obstacles_->size();
     rep.feature_points = features_ ? features_->size() : obstacles_->size();
@@ -164,28 +165,6 @@ class BridgeNode {
              st.ok() ? v1::PlanResponse::Outcome_Name(response.outcome()).c_str()
                      : (rep.code + ": " + rep.message).c_str(),
              rep.round_trip);
-  }
-
-  static std::string CodeName(grpc::StatusCode c) {
-    static const char* names[] = {"OK",
-                                  "CANCELLED",
-                                  "UNKNOWN",
-                                  "INVALID_ARGUMENT",
-                                  "DEADLINE_EXCEEDED",
-                                  "NOT_FOUND",
-                                  "ALREADY_EXISTS",
-                                  "PERMISSION_DENIED",
-                                  "RESOURCE_EXHAUSTED",
-                                  "FAILED_PRECONDITION",
-                                  "ABORTED",
-                                  "OUT_OF_RANGE",
-                                  "UNIMPLEMENTED",
-                                  "INTERNAL",
-                                  "UNAVAILABLE",
-                                  "DATA_LOSS",
-                                  "UNAUTHENTICATED"};
-    const int i = static_cast<int>(c);
-    return i >= 0 && i < 17 ? names[i] : std::to_string(i);
   }
 
   void Publish(const v1::PlanResponse& r, const ros::Time& stamp) {
