@@ -13,6 +13,14 @@ set(AQUAVIS_BUILD_ROS AUTO CACHE STRING
 set(AQUAVIS_TEST_CXX_FLAGS "" CACHE STRING
     "Extra compile flags for the test code under tests/ only, e.g. -Og (empty: the build type's)")
 
+# ccache where installed (deploy/install-deps.sh installs it): a rebuild of a tree this machine has
+# built before costs minutes less (CI on a machine that built the tree before).
+find_program(AQUAVIS_CCACHE ccache)
+if(AQUAVIS_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${AQUAVIS_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${AQUAVIS_CCACHE})
+endif()
+
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)

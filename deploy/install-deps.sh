@@ -6,7 +6,7 @@ set -euo pipefail
 
 PACKAGES=(
   # toolchain
-  build-essential cmake pkg-config ninja-build git ca-certificates
+  build-essential cmake pkg-config ninja-build git ca-certificates ccache
   clang-format clang-tidy
   # planner: Eigen, FCL (with octomap), PCL, Ipopt
   libeigen3-dev libfcl-dev liboctomap-dev libccd-dev libpcl-dev coinor-libipopt-dev

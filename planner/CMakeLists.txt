@@ -8,6 +8,7 @@ add_library(aquavis_planner SHARED
   src/cost_terms.cc
   src/dbscan.cc
   src/ipopt_solver.cc
+  src/map_interpretation.cc
   src/objective_extractor.cc
   src/objective_memory.cc
   src/obstacle.cc

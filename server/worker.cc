@@ -142,7 +142,11 @@ void Evaluate(const worker::WorkerRequest& job, worker::WorkerReply* reply) {
     SetStatus(ToGrpc(call.status()), reply);
     return;
   }
-  StatusOr<CollisionWorld> world = CollisionWorld::Create(call->scene);
+  // The map as Plan reads it (Scene.interpretation), so that a plan's metrics and an evaluation
+  // of the same trajectory agree.
+  CollisionWorldOptions world_options;
+  world_options.interpretation = ResolveMapInterpretation(call->scene.interpretation, call->robot);
+  StatusOr<CollisionWorld> world = CollisionWorld::Create(call->scene, world_options);
   if (!world.ok()) {
     SetStatus(ToGrpc(world.status()), reply);
     return;

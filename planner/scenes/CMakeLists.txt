@@ -1,7 +1,7 @@
 # aquavis::scenes — the built-in scenes (Pillars, Shipwreck, clutter, the narrow passage, the
 # hard scenes and their cloud forms): deterministic problems for the tests, the benchmarks, the
 # simulator, the demo and downstream users. Planner types only; the planner never links it.
-add_library(aquavis_scenes SHARED src/builtin_scenes.cc src/hard_scenes.cc)
+add_library(aquavis_scenes SHARED src/builtin_scenes.cc src/degraded_maps.cc src/hard_scenes.cc)
 add_library(aquavis::scenes ALIAS aquavis_scenes)
 set_target_properties(aquavis_scenes PROPERTIES
   OUTPUT_NAME aquavis_scenes

@@ -247,6 +247,7 @@ struct CollisionWorld::Impl {
   std::size_t num_voxels = 0;
   std::size_t num_cloud_boxes = 0;
   std::size_t num_closed_gaps = 0;
+  MapReport map_report;
   Eigen::Vector3d scene_min = Eigen::Vector3d::Zero(), scene_max = Eigen::Vector3d::Zero();
 
   // The steps of Create, in order: the cloud's boxes appended to the obstacles, the pieces (a
@@ -576,7 +577,7 @@ Status CollisionWorld::Impl::AddCloudBoxes(const Scene& scene, const StopConditi
   const double v = scene.voxel_size;
   StatusOr<internal::VoxelBoxes> cells = internal::VoxelizeCloud(
       scene.obstacle_cloud, v, options.cloud == CloudRepresentation::kMergedBoxes,
-      options.close_single_voxel_gaps);
+      options.close_single_voxel_gaps, options.interpretation);
   if (!cells.ok()) return cells.status();
   if (const StopReason r = stop.Check(); r != StopReason::kNone) {
     return Stopped(r, "after voxelizing the obstacle cloud");
@@ -584,14 +585,18 @@ Status CollisionWorld::Impl::AddCloudBoxes(const Scene& scene, const StopConditi
   num_voxels = cells->num_voxels;
   num_closed_gaps = cells->filled;
   num_cloud_boxes = cells->boxes.size();
+  map_report = cells->report;
+  // The noise margin grows every box on each side: the body then clears the samples' surface
+  // by the clearance plus the margin (a box grown by m contains the box's m-neighbourhood).
+  const double m = options.interpretation.enabled ? options.interpretation.margin : 0.0;
   obstacles.reserve(obstacles.size() + cells->boxes.size());
   for (const internal::VoxelBox& b : cells->boxes) {
     Obstacle o;
     o.type = ShapeType::kVoxel;
     Eigen::Vector3d lo, hi;
     for (int a = 0; a < 3; ++a) {
-      lo[a] = double(b.lo[a]) * v;
-      hi[a] = double(b.hi[a] + 1) * v;
+      lo[a] = double(b.lo[a]) * v - m;
+      hi[a] = double(b.hi[a] + 1) * v + m;
     }
     o.size = hi - lo;
     o.pose.translation() = 0.5 * (lo + hi);
@@ -676,6 +681,7 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
 
 const std::vector<Obstacle>& CollisionWorld::obstacles() const { return impl_->obstacles; }
 std::size_t CollisionWorld::num_voxels() const { return impl_->num_voxels; }
+const MapReport& CollisionWorld::map_report() const { return impl_->map_report; }
 std::size_t CollisionWorld::num_cloud_boxes() const { return impl_->num_cloud_boxes; }
 std::size_t CollisionWorld::num_closed_gaps() const { return impl_->num_closed_gaps; }
 

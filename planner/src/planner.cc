@@ -130,13 +130,16 @@ class PlanRun {
   // Validation, the collision index, objectives. False when the plan ends here.
   bool Prepare() {
     if (Status s = req_.Validate(); !s.ok()) return Invalid(s);
-    StatusOr<CollisionWorld> world = CollisionWorld::Create(req_.scene, {}, stop_);
+    CollisionWorldOptions world_options;
+    world_options.interpretation = ResolveMapInterpretation(req_.scene.interpretation, req_.robot);
+    StatusOr<CollisionWorld> world = CollisionWorld::Create(req_.scene, world_options, stop_);
     if (!world.ok() && world.status().code() == StatusCode::kCancelled) {
       if (!StoppedEarly("while building the collision index")) Invalid(world.status());
       return false;
     }
     if (!world.ok()) return Invalid(world.status());
     world_.emplace(std::move(world).value());
+    out_.map = world_->map_report();
     if (StoppedEarly("after building the collision index")) return false;
     StatusOr<ObjectiveMemory> memory =
         ObjectiveMemory::FromStored(req_.memory, req_.memory_options);
@@ -184,9 +187,13 @@ class PlanRun {
     if (r.empty() || r.min_distance() >= robot.clearance) return true;
     std::ostringstream os;
     os.precision(3);
-    os << what << " is " << r.min_distance() << " m from obstacle " << r.contacts[0].obstacle
-       << " (" << ToString(world_->obstacles()[r.contacts[0].obstacle].type)
-       << "), less than the clearance " << robot.clearance << " m";
+    const std::size_t hit = r.contacts[0].obstacle;
+    os << what << " is " << r.min_distance() << " m from obstacle " << hit << " ("
+       << ToString(world_->obstacles()[hit].type) << "), less than the clearance "
+       << robot.clearance << " m";
+    if (world_->obstacles()[hit].type == ShapeType::kVoxel) {
+      os << "; " << DescribeCloudBox(req_.scene.obstacle_cloud, world_->obstacles()[hit], out_.map);
+    }
     out_.outcome = outcome;
     out_.reason = os.str();
     return false;

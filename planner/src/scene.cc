@@ -18,7 +18,7 @@ Status Scene::Validate(const std::string& prefix) const {
   if (!obstacle_cloud.empty()) {
     AQUAVIS_RETURN_IF_ERROR(checks::CheckDimension(prefix + "voxel_size", voxel_size));
   }
-  return Status::Ok();
+  return interpretation.Validate(prefix + "interpretation.");
 }
 
 }  // namespace aquavis

@@ -4,11 +4,12 @@
 #include <cmath>
 #include <iterator>
 #include <string>
+#include <tuple>
 
 namespace aquavis::internal {
 namespace {
 
-using Key = std::array<std::int64_t, 3>;  // x, y, z voxel indices
+using Key = VoxelKey;  // x, y, z voxel indices
 
 int BitsFor(std::uint64_t span) {
   int b = 0;
@@ -17,9 +18,9 @@ int BitsFor(std::uint64_t span) {
 }
 
 // LSD radix sort of 64-bit keys whose significant bits are `bits`, 11-bit digits (2048 counters,
-// cache resident), then duplicates removed. Why not std::sort: at 400k points it is ~10x slower,
-// and the build must cost about what reading the cloud costs.
-void RadixSortUnique(std::vector<std::uint64_t>* keys, int bits) {
+// cache resident). Why not std::sort: at 400k points it is ~10x slower, and the build must cost
+// about what reading the cloud costs.
+void RadixSort(std::vector<std::uint64_t>* keys, int bits) {
   constexpr int kDigit = 11;
   constexpr std::size_t kBuckets = std::size_t{1} << kDigit;
   std::vector<std::uint64_t> tmp(keys->size());
@@ -30,14 +31,30 @@ void RadixSortUnique(std::vector<std::uint64_t>* keys, int bits) {
     for (std::uint64_t k : *keys) tmp[count[(k >> shift) & (kBuckets - 1)]++] = k;
     keys->swap(tmp);
   }
-  keys->erase(std::unique(keys->begin(), keys->end()), keys->end());
+}
+
+// Duplicates of a sorted list removed; with `counts`, how many each distinct key had.
+template <typename T>
+void UniqueCounted(std::vector<T>* keys, std::vector<std::uint32_t>* counts) {
+  if (counts == nullptr) {
+    keys->erase(std::unique(keys->begin(), keys->end()), keys->end());
+    return;
+  }
+  counts->clear();
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < keys->size();) {
+    std::size_t j = i + 1;
+    while (j < keys->size() && (*keys)[j] == (*keys)[i]) ++j;
+    (*keys)[out++] = (*keys)[i];
+    counts->push_back(static_cast<std::uint32_t>(std::min<std::size_t>(j - i, UINT32_MAX)));
+    i = j;
+  }
+  keys->resize(out);
 }
 
 constexpr int kClosePasses = 2;
 
-bool Before(const Key& a, const Key& b) {
-  return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]);
-}
+bool Before(const Key& a, const Key& b) { return VoxelBefore(a, b); }
 
 // Voxels v + d (d the unit step along `axis`) that are free while v and v + 2d are occupied, in
 // (z, y, x) order. Shifting every key by the same step keeps the order, so two pointers walking
@@ -129,12 +146,11 @@ void ClosePackedGaps(std::vector<std::uint64_t>* occ, const std::array<int, 3>& 
   *filled = occ->size() - before;
 }
 
-// Occupied voxels, distinct, in (z, y, x) lexicographic order; with `close`, single-voxel gaps
-// closed (counted in *filled).
-StatusOr<std::vector<Key>> SortedVoxels(const PointCloud& cloud, double v, bool close,
-                                        std::size_t* filled) {
+// Every point's voxel, and the bounding box of them (lo, hi inclusive).
+StatusOr<std::vector<Key>> PointVoxels(const PointCloud& cloud, double v, Key* lo, Key* hi) {
   std::vector<Key> raw(cloud.size());
-  Key lo{0, 0, 0}, hi{0, 0, 0};
+  *lo = {0, 0, 0};
+  *hi = {0, 0, 0};
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3d p = cloud[i].cast<double>() / v;
     if (p.cwiseAbs().maxCoeff() > 4e18) {
@@ -146,29 +162,73 @@ StatusOr<std::vector<Key>> SortedVoxels(const PointCloud& cloud, double v, bool 
       // floor without the libm call: truncate, then step down for negative non-integers.
       const auto t = static_cast<std::int64_t>(p[a]);
       raw[i][a] = t - (static_cast<double>(t) > p[a] ? 1 : 0);
-      lo[a] = i == 0 ? raw[i][a] : std::min(lo[a], raw[i][a]);
-      hi[a] = i == 0 ? raw[i][a] : std::max(hi[a], raw[i][a]);
+      (*lo)[a] = i == 0 ? raw[i][a] : std::min((*lo)[a], raw[i][a]);
+      (*hi)[a] = i == 0 ? raw[i][a] : std::max((*hi)[a], raw[i][a]);
     }
   }
+  return raw;
+}
+
+// Steps 1 and 2 of the map interpretation (map_interpretation.h) on sorted, distinct voxels.
+void InterpretPoints(std::vector<Key>* voxels, std::vector<std::uint32_t>* counts, double v,
+                     const MapInterpretation& map, MapReport* report) {
+  report->interpreted = true;
+  report->voxels_in = voxels->size();
+  report->spacing = MeasureSpacing(*voxels, *counts, v);
+  report->isolated_min_points = map.isolated_min_points;
+  report->isolated_radius =
+      map.isolated_radius > 0 ? map.isolated_radius : std::max(2 * v, 3 * report->spacing);
+  const IsolatedRemoval removed =
+      RemoveIsolated(voxels, counts, v, report->isolated_radius, map.isolated_min_points);
+  report->voxels_isolated = removed.voxels;
+  report->points_isolated = removed.points;
+}
+
+// Occupied voxels, distinct, in (z, y, x) lexicographic order, interpreted by `map` (steps 1 and
+// 2; step 3 follows in VoxelizeCloud); with `close`, single-voxel gaps closed (*filled).
+StatusOr<std::vector<Key>> SortedVoxels(const PointCloud& cloud, double v, bool close,
+                                        const MapInterpretation& map, MapReport* report,
+                                        std::size_t* filled) {
+  Key lo, hi;
+  StatusOr<std::vector<Key>> points = PointVoxels(cloud, v, &lo, &hi);
+  if (!points.ok()) return points.status();
+  std::vector<Key> raw = std::move(points).value();
+  std::vector<std::uint32_t> counts;
+  std::vector<std::uint32_t>* want = map.enabled ? &counts : nullptr;
   std::array<int, 3> bits{};
   for (int a = 0; a < 3; ++a) {
     // hi - lo < 2^63 since |index| <= 4e18.
     bits[a] = BitsFor(static_cast<std::uint64_t>(hi[a] - lo[a]));
   }
   if (bits[0] + bits[1] + bits[2] > 63) {  // an absurdly sparse cloud: the general path
-    std::sort(raw.begin(), raw.end(), [](const Key& a, const Key& b) {
-      return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]);
-    });
-    raw.erase(std::unique(raw.begin(), raw.end()), raw.end());
+    std::sort(raw.begin(), raw.end(), Before);
+    UniqueCounted(&raw, want);
+    if (map.enabled) InterpretPoints(&raw, &counts, v, map, report);
     if (close) raw = CloseSingleGaps(std::move(raw), filled);
     return raw;
   }
+  const std::uint64_t mx = (std::uint64_t{1} << bits[0]) - 1,
+                      my = (std::uint64_t{1} << bits[1]) - 1;
+  const auto pack = [&](const Key& k) {
+    const auto u = [&](int a) { return static_cast<std::uint64_t>(k[a] - lo[a]); };
+    return (((u(2) << bits[1]) | u(1)) << bits[0]) | u(0);
+  };
+  const auto unpack = [&](std::uint64_t k) {
+    return Key{lo[0] + static_cast<std::int64_t>(k & mx),
+               lo[1] + static_cast<std::int64_t>((k >> bits[0]) & my),
+               lo[2] + static_cast<std::int64_t>(k >> (bits[0] + bits[1]))};
+  };
   std::vector<std::uint64_t> packed(raw.size());
-  for (std::size_t i = 0; i < raw.size(); ++i) {
-    const auto u = [&](int a) { return static_cast<std::uint64_t>(raw[i][a] - lo[a]); };
-    packed[i] = (((u(2) << bits[1]) | u(1)) << bits[0]) | u(0);
+  for (std::size_t i = 0; i < raw.size(); ++i) packed[i] = pack(raw[i]);
+  RadixSort(&packed, bits[0] + bits[1] + bits[2]);
+  UniqueCounted(&packed, want);
+  if (map.enabled) {  // packed order is (z, y, x) order
+    std::vector<Key> keys(packed.size());
+    for (std::size_t i = 0; i < packed.size(); ++i) keys[i] = unpack(packed[i]);
+    InterpretPoints(&keys, &counts, v, map, report);
+    packed.resize(keys.size());
+    for (std::size_t i = 0; i < keys.size(); ++i) packed[i] = pack(keys[i]);
   }
-  RadixSortUnique(&packed, bits[0] + bits[1] + bits[2]);
   if (close) {
     const std::array<std::uint64_t, 3> span = {static_cast<std::uint64_t>(hi[0] - lo[0]),
                                                static_cast<std::uint64_t>(hi[1] - lo[1]),
@@ -176,14 +236,7 @@ StatusOr<std::vector<Key>> SortedVoxels(const PointCloud& cloud, double v, bool 
     ClosePackedGaps(&packed, bits, span, filled);
   }
   std::vector<Key> out(packed.size());
-  const std::uint64_t mx = (std::uint64_t{1} << bits[0]) - 1,
-                      my = (std::uint64_t{1} << bits[1]) - 1;
-  for (std::size_t i = 0; i < packed.size(); ++i) {
-    const std::uint64_t k = packed[i];
-    out[i] = {lo[0] + static_cast<std::int64_t>(k & mx),
-              lo[1] + static_cast<std::int64_t>((k >> bits[0]) & my),
-              lo[2] + static_cast<std::int64_t>(k >> (bits[0] + bits[1]))};
-  }
+  for (std::size_t i = 0; i < packed.size(); ++i) out[i] = unpack(packed[i]);
   return out;
 }
 
@@ -276,11 +329,26 @@ std::vector<VoxelBox> MergeVoxels(const std::vector<Key>& voxels) {
 }  // namespace
 
 StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, bool merge,
-                                   bool close_gaps) {
+                                   bool close_gaps, const MapInterpretation& map) {
   VoxelBoxes out;
-  StatusOr<std::vector<Key>> voxels = SortedVoxels(cloud, voxel_size, close_gaps, &out.filled);
+  out.report.points_in = cloud.size();
+  StatusOr<std::vector<Key>> voxels =
+      SortedVoxels(cloud, voxel_size, close_gaps, map, &out.report, &out.filled);
   if (!voxels.ok()) return voxels.status();
+  out.report.voxels_single_gaps = out.filled;
+  if (map.enabled) {
+    const int slack =
+        std::max(1, static_cast<int>(std::ceil(out.report.spacing / voxel_size - 1e-9)));
+    out.report.hole_span = map.hole_span;
+    out.report.margin = map.margin;
+    std::vector<Key> surface;
+    if (map.edge_margin > 0) surface = *voxels;
+    out.report.voxels_closed = CloseHoles(&*voxels, voxel_size, map.hole_span, map.margin, slack);
+    out.report.edge_margin = map.edge_margin;
+    out.report.voxels_edges = DilateEdges(&*voxels, surface, voxel_size, map.edge_margin);
+  }
   out.num_voxels = voxels->size();
+  out.report.voxels_out = voxels->size();
   if (merge) {
     out.boxes = MergeVoxels(*voxels);
   } else {

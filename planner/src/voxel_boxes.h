@@ -19,8 +19,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "aquavis/planner/map_interpretation.h"
 #include "aquavis/planner/point_cloud.h"
 #include "aquavis/planner/status.h"
+#include "map_stage.h"
 
 namespace aquavis::internal {
 
@@ -33,6 +35,7 @@ struct VoxelBoxes {
   std::size_t num_voxels = 0;  ///< distinct occupied voxels (gaps closed included)
   std::size_t filled = 0;      ///< of which single-voxel gaps closed
   std::vector<VoxelBox> boxes;
+  MapReport report;  ///< the interpretation's counts (interpreted = false when `map` is off)
 };
 
 /// Voxelizes `cloud` at edge `voxel_size` (> 0, validated by the caller). With `close_gaps`, every
@@ -41,8 +44,11 @@ struct VoxelBoxes {
 /// alias into holes and slits one voxel wide, which nothing can pass but which break the merge into
 /// strips; closing only adds occupancy, so it never adds clearance. With `merge`, the occupied
 /// voxels are merged into boxes as described above; without, each voxel is its own box (in z, y, x
-/// order). Errors (field "scene.voxel_size") when the grid index overflows.
+/// order). With `map` enabled, the map-interpretation stage (map_interpretation.h) runs on the
+/// voxels: spacing and isolated points before the single gaps, hole closing after them (its margin
+/// is the caller's to apply to the boxes). Errors (field "scene.voxel_size") when the grid index
+/// overflows.
 StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, bool merge,
-                                   bool close_gaps);
+                                   bool close_gaps, const MapInterpretation& map = {});
 
 }  // namespace aquavis::internal

@@ -26,3 +26,22 @@ foreach(half 0 1)
   set_tests_properties(property.safety.${half} PROPERTIES LABELS property TIMEOUT 600
     PASS_REGULAR_EXPRESSION "reported safe, [0-9]+ motion samples checked, worst margin over d_safe [-0-9.a-z]+ m, 0 violations")
 endforeach()
+
+# The degraded-map harness (issue 26): every scene's primitives sampled as a sensor would, plans
+# in both modes, every reported-safe answer judged against the exact primitives.
+add_executable(degraded_maps degraded_maps.cc)
+target_link_libraries(degraded_maps PRIVATE aquavis_convex_distance aquavis::planner
+                      aquavis::scenes aquavis_warnings)
+# Three ctests (one core each): the surfaces with strays, the noisy maps and all degradations at
+# once, and the holes with surface edges grown (Scene.interpretation.edge_margin 0.5: at the
+# default 0, holes over the convex corners of small boxes stay open; docs/benchmarks.md).
+set(_degraded_common --budget 2 --step 0.02 --seeds 1)
+add_test(NAME property.degraded_maps.surfaces
+  COMMAND degraded_maps --maps dense,sparse,strays ${_degraded_common})
+add_test(NAME property.degraded_maps.noise
+  COMMAND degraded_maps --maps noise,combined ${_degraded_common})
+add_test(NAME property.degraded_maps.holes
+  COMMAND degraded_maps --maps holes --edge-margin 0.5 ${_degraded_common})
+set_tests_properties(property.degraded_maps.surfaces property.degraded_maps.noise
+  property.degraded_maps.holes PROPERTIES LABELS property TIMEOUT 900
+  PASS_REGULAR_EXPRESSION "interpretation on, 0 plans below d_safe - 5 mm")

@@ -173,6 +173,17 @@ Status CheckCloudBytes(const std::string& field, const v1::PointCloud& c) {
   return Status::Ok();
 }
 
+// Ranges are the planner's (MapInterpretationOptions::Validate, run with the scene's).
+void InterpretationFromProto(const v1::MapInterpretation& in, MapInterpretationOptions* out) {
+  if (in.has_enabled()) out->enabled = in.enabled();
+  if (in.has_isolated_min_points()) out->isolated_min_points = in.isolated_min_points();
+  if (in.has_isolated_radius()) out->isolated_radius = in.isolated_radius();
+  if (in.has_hole_span()) out->hole_span = in.hole_span();
+  if (in.has_noise_sigma()) out->noise_sigma = in.noise_sigma();
+  if (in.has_noise_k()) out->noise_k = in.noise_k();
+  if (in.has_edge_margin()) out->edge_margin = in.edge_margin();
+}
+
 Status SceneFromProto(const v1::Scene& in, Scene* out) {
   for (int i = 0; i < in.obstacles_size(); ++i) {
     Obstacle o;
@@ -189,6 +200,7 @@ Status SceneFromProto(const v1::Scene& in, Scene* out) {
   } else {
     out->feature_cloud = out->obstacle_cloud;  // the paper's setting: one map for both
   }
+  InterpretationFromProto(in.interpretation(), &out->interpretation);
   return Status::Ok();
 }
 
@@ -519,6 +531,25 @@ void ToProto(const PlanResult& r, double time_budget, v1::PlanResponse* out) {
   }
   out->set_time_budget(time_budget);
   out->set_stop_reason(r.stop == StopReason::kNone ? "" : ToString(r.stop));
+  ToProto(r.map, out->mutable_map());
+}
+
+void ToProto(const MapReport& m, v1::MapReport* out) {
+  out->set_interpreted(m.interpreted);
+  out->set_points_in(m.points_in);
+  out->set_points_isolated(m.points_isolated);
+  out->set_voxels_in(m.voxels_in);
+  out->set_voxels_isolated(m.voxels_isolated);
+  out->set_voxels_single_gaps(m.voxels_single_gaps);
+  out->set_voxels_closed(m.voxels_closed);
+  out->set_voxels_out(m.voxels_out);
+  out->set_spacing(m.spacing);
+  out->set_isolated_radius(m.isolated_radius);
+  out->set_isolated_min_points(m.isolated_min_points);
+  out->set_hole_span(m.hole_span);
+  out->set_margin(m.margin);
+  out->set_voxels_edges(m.voxels_edges);
+  out->set_edge_margin(m.edge_margin);
 }
 
 void ToProto(const RobotModel& robot, v1::Robot* out) {
@@ -582,6 +613,18 @@ void ToProto(const Scene& scene, v1::Scene* out) {
     out->set_voxel_size(scene.voxel_size);
   }
   out->mutable_feature_cloud()->set_xyz(EncodeCloud(scene.feature_cloud));
+  const MapInterpretationOptions& m = scene.interpretation;
+  const MapInterpretationOptions defaults;
+  v1::MapInterpretation* p = out->mutable_interpretation();
+  if (m.enabled != defaults.enabled) p->set_enabled(m.enabled);
+  if (m.isolated_min_points != defaults.isolated_min_points) {
+    p->set_isolated_min_points(m.isolated_min_points);
+  }
+  if (m.isolated_radius != defaults.isolated_radius) p->set_isolated_radius(m.isolated_radius);
+  if (m.hole_span) p->set_hole_span(*m.hole_span);
+  if (m.noise_sigma != defaults.noise_sigma) p->set_noise_sigma(m.noise_sigma);
+  if (m.noise_k != defaults.noise_k) p->set_noise_k(m.noise_k);
+  if (m.edge_margin != defaults.edge_margin) p->set_edge_margin(m.edge_margin);
 }
 
 v1::PlanRequest ToPlanRequest(const Pose& start, const Eigen::Vector3d& goal, const Scene& scene) {

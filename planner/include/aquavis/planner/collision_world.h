@@ -21,6 +21,7 @@
 #include <memory>
 #include <vector>
 
+#include "aquavis/planner/map_interpretation.h"
 #include "aquavis/planner/pose.h"
 #include "aquavis/planner/robot_model.h"
 #include "aquavis/planner/scene.h"
@@ -103,6 +104,11 @@ struct CollisionWorldOptions {
   /// voxels) alias into one-voxel holes and slits that nothing can pass but that shred a surface
   /// into thousands of strips; closing them only adds occupancy, so it never adds clearance.
   bool close_single_voxel_gaps = true;
+  /// The map-interpretation stage (map_interpretation.h) on the obstacle cloud: isolated points
+  /// dropped, holes closed, boxes grown by the noise margin. Default off: the occupancy of every
+  /// point's voxel. The planner and the service set it from the request
+  /// (ResolveMapInterpretation of Scene::interpretation).
+  MapInterpretation interpretation;
   /// Distances closer than this to zero are computed with the penetration solver as well, so the
   /// sign is right at touching contact. Metres.
   double contact_tolerance = 1e-9;
@@ -138,6 +144,8 @@ class CollisionWorld {
   std::size_t num_closed_gaps() const;
   /// Collision objects made from them (== num_voxels() for kVoxelBoxes).
   std::size_t num_cloud_boxes() const;
+  /// What the obstacle cloud was taken as (CollisionWorldOptions::interpretation).
+  const MapReport& map_report() const;
 
   /// Signed distance from the body box (extents `body_size`) at `pose` to the scene.
   DistanceResult BodyDistance(const Eigen::Vector3d& body_size, const Pose& pose,

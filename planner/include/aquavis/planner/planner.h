@@ -121,6 +121,9 @@ struct PlanResult {
   int iterations = 0;          ///< Ipopt iterations over all attempts
   std::vector<AttemptReport> attempts;
   StageTimings timings;
+  /// What the obstacle cloud was taken as (Scene::interpretation); every safety statement of the
+  /// result is against this interpreted map.
+  MapReport map;
 };
 
 class Planner {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "aquavis/planner/map_interpretation.h"
 #include "aquavis/planner/obstacle.h"
 #include "aquavis/planner/point_cloud.h"
 #include "aquavis/planner/status.h"
@@ -20,9 +21,14 @@ struct Scene {
   /// Features for objective extraction (world frame). Empty here means "none"; the service maps
   /// an absent feature cloud to the obstacle cloud before the planner sees it.
   PointCloud feature_cloud;
+  /// How the planner and the service read obstacle_cloud as a sensor's map (isolated points,
+  /// holes, noise; map_interpretation.h). CollisionWorld::Create itself takes the raw occupancy
+  /// unless its options say otherwise.
+  MapInterpretationOptions interpretation;
 
   /// Checks every obstacle, every point (finite) and voxel_size; errors name the field under
-  /// `prefix` (e.g. "scene.obstacle_cloud[17]: coordinates must be finite").
+  /// `prefix` (e.g. "scene.obstacle_cloud[17]: coordinates must be finite"), and the
+  /// interpretation's ranges.
   Status Validate(const std::string& prefix = "") const;
 };
 

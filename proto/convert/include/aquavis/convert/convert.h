@@ -92,6 +92,7 @@ void ToProto(const PlanResult& result, double time_budget, v1::PlanResponse* out
 void ToProto(const ExtractionResult& result, const std::vector<StoredObjective>& memory,
              double seconds, v1::ExtractObjectivesResponse* out);
 void ToProto(const TrajectoryMetrics& metrics, v1::TrajectoryMetrics* out);
+void ToProto(const MapReport& report, v1::MapReport* out);
 /// A scene as sent: primitives, the obstacle cloud with its voxel size, the feature cloud (always
 /// present, so that it is used as is).
 void ToProto(const Scene& scene, v1::Scene* out);

@@ -1,0 +1,433 @@
+// The map-interpretation stage: options, the robot's lossless span, and the voxel steps
+// (map_stage.h). Why voxels and not points: the stage must cost little beside the voxelization
+// it follows (docs/benchmarks.md), and a million points fall into a few hundred thousand voxels
+// at most; every step here is linear in the occupied voxels.
+#include "aquavis/planner/map_interpretation.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <sstream>
+#include <tuple>
+#include <unordered_map>
+
+#include "aquavis/planner/field_checks.h"
+#include "map_stage.h"
+
+namespace aquavis {
+
+Status MapInterpretationOptions::Validate(const std::string& prefix) const {
+  AQUAVIS_RETURN_IF_ERROR(
+      checks::CheckIntRange(prefix + "isolated_min_points", isolated_min_points, 0, 1000));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckNonNegative(prefix + "isolated_radius", isolated_radius));
+  if (isolated_radius > 10) {
+    return Status::InvalidArgument(prefix + "isolated_radius",
+                                   "must be at most 10 m, got " + checks::Num(isolated_radius));
+  }
+  if (hole_span) {
+    AQUAVIS_RETURN_IF_ERROR(checks::CheckNonNegative(prefix + "hole_span", *hole_span));
+    if (*hole_span > 5) {
+      return Status::InvalidArgument(prefix + "hole_span",
+                                     "must be at most 5 m, got " + checks::Num(*hole_span));
+    }
+  }
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckNonNegative(prefix + "edge_margin", edge_margin));
+  if (edge_margin > 1) {
+    return Status::InvalidArgument(prefix + "edge_margin",
+                                   "must be at most 1 m, got " + checks::Num(edge_margin));
+  }
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckNonNegative(prefix + "noise_sigma", noise_sigma));
+  if (noise_sigma > 1) {
+    return Status::InvalidArgument(prefix + "noise_sigma",
+                                   "must be at most 1 m, got " + checks::Num(noise_sigma));
+  }
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckNonNegative(prefix + "noise_k", noise_k));
+  if (noise_k > 10) {
+    return Status::InvalidArgument(prefix + "noise_k",
+                                   "must be at most 10, got " + checks::Num(noise_k));
+  }
+  return Status::Ok();
+}
+
+double LosslessHoleSpan(const RobotModel& robot) {
+  return robot.body_size.minCoeff() + 2 * robot.clearance;
+}
+
+MapInterpretation ResolveMapInterpretation(const MapInterpretationOptions& options,
+                                           const RobotModel& robot) {
+  MapInterpretation m;
+  m.enabled = options.enabled;
+  if (!m.enabled) return m;
+  m.isolated_min_points = options.isolated_min_points;
+  m.isolated_radius = options.isolated_radius;
+  m.hole_span = options.hole_span ? *options.hole_span : LosslessHoleSpan(robot);
+  m.edge_margin = options.edge_margin;
+  m.margin = options.noise_k * options.noise_sigma;
+  return m;
+}
+
+std::string DescribeCloudBox(const PointCloud& cloud, const Obstacle& box,
+                             const MapReport& report) {
+  const Eigen::Vector3d lo =
+      box.pose.translation() - 0.5 * box.size + Eigen::Vector3d::Constant(report.margin);
+  const Eigen::Vector3d hi =
+      box.pose.translation() + 0.5 * box.size - Eigen::Vector3d::Constant(report.margin);
+  std::vector<std::size_t> inside;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3d p = cloud[i].cast<double>();
+    if ((p.array() >= lo.array()).all() && (p.array() < hi.array()).all()) inside.push_back(i);
+  }
+  std::ostringstream os;
+  if (inside.empty()) {
+    os << "no point of scene.obstacle_cloud lies in it: hole closing or single-gap closing "
+          "added it";
+    return os.str();
+  }
+  os << inside.size() << " point" << (inside.size() == 1 ? "" : "s")
+     << " of scene.obstacle_cloud in it (";
+  for (std::size_t k = 0; k < std::min<std::size_t>(inside.size(), 5); ++k) {
+    os << (k ? ", " : "") << "[" << inside[k] << "]";
+  }
+  os << (inside.size() > 5 ? ", ..." : "") << "), ";
+  if (!report.interpreted || report.isolated_min_points <= 1) {
+    os << "not tested for isolation (scene.interpretation off or isolated_min_points <= 1)";
+  } else {
+    os << "not isolated: at least " << report.isolated_min_points << " points within "
+       << report.isolated_radius << " m";
+  }
+  return os.str();
+}
+
+namespace internal {
+
+bool VoxelBefore(const VoxelKey& a, const VoxelKey& b) {
+  return std::tie(a[2], a[1], a[0]) < std::tie(b[2], b[1], b[0]);
+}
+
+VoxelOccupancy::VoxelOccupancy(const std::vector<VoxelKey>& sorted, std::int64_t pad)
+    : list_(&sorted) {
+  if (sorted.empty()) return;
+  VoxelKey lo = sorted.front(), hi = sorted.front();
+  for (const VoxelKey& k : sorted) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], k[a]);
+      hi[a] = std::max(hi[a], k[a]);
+    }
+  }
+  double cells = 1;
+  for (int a = 0; a < 3; ++a) {
+    lo_[a] = lo[a] - pad;
+    dims_[a] = hi[a] - lo[a] + 1 + 2 * pad;
+    cells *= static_cast<double>(dims_[a]);
+  }
+  if (cells > static_cast<double>(kMaxBits)) return;
+  bits_.assign((static_cast<std::size_t>(cells) + 63) / 64, 0);
+  for (const VoxelKey& k : sorted) {
+    const auto i = static_cast<std::uint64_t>(
+        ((k[2] - lo_[2]) * dims_[1] + (k[1] - lo_[1])) * dims_[0] + (k[0] - lo_[0]));
+    bits_[i >> 6] |= std::uint64_t{1} << (i & 63);
+  }
+}
+
+bool VoxelOccupancy::Has(const VoxelKey& k) const {
+  if (bits_.empty()) {
+    return std::binary_search(list_->begin(), list_->end(), k, VoxelBefore);
+  }
+  for (int a = 0; a < 3; ++a) {
+    if (k[a] < lo_[a] || k[a] >= lo_[a] + dims_[a]) return false;
+  }
+  const auto i = static_cast<std::uint64_t>(
+      ((k[2] - lo_[2]) * dims_[1] + (k[1] - lo_[1])) * dims_[0] + (k[0] - lo_[0]));
+  return ((bits_[i >> 6] >> (i & 63)) & 1) != 0;
+}
+
+namespace {
+
+constexpr int kSpacingShells = 4;
+
+// Distance in voxels from `k` to the nearest other occupied voxel within kSpacingShells shells
+// (Chebyshev), kSpacingShells + 1 when none.
+double NearestVoxel(const VoxelOccupancy& occ, const VoxelKey& k) {
+  double best = kSpacingShells + 1;
+  for (int s = 1; s <= kSpacingShells && best > s; ++s) {
+    for (int dz = -s; dz <= s; ++dz) {
+      for (int dy = -s; dy <= s; ++dy) {
+        for (int dx = -s; dx <= s; ++dx) {
+          if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != s) continue;
+          if (occ.Has({k[0] + dx, k[1] + dy, k[2] + dz})) {
+            best = std::min(best, std::sqrt(double(dx * dx + dy * dy + dz * dz)));
+          }
+        }
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+double MeasureSpacing(const std::vector<VoxelKey>& sorted, const std::vector<std::uint32_t>& counts,
+                      double voxel) {
+  if (sorted.empty()) return 0;
+  const VoxelOccupancy occ(sorted, kSpacingShells);
+  const std::size_t stride = std::max<std::size_t>(1, sorted.size() / kSpacingSample);
+  std::vector<double> nearest;
+  double points = 0;
+  for (std::size_t i = 0; i < sorted.size(); i += stride) {
+    nearest.push_back(NearestVoxel(occ, sorted[i]));
+    points += counts[i];
+  }
+  const auto mid = nearest.begin() + static_cast<std::ptrdiff_t>(nearest.size() / 2);
+  std::nth_element(nearest.begin(), mid, nearest.end());
+  if (*mid > std::sqrt(3.0) + 1e-9) return *mid * voxel;  // sparser than the voxels
+  return voxel / std::sqrt(std::max(1.0, points / static_cast<double>(nearest.size())));
+}
+
+namespace {
+
+struct CellHash {
+  std::size_t operator()(const VoxelKey& k) const {
+    std::uint64_t h = 1469598103934665603ull;
+    for (std::int64_t c : k) h = (h ^ static_cast<std::uint64_t>(c)) * 1099511628211ull;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+VoxelKey CellOf(const VoxelKey& k, double voxel, double radius) {
+  VoxelKey c{};
+  for (int a = 0; a < 3; ++a) {
+    c[a] = static_cast<std::int64_t>(std::floor((double(k[a]) + 0.5) * voxel / radius));
+  }
+  return c;
+}
+
+}  // namespace
+
+IsolatedRemoval RemoveIsolated(std::vector<VoxelKey>* sorted, std::vector<std::uint32_t>* counts,
+                               double voxel, double radius, int min_points) {
+  IsolatedRemoval out;
+  if (min_points <= 1 || sorted->empty() || !(radius > 0)) return out;
+  std::unordered_map<VoxelKey, std::uint64_t, CellHash> cells;
+  cells.reserve(sorted->size());
+  for (std::size_t i = 0; i < sorted->size(); ++i) {
+    cells[CellOf((*sorted)[i], voxel, radius)] += (*counts)[i];
+  }
+  const auto need = static_cast<std::uint64_t>(min_points);
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < sorted->size(); ++i) {
+    std::uint64_t n = (*counts)[i];
+    if (n < need) {
+      n = 0;
+      const VoxelKey c = CellOf((*sorted)[i], voxel, radius);
+      for (int dz = -1; dz <= 1 && n < need; ++dz) {
+        for (int dy = -1; dy <= 1 && n < need; ++dy) {
+          for (int dx = -1; dx <= 1 && n < need; ++dx) {
+            const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+            if (it != cells.end()) n += it->second;
+          }
+        }
+      }
+    }
+    if (n < need) {
+      ++out.voxels;
+      out.points += (*counts)[i];
+      continue;
+    }
+    (*sorted)[kept] = (*sorted)[i];
+    (*counts)[kept] = (*counts)[i];
+    ++kept;
+  }
+  sorted->resize(kept);
+  counts->resize(kept);
+  return out;
+}
+
+namespace {
+
+// The 13 lattice directions with a positive leading non-zero component: each pair of voxels on a
+// lattice line is found once, from its lower end.
+std::vector<VoxelKey> Directions() {
+  std::vector<VoxelKey> d;
+  for (int z = -1; z <= 1; ++z) {
+    for (int y = -1; y <= 1; ++y) {
+      for (int x = -1; x <= 1; ++x) {
+        const bool positive = z > 0 || (z == 0 && (y > 0 || (y == 0 && x > 0)));
+        if (positive) d.push_back({x, y, z});
+      }
+    }
+  }
+  return d;
+}
+
+VoxelKey Step(const VoxelKey& k, const VoxelKey& d, std::int64_t t) {
+  return {k[0] + t * d[0], k[1] + t * d[1], k[2] + t * d[2]};
+}
+
+bool AnyOccupied(const VoxelOccupancy& occ, const VoxelKey& k, const VoxelKey& d, int sign,
+                 int slack) {
+  for (int j = 1; j <= slack; ++j) {
+    if (occ.Has(Step(k, d, sign * j))) return true;
+  }
+  return false;
+}
+
+// Fills along direction d from every occupied voxel u (see map_interpretation.h, step 3).
+void FillsAlong(const std::vector<VoxelKey>& sorted, const VoxelOccupancy& occ, const VoxelKey& d,
+                std::int64_t max_t, int slack, std::vector<VoxelKey>* fills) {
+  for (const VoxelKey& u : sorted) {
+    if (occ.Has(Step(u, d, 1))) continue;
+    const bool behind = AnyOccupied(occ, u, d, -1, slack);
+    for (std::int64_t t = 2; t <= max_t; ++t) {
+      const VoxelKey w = Step(u, d, t);
+      if (!occ.Has(w)) continue;
+      if (behind || AnyOccupied(occ, w, d, +1, slack)) {
+        for (std::int64_t j = 1; j < t; ++j) fills->push_back(Step(u, d, j));
+      }
+      break;
+    }
+  }
+}
+
+}  // namespace
+
+std::size_t CloseHoles(std::vector<VoxelKey>* sorted, double voxel, double span, double margin,
+                       int slack) {
+  if (sorted->empty() || !(span > 0)) return 0;
+  // The largest t with voxel (t |d| + sqrt 3) + 2 margin < span, per direction length.
+  const auto max_steps = [&](double len) {
+    const double t = ((span - 2 * margin) / voxel - std::sqrt(3.0)) / len;
+    return t <= 0 ? std::int64_t{0} : static_cast<std::int64_t>(std::ceil(t) - 1);
+  };
+  const std::int64_t reach = std::max<std::int64_t>(max_steps(1.0), 0) + slack + 1;
+  const VoxelOccupancy occ(*sorted, reach);
+  std::vector<VoxelKey> fills;
+  for (const VoxelKey& d : Directions()) {
+    const double len = std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
+    const std::int64_t max_t = max_steps(len);
+    if (max_t >= 2) FillsAlong(*sorted, occ, d, max_t, slack, &fills);
+  }
+  if (fills.empty()) return 0;
+  std::sort(fills.begin(), fills.end(), VoxelBefore);
+  fills.erase(std::unique(fills.begin(), fills.end()), fills.end());
+  std::vector<VoxelKey> merged;
+  merged.reserve(sorted->size() + fills.size());
+  std::merge(sorted->begin(), sorted->end(), fills.begin(), fills.end(), std::back_inserter(merged),
+             VoxelBefore);
+  merged.erase(std::unique(merged.begin(), merged.end()), merged.end());
+  const std::size_t added = merged.size() - sorted->size();
+  sorted->swap(merged);
+  return added;
+}
+
+namespace {
+
+// Occupied voxels in the block of half-width kEdgeBlock around each voxel (itself included).
+std::vector<int> BlockCounts(const std::vector<VoxelKey>& sorted, const VoxelOccupancy& occ) {
+  std::vector<int> counts(sorted.size(), 0);
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    const VoxelKey& k = sorted[i];
+    for (int dz = -kEdgeBlock; dz <= kEdgeBlock; ++dz) {
+      for (int dy = -kEdgeBlock; dy <= kEdgeBlock; ++dy) {
+        for (int dx = -kEdgeBlock; dx <= kEdgeBlock; ++dx) {
+          counts[i] += occ.Has({k[0] + dx, k[1] + dy, k[2] + dz});
+        }
+      }
+    }
+  }
+  return counts;
+}
+
+// The local surface at an edge voxel from its block: the normal (least-variance direction of the
+// occupied offsets) and the outward direction (away from the block's centroid, in the plane).
+struct EdgeFrame {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(), outward = Eigen::Vector3d::Zero();
+};
+
+EdgeFrame FrameAt(const VoxelKey& k, const VoxelOccupancy& occ) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  double n = 0;
+  for (int dz = -kEdgeBlock; dz <= kEdgeBlock; ++dz) {
+    for (int dy = -kEdgeBlock; dy <= kEdgeBlock; ++dy) {
+      for (int dx = -kEdgeBlock; dx <= kEdgeBlock; ++dx) {
+        if (!occ.Has({k[0] + dx, k[1] + dy, k[2] + dz})) continue;
+        const Eigen::Vector3d o(dx, dy, dz);
+        sum += o;
+        outer += o * o.transpose();
+        n += 1;
+      }
+    }
+  }
+  EdgeFrame f;
+  const Eigen::Vector3d mean = sum / n;
+  const Eigen::Matrix3d cov = outer / n - mean * mean.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
+  f.normal = eig.eigenvectors().col(0).normalized();
+  const Eigen::Vector3d in_plane = mean - mean.dot(f.normal) * f.normal;
+  if (in_plane.norm() > 1e-9) f.outward = -in_plane.normalized();
+  return f;
+}
+
+// The offsets within `reach` voxels (Euclidean) of the origin.
+std::vector<Eigen::Vector3d> Ball(double reach) {
+  const auto r = static_cast<std::int64_t>(std::ceil(reach));
+  std::vector<Eigen::Vector3d> out;
+  for (std::int64_t z = -r; z <= r; ++z) {
+    for (std::int64_t y = -r; y <= r; ++y) {
+      for (std::int64_t x = -r; x <= r; ++x) {
+        const Eigen::Vector3d o{double(x), double(y), double(z)};
+        if (o.norm() <= reach) out.push_back(o);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::size_t DilateEdges(std::vector<VoxelKey>* sorted, const std::vector<VoxelKey>& surface,
+                        double voxel, double radius) {
+  if (surface.empty() || !(radius > 0)) return 0;
+  const VoxelOccupancy seen(surface, kEdgeBlock);
+  const VoxelOccupancy occ(*sorted, 2);
+  const std::vector<int> counts = BlockCounts(surface, seen);
+  std::vector<int> order = counts;
+  const auto mid = order.begin() + static_cast<std::ptrdiff_t>(order.size() / 2);
+  std::nth_element(order.begin(), mid, order.end());
+  const double threshold = kEdgeShare * *mid;
+  const std::vector<Eigen::Vector3d> ball = Ball(radius / voxel);
+  const auto at = [](const VoxelKey& k, const Eigen::Vector3d& o) {
+    return VoxelKey{k[0] + static_cast<std::int64_t>(std::lround(o.x())),
+                    k[1] + static_cast<std::int64_t>(std::lround(o.y())),
+                    k[2] + static_cast<std::int64_t>(std::lround(o.z()))};
+  };
+  std::vector<VoxelKey> fills;
+  for (std::size_t i = 0; i < surface.size(); ++i) {
+    if (counts[i] >= threshold) continue;
+    const VoxelKey& k = surface[i];
+    const EdgeFrame f = FrameAt(k, seen);
+    // An edge whose hole closing filled beyond it is no edge any more.
+    if (f.outward.isZero() || occ.Has(at(k, f.outward)) || occ.Has(at(k, 2 * f.outward))) continue;
+    for (const Eigen::Vector3d& o : ball) {
+      // The surface continued: within kEdgeThickness voxels of its plane, outward from the edge.
+      if (std::abs(o.dot(f.normal)) > kEdgeThickness || o.dot(f.outward) < 0) continue;
+      const VoxelKey g = at(k, o);
+      if (!occ.Has(g)) fills.push_back(g);
+    }
+  }
+  if (fills.empty()) return 0;
+  std::sort(fills.begin(), fills.end(), VoxelBefore);
+  fills.erase(std::unique(fills.begin(), fills.end()), fills.end());
+  std::vector<VoxelKey> merged;
+  merged.reserve(sorted->size() + fills.size());
+  std::merge(sorted->begin(), sorted->end(), fills.begin(), fills.end(), std::back_inserter(merged),
+             VoxelBefore);
+  const std::size_t added = merged.size() - sorted->size();
+  sorted->swap(merged);
+  return added;
+}
+
+}  // namespace internal
+}  // namespace aquavis

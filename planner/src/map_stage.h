@@ -1,0 +1,67 @@
+// The steps of the map-interpretation stage (map_interpretation.h) on occupied voxels, each
+// testable alone; VoxelizeCloud (voxel_boxes.h) runs them in order. Internal to the planner.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "aquavis/planner/map_interpretation.h"
+
+namespace aquavis::internal {
+
+/// Voxel (i, j, k): the cell [i v, (i+1) v) x [j v, (j+1) v) x [k v, (k+1) v).
+using VoxelKey = std::array<std::int64_t, 3>;
+
+/// (z, y, x) lexicographic order, the order of every voxel list here.
+bool VoxelBefore(const VoxelKey& a, const VoxelKey& b);
+
+/// Occupancy look-ups over a sorted, distinct voxel list: a bit grid over its bounding box grown
+/// by `pad` voxels when that has at most kMaxBits cells, else binary search on the list (the list
+/// must outlive the object).
+class VoxelOccupancy {
+ public:
+  static constexpr std::uint64_t kMaxBits = std::uint64_t{1} << 27;  // 16 MiB
+  VoxelOccupancy(const std::vector<VoxelKey>& sorted, std::int64_t pad);
+  bool Has(const VoxelKey& k) const;
+
+ private:
+  const std::vector<VoxelKey>* list_;
+  VoxelKey lo_{}, dims_{};
+  std::vector<std::uint64_t> bits_;  // empty: binary search
+};
+
+/// Step 1: the map's point spacing, metres (map_interpretation.h). `counts[i]` is the number of
+/// points in `sorted[i]`. 0 for an empty list.
+double MeasureSpacing(const std::vector<VoxelKey>& sorted, const std::vector<std::uint32_t>& counts,
+                      double voxel);
+
+struct IsolatedRemoval {
+  std::size_t voxels = 0, points = 0;  ///< dropped
+};
+/// Step 2: drops every voxel whose neighbourhood (3 x 3 x 3 cells of edge `radius` around the cell
+/// of its centre) holds fewer than `min_points` points; keeps the order. min_points <= 1: nothing.
+IsolatedRemoval RemoveIsolated(std::vector<VoxelKey>* sorted, std::vector<std::uint32_t>* counts,
+                               double voxel, double radius, int min_points);
+
+/// Step 3: closes holes narrower than `span` (map_interpretation.h), the surface continuing
+/// within `slack` voxels on both sides. Returns the voxels added; *sorted stays sorted, distinct.
+std::size_t CloseHoles(std::vector<VoxelKey>* sorted, double voxel, double span, double margin,
+                       int slack);
+
+/// A voxel is at a surface's edge when its block (2 kEdgeBlock + 1 voxels a side) holds fewer
+/// occupied voxels than kEdgeShare of the map's median block: a plane's straight edge holds
+/// (kEdgeBlock + 1) / (2 kEdgeBlock + 1) = 0.6 of its interior.
+constexpr int kEdgeBlock = 2;
+constexpr double kEdgeShare = 0.7;
+/// Edges grow within this many voxels of their surface's plane (PCA of the block).
+constexpr double kEdgeThickness = 0.75;
+
+/// Step 4: every voxel of `surface` (the occupancy before hole closing) at a surface's edge
+/// (kEdgeShare) whose outward neighbours are still free in *sorted (the occupancy after closing)
+/// grows by `radius` metres within its plane, outward. Returns the voxels added to *sorted, which
+/// stays sorted and distinct.
+std::size_t DilateEdges(std::vector<VoxelKey>* sorted, const std::vector<VoxelKey>& surface,
+                        double voxel, double radius);
+
+}  // namespace aquavis::internal

@@ -1,0 +1,275 @@
+// The map-interpretation stage (planner/include/aquavis/planner/map_interpretation.h): each step
+// alone on clouds made here, then through VoxelizeCloud, the collision world and the planner.
+#include "aquavis/planner/map_interpretation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "aquavis/planner/collision_world.h"
+#include "aquavis/planner/planner.h"
+#include "aquavis/planner/rng.h"
+#include "map_stage.h"
+#include "voxel_boxes.h"
+
+namespace aquavis {
+namespace {
+
+using internal::VoxelKey;
+
+constexpr double kV = 0.1;
+constexpr double kPi = 3.14159265358979323846;
+
+// A vertical wall in the plane through `origin` spanned by `along` (horizontal) and z, `width` x
+// `height` metres, sampled every `spacing`; samples for which `cut` is true are left out.
+template <typename Cut>
+PointCloud Wall(const Eigen::Vector3d& origin, const Eigen::Vector3d& along, double width,
+                double height, double spacing, Cut cut) {
+  PointCloud c;
+  for (double u = 0; u <= width + 1e-9; u += spacing) {
+    for (double z = 0; z <= height + 1e-9; z += spacing) {
+      if (cut(u, z)) continue;
+      c.push_back((origin + u * along + z * Eigen::Vector3d::UnitZ()).cast<float>());
+    }
+  }
+  return c;
+}
+
+PointCloud Plane(double spacing) {
+  return Wall({0.013, 0.021, 0.017}, Eigen::Vector3d::UnitX(), 4, 3, spacing,
+              [](double, double) { return false; });
+}
+
+std::set<VoxelKey> Keys(const internal::VoxelBoxes& b) {
+  std::set<VoxelKey> s;
+  for (const internal::VoxelBox& x : b.boxes) {
+    for (std::int64_t i = x.lo[0]; i <= x.hi[0]; ++i)
+      for (std::int64_t j = x.lo[1]; j <= x.hi[1]; ++j)
+        for (std::int64_t k = x.lo[2]; k <= x.hi[2]; ++k) s.insert({i, j, k});
+  }
+  return s;
+}
+
+VoxelKey KeyOf(const Eigen::Vector3d& p) {
+  return {static_cast<std::int64_t>(std::floor(p.x() / kV)),
+          static_cast<std::int64_t>(std::floor(p.y() / kV)),
+          static_cast<std::int64_t>(std::floor(p.z() / kV))};
+}
+
+MapInterpretation On() {
+  MapInterpretationOptions o;
+  return ResolveMapInterpretation(o, RobotModel::Aqua2());
+}
+
+TEST(MapInterpretationTest, TheLosslessSpanIsTheSmallestExtentPlusTwoClearances) {
+  EXPECT_NEAR(LosslessHoleSpan(RobotModel::Aqua2()), 0.13 + 2 * 0.6, 1e-12);
+  const MapInterpretation m = On();
+  EXPECT_TRUE(m.enabled);
+  EXPECT_NEAR(m.hole_span, 1.33, 1e-12);
+  MapInterpretationOptions off;
+  off.enabled = false;
+  EXPECT_FALSE(ResolveMapInterpretation(off, RobotModel::Aqua2()).enabled);
+}
+
+TEST(MapInterpretationTest, SpacingIsMeasuredDenseAndSparse) {
+  for (double s : {0.03, 0.05, 0.25, 0.3}) {
+    StatusOr<internal::VoxelBoxes> b = internal::VoxelizeCloud(Plane(s), kV, true, true, On());
+    ASSERT_TRUE(b.ok());
+    EXPECT_NEAR(b->report.spacing, s, 0.35 * s) << "spacing " << s;
+  }
+}
+
+TEST(MapInterpretationTest, AStrayPointIsDroppedAndCounted) {
+  PointCloud c = Plane(0.05);
+  const std::size_t stray = c.size();
+  c.emplace_back(2.0f, -1.5f, 1.5f);  // 1.5 m in front of the wall
+  StatusOr<internal::VoxelBoxes> b = internal::VoxelizeCloud(c, kV, true, true, On());
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(b->report.points_isolated, 1u);
+  EXPECT_EQ(b->report.voxels_isolated, 1u);
+  EXPECT_EQ(Keys(*b).count(KeyOf(c[stray].cast<double>())), 0u);
+  // Off, it stays.
+  StatusOr<internal::VoxelBoxes> raw = internal::VoxelizeCloud(c, kV, true, true, {});
+  EXPECT_EQ(Keys(*raw).count(KeyOf(c[stray].cast<double>())), 1u);
+  EXPECT_FALSE(raw->report.interpreted);
+}
+
+TEST(MapInterpretationTest, ASparseWireIsNotIsolated) {
+  PointCloud wire;  // a 2 m cable sampled every 12 cm, nothing else near
+  for (double z = 0; z <= 2.0; z += 0.12) wire.emplace_back(1.05f, 1.05f, float(z));
+  StatusOr<internal::VoxelBoxes> b = internal::VoxelizeCloud(wire, kV, true, true, On());
+  ASSERT_TRUE(b.ok());
+  EXPECT_EQ(b->report.points_isolated, 0u);
+}
+
+// Distance from p to the union of the occupied voxels near it (within two voxels; 1 beyond).
+double DistanceToVoxels(const std::set<VoxelKey>& occ, const Eigen::Vector3d& p) {
+  const VoxelKey c = KeyOf(p);
+  double best = 1.0;
+  for (std::int64_t dz = -2; dz <= 2; ++dz)
+    for (std::int64_t dy = -2; dy <= 2; ++dy)
+      for (std::int64_t dx = -2; dx <= 2; ++dx) {
+        const VoxelKey k{c[0] + dx, c[1] + dy, c[2] + dz};
+        if (occ.count(k) == 0) continue;
+        const Eigen::Vector3d lo = Eigen::Vector3d{double(k[0]), double(k[1]), double(k[2])} * kV;
+        const Eigen::Vector3d q = p.cwiseMax(lo).cwiseMin(lo + Eigen::Vector3d::Constant(kV));
+        best = std::min(best, (p - q).norm());
+      }
+  return best;
+}
+
+// A 0.5 m untextured spot in a wall: after closing, the true surface in the spot is as near the
+// occupancy as it is where the wall has texture; the raw occupancy leaves it far. Walls along x,
+// along y and yawed 30 degrees.
+TEST(MapInterpretationTest, AHoleInAWallIsClosed) {
+  for (double yaw : {0.0, kPi / 2, kPi / 6}) {
+    const Eigen::Vector3d along(std::cos(yaw), std::sin(yaw), 0), o(0.013, 0.021, 0.017);
+    const double cu = 2.0, cz = 1.5;
+    auto spot = [&](double u, double z) { return std::hypot(u - cu, z - cz) < 0.25; };
+    const PointCloud c = Wall(o, along, 4, 3, 0.05, spot);
+    StatusOr<internal::VoxelBoxes> raw = internal::VoxelizeCloud(c, kV, true, true, {});
+    StatusOr<internal::VoxelBoxes> b = internal::VoxelizeCloud(c, kV, true, true, On());
+    ASSERT_TRUE(b.ok());
+    const std::set<VoxelKey> before = Keys(*raw), after = Keys(*b);
+    double textured = 0, in_spot_raw = 0, in_spot = 0;
+    for (double u = 0.5; u <= 3.5; u += 0.01) {
+      for (double z = 0.5; z <= 2.5; z += 0.01) {
+        const Eigen::Vector3d p = o + u * along + z * Eigen::Vector3d::UnitZ();
+        if (std::hypot(u - cu, z - cz) < 0.25) {
+          in_spot_raw = std::max(in_spot_raw, DistanceToVoxels(before, p));
+          in_spot = std::max(in_spot, DistanceToVoxels(after, p));
+        } else {
+          textured = std::max(textured, DistanceToVoxels(before, p));
+        }
+      }
+    }
+    EXPECT_GT(in_spot_raw, 0.15) << "yaw " << yaw << ": the raw map has no hole to close";
+    EXPECT_LE(in_spot, textured + 1e-9) << "yaw " << yaw;
+    EXPECT_GT(b->report.voxels_closed, 0u);
+  }
+}
+
+// A slot at least the span wide, across a whole wall, in any of these orientations: no voxel
+// whose centre lies inside the slot (farther than half a voxel diagonal from both rims) is
+// occupied.
+TEST(MapInterpretationTest, APassableGapIsNeverClosed) {
+  const double span = LosslessHoleSpan(RobotModel::Aqua2());
+  Rng rng(26);
+  for (int trial = 0; trial < 12; ++trial) {
+    const double yaw = rng.Uniform(0, kPi), width = span + rng.Uniform(0, 0.3);
+    const Eigen::Vector3d along(std::cos(yaw), std::sin(yaw), 0);
+    const Eigen::Vector3d o(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1));
+    const double g0 = 1.5;
+    auto slot = [&](double u, double) { return u > g0 && u < g0 + width; };
+    const PointCloud c = Wall(o, along, 4.5, 2.5, rng.Uniform(0.03, 0.12), slot);
+    StatusOr<internal::VoxelBoxes> b = internal::VoxelizeCloud(c, kV, true, true, On());
+    ASSERT_TRUE(b.ok());
+    const double rim = 0.5 * std::sqrt(3.0) * kV;
+    for (const VoxelKey& k : Keys(*b)) {
+      const Eigen::Vector3d centre = (Eigen::Vector3d{double(k[0]), double(k[1]), double(k[2])} +
+                                      Eigen::Vector3d::Constant(0.5)) *
+                                     kV;
+      const double u = (centre - o).dot(along);
+      ASSERT_FALSE(u > g0 + rim && u < g0 + width - rim)
+          << "trial " << trial << ": a voxel " << u - g0 << " m into a " << width << " m slot (yaw "
+          << yaw << ")";
+    }
+  }
+}
+
+TEST(MapInterpretationTest, AGapNarrowerThanTheSpanIsClosed) {
+  const Eigen::Vector3d along = Eigen::Vector3d::UnitX(), o(0.013, 0.021, 0.017);
+  auto slot = [](double u, double) { return u > 1.5 && u < 2.3; };  // 0.8 m
+  const PointCloud c = Wall(o, along, 4, 2, 0.05, slot);
+  StatusOr<internal::VoxelBoxes> b = internal::VoxelizeCloud(c, kV, true, true, On());
+  ASSERT_TRUE(b.ok());
+  const std::set<VoxelKey> after = Keys(*b);
+  for (double z = 0.3; z <= 1.7; z += 0.1) {
+    EXPECT_EQ(after.count(KeyOf(o + 1.9 * along + z * Eigen::Vector3d::UnitZ())), 1u) << z;
+  }
+}
+
+TEST(MapInterpretationTest, ClosingOnlyAddsOccupancy) {
+  Rng rng(7);
+  for (int trial = 0; trial < 5; ++trial) {
+    PointCloud c;
+    for (int i = 0; i < 3000; ++i) {
+      c.emplace_back(float(rng.Uniform(0, 3)), float(rng.Uniform(0, 3)),
+                     float(0.3 * std::sin(rng.Uniform(0, 6))));
+    }
+    MapInterpretation keep_all = On();
+    keep_all.isolated_min_points = 0;
+    const auto raw = Keys(*internal::VoxelizeCloud(c, kV, true, true, {}));
+    const auto after = Keys(*internal::VoxelizeCloud(c, kV, true, true, keep_all));
+    for (const VoxelKey& k : raw) ASSERT_EQ(after.count(k), 1u);
+  }
+}
+
+TEST(MapInterpretationTest, TheNoiseMarginGrowsTheBoxes) {
+  Scene s;
+  s.obstacle_cloud = Plane(0.05);  // the plane y = 0.021, voxels [0, 0.1) in y
+  s.voxel_size = kV;
+  CollisionWorldOptions raw, noisy;
+  MapInterpretationOptions o;
+  o.noise_sigma = 0.02;
+  noisy.interpretation = ResolveMapInterpretation(o, RobotModel::Aqua2());
+  EXPECT_NEAR(noisy.interpretation.margin, 0.06, 1e-12);
+  const auto a = CollisionWorld::Create(s, raw), b = CollisionWorld::Create(s, noisy);
+  ASSERT_TRUE(a.ok() && b.ok());
+  Pose p;
+  p.position = {2.0, -1.0, 1.5};
+  const Eigen::Vector3d body(0.1, 0.1, 0.1);
+  EXPECT_NEAR(a->BodyDistance(body, p).min_distance() - b->BodyDistance(body, p).min_distance(),
+              0.06, 1e-6);
+  EXPECT_NEAR(b->map_report().margin, 0.06, 1e-12);
+}
+
+TEST(MapInterpretationTest, RangesAreCheckedWithTheFieldName) {
+  Scene s;
+  s.interpretation.noise_sigma = -0.1;
+  Status st = s.Validate("scene.");
+  EXPECT_NE(st.ToString().find("scene.interpretation.noise_sigma"), std::string::npos)
+      << st.ToString();
+  s.interpretation.noise_sigma = 0;
+  s.interpretation.hole_span = 7.0;
+  st = s.Validate("scene.");
+  EXPECT_NE(st.ToString().find("scene.interpretation.hole_span"), std::string::npos);
+  s.interpretation.hole_span.reset();
+  s.interpretation.isolated_min_points = -1;
+  EXPECT_FALSE(s.Validate("scene.").ok());
+  s.interpretation.isolated_min_points = 3;
+  s.interpretation.edge_margin = NAN;
+  EXPECT_FALSE(s.Validate("scene.").ok());
+}
+
+// A seabed 1 m below the route and one stray point 0.3 m from the goal: the plan is refused
+// without the stage (the error names the point and says it was not tested), planned with it (and
+// the response says one point was dropped).
+TEST(MapInterpretationTest, AStrayPointByTheGoalNoLongerRefusesThePlan) {
+  PlanRequest req;
+  req.start.position = {0, 0, 0};
+  req.goal = {8, 0, 0};
+  for (double x = -2; x <= 10; x += 0.05) {
+    for (double y = -3; y <= 3; y += 0.05)
+      req.scene.obstacle_cloud.emplace_back(float(x), float(y), -1.0f);
+  }
+  const std::size_t stray = req.scene.obstacle_cloud.size();
+  req.scene.obstacle_cloud.emplace_back(8.0f, 0.3f, 0.05f);
+  req.planner.time_budget = 5;
+  req.scene.interpretation.enabled = false;
+  const PlanResult refused = Planner::Plan(req);
+  ASSERT_EQ(refused.outcome, PlanOutcome::kGoalInCollision) << refused.reason;
+  EXPECT_NE(refused.reason.find("[" + std::to_string(stray) + "]"), std::string::npos)
+      << refused.reason;
+  EXPECT_NE(refused.reason.find("not tested for isolation"), std::string::npos) << refused.reason;
+  req.scene.interpretation.enabled = true;
+  const PlanResult planned = Planner::Plan(req);
+  EXPECT_TRUE(IsSafe(planned.outcome)) << planned.reason;
+  EXPECT_EQ(planned.map.points_isolated, 1u);
+  EXPECT_TRUE(planned.map.interpreted);
+  EXPECT_EQ(planned.map.points_in, req.scene.obstacle_cloud.size());
+}
+
+}  // namespace
+}  // namespace aquavis

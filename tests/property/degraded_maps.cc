@@ -1,0 +1,203 @@
+// The degraded-map harness (issue 26): each scene's exact primitives sampled as a sensor would
+// (degraded_maps.h: spacing, noise, untextured holes, stray points, and all at once; seeded), a
+// plan against that map in both modes, and every trajectory reported safe judged against the
+// exact primitives along the follower's continuous motion by the independent checker
+// (motion_check.h, GJK written in the tests), at d_safe - 5 mm.
+//
+// Usage: degraded_maps [--scenes a,b,..] [--maps dense,sparse,..] [--modes aquavis,aquanav]
+//          [--seeds N] [--budget S] [--step M] [--voxel V] [--interpretation on|off] [--runs R]
+// One line per plan, then per map: plans, reported safe, below d_safe - 5 mm, worst true
+// clearance, refusals, p50/p95 planning time. Exit status 1 when any reported-safe plan comes
+// below d_safe - 5 mm against the true surfaces.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "aquavis/planner/planner.h"
+#include "aquavis/scenes/builtin_scenes.h"
+#include "aquavis/scenes/degraded_maps.h"
+#include "motion_check.h"
+
+namespace {
+
+struct Args {
+  std::vector<std::string> scenes = {"seabed_pillars",  "seabed_hull",    "ledge",
+                                     "column_forest:1", "wall_gap",       "dense_clutter:1",
+                                     "pillars",         "shipwreck",      "clutter:2",
+                                     "column_forest:2", "dense_clutter:3"};
+  std::vector<std::string> maps = {"dense", "sparse", "noise", "strays", "holes", "combined"};
+  std::vector<std::string> modes = {"aquavis", "aquanav"};
+  int seeds = 1;
+  int runs = 1;
+  double budget = 2.0;
+  double step = 0.01;
+  double voxel = 0.1;
+  bool interpret = true;
+  double edge_margin = -1;  // < 0: the default
+};
+
+std::vector<std::string> Split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+bool ParseArgs(int argc, char** argv, Args* a) {
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string f = argv[i], v = argv[i + 1];
+    if (f == "--scenes") {
+      a->scenes = Split(v);
+    } else if (f == "--maps") {
+      a->maps = Split(v);
+    } else if (f == "--modes") {
+      a->modes = Split(v);
+    } else if (f == "--seeds") {
+      a->seeds = std::atoi(v.c_str());
+    } else if (f == "--runs") {
+      a->runs = std::atoi(v.c_str());
+    } else if (f == "--budget") {
+      a->budget = std::atof(v.c_str());
+    } else if (f == "--step") {
+      a->step = std::atof(v.c_str());
+    } else if (f == "--voxel") {
+      a->voxel = std::atof(v.c_str());
+    } else if (f == "--edge-margin") {
+      a->edge_margin = std::atof(v.c_str());
+    } else if (f == "--interpretation") {
+      if (v != "on" && v != "off") return false;
+      a->interpret = v == "on";
+    } else {
+      return false;
+    }
+  }
+  return argc % 2 == 1 && a->seeds > 0 && a->runs > 0 && a->budget > 0 && a->step > 0 &&
+         a->voxel > 0;
+}
+
+struct Row {
+  long plans = 0, safe = 0, unsafe = 0, refused = 0;
+  double worst = INFINITY;
+  std::vector<double> ms;
+  std::map<std::string, long> refusals;
+};
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(std::ceil(q * double(v.size()))) - 1;
+  return v[std::min(i, v.size() - 1)];
+}
+
+// One plan against the degraded map; prints its line and adds it to `row`.
+void RunOne(const aquavis::BuiltinScene& truth, const aquavis::BuiltinScene& map,
+            const std::string& mode, const Args& args, Row* row) {
+  aquavis::PlanRequest req;
+  req.start = map.start;
+  req.goal = map.goal;
+  req.scene = map.scene;
+  req.scene.interpretation.enabled = args.interpret;
+  if (args.edge_margin >= 0) req.scene.interpretation.edge_margin = args.edge_margin;
+  req.aquanav_mode = mode == "aquanav";
+  req.planner.time_budget = args.budget;
+  aquavis::PlanResult res;
+  double best_ms = INFINITY;
+  for (int r = 0; r < args.runs; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    res = aquavis::Planner::Plan(req);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    row->ms.push_back(ms);
+    best_ms = std::min(best_ms, ms);
+  }
+  ++row->plans;
+  const char* outcome = aquavis::ToString(res.outcome);
+  if (!aquavis::IsSafe(res.outcome)) {
+    ++row->refused;
+    ++row->refusals[outcome];
+    std::printf("  %-28s %-8s %-22s %s\n", map.name.c_str(), mode.c_str(), outcome,
+                res.reason.c_str());
+    return;
+  }
+  ++row->safe;
+  const double required = req.robot.clearance - req.planner.acceptance_tolerance;
+  const aquavis::property::MotionCheck c =
+      aquavis::property::CheckMotion(res.trajectory, req.robot.body_size, required,
+                                     aquavis::property::Pieces(truth.scene), args.step);
+  row->worst = std::min(row->worst, c.min_clearance);
+  if (c.violated) {
+    ++row->unsafe;
+    const Eigen::Vector3d& w = c.worst_pose.position;
+    std::printf("  BELOW: segment %zu, worst pose (%.3f %.3f %.3f), true piece %zu\n",
+                c.worst_segment, w.x(), w.y(), w.z(), c.worst_piece);
+  }
+  std::printf(
+      "  %-28s %-8s %-22s true clearance %.3f m%s, M %.3f, %.0f ms; map: %zu points, %zu "
+      "isolated, %zu voxels closed, spacing %.3f, margin %.3f\n",
+      map.name.c_str(), mode.c_str(), outcome, c.min_clearance, c.violated ? " BELOW" : "",
+      res.metrics.m, best_ms, res.map.points_in, res.map.points_isolated, res.map.voxels_closed,
+      res.map.spacing, res.map.margin);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  if (!ParseArgs(argc, argv, &args)) {
+    std::fprintf(stderr,
+                 "usage: degraded_maps [--scenes a,b] [--maps dense,sparse,noise,strays,holes,"
+                 "combined] [--modes aquavis,aquanav] [--seeds N] [--runs R] [--budget S] "
+                 "[--step M] [--voxel V] [--interpretation on|off] [--edge-margin M]\n");
+    return 2;
+  }
+  std::map<std::string, aquavis::MapDegradation> known;
+  for (const aquavis::MapDegradation& d : aquavis::StandardDegradations()) known[d.name] = d;
+  std::map<std::string, Row> rows;
+  for (const std::string& name : args.scenes) {
+    const std::optional<aquavis::BuiltinScene> truth = aquavis::MakeBuiltinScene(name);
+    if (!truth) {
+      std::fprintf(stderr, "degraded_maps: unknown scene %s\n", name.c_str());
+      return 2;
+    }
+    for (const std::string& m : args.maps) {
+      if (known.count(m) == 0) {
+        std::fprintf(stderr, "degraded_maps: unknown map %s\n", m.c_str());
+        return 2;
+      }
+      for (int seed = 1; seed <= args.seeds; ++seed) {
+        const aquavis::BuiltinScene map = aquavis::DegradedCloudForm(
+            *truth, known[m], args.voxel, static_cast<std::uint64_t>(seed));
+        for (const std::string& mode : args.modes)
+          RunOne(*truth, map, mode, args, &rows[m + " " + mode]);
+      }
+    }
+  }
+  long unsafe = 0;
+  std::printf(
+      "\n| map | mode | plans | reported safe | below d_safe - 5 mm | worst true clearance m | "
+      "refused | p50 ms | p95 ms |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const std::string& m : args.maps) {
+    for (const std::string& mode : args.modes) {
+      const Row& r = rows[m + " " + mode];
+      unsafe += r.unsafe;
+      std::string refusals;
+      for (const auto& [outcome, n] : r.refusals)
+        refusals += " " + outcome + " " + std::to_string(n);
+      std::printf("| %s | %s | %ld | %ld | %ld | %.3f | %ld%s | %.0f | %.0f |\n", m.c_str(),
+                  mode.c_str(), r.plans, r.safe, r.unsafe, r.worst, r.refused, refusals.c_str(),
+                  Percentile(r.ms, 0.5), Percentile(r.ms, 0.95));
+    }
+  }
+  std::printf(
+      "degraded maps: interpretation %s, %ld plans below d_safe - 5 mm against the true surfaces\n",
+      args.interpret ? "on" : "off", unsafe);
+  return unsafe == 0 ? 0 : 1;
+}
