@@ -3,7 +3,7 @@
 // plan time p50/p95/max and each stage; the cloud index's build time and plan time over cloud
 // sizes from 10k to 1M points; merged boxes against one box per voxel side by side.
 //
-//   cloud_bench [--runs 30] [--sections scenes,sizes,representation,odd] [--scenes a,b,...]
+//   cloud_bench [--runs 30] [--sections scenes,sizes,representation,odd,map] [--scenes a,b,...]
 // (default sections: scenes, sizes, representation)
 #include <algorithm>
 #include <chrono>
@@ -12,11 +12,13 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "aquavis/planner/collision_world.h"
 #include "aquavis/planner/motion_clearance.h"
 #include "aquavis/program/flag_table.h"
+#include "aquavis/scenes/degraded_maps.h"
 #include "aquavis/scenes/hard_scenes.h"
 #include "bench_util.h"
 
@@ -122,6 +124,50 @@ void Sizes(int runs) {
                   Summarize(row.total).median, Summarize(row.total).p95, row.outcome.c_str());
       std::fflush(stdout);
     }
+  }
+}
+
+// The map-interpretation stage's cost (issue 26): the index build with the stage off and on,
+// interleaved run by run so that machine noise hits both alike, on clean and degraded clouds.
+void MapStage(int runs) {
+  std::printf(
+      "\n## The map-interpretation stage's cost (index build, off and on interleaved; %d runs)\n\n"
+      "| cloud | points | voxels off | voxels on | boxes off | boxes on | build off ms (p50) | "
+      "build on ms (p50) | stage ms (p50 of on - off) |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+      runs);
+  std::vector<std::pair<std::string, BuiltinScene>> clouds = {
+      {"seabed_pillars, 5 cm samples", AtSize(0.05, 0.1)},
+      {"seabed_pillars, 2.5 cm samples", AtSize(0.025, 0.1)}};
+  for (const MapDegradation& d : StandardDegradations()) {
+    MapDegradation big = d;
+    big.spacing = std::min(d.spacing, 0.025);
+    if (d.name == "dense") continue;
+    clouds.push_back({"seabed_pillars " + d.name + " at 2.5 cm",
+                      DegradedCloudForm(SeabedPillarsScene(), big, 0.1, 1)});
+  }
+  for (const auto& [label, s] : clouds) {
+    CollisionWorldOptions off, on;
+    on.interpretation = ResolveMapInterpretation(s.scene.interpretation, RobotModel::Aqua2());
+    std::vector<double> t_off, t_on, stage;
+    std::size_t v_off = 0, v_on = 0, b_off = 0, b_on = 0;
+    for (int r = 0; r < std::max(5, runs); ++r) {
+      auto t0 = Clock::now();
+      const auto a = CollisionWorld::Create(s.scene, off);
+      t_off.push_back(Ms(t0));
+      t0 = Clock::now();
+      const auto b = CollisionWorld::Create(s.scene, on);
+      t_on.push_back(Ms(t0));
+      stage.push_back(t_on.back() - t_off.back());
+      v_off = a->num_voxels();
+      v_on = b->num_voxels();
+      b_off = a->num_cloud_boxes();
+      b_on = b->num_cloud_boxes();
+    }
+    std::printf("| %s | %zu | %zu | %zu | %zu | %zu | %.1f | %.1f | %.1f |\n", label.c_str(),
+                s.scene.obstacle_cloud.size(), v_off, v_on, b_off, b_on, Summarize(t_off).median,
+                Summarize(t_on).median, Summarize(stage).median);
+    std::fflush(stdout);
   }
 }
 
@@ -242,7 +288,7 @@ int main(int argc, char** argv) {
                                 "Clouds at real scale: the hard scenes as primitives and as dense "
                                 "surface clouds (docs/benchmarks.md).");
   t.Int("--runs", &runs, 1, 100000, "N", "repetitions per measured case");
-  t.List("--sections", &sections, {"scenes", "sizes", "representation", "odd"}, "LIST",
+  t.List("--sections", &sections, {"scenes", "sizes", "representation", "odd", "map"}, "LIST",
          "what to measure");
   t.List("--scenes", &scenes, {}, "LIST", "the hard scenes of the scenes section");
   t.ExitCode(0, "the tables were printed");
@@ -257,5 +303,6 @@ int main(int argc, char** argv) {
   if (has("sizes")) Sizes(runs);
   if (has("representation")) Representation(runs);
   if (has("odd")) Odd();
+  if (has("map")) MapStage(runs);
   return 0;
 }

@@ -276,12 +276,11 @@ bool AnyOccupied(const VoxelOccupancy& occ, const VoxelKey& k, const VoxelKey& d
 void FillsAlong(const std::vector<VoxelKey>& sorted, const VoxelOccupancy& occ, const VoxelKey& d,
                 std::int64_t max_t, int slack, std::vector<VoxelKey>* fills) {
   for (const VoxelKey& u : sorted) {
-    if (occ.Has(Step(u, d, 1))) continue;
-    const bool behind = AnyOccupied(occ, u, d, -1, slack);
+    if (occ.Has(Step(u, d, 1)) || !AnyOccupied(occ, u, d, -1, slack)) continue;
     for (std::int64_t t = 2; t <= max_t; ++t) {
       const VoxelKey w = Step(u, d, t);
       if (!occ.Has(w)) continue;
-      if (behind || AnyOccupied(occ, w, d, +1, slack)) {
+      if (AnyOccupied(occ, w, d, +1, slack)) {
         for (std::int64_t j = 1; j < t; ++j) fills->push_back(Step(u, d, j));
       }
       break;

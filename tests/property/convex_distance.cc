@@ -15,6 +15,12 @@ constexpr int kMaxIterations = 500;
 // (every non-empty subset): the closest point of a face's affine hull counts when its barycentric
 // coordinates are all >= 0, and the nearest such point over all faces is the hull's. Keeps in
 // `pts` only the face it came from. Returns false when the origin is inside a tetrahedron.
+double PointScale(const std::vector<Eigen::Vector3d>& s) {
+  double m = 0;
+  for (const Eigen::Vector3d& p : s) m = std::max(m, p.squaredNorm());
+  return m;
+}
+
 bool ClosestOnHull(std::vector<Eigen::Vector3d>* pts, Eigen::Vector3d* closest) {
   const int n = static_cast<int>(pts->size());
   double best = std::numeric_limits<double>::infinity();
@@ -40,9 +46,16 @@ bool ClosestOnHull(std::vector<Eigen::Vector3d>* pts, Eigen::Vector3d* closest) 
       lambda.tail(k) = mu;
     }
     if (lambda.minCoeff() < -1e-12) continue;
-    if (k == 3) return false;  // the origin's barycentric coordinates: inside the tetrahedron
     Eigen::Vector3d x = Eigen::Vector3d::Zero();
     for (int i = 0; i <= k; ++i) x += lambda(i) * s[i];
+    // The origin's barycentric coordinates: inside the tetrahedron, if they reproduce it. A nearly
+    // flat tetrahedron (a 24 m seabed's support points beside a small body) passes the
+    // determinant test yet its least-squares coordinates can all be >= 0 for an origin far off
+    // its plane: that was read as "inside" (distance 0) before this check.
+    if (k == 3) {
+      if (x.norm() <= 1e-9 * std::max(1.0, std::sqrt(PointScale(s)))) return false;
+      continue;
+    }
     if (x.squaredNorm() < best) {
       best = x.squaredNorm();
       best_mask = mask;

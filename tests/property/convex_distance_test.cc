@@ -98,5 +98,38 @@ TEST(ConvexDistanceTest, RandomBoxesAgainstPointsMatchTheClampedPoint) {
   }
 }
 
+// A small body slightly tilted over a 24 m slab (a seabed): the lowest corner's height. Nearly
+// flat simplices of such far support points once read as "origin inside" (distance 0).
+TEST(ConvexDistanceTest, ASmallTiltedBoxOverAHugeSlabIsItsLowestCornersHeight) {
+  {  // the case found by tests/property/degraded_maps (ledge, holes), bit for bit
+    const Eigen::Quaterniond q(0x1.fffc4cb2dacccp-1, 0x1.d21ed4c44638fp-16, -0x1.51ad6438cfc34p-8,
+                               0x1.666fa48661693p-8);
+    const Vector3d c(0x1.fa1b6bd9a2158p-1, 0x1.115d390c21ee1p-6, -0x1.0934756b586fep-8);
+    const DistanceBounds d =
+        ConvexDistance(Convex::Box(c, q.toRotationMatrix(), {0.65, 0.45, 0.13}),
+                       Convex::Box({8, 0, -1.2}, Matrix3d::Identity(), {24, 12, 0.4}));
+    EXPECT_GT(d.upper, 0.9);
+  }
+  std::mt19937 rng(26);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const Convex slab = Convex::Box({8, 0, -1.2}, Matrix3d::Identity(), {24, 12, 0.4});
+  const Vector3d body(0.65, 0.45, 0.13);
+  for (int i = 0; i < 5000; ++i) {
+    const Eigen::Quaterniond q =
+        Eigen::Quaterniond(1, 0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)).normalized();
+    const Vector3d c(8 + 4 * u(rng), 2 * u(rng), 0.05 * u(rng));
+    const Matrix3d r = q.toRotationMatrix();
+    double lowest = INFINITY;
+    for (int k = 0; k < 8; ++k) {
+      const Vector3d corner((k & 1 ? 0.5 : -0.5) * body.x(), (k & 2 ? 0.5 : -0.5) * body.y(),
+                            (k & 4 ? 0.5 : -0.5) * body.z());
+      lowest = std::min(lowest, (c + r * corner).z());
+    }
+    const DistanceBounds d = ConvexDistance(Convex::Box(c, r, body), slab);
+    ASSERT_NEAR(d.upper, lowest + 1.0, 2e-7) << "case " << i;
+    ASSERT_LE(d.lower, lowest + 1.0 + 1e-9) << "case " << i;
+  }
+}
+
 }  // namespace
 }  // namespace aquavis::property

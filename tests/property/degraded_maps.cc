@@ -136,8 +136,11 @@ void RunOne(const aquavis::BuiltinScene& truth, const aquavis::BuiltinScene& map
   if (c.violated) {
     ++row->unsafe;
     const Eigen::Vector3d& w = c.worst_pose.position;
-    std::printf("  BELOW: segment %zu, worst pose (%.3f %.3f %.3f), true piece %zu\n",
-                c.worst_segment, w.x(), w.y(), w.z(), c.worst_piece);
+    const Eigen::Quaterniond& q = c.worst_pose.orientation;
+    std::printf(
+        "  BELOW: segment %zu, worst pose (%.4f %.4f %.4f | %.4f %.4f %.4f %.4f), true piece "
+        "%zu, %ld samples\n",
+        c.worst_segment, w.x(), w.y(), w.z(), q.w(), q.x(), q.y(), q.z(), c.worst_piece, c.samples);
   }
   std::printf(
       "  %-28s %-8s %-22s true clearance %.3f m%s, M %.3f, %.0f ms; map: %zu points, %zu "
