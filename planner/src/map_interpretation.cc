@@ -80,8 +80,8 @@ std::string DescribeCloudBox(const PointCloud& cloud, const Obstacle& box,
   }
   std::ostringstream os;
   if (inside.empty()) {
-    os << "no point of scene.obstacle_cloud lies in it: hole closing or single-gap closing "
-          "added it";
+    os << "no point of scene.obstacle_cloud lies in it: the interpretation added it (closing or "
+          "edge growth, scene.interpretation)";
     return os.str();
   }
   os << inside.size() << " point" << (inside.size() == 1 ? "" : "s")
@@ -369,6 +369,17 @@ EdgeFrame FrameAt(const VoxelKey& k, const VoxelOccupancy& occ) {
   return f;
 }
 
+// True when the cube of voxel k comes within r of one of `points`.
+bool NearAny(const VoxelKey& k, double voxel, const std::vector<Eigen::Vector3d>& points,
+             double r) {
+  const Eigen::Vector3d lo = Eigen::Vector3d{double(k[0]), double(k[1]), double(k[2])} * voxel;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d q = p.cwiseMax(lo).cwiseMin(lo + Eigen::Vector3d::Constant(voxel));
+    if ((p - q).norm() < r) return true;
+  }
+  return false;
+}
+
 // The offsets within `reach` voxels (Euclidean) of the origin.
 std::vector<Eigen::Vector3d> Ball(double reach) {
   const auto r = static_cast<std::int64_t>(std::ceil(reach));
@@ -387,7 +398,8 @@ std::vector<Eigen::Vector3d> Ball(double reach) {
 }  // namespace
 
 std::size_t DilateEdges(std::vector<VoxelKey>* sorted, const std::vector<VoxelKey>& surface,
-                        double voxel, double radius) {
+                        double voxel, double radius, const std::vector<Eigen::Vector3d>& keep_clear,
+                        double keep_radius) {
   if (surface.empty() || !(radius > 0)) return 0;
   const VoxelOccupancy seen(surface, kEdgeBlock);
   const VoxelOccupancy occ(*sorted, 2);
@@ -413,7 +425,7 @@ std::size_t DilateEdges(std::vector<VoxelKey>* sorted, const std::vector<VoxelKe
       // The surface continued: within kEdgeThickness voxels of its plane, outward from the edge.
       if (std::abs(o.dot(f.normal)) > kEdgeThickness || o.dot(f.outward) < 0) continue;
       const VoxelKey g = at(k, o);
-      if (!occ.Has(g)) fills.push_back(g);
+      if (!occ.Has(g) && !NearAny(g, voxel, keep_clear, keep_radius)) fills.push_back(g);
     }
   }
   if (fills.empty()) return 0;

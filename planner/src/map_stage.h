@@ -61,7 +61,10 @@ constexpr double kEdgeThickness = 0.75;
 /// (kEdgeShare) whose outward neighbours are still free in *sorted (the occupancy after closing)
 /// grows by `radius` metres within its plane, outward. Returns the voxels added to *sorted, which
 /// stays sorted and distinct.
+/// No voxel whose cube comes within `keep_radius` of a `keep_clear` point is added.
 std::size_t DilateEdges(std::vector<VoxelKey>* sorted, const std::vector<VoxelKey>& surface,
-                        double voxel, double radius);
+                        double voxel, double radius,
+                        const std::vector<Eigen::Vector3d>& keep_clear = {},
+                        double keep_radius = 0);
 
 }  // namespace aquavis::internal

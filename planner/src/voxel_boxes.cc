@@ -345,7 +345,8 @@ StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, b
     if (map.edge_margin > 0) surface = *voxels;
     out.report.voxels_closed = CloseHoles(&*voxels, voxel_size, map.hole_span, map.margin, slack);
     out.report.edge_margin = map.edge_margin;
-    out.report.voxels_edges = DilateEdges(&*voxels, surface, voxel_size, map.edge_margin);
+    out.report.voxels_edges = DilateEdges(&*voxels, surface, voxel_size, map.edge_margin,
+                                          map.keep_clear, map.keep_clear_radius);
   }
   out.num_voxels = voxels->size();
   out.report.voxels_out = voxels->size();

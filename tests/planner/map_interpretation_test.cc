@@ -213,6 +213,7 @@ TEST(MapInterpretationTest, TheNoiseMarginGrowsTheBoxes) {
   CollisionWorldOptions raw, noisy;
   MapInterpretationOptions o;
   o.noise_sigma = 0.02;
+  o.noise_k = 3;
   noisy.interpretation = ResolveMapInterpretation(o, RobotModel::Aqua2());
   EXPECT_NEAR(noisy.interpretation.margin, 0.06, 1e-12);
   const auto a = CollisionWorld::Create(s, raw), b = CollisionWorld::Create(s, noisy);

@@ -35,8 +35,9 @@
 //     variance) stayed open after closing, the surface is continued by edge_margin in that plane.
 //     The price: a real opening in a sheet narrows by up to 2 edge_margin.
 //  5. Noise. A stated sensor noise sigma (metres, one standard deviation) inflates every cloud box
-//     by margin = noise_k * sigma on each side (default k = 3), so the clearance against the voxels
-//     holds against a surface up to that far behind its samples.
+//     by margin = noise_k * sigma on each side (default k = 1, chosen by measurement: noisy
+//     samples in front of the surface already pull the voxels' envelope towards the vehicle; see
+//     docs/benchmarks.md), so the clearance holds against a surface that far behind its samples.
 //
 // The stage is deterministic (a pure function of the set of points and the settings). Its cost is
 // linear in the occupied voxels (docs/benchmarks.md, "Maps as the vehicle has them").
@@ -45,6 +46,9 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "aquavis/planner/obstacle.h"
 #include "aquavis/planner/point_cloud.h"
@@ -71,7 +75,7 @@ struct MapInterpretationOptions {
   double edge_margin = 0;
   /// The sensor's noise, one standard deviation, metres, >= 0 (0: none stated, no margin).
   double noise_sigma = 0;
-  double noise_k = 3;  ///< margin = noise_k * noise_sigma, >= 0
+  double noise_k = 1;  ///< margin = noise_k * noise_sigma, in [0, 10]
 
   /// Ranges, errors under `prefix` (e.g. "scene.interpretation.noise_sigma: ...").
   Status Validate(const std::string& prefix = "") const;
@@ -89,6 +93,11 @@ struct MapInterpretation {
   double isolated_radius = 0;  ///< metres; 0: auto from the measured spacing
   double hole_span = 0;        ///< metres; 0: no hole closing
   double edge_margin = 0;      ///< metres; 0: surface edges not grown
+  /// Grown edges (a guess at unseen surface) stay out of these balls: the planner puts one at the
+  /// start (the vehicle is there) and one at the goal, of radius clearance + the body's half
+  /// diagonal, so that a guess never refuses a plan that the measured map allows.
+  std::vector<Eigen::Vector3d> keep_clear;
+  double keep_clear_radius = 0;  ///< metres
   double margin = 0;           ///< metres added around every cloud box
 };
 
