@@ -85,9 +85,9 @@ aquavis::program::Flag& AddPoint(FlagTable* t, const std::string& name, std::siz
 struct PlanFlags {
   std::optional<std::string> request, obstacles, features, robot, memory;
   std::optional<std::vector<double>> start, goal;
-  std::optional<double> voxel_size, budget;
+  std::optional<double> voxel_size, budget, noise_sigma, edge_margin;
   std::optional<long> states;
-  bool aquanav = false;
+  bool aquanav = false, raw_map = false;
 };
 
 void AddPlanFlags(FlagTable* t, PlanFlags* p) {
@@ -101,6 +101,15 @@ void AddPlanFlags(FlagTable* t, PlanFlags* p) {
   t->Number("--voxel-size", &p->voxel_size, -kInf, kInf, false, "METRES",
             "voxel edge of the obstacle cloud; the server checks it (default: the request's, "
             "else the server's)");
+  t->Number("--noise-sigma", &p->noise_sigma, -kInf, kInf, false, "METRES",
+            "the obstacle sensor's noise (1 sigma): cloud boxes grow by noise_k times it "
+            "(Scene.interpretation.noise_sigma; the server checks it)");
+  t->Number("--edge-margin", &p->edge_margin, -kInf, kInf, false, "METRES",
+            "grow the edges of mapped surfaces by this, for untextured spots over corners "
+            "(Scene.interpretation.edge_margin; default 0)");
+  t->Switch("--raw-map", &p->raw_map,
+            "plan against every point's voxel as it is: no isolated points dropped, no holes "
+            "closed (Scene.interpretation.enabled = false)");
   t->String("--robot", &p->robot, "PRESET|FILE",
             "a preset name (aqua2, aqua2_dual) or a RobotConfig in protobuf JSON (*.json)");
   t->Switch("--aquanav", &p->aquanav, "plan as AquaNav (no visibility cost)");
@@ -218,6 +227,10 @@ v1::PlanRequest PlanRequestFromFlags(const PlanFlags& p) {
     r.mutable_scene()->mutable_feature_cloud()->set_xyz(Cloud("--features", *p.features));
   }
   if (p.voxel_size) r.mutable_scene()->set_voxel_size(*p.voxel_size);
+  v1::MapInterpretation* map = r.mutable_scene()->mutable_interpretation();
+  if (p.noise_sigma) map->set_noise_sigma(*p.noise_sigma);
+  if (p.edge_margin) map->set_edge_margin(*p.edge_margin);
+  if (p.raw_map) map->set_enabled(false);
   if (p.robot) {
     const std::string& robot = *p.robot;
     if (robot.size() > 5 && robot.compare(robot.size() - 5, 5, ".json") == 0) {
@@ -310,15 +323,30 @@ class PlanCommand : public Command {
     return dot == 0 || dot == std::string::npos ? name : name.substr(0, dot);
   }
 
+  static std::string Fixed(double v, int digits) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+    return buf;
+  }
+
   static void Summary(const char* what, const v1::PlanResponse& resp,
                       const aquavis::client::CallInfo& info) {
+    std::string map;
+    if (resp.map().interpreted()) {
+      const v1::MapReport& m = resp.map();
+      map = "; map: " + std::to_string(m.points_in()) + " points, " +
+            std::to_string(m.points_isolated()) + " isolated dropped, " +
+            std::to_string(m.voxels_closed()) + " voxels closed, spacing " + Fixed(m.spacing(), 3) +
+            " m, margin " + Fixed(m.margin(), 3) + " m";
+    }
     std::fprintf(stderr,
                  "aquavis: %s%s, M %.3f, length %.2f m, min clearance %.3f m, %.1f ms "
-                 "(aquavis-server %s)\n",
+                 "(aquavis-server %s)%s\n",
                  what, v1::PlanResponse::Outcome_Name(resp.outcome()).c_str(), resp.metrics().m(),
                  resp.metrics().path_length(), resp.metrics().min_segment_clearance(),
                  resp.timings().total() * 1e3,
-                 info.server_version.empty() ? "version unknown" : info.server_version.c_str());
+                 info.server_version.empty() ? "version unknown" : info.server_version.c_str(),
+                 map.c_str());
   }
 
  private:

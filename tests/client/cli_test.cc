@@ -281,6 +281,38 @@ TEST_F(CliTest, PlanFromFlagsWithPcdAndPlyClouds) {
   EXPECT_EQ(nav.code, 0) << nav.out;
 }
 
+// A seabed 1 m below the route and one stray point 0.3 m from the goal, as a PLY map: the plan
+// goes through and the summary says the point was dropped; with --raw-map the goal is refused,
+// naming the point.
+TEST_F(CliTest, AStrayPointByTheGoalIsDroppedAndSaidSo) {
+  std::size_t n = 0;
+  std::ostringstream body;
+  for (int i = 0; i <= 120; ++i) {
+    for (int j = 0; j <= 60; ++j, ++n) body << -2 + 0.1 * i << " " << -3 + 0.1 * j << " -1\n";
+  }
+  const std::size_t stray = n++;
+  body << "10 0.3 0.05\n";
+  std::ofstream(dir_ + "/map.ply") << "ply\nformat ascii 1.0\nelement vertex " << n
+                                   << "\nproperty float x\nproperty float y\nproperty float z\n"
+                                      "end_header\n"
+                                   << body.str();
+  const std::string flags = "plan " + Conn() + " --start 0,0,0 --goal 10,0,0 --obstacles " + dir_ +
+                            "/map.ply --states 15 --out " + dir_ + "/p.json";
+  const CliRun r = Cli(flags);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("map: " + std::to_string(n) + " points, 1 isolated dropped"),
+            std::string::npos)
+      << r.out;
+  v1::PlanResponse resp;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(Read(dir_ + "/p.json"), &resp).ok());
+  EXPECT_EQ(resp.map().points_isolated(), 1u);
+  EXPECT_TRUE(resp.map().interpreted());
+  const CliRun raw = Cli(flags + " --raw-map");
+  EXPECT_NE(raw.code, 0);
+  EXPECT_NE(raw.out.find("FAILED_PRECONDITION: goal"), std::string::npos) << raw.out;
+  EXPECT_NE(raw.out.find("[" + std::to_string(stray) + "]"), std::string::npos) << raw.out;
+}
+
 TEST_F(CliTest, ExtractEvaluateAndHealth) {
   std::string features_pcd = dir_ + "/f.pcd";
   {

@@ -71,6 +71,61 @@ TEST(ConvertTest, TheAlignmentFormMapsAndAnUnknownOneIsRefused) {
   EXPECT_EQ(bad.status().message(), "options.alignment: unknown value 7");
 }
 
+// Scene.interpretation: absent is every documented default; each field maps; a bad value is
+// refused naming it; the map report goes out field by field.
+TEST(ConvertTest, TheMapInterpretationMapsAndItsReportGoesOut) {
+  const auto plain = FromProto(Minimal(), Limits());
+  ASSERT_TRUE(plain.ok());
+  const MapInterpretationOptions defaults;
+  EXPECT_TRUE(plain->scene.interpretation.enabled);
+  EXPECT_EQ(plain->scene.interpretation.isolated_min_points, defaults.isolated_min_points);
+  EXPECT_FALSE(plain->scene.interpretation.hole_span.has_value());
+  EXPECT_EQ(plain->scene.interpretation.noise_k, defaults.noise_k);
+  v1::PlanRequest req = Minimal();
+  v1::MapInterpretation* m = req.mutable_scene()->mutable_interpretation();
+  m->set_enabled(false);
+  m->set_isolated_min_points(5);
+  m->set_isolated_radius(0.4);
+  m->set_hole_span(0.9);
+  m->set_noise_sigma(0.02);
+  m->set_noise_k(2);
+  m->set_edge_margin(0.3);
+  const auto got = FromProto(req, Limits());
+  ASSERT_TRUE(got.ok()) << got.status().ToString();
+  const MapInterpretationOptions& o = got->scene.interpretation;
+  EXPECT_FALSE(o.enabled);
+  EXPECT_EQ(o.isolated_min_points, 5);
+  EXPECT_EQ(o.isolated_radius, 0.4);
+  EXPECT_EQ(*o.hole_span, 0.9);
+  EXPECT_EQ(o.noise_sigma, 0.02);
+  EXPECT_EQ(o.noise_k, 2);
+  EXPECT_EQ(o.edge_margin, 0.3);
+  // Back to the wire and again: the same options.
+  v1::Scene back;
+  ToProto(got->scene, &back);
+  EXPECT_EQ(back.interpretation().SerializeAsString(), m->SerializeAsString());
+  m->set_noise_sigma(-1);
+  const auto bad = FromProto(req, Limits());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().message().rfind("scene.interpretation.noise_sigma: ", 0), 0u)
+      << bad.status().message();
+  MapReport r;
+  r.interpreted = true;
+  r.points_in = 10;
+  r.points_isolated = 2;
+  r.voxels_closed = 7;
+  r.spacing = 0.05;
+  r.margin = 0.02;
+  v1::MapReport out;
+  ToProto(r, &out);
+  EXPECT_TRUE(out.interpreted());
+  EXPECT_EQ(out.points_in(), 10u);
+  EXPECT_EQ(out.points_isolated(), 2u);
+  EXPECT_EQ(out.voxels_closed(), 7u);
+  EXPECT_EQ(out.spacing(), 0.05);
+  EXPECT_EQ(out.margin(), 0.02);
+}
+
 TEST(ConvertTest, FeatureCloudDefaultsToTheObstacleCloud) {
   v1::PlanRequest in = Minimal();
   in.mutable_scene()->mutable_obstacle_cloud()->set_xyz(EncodeCloud({{3, 3, 3}, {3, 3, 3.05f}}));
