@@ -267,7 +267,7 @@ VoxelKey Step(const VoxelKey& k, const VoxelKey& d, std::int64_t t) {
 bool AnyOccupied(const VoxelOccupancy& occ, const VoxelKey& k, const VoxelKey& d, int sign,
                  int slack) {
   for (int j = 1; j <= slack; ++j) {
-    if (occ.Has(Step(k, d, sign * j))) return true;
+    if (occ.Has(Step(k, d, std::int64_t{sign} * j))) return true;
   }
   return false;
 }
