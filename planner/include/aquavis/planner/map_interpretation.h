@@ -98,7 +98,7 @@ struct MapInterpretation {
   /// diagonal, so that a guess never refuses a plan that the measured map allows.
   std::vector<Eigen::Vector3d> keep_clear;
   double keep_clear_radius = 0;  ///< metres
-  double margin = 0;           ///< metres added around every cloud box
+  double margin = 0;             ///< metres added around every cloud box
 };
 
 /// The request's options with the robot's lossless span filled in. Options must be valid.
