@@ -130,16 +130,35 @@ VoxelOccupancy::VoxelOccupancy(const std::vector<VoxelKey>& sorted, std::int64_t
   }
 }
 
+bool VoxelOccupancy::Index(const VoxelKey& k, std::uint64_t* i) const {
+  for (int a = 0; a < 3; ++a) {
+    if (k[a] < lo_[a] || k[a] >= lo_[a] + dims_[a]) return false;
+  }
+  *i = static_cast<std::uint64_t>(((k[2] - lo_[2]) * dims_[1] + (k[1] - lo_[1])) * dims_[0] +
+                                  (k[0] - lo_[0]));
+  return true;
+}
+
+std::int64_t VoxelOccupancy::IndexOf(const VoxelKey& k) const {
+  return ((k[2] - lo_[2]) * dims_[1] + (k[1] - lo_[1])) * dims_[0] + (k[0] - lo_[0]);
+}
+
 bool VoxelOccupancy::Has(const VoxelKey& k) const {
   if (bits_.empty()) {
     return std::binary_search(list_->begin(), list_->end(), k, VoxelBefore);
   }
-  for (int a = 0; a < 3; ++a) {
-    if (k[a] < lo_[a] || k[a] >= lo_[a] + dims_[a]) return false;
-  }
-  const auto i = static_cast<std::uint64_t>(
-      ((k[2] - lo_[2]) * dims_[1] + (k[1] - lo_[1])) * dims_[0] + (k[0] - lo_[0]));
-  return ((bits_[i >> 6] >> (i & 63)) & 1) != 0;
+  std::uint64_t i = 0;
+  return Index(k, &i) && ((bits_[i >> 6] >> (i & 63)) & 1) != 0;
+}
+
+bool VoxelOccupancy::Insert(const VoxelKey& k) {
+  if (bits_.empty()) return true;
+  std::uint64_t i = 0;
+  if (!Index(k, &i)) return false;
+  const std::uint64_t bit = std::uint64_t{1} << (i & 63);
+  if ((bits_[i >> 6] & bit) != 0) return false;
+  bits_[i >> 6] |= bit;
+  return true;
 }
 
 namespace {
@@ -273,15 +292,46 @@ bool AnyOccupied(const VoxelOccupancy& occ, const VoxelKey& k, const VoxelKey& d
 }
 
 // Fills along direction d from every occupied voxel u (see map_interpretation.h, step 3).
+// `once` (the occupancy too, on the same grid) keeps each fill once: a noisy slab's interior is
+// reached from every voxel of both faces, and sorting the repeats cost 10x the walks.
 void FillsAlong(const std::vector<VoxelKey>& sorted, const VoxelOccupancy& occ, const VoxelKey& d,
-                std::int64_t max_t, int slack, std::vector<VoxelKey>* fills) {
+                std::int64_t max_t, int slack, VoxelOccupancy* once, std::vector<VoxelKey>* fills) {
   for (const VoxelKey& u : sorted) {
     if (occ.Has(Step(u, d, 1)) || !AnyOccupied(occ, u, d, -1, slack)) continue;
     for (std::int64_t t = 2; t <= max_t; ++t) {
       const VoxelKey w = Step(u, d, t);
       if (!occ.Has(w)) continue;
       if (AnyOccupied(occ, w, d, +1, slack)) {
-        for (std::int64_t j = 1; j < t; ++j) fills->push_back(Step(u, d, j));
+        for (std::int64_t j = 1; j < t; ++j) {
+          if (once->Insert(Step(u, d, j))) fills->push_back(Step(u, d, j));
+        }
+      }
+      break;
+    }
+  }
+}
+
+// The same on the bit grid's linear indices (every step stays inside the padded grid): a third
+// of the time, the index arithmetic done once per voxel.
+void DenseFillsAlong(const std::vector<VoxelKey>& sorted, const VoxelOccupancy& occ,
+                     const VoxelKey& d, std::int64_t max_t, int slack, VoxelOccupancy* once,
+                     std::vector<VoxelKey>* fills) {
+  const std::int64_t s = occ.Stride(d);
+  const auto any = [&](std::int64_t i, std::int64_t step) {
+    for (int j = 1; j <= slack; ++j) {
+      if (occ.Test(i + j * step)) return true;
+    }
+    return false;
+  };
+  for (const VoxelKey& u : sorted) {
+    const std::int64_t i = occ.IndexOf(u);
+    if (occ.Test(i + s) || !any(i, -s)) continue;
+    for (std::int64_t t = 2; t <= max_t; ++t) {
+      if (!occ.Test(i + t * s)) continue;
+      if (any(i + t * s, s)) {
+        for (std::int64_t j = 1; j < t; ++j) {
+          if (once->InsertIndex(i + j * s)) fills->push_back(Step(u, d, j));
+        }
       }
       break;
     }
@@ -300,11 +350,17 @@ std::size_t CloseHoles(std::vector<VoxelKey>* sorted, double voxel, double span,
   };
   const std::int64_t reach = std::max<std::int64_t>(max_steps(1.0), 0) + slack + 1;
   const VoxelOccupancy occ(*sorted, reach);
+  VoxelOccupancy once = occ;
   std::vector<VoxelKey> fills;
   for (const VoxelKey& d : Directions()) {
     const double len = std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
     const std::int64_t max_t = max_steps(len);
-    if (max_t >= 2) FillsAlong(*sorted, occ, d, max_t, slack, &fills);
+    if (max_t < 2) continue;
+    if (occ.dense()) {
+      DenseFillsAlong(*sorted, occ, d, max_t, slack, &once, &fills);
+    } else {
+      FillsAlong(*sorted, occ, d, max_t, slack, &once, &fills);
+    }
   }
   if (fills.empty()) return 0;
   std::sort(fills.begin(), fills.end(), VoxelBefore);

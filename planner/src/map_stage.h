@@ -24,11 +24,34 @@ class VoxelOccupancy {
   static constexpr std::uint64_t kMaxBits = std::uint64_t{1} << 27;  // 16 MiB
   VoxelOccupancy(const std::vector<VoxelKey>& sorted, std::int64_t pad);
   bool Has(const VoxelKey& k) const;
+  /// With a bit grid: sets k's bit, true when it was clear (false outside the grid). Without one:
+  /// always true (callers sort and deduplicate).
+  bool Insert(const VoxelKey& k);
+
+  /// The bit grid's linear indices, for walks that stay inside the grid (k within the list's
+  /// bounding box grown by `pad`): index(k + t d) = index(k) + t Stride(d).
+  bool dense() const { return !bits_.empty(); }
+  std::int64_t IndexOf(const VoxelKey& k) const;
+  std::int64_t Stride(const VoxelKey& d) const {
+    return (d[2] * dims_[1] + d[1]) * dims_[0] + d[0];
+  }
+  bool Test(std::int64_t i) const {
+    const auto u = static_cast<std::uint64_t>(i);
+    return ((bits_[u >> 6] >> (u & 63)) & 1) != 0;
+  }
+  bool InsertIndex(std::int64_t i) {
+    const auto u = static_cast<std::uint64_t>(i);
+    const std::uint64_t bit = std::uint64_t{1} << (u & 63);
+    if ((bits_[u >> 6] & bit) != 0) return false;
+    bits_[u >> 6] |= bit;
+    return true;
+  }
 
  private:
   const std::vector<VoxelKey>* list_;
   VoxelKey lo_{}, dims_{};
   std::vector<std::uint64_t> bits_;  // empty: binary search
+  bool Index(const VoxelKey& k, std::uint64_t* i) const;
 };
 
 /// Step 1: the map's point spacing, metres (map_interpretation.h). `counts[i]` is the number of

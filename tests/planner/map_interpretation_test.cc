@@ -178,6 +178,21 @@ TEST(MapInterpretationTest, APassableGapIsNeverClosed) {
   }
 }
 
+// A map whose bounding box is too large for the bit grid (a second wall 2 km away) takes the
+// binary-search path: the same voxels closed as the wall alone on the grid.
+TEST(MapInterpretationTest, TheSparseLookupClosesWhatTheBitGridCloses) {
+  auto spot = [](double u, double z) { return std::hypot(u - 2.0, z - 1.5) < 0.25; };
+  const PointCloud near = Wall({0.013, 0.021, 0.017}, Eigen::Vector3d::UnitX(), 4, 3, 0.05, spot);
+  PointCloud both = near;
+  for (const Eigen::Vector3f& p : near) both.push_back(p + Eigen::Vector3f(2000, 1500, 300));
+  const auto alone = internal::VoxelizeCloud(near, kV, true, true, On());
+  const auto far = internal::VoxelizeCloud(both, kV, true, true, On());
+  ASSERT_TRUE(alone.ok() && far.ok());
+  EXPECT_GT(alone->report.voxels_closed, 0u);
+  EXPECT_EQ(far->report.voxels_closed, 2 * alone->report.voxels_closed);
+  EXPECT_EQ(far->num_voxels, 2 * alone->num_voxels);
+}
+
 TEST(MapInterpretationTest, AGapNarrowerThanTheSpanIsClosed) {
   const Eigen::Vector3d along = Eigen::Vector3d::UnitX(), o(0.013, 0.021, 0.017);
   auto slot = [](double u, double) { return u > 1.5 && u < 2.3; };  // 0.8 m
