@@ -11,6 +11,7 @@
 #include <sstream>
 #include <tuple>
 #include <unordered_map>
+#include <utility>
 
 #include "aquavis/planner/field_checks.h"
 #include "map_stage.h"
@@ -264,6 +265,21 @@ IsolatedRemoval RemoveIsolated(std::vector<VoxelKey>* sorted, std::vector<std::u
 
 namespace {
 
+// Merges `fills` (any order, repeats allowed) into the sorted, distinct list; the voxels added.
+std::size_t AddVoxels(std::vector<VoxelKey>* sorted, std::vector<VoxelKey> fills) {
+  if (fills.empty()) return 0;
+  std::sort(fills.begin(), fills.end(), VoxelBefore);
+  fills.erase(std::unique(fills.begin(), fills.end()), fills.end());
+  std::vector<VoxelKey> merged;
+  merged.reserve(sorted->size() + fills.size());
+  std::merge(sorted->begin(), sorted->end(), fills.begin(), fills.end(), std::back_inserter(merged),
+             VoxelBefore);
+  merged.erase(std::unique(merged.begin(), merged.end()), merged.end());
+  const std::size_t added = merged.size() - sorted->size();
+  sorted->swap(merged);
+  return added;
+}
+
 // The 13 lattice directions with a positive leading non-zero component: each pair of voxels on a
 // lattice line is found once, from its lower end.
 std::vector<VoxelKey> Directions() {
@@ -362,17 +378,7 @@ std::size_t CloseHoles(std::vector<VoxelKey>* sorted, double voxel, double span,
       FillsAlong(*sorted, occ, d, max_t, slack, &once, &fills);
     }
   }
-  if (fills.empty()) return 0;
-  std::sort(fills.begin(), fills.end(), VoxelBefore);
-  fills.erase(std::unique(fills.begin(), fills.end()), fills.end());
-  std::vector<VoxelKey> merged;
-  merged.reserve(sorted->size() + fills.size());
-  std::merge(sorted->begin(), sorted->end(), fills.begin(), fills.end(), std::back_inserter(merged),
-             VoxelBefore);
-  merged.erase(std::unique(merged.begin(), merged.end()), merged.end());
-  const std::size_t added = merged.size() - sorted->size();
-  sorted->swap(merged);
-  return added;
+  return AddVoxels(sorted, std::move(fills));
 }
 
 namespace {
@@ -484,16 +490,7 @@ std::size_t DilateEdges(std::vector<VoxelKey>* sorted, const std::vector<VoxelKe
       if (!occ.Has(g) && !NearAny(g, voxel, keep_clear, keep_radius)) fills.push_back(g);
     }
   }
-  if (fills.empty()) return 0;
-  std::sort(fills.begin(), fills.end(), VoxelBefore);
-  fills.erase(std::unique(fills.begin(), fills.end()), fills.end());
-  std::vector<VoxelKey> merged;
-  merged.reserve(sorted->size() + fills.size());
-  std::merge(sorted->begin(), sorted->end(), fills.begin(), fills.end(), std::back_inserter(merged),
-             VoxelBefore);
-  const std::size_t added = merged.size() - sorted->size();
-  sorted->swap(merged);
-  return added;
+  return AddVoxels(sorted, std::move(fills));
 }
 
 }  // namespace internal
