@@ -9,6 +9,8 @@ sanitize=${AQUAVIS_SANITIZE-address,undefined}
 # ccache (CMakeLists.txt uses it where installed): paths relative to the checkout and no working
 # directory in the hash, so that a fresh clone elsewhere on this machine hits the cache.
 export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
+# The test binaries use precompiled headers, which ccache caches only with these sloppiness flags.
+export CCACHE_SLOPPINESS=${CCACHE_SLOPPINESS:-pch_defines,time_macros}
 build="$root/build/test${sanitize:+-sanitized}"
 # Benchmarks are programs, not tests (docs/benchmarks.md); leaving them out keeps CI within its
 # 20 minutes on 2 cores. AQUAVIS_BUILD_BENCH=ON deploy/run-tests.sh builds them too.
