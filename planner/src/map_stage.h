@@ -72,6 +72,11 @@ IsolatedRemoval RemoveIsolated(std::vector<VoxelKey>* sorted, std::vector<std::u
 std::size_t CloseHoles(std::vector<VoxelKey>* sorted, double voxel, double span, double margin,
                        int slack);
 
+/// Bounds of the stage's work in voxels: holes are closed up to min(hole_span, kMaxHoleVoxels
+/// voxels) across, edges grow by at most kMaxEdgeVoxels voxels (MapReport gives what was applied).
+constexpr double kMaxHoleVoxels = 64;
+constexpr double kMaxEdgeVoxels = 8;
+
 /// A voxel is at a surface's edge when its block (2 kEdgeBlock + 1 voxels a side) holds fewer
 /// occupied voxels than kEdgeShare of the map's median block: a plane's straight edge holds
 /// (kEdgeBlock + 1) / (2 kEdgeBlock + 1) = 0.6 of its interior.

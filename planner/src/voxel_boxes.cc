@@ -339,13 +339,16 @@ StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, b
   if (map.enabled) {
     const int slack =
         std::max(1, static_cast<int>(std::ceil(out.report.spacing / voxel_size - 1e-9)));
-    out.report.hole_span = map.hole_span;
+    // The walks and the growth ball are bounded in voxels, so that a fine voxel size cannot make
+    // the stage's cost explode; the report gives the values applied.
+    out.report.hole_span = std::min(map.hole_span, kMaxHoleVoxels * voxel_size);
+    out.report.edge_margin = std::min(map.edge_margin, kMaxEdgeVoxels * voxel_size);
     out.report.margin = map.margin;
     std::vector<Key> surface;
-    if (map.edge_margin > 0) surface = *voxels;
-    out.report.voxels_closed = CloseHoles(&*voxels, voxel_size, map.hole_span, map.margin, slack);
-    out.report.edge_margin = map.edge_margin;
-    out.report.voxels_edges = DilateEdges(&*voxels, surface, voxel_size, map.edge_margin,
+    if (out.report.edge_margin > 0) surface = *voxels;
+    out.report.voxels_closed =
+        CloseHoles(&*voxels, voxel_size, out.report.hole_span, map.margin, slack);
+    out.report.voxels_edges = DilateEdges(&*voxels, surface, voxel_size, out.report.edge_margin,
                                           map.keep_clear, map.keep_clear_radius);
   }
   out.num_voxels = voxels->size();

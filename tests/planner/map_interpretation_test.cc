@@ -193,6 +193,20 @@ TEST(MapInterpretationTest, TheSparseLookupClosesWhatTheBitGridCloses) {
   EXPECT_EQ(far->num_voxels, 2 * alone->num_voxels);
 }
 
+// A fine voxel size bounds the closing walks and the growth ball in voxels, and the report says
+// what was applied: no request can make the stage's work explode.
+TEST(MapInterpretationTest, TheStagesWorkIsBoundedInVoxelsAndReported) {
+  const PointCloud c = Plane(0.004);  // 4 x 3 m at 4 mm: 750k points
+  MapInterpretation m = On();
+  m.edge_margin = 1.0;
+  const auto b = internal::VoxelizeCloud(c, 0.005, true, true, m);
+  ASSERT_TRUE(b.ok());
+  EXPECT_NEAR(b->report.hole_span, 64 * 0.005, 1e-12);
+  EXPECT_NEAR(b->report.edge_margin, 8 * 0.005, 1e-12);
+  const auto coarse = internal::VoxelizeCloud(Plane(0.05), kV, true, true, On());
+  EXPECT_NEAR(coarse->report.hole_span, 1.33, 1e-12);
+}
+
 TEST(MapInterpretationTest, AGapNarrowerThanTheSpanIsClosed) {
   const Eigen::Vector3d along = Eigen::Vector3d::UnitX(), o(0.013, 0.021, 0.017);
   auto slot = [](double u, double) { return u > 1.5 && u < 2.3; };  // 0.8 m
