@@ -142,10 +142,12 @@ void Evaluate(const worker::WorkerRequest& job, worker::WorkerReply* reply) {
     SetStatus(ToGrpc(call.status()), reply);
     return;
   }
-  // The map as Plan reads it (Scene.interpretation), so that a plan's metrics and an evaluation
-  // of the same trajectory agree.
+  // The map as Plan reads it (Scene.interpretation) for a plan from the trajectory's first state
+  // to its last, so that a plan's metrics and an evaluation of the same trajectory agree.
   CollisionWorldOptions world_options;
-  world_options.interpretation = ResolveMapInterpretation(call->scene.interpretation, call->robot);
+  world_options.interpretation = ResolveMapInterpretation(
+      call->scene.interpretation, call->robot,
+      {call->trajectory.front().position, call->trajectory.back().position});
   StatusOr<CollisionWorld> world = CollisionWorld::Create(call->scene, world_options);
   if (!world.ok()) {
     SetStatus(ToGrpc(world.status()), reply);

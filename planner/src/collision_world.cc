@@ -588,7 +588,7 @@ Status CollisionWorld::Impl::AddCloudBoxes(const Scene& scene, const StopConditi
   map_report = cells->report;
   // The noise margin grows every box on each side: the body then clears the samples' surface
   // by the clearance plus the margin (a box grown by m contains the box's m-neighbourhood).
-  const double m = options.interpretation.enabled ? options.interpretation.margin : 0.0;
+  const double m = map_report.margin;  // 0 unless the stage ran
   obstacles.reserve(obstacles.size() + cells->boxes.size());
   for (const internal::VoxelBox& b : cells->boxes) {
     Obstacle o;

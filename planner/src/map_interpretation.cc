@@ -56,10 +56,13 @@ double LosslessHoleSpan(const RobotModel& robot) {
 }
 
 MapInterpretation ResolveMapInterpretation(const MapInterpretationOptions& options,
-                                           const RobotModel& robot) {
+                                           const RobotModel& robot,
+                                           std::vector<Eigen::Vector3d> keep_clear) {
   MapInterpretation m;
   m.enabled = options.enabled;
   if (!m.enabled) return m;
+  m.keep_clear = std::move(keep_clear);
+  m.keep_clear_radius = robot.clearance + 0.5 * robot.body_size.norm();
   m.isolated_min_points = options.isolated_min_points;
   m.isolated_radius = options.isolated_radius;
   m.hole_span = options.hole_span ? *options.hole_span : LosslessHoleSpan(robot);

@@ -131,10 +131,8 @@ class PlanRun {
   bool Prepare() {
     if (Status s = req_.Validate(); !s.ok()) return Invalid(s);
     CollisionWorldOptions world_options;
-    world_options.interpretation = ResolveMapInterpretation(req_.scene.interpretation, req_.robot);
-    world_options.interpretation.keep_clear = {req_.start.position, req_.goal};
-    world_options.interpretation.keep_clear_radius =
-        req_.robot.clearance + 0.5 * req_.robot.body_size.norm();
+    world_options.interpretation = ResolveMapInterpretation(req_.scene.interpretation, req_.robot,
+                                                            {req_.start.position, req_.goal});
     StatusOr<CollisionWorld> world = CollisionWorld::Create(req_.scene, world_options, stop_);
     if (!world.ok() && world.status().code() == StatusCode::kCancelled) {
       if (!StoppedEarly("while building the collision index")) Invalid(world.status());

@@ -54,8 +54,6 @@ void UniqueCounted(std::vector<T>* keys, std::vector<std::uint32_t>* counts) {
 
 constexpr int kClosePasses = 2;
 
-bool Before(const Key& a, const Key& b) { return VoxelBefore(a, b); }
-
 // Voxels v + d (d the unit step along `axis`) that are free while v and v + 2d are occupied, in
 // (z, y, x) order. Shifting every key by the same step keeps the order, so two pointers walking
 // the occupied list find both neighbours in one linear pass.
@@ -66,9 +64,9 @@ std::vector<Key> SingleGaps(const std::vector<Key>& occ, int axis) {
     Key mid = v, far = v;
     mid[axis] += 1;
     far[axis] += 2;
-    while (j2 < occ.size() && Before(occ[j2], far)) ++j2;
+    while (j2 < occ.size() && VoxelBefore(occ[j2], far)) ++j2;
     if (j2 == occ.size() || occ[j2] != far) continue;
-    while (j1 < occ.size() && Before(occ[j1], mid)) ++j1;
+    while (j1 < occ.size() && VoxelBefore(occ[j1], mid)) ++j1;
     if (j1 < occ.size() && occ[j1] == mid) continue;
     fills.push_back(mid);
   }
@@ -89,7 +87,7 @@ std::vector<Key> CloseSingleGaps(std::vector<Key> occ, std::size_t* filled) {
       std::vector<Key> merged;
       merged.reserve(all.size() + fills.size());
       std::merge(all.begin(), all.end(), fills.begin(), fills.end(), std::back_inserter(merged),
-                 Before);
+                 VoxelBefore);
       merged.erase(std::unique(merged.begin(), merged.end()), merged.end());
       all.swap(merged);
     }
@@ -201,7 +199,7 @@ StatusOr<std::vector<Key>> SortedVoxels(const PointCloud& cloud, double v, bool 
     bits[a] = BitsFor(static_cast<std::uint64_t>(hi[a] - lo[a]));
   }
   if (bits[0] + bits[1] + bits[2] > 63) {  // an absurdly sparse cloud: the general path
-    std::sort(raw.begin(), raw.end(), Before);
+    std::sort(raw.begin(), raw.end(), VoxelBefore);
     UniqueCounted(&raw, want);
     if (map.enabled) InterpretPoints(&raw, &counts, v, map, report);
     if (close) raw = CloseSingleGaps(std::move(raw), filled);

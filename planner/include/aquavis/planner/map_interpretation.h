@@ -93,17 +93,20 @@ struct MapInterpretation {
   double isolated_radius = 0;  ///< metres; 0: auto from the measured spacing
   double hole_span = 0;        ///< metres; 0: no hole closing
   double edge_margin = 0;      ///< metres; 0: surface edges not grown
-  /// Grown edges (a guess at unseen surface) stay out of these balls: the planner puts one at the
-  /// start (the vehicle is there) and one at the goal, of radius clearance + the body's half
-  /// diagonal, so that a guess never refuses a plan that the measured map allows.
+  /// Grown edges (a guess at unseen surface) stay out of these balls (ResolveMapInterpretation:
+  /// the start, where the vehicle is, and the goal), so that a guess never refuses a plan that the
+  /// measured map allows.
   std::vector<Eigen::Vector3d> keep_clear;
   double keep_clear_radius = 0;  ///< metres
   double margin = 0;             ///< metres added around every cloud box
 };
 
-/// The request's options with the robot's lossless span filled in. Options must be valid.
+/// The request's options with the robot's lossless span filled in, and grown edges kept clear of
+/// the body at `keep_clear` (the start and the goal; radius clearance + the body's half
+/// diagonal). Options must be valid.
 MapInterpretation ResolveMapInterpretation(const MapInterpretationOptions& options,
-                                           const RobotModel& robot);
+                                           const RobotModel& robot,
+                                           std::vector<Eigen::Vector3d> keep_clear = {});
 
 /// What the map was taken as (proto PlanResponse.map).
 struct MapReport {
