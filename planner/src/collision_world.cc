@@ -584,24 +584,27 @@ Status CollisionWorld::Impl::AddCloudBoxes(const Scene& scene, const StopConditi
   }
   num_voxels = cells->num_voxels;
   num_closed_gaps = cells->filled;
-  num_cloud_boxes = cells->boxes.size();
+  num_cloud_boxes = cells->boxes.size() + cells->rim_boxes.size();
   map_report = cells->report;
   // The noise margin grows every box on each side: the body then clears the samples' surface
-  // by the clearance plus the margin (a box grown by m contains the box's m-neighbourhood).
+  // by the clearance plus the margin (a box grown by m contains the box's m-neighbourhood); the
+  // rims' boxes grow by the rim margin besides.
   const double m = map_report.margin;  // 0 unless the stage ran
-  obstacles.reserve(obstacles.size() + cells->boxes.size());
-  for (const internal::VoxelBox& b : cells->boxes) {
+  obstacles.reserve(obstacles.size() + num_cloud_boxes);
+  const auto add = [&](const internal::VoxelBox& b, double grow) {
     Obstacle o;
     o.type = ShapeType::kVoxel;
     Eigen::Vector3d lo, hi;
     for (int a = 0; a < 3; ++a) {
-      lo[a] = double(b.lo[a]) * v - m;
-      hi[a] = double(b.hi[a] + 1) * v + m;
+      lo[a] = double(b.lo[a]) * v - grow;
+      hi[a] = double(b.hi[a] + 1) * v + grow;
     }
     o.size = hi - lo;
     o.pose.translation() = 0.5 * (lo + hi);
     obstacles.push_back(o);
-  }
+  };
+  for (const internal::VoxelBox& b : cells->boxes) add(b, m);
+  for (const internal::VoxelBox& b : cells->rim_boxes) add(b, m + map_report.rim_margin);
   return Status::Ok();
 }
 

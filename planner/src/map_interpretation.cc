@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <sstream>
@@ -38,6 +39,11 @@ Status MapInterpretationOptions::Validate(const std::string& prefix) const {
     return Status::InvalidArgument(prefix + "edge_margin",
                                    "must be at most 1 m, got " + checks::Num(edge_margin));
   }
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckNonNegative(prefix + "spot_size", spot_size));
+  if (spot_size > 2) {
+    return Status::InvalidArgument(prefix + "spot_size",
+                                   "must be at most 2 m, got " + checks::Num(spot_size));
+  }
   AQUAVIS_RETURN_IF_ERROR(checks::CheckNonNegative(prefix + "noise_sigma", noise_sigma));
   if (noise_sigma > 1) {
     return Status::InvalidArgument(prefix + "noise_sigma",
@@ -55,6 +61,11 @@ double LosslessHoleSpan(const RobotModel& robot) {
   return robot.body_size.minCoeff() + 2 * robot.clearance;
 }
 
+double RimMargin(double spot, const RobotModel& robot) {
+  const double c = robot.clearance;
+  return std::sqrt(c * c + 0.25 * spot * spot) - c;
+}
+
 MapInterpretation ResolveMapInterpretation(const MapInterpretationOptions& options,
                                            const RobotModel& robot,
                                            std::vector<Eigen::Vector3d> keep_clear) {
@@ -67,6 +78,8 @@ MapInterpretation ResolveMapInterpretation(const MapInterpretationOptions& optio
   m.isolated_radius = options.isolated_radius;
   m.hole_span = options.hole_span ? *options.hole_span : LosslessHoleSpan(robot);
   m.edge_margin = options.edge_margin;
+  m.rim_margin = RimMargin(options.spot_size, robot);
+  m.line_end_margin = options.spot_size;
   m.margin = options.noise_k * options.noise_sigma;
   return m;
 }
@@ -386,17 +399,53 @@ std::size_t CloseHoles(std::vector<VoxelKey>* sorted, double voxel, double span,
 
 namespace {
 
+// The occupancy of k's block (half-width kEdgeBlock) as 5 x 5 rows along x: rows[dy][dz] bit
+// dx + kEdgeBlock. From the bit grid's rows where it has one (the grid is padded by kEdgeBlock),
+// else voxel by voxel.
+using BlockRows = std::array<std::array<std::uint64_t, 2 * kEdgeBlock + 1>, 2 * kEdgeBlock + 1>;
+BlockRows RowsAt(const VoxelKey& k, const VoxelOccupancy& occ) {
+  BlockRows rows{};
+  constexpr int w = 2 * kEdgeBlock + 1;
+  for (int dz = -kEdgeBlock; dz <= kEdgeBlock; ++dz) {
+    for (int dy = -kEdgeBlock; dy <= kEdgeBlock; ++dy) {
+      std::uint64_t& r = rows[dy + kEdgeBlock][dz + kEdgeBlock];
+      if (occ.dense()) {
+        r = occ.Bits(occ.IndexOf({k[0] - kEdgeBlock, k[1] + dy, k[2] + dz}), w);
+        continue;
+      }
+      for (int dx = -kEdgeBlock; dx <= kEdgeBlock; ++dx) {
+        if (occ.Has({k[0] + dx, k[1] + dy, k[2] + dz})) r |= std::uint64_t{1} << (dx + kEdgeBlock);
+      }
+    }
+  }
+  return rows;
+}
+
+// The largest of the block's three axis projections, in cells of its 5 x 5 footprint: a surface's
+// interior covers the footprint along the axis nearest its normal however thick noise makes it,
+// an edge about 0.6 of it.
+int Footprint(const BlockRows& rows) {
+  constexpr int w = 2 * kEdgeBlock + 1;
+  int along_x = 0, along_y = 0, along_z = 0;
+  for (int a = 0; a < w; ++a) {
+    std::uint64_t y_or = 0, z_or = 0;
+    for (int b = 0; b < w; ++b) {
+      z_or |= rows[a][b];  // a = dy: over dz
+      y_or |= rows[b][a];  // a = dz: over dy
+      along_x += rows[a][b] != 0;
+    }
+    along_z += __builtin_popcountll(z_or);
+    along_y += __builtin_popcountll(y_or);
+  }
+  return std::max({along_x, along_y, along_z});
+}
+
 // Occupied voxels in the block of half-width kEdgeBlock around each voxel (itself included).
 std::vector<int> BlockCounts(const std::vector<VoxelKey>& sorted, const VoxelOccupancy& occ) {
   std::vector<int> counts(sorted.size(), 0);
   for (std::size_t i = 0; i < sorted.size(); ++i) {
-    const VoxelKey& k = sorted[i];
-    for (int dz = -kEdgeBlock; dz <= kEdgeBlock; ++dz) {
-      for (int dy = -kEdgeBlock; dy <= kEdgeBlock; ++dy) {
-        for (int dx = -kEdgeBlock; dx <= kEdgeBlock; ++dx) {
-          counts[i] += occ.Has({k[0] + dx, k[1] + dy, k[2] + dz});
-        }
-      }
+    for (const auto& plane : RowsAt(sorted[i], occ)) {
+      for (std::uint64_t r : plane) counts[i] += __builtin_popcountll(r);
     }
   }
   return counts;
@@ -498,3 +547,98 @@ std::size_t DilateEdges(std::vector<VoxelKey>* sorted, const std::vector<VoxelKe
 
 }  // namespace internal
 }  // namespace aquavis
+
+namespace aquavis::internal {
+namespace {
+
+// The occupied offsets of k's block: their mean and principal axes (eigenvalues ascending,
+// voxels squared).
+struct BlockShape {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d values = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+};
+
+BlockShape ShapeAt(const VoxelKey& k, const VoxelOccupancy& occ) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  double n = 0;
+  const BlockRows rows = RowsAt(k, occ);
+  for (int dz = -kEdgeBlock; dz <= kEdgeBlock; ++dz) {
+    for (int dy = -kEdgeBlock; dy <= kEdgeBlock; ++dy) {
+      for (std::uint64_t r = rows[dy + kEdgeBlock][dz + kEdgeBlock]; r != 0; r &= r - 1) {
+        const Eigen::Vector3d o(__builtin_ctzll(r) - kEdgeBlock, dy, dz);
+        sum += o;
+        outer += o * o.transpose();
+        n += 1;
+      }
+    }
+  }
+  BlockShape b;
+  b.mean = sum / n;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(outer / n - b.mean * b.mean.transpose());
+  b.values = eig.eigenvalues();
+  b.axes = eig.eigenvectors();
+  return b;
+}
+
+// A thin structure (a column, a cable, a rail): at most about two voxels across (or round), at
+// least three along, three times longer than wide. Noise widens a column evenly, while a plane's
+// edge stays flat.
+bool IsLine(const BlockShape& b) {
+  const bool thin = b.values[1] < kLineWidth + 2 * b.values[0];
+  return thin && b.values[2] >= kLineLength && b.values[2] >= kLineAspect * b.values[1];
+}
+
+// A line's outward axis at its end (the block's mass on one side), else zero.
+Eigen::Vector3d LineEnd(const BlockShape& b) {
+  const Eigen::Vector3d axis = b.axes.col(2).normalized();
+  const double along = b.mean.dot(axis);
+  if (std::abs(along) < kLineEndShift) return Eigen::Vector3d::Zero();
+  return along > 0 ? Eigen::Vector3d(-axis) : axis;
+}
+
+}  // namespace
+
+RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double line_end_margin,
+                   const std::vector<Eigen::Vector3d>& keep_clear, double keep_radius) {
+  RimSplit out;
+  if (sorted->empty()) return out;
+  const VoxelOccupancy occ(*sorted, kEdgeBlock);
+  const std::vector<int> counts = BlockCounts(*sorted, occ);
+  std::vector<int> order = counts;
+  const auto mid = order.begin() + static_cast<std::ptrdiff_t>(order.size() / 2);
+  std::nth_element(order.begin(), mid, order.end());
+  const double threshold = kEdgeShare * *mid;
+  const auto reach = static_cast<std::int64_t>(std::floor(line_end_margin / voxel + 1e-9));
+  std::vector<VoxelKey> fills;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < sorted->size(); ++i) {
+    const VoxelKey k = (*sorted)[i];
+    const bool low = counts[i] < threshold && Footprint(RowsAt(k, occ)) < kRimFootprint &&
+                     !NearAny(k, voxel, keep_clear, keep_radius);
+    Eigen::Vector3d end = Eigen::Vector3d::Zero();
+    if (low) {
+      const BlockShape shape = ShapeAt(k, occ);
+      if (!IsLine(shape)) {
+        out.rims.push_back(k);  // a surface's rim: grown by the rim margin
+        continue;
+      }
+      end = LineEnd(shape);
+    }
+    (*sorted)[kept++] = k;
+    for (std::int64_t t = 1; t <= reach && !end.isZero(); ++t) {
+      const Eigen::Vector3d c = double(t) * end;
+      const VoxelKey g{k[0] + std::lround(c.x()), k[1] + std::lround(c.y()),
+                       k[2] + std::lround(c.z())};
+      if (occ.Has(g) || NearAny(g, voxel, keep_clear, keep_radius)) break;
+      fills.push_back(g);
+    }
+  }
+  sorted->resize(kept);
+  out.line_end_voxels = AddVoxels(sorted, std::move(fills));
+  return out;
+}
+
+}  // namespace aquavis::internal

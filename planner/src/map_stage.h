@@ -39,6 +39,17 @@ class VoxelOccupancy {
     const auto u = static_cast<std::uint64_t>(i);
     return ((bits_[u >> 6] >> (u & 63)) & 1) != 0;
   }
+  /// Bits i .. i + n - 1 (n <= 57) of the bit grid, bit j of the result for index i + j.
+  std::uint64_t Bits(std::int64_t i, int n) const {
+    const auto u = static_cast<std::uint64_t>(i);
+    const std::size_t w = u >> 6;
+    const unsigned shift = u & 63;
+    std::uint64_t v = bits_[w] >> shift;
+    if (shift + static_cast<unsigned>(n) > 64 && w + 1 < bits_.size()) {
+      v |= bits_[w + 1] << (64 - shift);
+    }
+    return v & ((std::uint64_t{1} << n) - 1);
+  }
   bool InsertIndex(std::int64_t i) {
     const auto u = static_cast<std::uint64_t>(i);
     const std::uint64_t bit = std::uint64_t{1} << (u & 63);
@@ -94,5 +105,26 @@ std::size_t DilateEdges(std::vector<VoxelKey>* sorted, const std::vector<VoxelKe
                         double voxel, double radius,
                         const std::vector<Eigen::Vector3d>& keep_clear = {},
                         double keep_radius = 0);
+
+/// Step 5 (map_interpretation.h): thin structures' ends and surfaces' rims. Of the voxels whose
+/// block holds fewer occupied voxels than kEdgeShare of the map's median and projects onto fewer
+/// than kRimFootprint cells of its 5 x 5 footprint along each axis, those of a thin
+/// structure (block eigenvalues l0 <= l1 <= l2, voxels squared: l1 < kLineWidth + 2 l0, the
+/// cross-section thin or round; l2 >= kLineLength and l2 >= kLineAspect l1)
+/// at its end (block mean at least kLineEndShift voxels along the axis) are continued along the
+/// axis by `line_end_margin` metres (stopping at an occupied voxel); the others are rims, moved
+/// out of *sorted into RimSplit::rims. *sorted stays sorted and distinct. Nothing within
+/// `keep_radius` of a `keep_clear` point is a rim or added.
+constexpr int kRimFootprint = 20;  ///< of 25: a rim's block projects onto less along every axis
+constexpr double kLineWidth = 0.3;
+constexpr double kLineAspect = 3;
+constexpr double kLineLength = 0.5;
+constexpr double kLineEndShift = 0.5;
+struct RimSplit {
+  std::vector<VoxelKey> rims;       ///< sorted
+  std::size_t line_end_voxels = 0;  ///< added to *sorted
+};
+RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double line_end_margin,
+                   const std::vector<Eigen::Vector3d>& keep_clear = {}, double keep_radius = 0);
 
 }  // namespace aquavis::internal

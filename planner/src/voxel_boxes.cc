@@ -351,12 +351,32 @@ StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, b
   }
   out.num_voxels = voxels->size();
   out.report.voxels_out = voxels->size();
-  if (merge) {
-    out.boxes = MergeVoxels(*voxels);
-  } else {
-    out.boxes.reserve(voxels->size());
-    for (const Key& k : *voxels) out.boxes.push_back({k, k});
+  std::vector<Key> rims;
+  if (map.enabled && (map.rim_margin > 0 || map.line_end_margin > 0)) {
+    out.report.rim_margin = map.rim_margin;
+    out.report.line_end_margin = std::min(map.line_end_margin, kMaxHoleVoxels * voxel_size);
+    RimSplit split = SplitRims(&*voxels, voxel_size, out.report.line_end_margin, map.keep_clear,
+                               map.keep_clear_radius);
+    out.report.voxels_line_ends = split.line_end_voxels;
+    out.report.voxels_rims = split.rims.size();
+    if (map.rim_margin > 0) {
+      rims = std::move(split.rims);
+    } else {
+      voxels->insert(voxels->end(), split.rims.begin(), split.rims.end());
+      std::sort(voxels->begin(), voxels->end(), VoxelBefore);
+    }
+    out.num_voxels = voxels->size() + rims.size();
+    out.report.voxels_out = out.num_voxels;
   }
+  const auto boxes = [merge](const std::vector<Key>& keys) {
+    if (merge) return MergeVoxels(keys);
+    std::vector<VoxelBox> each;
+    each.reserve(keys.size());
+    for (const Key& k : keys) each.push_back({k, k});
+    return each;
+  };
+  out.boxes = boxes(*voxels);
+  out.rim_boxes = boxes(rims);
   return out;
 }
 

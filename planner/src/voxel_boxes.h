@@ -35,6 +35,7 @@ struct VoxelBoxes {
   std::size_t num_voxels = 0;  ///< distinct occupied voxels (gaps closed included)
   std::size_t filled = 0;      ///< of which single-voxel gaps closed
   std::vector<VoxelBox> boxes;
+  std::vector<VoxelBox> rim_boxes;  ///< the rims' voxels (map_interpretation.h, step 5), merged
   MapReport report;  ///< the interpretation's counts (interpreted = false when `map` is off)
 };
 

@@ -41,12 +41,15 @@ PointCloud Plane(double spacing) {
               [](double, double) { return false; });
 }
 
+// The occupied voxels: the boxes' and the rims'.
 std::set<VoxelKey> Keys(const internal::VoxelBoxes& b) {
   std::set<VoxelKey> s;
-  for (const internal::VoxelBox& x : b.boxes) {
-    for (std::int64_t i = x.lo[0]; i <= x.hi[0]; ++i)
-      for (std::int64_t j = x.lo[1]; j <= x.hi[1]; ++j)
-        for (std::int64_t k = x.lo[2]; k <= x.hi[2]; ++k) s.insert({i, j, k});
+  for (const auto* list : {&b.boxes, &b.rim_boxes}) {
+    for (const internal::VoxelBox& x : *list) {
+      for (std::int64_t i = x.lo[0]; i <= x.hi[0]; ++i)
+        for (std::int64_t j = x.lo[1]; j <= x.hi[1]; ++j)
+          for (std::int64_t k = x.lo[2]; k <= x.hi[2]; ++k) s.insert({i, j, k});
+    }
   }
   return s;
 }

@@ -57,6 +57,9 @@
 
 namespace aquavis {
 
+/// The default MapInterpretationOptions::spot_size, metres.
+constexpr double kSpotSize = 0.75;
+
 /// The request's choices (proto Scene.interpretation); every default documented here.
 struct MapInterpretationOptions {
   bool enabled = true;  ///< false: the raw occupancy (every point's voxel, single gaps closed)
@@ -73,6 +76,10 @@ struct MapInterpretationOptions {
   /// of the 0.5 m spots but costs planning time and refuses some combined maps; opt in for maps
   /// with large untextured spots over small objects.
   double edge_margin = 0;
+  /// The largest untextured spot the map may have, metres, in [0, 2] (step 5): rims keep
+  /// RimMargin(spot_size, robot) more clearance and thin structures' ends continue by spot_size.
+  /// 0: neither. Default kSpotSize, chosen by measurement (docs/benchmarks.md).
+  double spot_size = kSpotSize;
   /// The sensor's noise, one standard deviation, metres, >= 0 (0: none stated, no margin).
   double noise_sigma = 0;
   double noise_k = 1;  ///< margin = noise_k * noise_sigma, in [0, 10]
@@ -83,6 +90,9 @@ struct MapInterpretationOptions {
 
 /// min(body_size) + 2 clearance: the narrowest gap the body could pass keeping its clearance.
 double LosslessHoleSpan(const RobotModel& robot);
+/// sqrt(c^2 + (spot / 2)^2) - c for c = robot.clearance: the margin at a rim that keeps the
+/// clearance to a convex edge or corner a spot of that diameter hid (step 5).
+double RimMargin(double spot, const RobotModel& robot);
 
 /// The interpretation as the collision world applies it: every choice a number. Default: off
 /// (CollisionWorld's own contract is the raw occupancy; the planner and the service resolve the
@@ -93,6 +103,8 @@ struct MapInterpretation {
   double isolated_radius = 0;  ///< metres; 0: auto from the measured spacing
   double hole_span = 0;        ///< metres; 0: no hole closing
   double edge_margin = 0;      ///< metres; 0: surface edges not grown
+  double rim_margin = 0;       ///< metres added around the rims' boxes; 0: no rims split off
+  double line_end_margin = 0;  ///< metres; 0: thin structures' ends not continued
   /// Grown edges (a guess at unseen surface) stay out of these balls (ResolveMapInterpretation:
   /// the start, where the vehicle is, and the goal), so that a guess never refuses a plan that the
   /// measured map allows.
@@ -118,12 +130,16 @@ struct MapReport {
   std::size_t voxels_single_gaps = 0;  ///< single-voxel gaps closed
   std::size_t voxels_closed = 0;       ///< voxels added by hole closing
   std::size_t voxels_edges = 0;        ///< voxels added growing surface edges
+  std::size_t voxels_rims = 0;         ///< of the voxels out, at a rim (grown by rim_margin)
+  std::size_t voxels_line_ends = 0;    ///< voxels added continuing thin structures' ends
   std::size_t voxels_out = 0;          ///< occupied voxels planned against
   double spacing = 0;                  ///< measured point spacing, metres (0: not measured)
   double isolated_radius = 0;          ///< as applied, metres
   int isolated_min_points = 0;         ///< as applied
   double hole_span = 0;                ///< as applied, metres
   double edge_margin = 0;              ///< as applied, metres
+  double rim_margin = 0;               ///< as applied, metres (beyond margin)
+  double line_end_margin = 0;          ///< as applied, metres
   double margin = 0;                   ///< as applied, metres
 };
 
