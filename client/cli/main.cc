@@ -85,7 +85,7 @@ aquavis::program::Flag& AddPoint(FlagTable* t, const std::string& name, std::siz
 struct PlanFlags {
   std::optional<std::string> request, obstacles, features, robot, memory;
   std::optional<std::vector<double>> start, goal;
-  std::optional<double> voxel_size, budget, noise_sigma, edge_margin;
+  std::optional<double> voxel_size, budget, noise_sigma, edge_margin, spot_size;
   std::optional<long> states;
   bool aquanav = false, raw_map = false;
 };
@@ -107,6 +107,10 @@ void AddPlanFlags(FlagTable* t, PlanFlags* p) {
   t->Number("--edge-margin", &p->edge_margin, -kInf, kInf, false, "METRES",
             "grow the edges of mapped surfaces by this, for untextured spots over corners "
             "(Scene.interpretation.edge_margin; default 0)");
+  t->Number("--spot-size", &p->spot_size, -kInf, kInf, false, "METRES",
+            "the largest untextured spot the map may have: surfaces' rims keep more clearance "
+            "and thin structures' ends continue by it (Scene.interpretation.spot_size; default "
+            "0.75; 0: neither)");
   t->Switch("--raw-map", &p->raw_map,
             "plan against every point's voxel as it is: no isolated points dropped, no holes "
             "closed (Scene.interpretation.enabled = false)");
@@ -230,6 +234,7 @@ v1::PlanRequest PlanRequestFromFlags(const PlanFlags& p) {
   v1::MapInterpretation* map = r.mutable_scene()->mutable_interpretation();
   if (p.noise_sigma) map->set_noise_sigma(*p.noise_sigma);
   if (p.edge_margin) map->set_edge_margin(*p.edge_margin);
+  if (p.spot_size) map->set_spot_size(*p.spot_size);
   if (p.raw_map) map->set_enabled(false);
   if (p.robot) {
     const std::string& robot = *p.robot;
@@ -337,7 +342,9 @@ class PlanCommand : public Command {
       map = "; map: " + std::to_string(m.points_in()) + " points, " +
             std::to_string(m.points_isolated()) + " isolated dropped, " +
             std::to_string(m.voxels_closed()) + " voxels closed, spacing " + Fixed(m.spacing(), 3) +
-            " m, margin " + Fixed(m.margin(), 3) + " m";
+            " m, margin " + Fixed(m.margin(), 3) + " m, " + std::to_string(m.voxels_rims()) +
+            " rim voxels +" + Fixed(m.rim_margin(), 3) + " m, " +
+            std::to_string(m.voxels_line_ends()) + " voxels continuing thin ends";
     }
     std::fprintf(stderr,
                  "aquavis: %s%s, M %.3f, length %.2f m, min clearance %.3f m, %.1f ms "

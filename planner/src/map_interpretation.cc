@@ -61,10 +61,7 @@ double LosslessHoleSpan(const RobotModel& robot) {
   return robot.body_size.minCoeff() + 2 * robot.clearance;
 }
 
-double RimMargin(double spot, const RobotModel& robot) {
-  const double c = robot.clearance;
-  return std::sqrt(c * c + 0.25 * spot * spot) - c;
-}
+double RimMargin(double spot) { return 0.5 * spot; }
 
 MapInterpretation ResolveMapInterpretation(const MapInterpretationOptions& options,
                                            const RobotModel& robot,
@@ -78,7 +75,7 @@ MapInterpretation ResolveMapInterpretation(const MapInterpretationOptions& optio
   m.isolated_radius = options.isolated_radius;
   m.hole_span = options.hole_span ? *options.hole_span : LosslessHoleSpan(robot);
   m.edge_margin = options.edge_margin;
-  m.rim_margin = RimMargin(options.spot_size, robot);
+  m.rim_margin = RimMargin(options.spot_size);
   m.line_end_margin = options.spot_size;
   m.margin = options.noise_k * options.noise_sigma;
   return m;
@@ -584,7 +581,7 @@ BlockShape ShapeAt(const VoxelKey& k, const VoxelOccupancy& occ) {
 }
 
 // A thin structure (a column, a cable, a rail): at most about two voxels across (or round), at
-// least three along, three times longer than wide. Noise widens a column evenly, while a plane's
+// least three along, 2.5 times longer than wide. Noise widens a column evenly, while a plane's
 // edge stays flat.
 bool IsLine(const BlockShape& b) {
   const bool thin = b.values[1] < kLineWidth + 2 * b.values[0];
@@ -601,8 +598,9 @@ Eigen::Vector3d LineEnd(const BlockShape& b) {
 
 }  // namespace
 
-RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double line_end_margin,
-                   const std::vector<Eigen::Vector3d>& keep_clear, double keep_radius) {
+RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double rim_margin, double margin,
+                   double line_end_margin, const std::vector<Eigen::Vector3d>& keep_clear,
+                   double keep_radius) {
   RimSplit out;
   if (sorted->empty()) return out;
   const VoxelOccupancy occ(*sorted, kEdgeBlock);
@@ -614,10 +612,11 @@ RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double line_end_
   const auto reach = static_cast<std::int64_t>(std::floor(line_end_margin / voxel + 1e-9));
   std::vector<VoxelKey> fills;
   std::size_t kept = 0;
+  const double keep_rim = keep_radius + rim_margin + margin;
   for (std::size_t i = 0; i < sorted->size(); ++i) {
     const VoxelKey k = (*sorted)[i];
     const bool low = counts[i] < threshold && Footprint(RowsAt(k, occ)) < kRimFootprint &&
-                     !NearAny(k, voxel, keep_clear, keep_radius);
+                     !NearAny(k, voxel, keep_clear, keep_rim);
     Eigen::Vector3d end = Eigen::Vector3d::Zero();
     if (low) {
       const BlockShape shape = ShapeAt(k, occ);
@@ -628,10 +627,17 @@ RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double line_end_
       end = LineEnd(shape);
     }
     (*sorted)[kept++] = k;
-    for (std::int64_t t = 1; t <= reach && !end.isZero(); ++t) {
-      const Eigen::Vector3d c = double(t) * end;
-      const VoxelKey g{k[0] + std::lround(c.x()), k[1] + std::lround(c.y()),
-                       k[2] + std::lround(c.z())};
+    // Past the structure's own voxels (the end may be a voxel or two short of its last), then
+    // `reach` voxels on, stopping at anything occupied.
+    std::int64_t t = 1, added = 0;
+    const auto at = [&](std::int64_t j) {
+      const Eigen::Vector3d c = double(j) * end;
+      return VoxelKey{k[0] + std::lround(c.x()), k[1] + std::lround(c.y()),
+                      k[2] + std::lround(c.z())};
+    };
+    while (!end.isZero() && t <= kEdgeBlock && occ.Has(at(t))) ++t;
+    for (; !end.isZero() && added < reach; ++t, ++added) {
+      const VoxelKey g = at(t);
       if (occ.Has(g) || NearAny(g, voxel, keep_clear, keep_radius)) break;
       fills.push_back(g);
     }

@@ -112,19 +112,22 @@ std::size_t DilateEdges(std::vector<VoxelKey>* sorted, const std::vector<VoxelKe
 /// structure (block eigenvalues l0 <= l1 <= l2, voxels squared: l1 < kLineWidth + 2 l0, the
 /// cross-section thin or round; l2 >= kLineLength and l2 >= kLineAspect l1)
 /// at its end (block mean at least kLineEndShift voxels along the axis) are continued along the
-/// axis by `line_end_margin` metres (stopping at an occupied voxel); the others are rims, moved
-/// out of *sorted into RimSplit::rims. *sorted stays sorted and distinct. Nothing within
-/// `keep_radius` of a `keep_clear` point is a rim or added.
+/// axis by `line_end_margin` metres past the structure's last voxel (stopping at an occupied
+/// voxel); the others are rims, moved
+/// out of *sorted into RimSplit::rims. *sorted stays sorted and distinct. No voxel within
+/// keep_radius + rim_margin + margin (every box's) of a `keep_clear` point is a rim, none within
+/// keep_radius is added.
 constexpr int kRimFootprint = 20;  ///< of 25: a rim's block projects onto less along every axis
 constexpr double kLineWidth = 0.3;
-constexpr double kLineAspect = 3;
+constexpr double kLineAspect = 2.5;
 constexpr double kLineLength = 0.5;
 constexpr double kLineEndShift = 0.5;
 struct RimSplit {
   std::vector<VoxelKey> rims;       ///< sorted
   std::size_t line_end_voxels = 0;  ///< added to *sorted
 };
-RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double line_end_margin,
-                   const std::vector<Eigen::Vector3d>& keep_clear = {}, double keep_radius = 0);
+RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double rim_margin, double margin,
+                   double line_end_margin, const std::vector<Eigen::Vector3d>& keep_clear = {},
+                   double keep_radius = 0);
 
 }  // namespace aquavis::internal

@@ -258,6 +258,126 @@ TEST(MapInterpretationTest, TheNoiseMarginGrowsTheBoxes) {
   EXPECT_NEAR(b->map_report().margin, 0.06, 1e-12);
 }
 
+// A vertical plate 3 m wide, 1.5 m high (x from 0, z from 0, y = 0.021), sampled every 4 cm on
+// both faces 1 cm apart, less the samples within `r` of `spot` (an untextured spot).
+PointCloud PlateSurface(const Eigen::Vector3d& spot, double r) {
+  PointCloud c;
+  for (double u = 0; u <= 3 + 1e-9; u += 0.04) {
+    for (double z = 0; z <= 1.5 + 1e-9; z += 0.04) {
+      for (double y : {0.021, 0.031}) {
+        const Eigen::Vector3d p(0.013 + u, y, 0.017 + z);
+        if ((p - spot).norm() > r) c.push_back(p.cast<float>());
+      }
+    }
+  }
+  return c;
+}
+
+// Distance from the axis-aligned body (extents `body`) centred at `p` to the true plate.
+double TruePlateDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& body) {
+  const Eigen::Vector3d lo(0.013, 0.021, 0.017), hi(3.013, 0.031, 1.517);
+  Eigen::Vector3d gap;
+  for (int a = 0; a < 3; ++a) {
+    gap[a] = std::max({lo[a] - (p[a] + 0.5 * body[a]), (p[a] - 0.5 * body[a]) - hi[a], 0.0});
+  }
+  return gap.norm();
+}
+
+// Poses on a grid around the plate's top right corner, as close to the map as the clearance
+// allows: how near the worst one comes to the true plate.
+double WorstTrueClearance(const CollisionWorld& w, const Eigen::Vector3d& body, double c) {
+  double worst = INFINITY;
+  for (double x = 2.3; x <= 4.0; x += 0.05) {
+    for (double y = -1.0; y <= 1.0; y += 0.1) {
+      for (double z = 0.8; z <= 2.5; z += 0.05) {
+        Pose p;
+        p.position = {x, y, z};
+        if (w.BodyDistance(body, p).min_distance() < c) continue;  // the planner would refuse it
+        worst = std::min(worst, TruePlateDistance(p.position, body));
+      }
+    }
+  }
+  return worst;
+}
+
+TEST(MapInterpretationTest, ARimKeepsTheClearanceToWhatASpotHid) {
+  const RobotModel robot = RobotModel::Aqua2();
+  EXPECT_EQ(RimMargin(0.5), 0.25);
+  EXPECT_EQ(RimMargin(0), 0);
+  // A 0.5 m spot over the plate's top right corner: no lattice line between the remaining
+  // samples passes through the corner. Poses the map allows (clearance >= c) keep c from the true plate with the
+  // rims' margin, and come closer without it.
+  Scene s;
+  s.obstacle_cloud = PlateSurface({3.013, 0.026, 1.517}, 0.25);
+  s.voxel_size = kV;
+  const double c = robot.clearance;
+  const Eigen::Vector3d body(0.13, 0.13, 0.13);
+  MapInterpretationOptions with, without;
+  without.spot_size = 0;
+  CollisionWorldOptions a, b;
+  a.interpretation = ResolveMapInterpretation(with, robot);
+  b.interpretation = ResolveMapInterpretation(without, robot);
+  const auto wa = CollisionWorld::Create(s, a), wb = CollisionWorld::Create(s, b);
+  ASSERT_TRUE(wa.ok() && wb.ok());
+  EXPECT_GT(wa->map_report().voxels_rims, 0u);
+  EXPECT_NEAR(wa->map_report().rim_margin, RimMargin(kSpotSize), 1e-12);
+  EXPECT_EQ(wb->map_report().voxels_rims, 0u);
+  EXPECT_GE(WorstTrueClearance(*wa, body, c), c - 0.005);
+  EXPECT_LT(WorstTrueClearance(*wb, body, c), c - 0.05);
+}
+
+TEST(MapInterpretationTest, ACompleteSurfaceHasRimsOnlyAtItsBorder) {
+  // A plane 4 x 3 m with noise up to 5 cm across it: its voxels are one to two thick, but only the
+  // border (within 0.3 m of its edge) is a rim.
+  Rng rng(11);
+  PointCloud c = Plane(0.04);
+  for (Eigen::Vector3f& p : c) p.y() += float(rng.Uniform(-0.05, 0.05));
+  Scene s;
+  s.obstacle_cloud = c;
+  s.voxel_size = kV;
+  CollisionWorldOptions o;
+  o.interpretation = ResolveMapInterpretation({}, RobotModel::Aqua2());
+  const auto b = internal::VoxelizeCloud(c, kV, true, true, o.interpretation);
+  ASSERT_TRUE(b.ok());
+  EXPECT_GT(b->report.voxels_rims, 0u);
+  for (const internal::VoxelBox& x : b->rim_boxes) {
+    for (std::int64_t i = x.lo[0]; i <= x.hi[0]; ++i) {
+      for (std::int64_t k = x.lo[2]; k <= x.hi[2]; ++k) {
+        const double u = (double(i) + 0.5) * kV, z = (double(k) + 0.5) * kV;
+        EXPECT_TRUE(u < 0.35 || u > 3.7 || z < 0.35 || z > 2.7) << "rim at " << u << ", " << z;
+      }
+    }
+  }
+}
+
+TEST(MapInterpretationTest, AThinColumnsHiddenEndContinues) {
+  // A column of radius 5 cm (two voxels across) from z = 0 to 2 m whose top 0.6 m is untextured.
+  PointCloud c;
+  for (double z = 0; z <= 1.4; z += 0.04) {
+    for (int a = 0; a < 8; ++a) {
+      const double t = 2 * kPi * a / 8;
+      c.emplace_back(float(1.1 + 0.045 * std::cos(t)), float(1.1 + 0.045 * std::sin(t)), float(z));
+    }
+  }
+  const auto top = [&](double spot) {
+    MapInterpretationOptions o;
+    o.spot_size = spot;
+    const MapInterpretation m = ResolveMapInterpretation(o, RobotModel::Aqua2());
+    const auto b = internal::VoxelizeCloud(c, kV, true, true, m);
+    double z = -INFINITY;
+    for (const auto* list : {&b->boxes, &b->rim_boxes}) {
+      for (const internal::VoxelBox& x : *list) z = std::max(z, double(x.hi[2] + 1) * kV);
+    }
+    return std::make_pair(z, b->report.voxels_line_ends);
+  };
+  const auto [raw_top, raw_added] = top(0);
+  EXPECT_LT(raw_top, 1.55);
+  EXPECT_EQ(raw_added, 0u);
+  const auto [grown_top, added] = top(0.75);
+  EXPECT_GE(grown_top, 1.4 + 0.75 - 0.1);
+  EXPECT_GT(added, 0u);
+}
+
 TEST(MapInterpretationTest, RangesAreCheckedWithTheFieldName) {
   Scene s;
   s.interpretation.noise_sigma = -0.1;

@@ -90,6 +90,7 @@ TEST(ConvertTest, TheMapInterpretationMapsAndItsReportGoesOut) {
   m->set_noise_sigma(0.02);
   m->set_noise_k(2);
   m->set_edge_margin(0.3);
+  m->set_spot_size(0.4);
   const auto got = FromProto(req, Limits());
   ASSERT_TRUE(got.ok()) << got.status().ToString();
   const MapInterpretationOptions& o = got->scene.interpretation;
@@ -100,6 +101,7 @@ TEST(ConvertTest, TheMapInterpretationMapsAndItsReportGoesOut) {
   EXPECT_EQ(o.noise_sigma, 0.02);
   EXPECT_EQ(o.noise_k, 2);
   EXPECT_EQ(o.edge_margin, 0.3);
+  EXPECT_EQ(o.spot_size, 0.4);
   // Back to the wire and again: the same options.
   v1::Scene back;
   ToProto(got->scene, &back);
@@ -116,6 +118,10 @@ TEST(ConvertTest, TheMapInterpretationMapsAndItsReportGoesOut) {
   r.voxels_closed = 7;
   r.spacing = 0.05;
   r.margin = 0.02;
+  r.voxels_rims = 5;
+  r.rim_margin = 0.11;
+  r.voxels_line_ends = 3;
+  r.line_end_margin = 0.75;
   v1::MapReport out;
   ToProto(r, &out);
   EXPECT_TRUE(out.interpreted());
@@ -124,6 +130,16 @@ TEST(ConvertTest, TheMapInterpretationMapsAndItsReportGoesOut) {
   EXPECT_EQ(out.voxels_closed(), 7u);
   EXPECT_EQ(out.spacing(), 0.05);
   EXPECT_EQ(out.margin(), 0.02);
+  EXPECT_EQ(out.voxels_rims(), 5u);
+  EXPECT_EQ(out.rim_margin(), 0.11);
+  EXPECT_EQ(out.voxels_line_ends(), 3u);
+  EXPECT_EQ(out.line_end_margin(), 0.75);
+  m->set_noise_sigma(0);
+  m->set_spot_size(2.5);
+  const auto big = FromProto(req, Limits());
+  ASSERT_FALSE(big.ok());
+  EXPECT_EQ(big.status().message().rfind("scene.interpretation.spot_size: ", 0), 0u)
+      << big.status().message();
 }
 
 TEST(ConvertTest, FeatureCloudDefaultsToTheObstacleCloud) {

@@ -182,6 +182,7 @@ void InterpretationFromProto(const v1::MapInterpretation& in, MapInterpretationO
   if (in.has_noise_sigma()) out->noise_sigma = in.noise_sigma();
   if (in.has_noise_k()) out->noise_k = in.noise_k();
   if (in.has_edge_margin()) out->edge_margin = in.edge_margin();
+  if (in.has_spot_size()) out->spot_size = in.spot_size();
 }
 
 Status SceneFromProto(const v1::Scene& in, Scene* out) {
@@ -550,6 +551,10 @@ void ToProto(const MapReport& m, v1::MapReport* out) {
   out->set_margin(m.margin);
   out->set_voxels_edges(m.voxels_edges);
   out->set_edge_margin(m.edge_margin);
+  out->set_voxels_rims(m.voxels_rims);
+  out->set_rim_margin(m.rim_margin);
+  out->set_voxels_line_ends(m.voxels_line_ends);
+  out->set_line_end_margin(m.line_end_margin);
 }
 
 void ToProto(const RobotModel& robot, v1::Robot* out) {
@@ -625,6 +630,7 @@ void ToProto(const Scene& scene, v1::Scene* out) {
   if (m.noise_sigma != defaults.noise_sigma) p->set_noise_sigma(m.noise_sigma);
   if (m.noise_k != defaults.noise_k) p->set_noise_k(m.noise_k);
   if (m.edge_margin != defaults.edge_margin) p->set_edge_margin(m.edge_margin);
+  if (m.spot_size != defaults.spot_size) p->set_spot_size(m.spot_size);
 }
 
 v1::PlanRequest ToPlanRequest(const Pose& start, const Eigen::Vector3d& goal, const Scene& scene) {

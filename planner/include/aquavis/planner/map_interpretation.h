@@ -58,7 +58,7 @@
 namespace aquavis {
 
 /// The default MapInterpretationOptions::spot_size, metres.
-constexpr double kSpotSize = 0.75;
+constexpr double kSpotSize = 0.5;
 
 /// The request's choices (proto Scene.interpretation); every default documented here.
 struct MapInterpretationOptions {
@@ -77,7 +77,7 @@ struct MapInterpretationOptions {
   /// with large untextured spots over small objects.
   double edge_margin = 0;
   /// The largest untextured spot the map may have, metres, in [0, 2] (step 5): rims keep
-  /// RimMargin(spot_size, robot) more clearance and thin structures' ends continue by spot_size.
+  /// RimMargin(spot_size) more clearance and thin structures' ends continue by spot_size.
   /// 0: neither. Default kSpotSize, chosen by measurement (docs/benchmarks.md).
   double spot_size = kSpotSize;
   /// The sensor's noise, one standard deviation, metres, >= 0 (0: none stated, no margin).
@@ -90,9 +90,10 @@ struct MapInterpretationOptions {
 
 /// min(body_size) + 2 clearance: the narrowest gap the body could pass keeping its clearance.
 double LosslessHoleSpan(const RobotModel& robot);
-/// sqrt(c^2 + (spot / 2)^2) - c for c = robot.clearance: the margin at a rim that keeps the
-/// clearance to a convex edge or corner a spot of that diameter hid (step 5).
-double RimMargin(double spot, const RobotModel& robot);
+/// spot / 2: a surface point an untextured spot of that diameter hid lies within spot / 2 of the
+/// samples at the hole's rim, so a body that keeps c + spot / 2 from them keeps c from it,
+/// whatever the surface's shape and the direction of approach (step 5).
+double RimMargin(double spot);
 
 /// The interpretation as the collision world applies it: every choice a number. Default: off
 /// (CollisionWorld's own contract is the raw occupancy; the planner and the service resolve the
