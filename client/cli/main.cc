@@ -110,7 +110,7 @@ void AddPlanFlags(FlagTable* t, PlanFlags* p) {
   t->Number("--spot-size", &p->spot_size, -kInf, kInf, false, "METRES",
             "the largest untextured spot the map may have: surfaces' rims keep more clearance "
             "and thin structures' ends continue by it (Scene.interpretation.spot_size; default "
-            "0.75; 0: neither)");
+            "0.5; 0: neither)");
   t->Switch("--raw-map", &p->raw_map,
             "plan against every point's voxel as it is: no isolated points dropped, no holes "
             "closed (Scene.interpretation.enabled = false)");

@@ -70,7 +70,7 @@ MapInterpretation ResolveMapInterpretation(const MapInterpretationOptions& optio
   m.enabled = options.enabled;
   if (!m.enabled) return m;
   m.keep_clear = std::move(keep_clear);
-  m.keep_clear_radius = robot.clearance + 0.5 * robot.body_size.norm();
+
   m.isolated_min_points = options.isolated_min_points;
   m.isolated_radius = options.isolated_radius;
   m.hole_span = options.hole_span ? *options.hole_span : LosslessHoleSpan(robot);
@@ -78,6 +78,9 @@ MapInterpretation ResolveMapInterpretation(const MapInterpretationOptions& optio
   m.rim_margin = RimMargin(options.spot_size);
   m.line_end_margin = options.spot_size;
   m.margin = options.noise_k * options.noise_sigma;
+  // The body anywhere about a keep-clear point, beyond the clearance and every box's margin (a
+  // box grown by m on each side reaches sqrt(3) m further at its corners).
+  m.keep_clear_radius = robot.clearance + 0.5 * robot.body_size.norm() + std::sqrt(3.0) * m.margin;
   return m;
 }
 
@@ -598,7 +601,7 @@ Eigen::Vector3d LineEnd(const BlockShape& b) {
 
 }  // namespace
 
-RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double rim_margin, double margin,
+RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double rim_margin,
                    double line_end_margin, const std::vector<Eigen::Vector3d>& keep_clear,
                    double keep_radius) {
   RimSplit out;
@@ -612,7 +615,7 @@ RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double rim_margi
   const auto reach = static_cast<std::int64_t>(std::floor(line_end_margin / voxel + 1e-9));
   std::vector<VoxelKey> fills;
   std::size_t kept = 0;
-  const double keep_rim = keep_radius + rim_margin + margin;
+  const double keep_rim = keep_radius + std::sqrt(3.0) * rim_margin;  // a grown box's corner
   for (std::size_t i = 0; i < sorted->size(); ++i) {
     const VoxelKey k = (*sorted)[i];
     const bool low = counts[i] < threshold && Footprint(RowsAt(k, occ)) < kRimFootprint &&

@@ -115,8 +115,8 @@ std::size_t DilateEdges(std::vector<VoxelKey>* sorted, const std::vector<VoxelKe
 /// axis by `line_end_margin` metres past the structure's last voxel (stopping at an occupied
 /// voxel); the others are rims, moved
 /// out of *sorted into RimSplit::rims. *sorted stays sorted and distinct. No voxel within
-/// keep_radius + rim_margin + margin (every box's) of a `keep_clear` point is a rim, none within
-/// keep_radius is added.
+/// keep_radius + sqrt(3) rim_margin of a `keep_clear` point is a rim, none within keep_radius is
+/// added.
 constexpr int kRimFootprint = 20;  ///< of 25: a rim's block projects onto less along every axis
 constexpr double kLineWidth = 0.3;
 constexpr double kLineAspect = 2.5;
@@ -126,7 +126,7 @@ struct RimSplit {
   std::vector<VoxelKey> rims;       ///< sorted
   std::size_t line_end_voxels = 0;  ///< added to *sorted
 };
-RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double rim_margin, double margin,
+RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double rim_margin,
                    double line_end_margin, const std::vector<Eigen::Vector3d>& keep_clear = {},
                    double keep_radius = 0);
 

@@ -326,6 +326,40 @@ TEST(MapInterpretationTest, ARimKeepsTheClearanceToWhatASpotHid) {
   EXPECT_LT(WorstTrueClearance(*wb, body, c), c - 0.05);
 }
 
+TEST(MapInterpretationTest, RimsAndEndsNeverRefuseAnEndTheRawMapAllows) {
+  // Bodies at random points and orientations about the plate's corner spot, with noise stated:
+  // where the raw map leaves the clearance, the interpreted map keeping that point clear does too.
+  const RobotModel robot = RobotModel::Aqua2();
+  Scene s;
+  s.obstacle_cloud = PlateSurface({3.013, 0.026, 1.517}, 0.25);
+  s.voxel_size = kV;
+  MapInterpretationOptions o;
+  o.noise_sigma = 0.02;
+  CollisionWorldOptions raw;
+  raw.interpretation = ResolveMapInterpretation(o, robot);
+  raw.interpretation.rim_margin = 0;
+  raw.interpretation.line_end_margin = 0;
+  const auto wr = CollisionWorld::Create(s, raw);
+  ASSERT_TRUE(wr.ok());
+  Rng rng(5);
+  int tried = 0;
+  for (int i = 0; i < 200 && tried < 40; ++i) {
+    Pose p;
+    p.position = {rng.Uniform(2.0, 4.5), rng.Uniform(-1.5, 1.5), rng.Uniform(0.5, 2.8)};
+    p.orientation = Eigen::Quaterniond(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1),
+                                       rng.Uniform(-1, 1)).normalized();
+    if (wr->BodyDistance(robot.body_size, p).min_distance() < robot.clearance) continue;
+    ++tried;
+    CollisionWorldOptions kept;
+    kept.interpretation = ResolveMapInterpretation(o, robot, {p.position});
+    const auto wk = CollisionWorld::Create(s, kept);
+    ASSERT_TRUE(wk.ok());
+    EXPECT_GE(wk->BodyDistance(robot.body_size, p).min_distance(), robot.clearance)
+        << p.position.transpose();
+  }
+  EXPECT_GE(tried, 20);
+}
+
 TEST(MapInterpretationTest, ACompleteSurfaceHasRimsOnlyAtItsBorder) {
   // A plane 4 x 3 m with noise up to 5 cm across it: its voxels are one to two thick, but only the
   // border (within 0.3 m of its edge) is a rim.

@@ -32,16 +32,17 @@ endforeach()
 add_executable(degraded_maps degraded_maps.cc)
 target_link_libraries(degraded_maps PRIVATE aquavis_convex_distance aquavis::planner
                       aquavis::scenes aquavis_warnings)
-# Three ctests (one core each): the surfaces with strays, the noisy maps, and the holes with
-# surface edges grown (Scene.interpretation.edge_margin 0.5: at the default 0, holes over the
-# convex corners of small boxes stay open). All degradations at once are measured, not asserted
-# here: at the default one AquaVis plan in 11 comes below (docs/benchmarks.md).
+# Four ctests (one core each), all at the default interpretation: the surfaces with strays, the
+# noisy maps, the holes, and all degradations at once. Each passes only when no plan reported
+# safe comes below d_safe - 5 mm against the true surfaces (unseen ones included).
 set(_degraded_common --budget 2 --step 0.02 --seeds 1)
 add_test(NAME property.degraded_maps.surfaces
   COMMAND degraded_maps --maps dense,sparse,strays ${_degraded_common})
 add_test(NAME property.degraded_maps.noise COMMAND degraded_maps --maps noise ${_degraded_common})
-add_test(NAME property.degraded_maps.holes
-  COMMAND degraded_maps --maps holes --edge-margin 0.5 ${_degraded_common})
+add_test(NAME property.degraded_maps.holes COMMAND degraded_maps --maps holes ${_degraded_common})
+add_test(NAME property.degraded_maps.combined
+  COMMAND degraded_maps --maps combined ${_degraded_common})
 set_tests_properties(property.degraded_maps.surfaces property.degraded_maps.noise
-  property.degraded_maps.holes PROPERTIES LABELS property TIMEOUT 900
+  property.degraded_maps.holes property.degraded_maps.combined PROPERTIES LABELS property
+  TIMEOUT 900
   PASS_REGULAR_EXPRESSION "interpretation on, 0 plans below d_safe - 5 mm")

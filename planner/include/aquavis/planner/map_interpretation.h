@@ -34,7 +34,24 @@
 //     interior); where its outward side (away from the block's centroid, in the plane of least
 //     variance) stayed open after closing, the surface is continued by edge_margin in that plane.
 //     The price: a real opening in a sheet narrows by up to 2 edge_margin.
-//  5. Noise. A stated sensor noise sigma (metres, one standard deviation) inflates every cloud box
+//  5. Rims and thin ends (spot_size > 0, default kSpotSize = 0.5 m: the largest untextured spot
+//     the map is taken to have). A spot over a convex edge or corner, or over a column's end,
+//     removes surface that no lattice line between the remaining samples passes through. Among
+//     the voxels of the occupancy after steps 3 and 4 whose block (5 x 5 x 5) holds fewer than
+//     kEdgeShare of the map's median and projects onto fewer than 20 of its 25 footprint cells
+//     along every axis (a surface's interior covers its footprint however thick noise makes it):
+//       - a thin structure's (block eigenvalues: cross-section narrow or round, the axis 2.5 times
+//         longer) end continues along its axis by spot_size past its last voxel, stopping at
+//         anything occupied: the column's hidden top is there;
+//       - the others are rims and keep RimMargin = spot_size / 2 more clearance: a surface point
+//         a spot hid lies within spot / 2 of the samples at the hole's rim, so a body that keeps
+//         clearance + spot / 2 from them keeps the clearance from it, from any direction.
+//     Not a rim: a hole's edge whose block holds two faces (a spot over a box's convex edge):
+//     there the 13-direction closing along the edge and the rims of the faces beside it are all
+//     that act (docs/benchmarks.md measures that case). Nothing within the keep-clear radius
+//     (plus the margins) of the start or the goal is grown. The price: a real opening bounded
+//     by sheet edges (not box edges) narrows by spot_size.
+//  6. Noise. A stated sensor noise sigma (metres, one standard deviation) inflates every cloud box
 //     by margin = noise_k * sigma on each side (default k = 1, chosen by measurement: noisy
 //     samples in front of the surface already pull the voxels' envelope towards the vehicle; see
 //     docs/benchmarks.md), so the clearance holds against a surface that far behind its samples.
@@ -110,13 +127,13 @@ struct MapInterpretation {
   /// the start, where the vehicle is, and the goal), so that a guess never refuses a plan that the
   /// measured map allows.
   std::vector<Eigen::Vector3d> keep_clear;
-  double keep_clear_radius = 0;  ///< metres
+  double keep_clear_radius = 0;  ///< metres (clearance + half the body's diagonal + sqrt(3) margin)
   double margin = 0;             ///< metres added around every cloud box
 };
 
-/// The request's options with the robot's lossless span filled in, and grown edges kept clear of
-/// the body at `keep_clear` (the start and the goal; radius clearance + the body's half
-/// diagonal). Options must be valid.
+/// The request's options with the robot's lossless span filled in, and grown edges, rims and
+/// thin ends kept clear of the body at `keep_clear` (the start and the goal; radius clearance +
+/// the body's half diagonal + the noise margin). Options must be valid.
 MapInterpretation ResolveMapInterpretation(const MapInterpretationOptions& options,
                                            const RobotModel& robot,
                                            std::vector<Eigen::Vector3d> keep_clear = {});
