@@ -406,19 +406,32 @@ using BlockRows = std::array<std::array<std::uint64_t, 2 * kEdgeBlock + 1>, 2 * 
 BlockRows RowsAt(const VoxelKey& k, const VoxelOccupancy& occ) {
   BlockRows rows{};
   constexpr int w = 2 * kEdgeBlock + 1;
+  if (occ.dense()) {  // one index, then the strides of y and z
+    const std::int64_t base = occ.IndexOf({k[0] - kEdgeBlock, k[1] - kEdgeBlock, k[2] - kEdgeBlock});
+    const std::int64_t sy = occ.Stride({0, 1, 0}), sz = occ.Stride({0, 0, 1});
+    for (int z = 0; z < w; ++z) {
+      for (int y = 0; y < w; ++y) rows[y][z] = occ.Bits(base + y * sy + z * sz, w);
+    }
+    return rows;
+  }
   for (int dz = -kEdgeBlock; dz <= kEdgeBlock; ++dz) {
     for (int dy = -kEdgeBlock; dy <= kEdgeBlock; ++dy) {
       std::uint64_t& r = rows[dy + kEdgeBlock][dz + kEdgeBlock];
-      if (occ.dense()) {
-        r = occ.Bits(occ.IndexOf({k[0] - kEdgeBlock, k[1] + dy, k[2] + dz}), w);
-        continue;
-      }
       for (int dx = -kEdgeBlock; dx <= kEdgeBlock; ++dx) {
         if (occ.Has({k[0] + dx, k[1] + dy, k[2] + dz})) r |= std::uint64_t{1} << (dx + kEdgeBlock);
       }
     }
   }
   return rows;
+}
+
+// Set bits of a block row (2 kEdgeBlock + 1 = 5 bits), by table: the portable popcount is a call.
+int RowCount(std::uint64_t r) {
+  static constexpr std::array<std::uint8_t, 32> kBits = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3,
+                                                         3, 4, 1, 2, 2, 3, 2, 3, 3, 4, 2, 3, 3, 4,
+                                                         3, 4, 4, 5};
+  static_assert(2 * kEdgeBlock + 1 == 5, "the table is for 5-bit rows");
+  return kBits[r & 31];
 }
 
 // The largest of the block's three axis projections, in cells of its 5 x 5 footprint: a surface's
@@ -434,8 +447,8 @@ int Footprint(const BlockRows& rows) {
       y_or |= rows[b][a];  // a = dz: over dy
       along_x += rows[a][b] != 0;
     }
-    along_z += __builtin_popcountll(z_or);
-    along_y += __builtin_popcountll(y_or);
+    along_z += RowCount(z_or);
+    along_y += RowCount(y_or);
   }
   return std::max({along_x, along_y, along_z});
 }
@@ -445,7 +458,7 @@ std::vector<int> BlockCounts(const std::vector<VoxelKey>& sorted, const VoxelOcc
   std::vector<int> counts(sorted.size(), 0);
   for (std::size_t i = 0; i < sorted.size(); ++i) {
     for (const auto& plane : RowsAt(sorted[i], occ)) {
-      for (std::uint64_t r : plane) counts[i] += __builtin_popcountll(r);
+      for (std::uint64_t r : plane) counts[i] += RowCount(r);
     }
   }
   return counts;
@@ -551,6 +564,39 @@ std::size_t DilateEdges(std::vector<VoxelKey>* sorted, const std::vector<VoxelKe
 namespace aquavis::internal {
 namespace {
 
+// The median block count (BlockCounts) over a deterministic sample of at most kRimSample voxels.
+double MedianBlockCount(const std::vector<VoxelKey>& sorted, const VoxelOccupancy& occ) {
+  const std::size_t step = std::max<std::size_t>(1, sorted.size() / kRimSample);
+  std::vector<VoxelKey> sample;
+  for (std::size_t i = 0; i < sorted.size(); i += step) sample.push_back(sorted[i]);
+  std::vector<int> counts = BlockCounts(sample, occ);
+  const auto mid = counts.begin() + static_cast<std::ptrdiff_t>(counts.size() / 2);
+  std::nth_element(counts.begin(), mid, counts.end());
+  return *mid;
+}
+
+// True when k's block holds fewer than `threshold` occupied voxels; most blocks are a surface's
+// interior, so the count stops as soon as it reaches the threshold.
+bool SparseBlock(const VoxelKey& k, const VoxelOccupancy& occ, double threshold) {
+  constexpr int w = 2 * kEdgeBlock + 1;
+  int n = 0;
+  if (occ.dense()) {
+    const std::int64_t base = occ.IndexOf({k[0] - kEdgeBlock, k[1] - kEdgeBlock, k[2] - kEdgeBlock});
+    const std::int64_t sy = occ.Stride({0, 1, 0}), sz = occ.Stride({0, 0, 1});
+    for (int z = 0; z < w; ++z) {
+      for (int y = 0; y < w; ++y) {
+        n += RowCount(occ.Bits(base + y * sy + z * sz, w));
+        if (n >= threshold) return false;
+      }
+    }
+    return true;
+  }
+  for (const auto& plane : RowsAt(k, occ)) {
+    for (std::uint64_t r : plane) n += RowCount(r);
+  }
+  return n < threshold;
+}
+
 // The occupied offsets of k's block: their mean and principal axes (eigenvalues ascending,
 // voxels squared).
 struct BlockShape {
@@ -607,18 +653,14 @@ RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double rim_margi
   RimSplit out;
   if (sorted->empty()) return out;
   const VoxelOccupancy occ(*sorted, kEdgeBlock);
-  const std::vector<int> counts = BlockCounts(*sorted, occ);
-  std::vector<int> order = counts;
-  const auto mid = order.begin() + static_cast<std::ptrdiff_t>(order.size() / 2);
-  std::nth_element(order.begin(), mid, order.end());
-  const double threshold = kEdgeShare * *mid;
+  const double threshold = kEdgeShare * MedianBlockCount(*sorted, occ);
   const auto reach = static_cast<std::int64_t>(std::floor(line_end_margin / voxel + 1e-9));
   std::vector<VoxelKey> fills;
   std::size_t kept = 0;
   const double keep_rim = keep_radius + std::sqrt(3.0) * rim_margin;  // a grown box's corner
   for (std::size_t i = 0; i < sorted->size(); ++i) {
     const VoxelKey k = (*sorted)[i];
-    const bool low = counts[i] < threshold && Footprint(RowsAt(k, occ)) < kRimFootprint &&
+    const bool low = SparseBlock(k, occ, threshold) && Footprint(RowsAt(k, occ)) < kRimFootprint &&
                      !NearAny(k, voxel, keep_clear, keep_rim);
     Eigen::Vector3d end = Eigen::Vector3d::Zero();
     if (low) {

@@ -117,6 +117,7 @@ std::size_t DilateEdges(std::vector<VoxelKey>* sorted, const std::vector<VoxelKe
 /// out of *sorted into RimSplit::rims. *sorted stays sorted and distinct. No voxel within
 /// keep_radius + sqrt(3) rim_margin of a `keep_clear` point is a rim, none within keep_radius is
 /// added.
+constexpr std::size_t kRimSample = 4096;  ///< voxels sampled for the map's median block count
 constexpr int kRimFootprint = 20;  ///< of 25: a rim's block projects onto less along every axis
 constexpr double kLineWidth = 0.3;
 constexpr double kLineAspect = 2.5;
