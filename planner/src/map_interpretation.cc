@@ -407,7 +407,8 @@ BlockRows RowsAt(const VoxelKey& k, const VoxelOccupancy& occ) {
   BlockRows rows{};
   constexpr int w = 2 * kEdgeBlock + 1;
   if (occ.dense()) {  // one index, then the strides of y and z
-    const std::int64_t base = occ.IndexOf({k[0] - kEdgeBlock, k[1] - kEdgeBlock, k[2] - kEdgeBlock});
+    const std::int64_t base =
+        occ.IndexOf({k[0] - kEdgeBlock, k[1] - kEdgeBlock, k[2] - kEdgeBlock});
     const std::int64_t sy = occ.Stride({0, 1, 0}), sz = occ.Stride({0, 0, 1});
     for (int z = 0; z < w; ++z) {
       for (int y = 0; y < w; ++y) rows[y][z] = occ.Bits(base + y * sy + z * sz, w);
@@ -427,9 +428,9 @@ BlockRows RowsAt(const VoxelKey& k, const VoxelOccupancy& occ) {
 
 // Set bits of a block row (2 kEdgeBlock + 1 = 5 bits), by table: the portable popcount is a call.
 int RowCount(std::uint64_t r) {
-  static constexpr std::array<std::uint8_t, 32> kBits = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3,
-                                                         3, 4, 1, 2, 2, 3, 2, 3, 3, 4, 2, 3, 3, 4,
-                                                         3, 4, 4, 5};
+  static constexpr std::array<std::uint8_t, 32> kBits = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2,
+                                                         3, 2, 3, 3, 4, 1, 2, 2, 3, 2, 3,
+                                                         3, 4, 2, 3, 3, 4, 3, 4, 4, 5};
   static_assert(2 * kEdgeBlock + 1 == 5, "the table is for 5-bit rows");
   return kBits[r & 31];
 }
@@ -581,7 +582,8 @@ bool SparseBlock(const VoxelKey& k, const VoxelOccupancy& occ, double threshold)
   constexpr int w = 2 * kEdgeBlock + 1;
   int n = 0;
   if (occ.dense()) {
-    const std::int64_t base = occ.IndexOf({k[0] - kEdgeBlock, k[1] - kEdgeBlock, k[2] - kEdgeBlock});
+    const std::int64_t base =
+        occ.IndexOf({k[0] - kEdgeBlock, k[1] - kEdgeBlock, k[2] - kEdgeBlock});
     const std::int64_t sy = occ.Stride({0, 1, 0}), sz = occ.Stride({0, 0, 1});
     for (int z = 0; z < w; ++z) {
       for (int y = 0; y < w; ++y) {

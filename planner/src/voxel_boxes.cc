@@ -355,9 +355,8 @@ StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, b
   if (map.enabled && (map.rim_margin > 0 || map.line_end_margin > 0)) {
     out.report.rim_margin = map.rim_margin;
     out.report.line_end_margin = std::min(map.line_end_margin, kMaxHoleVoxels * voxel_size);
-    RimSplit split =
-        SplitRims(&*voxels, voxel_size, map.rim_margin, out.report.line_end_margin,
-                  map.keep_clear, map.keep_clear_radius);
+    RimSplit split = SplitRims(&*voxels, voxel_size, map.rim_margin, out.report.line_end_margin,
+                               map.keep_clear, map.keep_clear_radius);
     out.report.voxels_line_ends = split.line_end_voxels;
     out.report.voxels_rims = split.rims.size();
     if (map.rim_margin > 0) {

@@ -305,8 +305,8 @@ TEST(MapInterpretationTest, ARimKeepsTheClearanceToWhatASpotHid) {
   EXPECT_EQ(RimMargin(0.5), 0.25);
   EXPECT_EQ(RimMargin(0), 0);
   // A 0.5 m spot over the plate's top right corner: no lattice line between the remaining
-  // samples passes through the corner. Poses the map allows (clearance >= c) keep c from the true plate with the
-  // rims' margin, and come closer without it.
+  // samples passes through the corner. Poses the map allows (clearance >= c) keep c from the true
+  // plate with the rims' margin, and come closer without it.
   Scene s;
   s.obstacle_cloud = PlateSurface({3.013, 0.026, 1.517}, 0.25);
   s.voxel_size = kV;
@@ -347,7 +347,8 @@ TEST(MapInterpretationTest, RimsAndEndsNeverRefuseAnEndTheRawMapAllows) {
     Pose p;
     p.position = {rng.Uniform(2.0, 4.5), rng.Uniform(-1.5, 1.5), rng.Uniform(0.5, 2.8)};
     p.orientation = Eigen::Quaterniond(rng.Uniform(-1, 1), rng.Uniform(-1, 1), rng.Uniform(-1, 1),
-                                       rng.Uniform(-1, 1)).normalized();
+                                       rng.Uniform(-1, 1))
+                        .normalized();
     if (wr->BodyDistance(robot.body_size, p).min_distance() < robot.clearance) continue;
     ++tried;
     CollisionWorldOptions kept;

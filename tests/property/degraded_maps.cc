@@ -170,9 +170,9 @@ void RunOne(const aquavis::BuiltinScene& truth, const aquavis::BuiltinScene& map
     ++row->unsafe;
     const double gap = MapGap(truth, map, c, req.robot.body_size);
     if (gap > 0.5 * aquavis::kSpotSize) ++row->unseen;
-    std::printf("  BELOW: the map's nearest point to the true surface there is %.3f m away%s\n", gap,
-                gap > 0.5 * aquavis::kSpotSize ? " (unseen: beyond half the default spot size)"
-                                              : "");
+    std::printf(
+        "  BELOW: the map's nearest point to the true surface there is %.3f m away%s\n", gap,
+        gap > 0.5 * aquavis::kSpotSize ? " (unseen: beyond half the default spot size)" : "");
     const Eigen::Vector3d& w = c.worst_pose.position;
     const Eigen::Quaterniond& q = c.worst_pose.orientation;
     std::printf(
@@ -193,10 +193,11 @@ void RunOne(const aquavis::BuiltinScene& truth, const aquavis::BuiltinScene& map
 int main(int argc, char** argv) {
   Args args;
   if (!ParseArgs(argc, argv, &args)) {
-    std::fprintf(stderr,
-                 "usage: degraded_maps [--scenes a,b] [--maps dense,sparse,noise,strays,holes,"
-                 "combined] [--modes aquavis,aquanav] [--seeds N] [--runs R] [--budget S] "
-                 "[--step M] [--voxel V] [--interpretation on|off] [--edge-margin M] [--spot-size M]\n");
+    std::fprintf(
+        stderr,
+        "usage: degraded_maps [--scenes a,b] [--maps dense,sparse,noise,strays,holes,"
+        "combined] [--modes aquavis,aquanav] [--seeds N] [--runs R] [--budget S] "
+        "[--step M] [--voxel V] [--interpretation on|off] [--edge-margin M] [--spot-size M]\n");
     return 2;
   }
   std::map<std::string, aquavis::MapDegradation> known;
@@ -236,8 +237,7 @@ int main(int argc, char** argv) {
         refusals += " " + outcome + " " + std::to_string(n);
       std::printf("| %s | %s | %ld | %ld | %ld | %ld | %.3f | %ld%s | %.0f | %.0f |\n", m.c_str(),
                   mode.c_str(), r.plans, r.safe, r.unsafe, r.unseen, r.worst, r.refused,
-                  refusals.c_str(),
-                  Percentile(r.ms, 0.5), Percentile(r.ms, 0.95));
+                  refusals.c_str(), Percentile(r.ms, 0.5), Percentile(r.ms, 0.95));
     }
   }
   // The promise (map_interpretation.h) covers the surfaces the map has points near; a plan below
