@@ -40,7 +40,8 @@ namespace {
 // minimum segment clearance (-infinity when the call fails: refused, never followed blind).
 double PredictedClearance(client::Client* client, const v1::PlanRequest& base,
                           const v1::Scene& known, const ClosedLoopOptions& options,
-                          const Vehicle& vehicle, const std::vector<Waypoint>& waypoints) {
+                          const Vehicle& vehicle, const std::vector<Waypoint>& waypoints,
+                          const Eigen::Vector3d& plan_start, const Eigen::Vector3d& plan_end) {
   // Long enough for the whole plan at cruise speed, with room for turns.
   double length = 0;
   Eigen::Vector3d at = vehicle.pose().position;
@@ -56,8 +57,13 @@ double PredictedClearance(client::Client* client, const v1::PlanRequest& base,
   eval.mutable_robot()->set_clearance(options.clearance);
   *eval.mutable_scene() = known;
   eval.mutable_scene()->clear_feature_cloud();
+  // The plan's start and end first and last: the server reads the map as it did for the plan,
+  // since the interpretation keeps its guesses (rims, thin ends) clear of a trajectory's first
+  // and last states as of a plan's start and goal (map_interpretation.h). The two extra segments
+  // are the start error and the follower's goal radius.
+  *eval.add_trajectory() = v1::ToProto(plan_start, path.front().orientation);
   for (const Pose& p : path) *eval.add_trajectory() = v1::ToProto(p.position, p.orientation);
-  if (eval.trajectory_size() < 2) *eval.add_trajectory() = eval.trajectory(0);
+  *eval.add_trajectory() = v1::ToProto(plan_end, path.back().orientation);
   eval.set_check_occlusion(false);
   v1::EvaluateTrajectoryResponse er;
   if (!client->EvaluateTrajectory(eval, &er).ok()) return -std::numeric_limits<double>::infinity();
@@ -176,7 +182,9 @@ void FollowIfSafe(client::Client* client, const v1::PlanRequest& base,
   const std::vector<Waypoint> spaced = SpaceWaypoints(wps, options.waypoint_spacing);
   rec->predicted_clearance = std::numeric_limits<double>::infinity();
   if (options.check_tracking) {
-    rec->predicted_clearance = PredictedClearance(client, base, p.known, options, *vehicle, spaced);
+    rec->predicted_clearance =
+        PredictedClearance(client, base, p.known, options, *vehicle, spaced,
+                           p.plan.waypoints.front().position, p.plan.waypoints.back().position);
     rec->refused_tracking = !(rec->predicted_clearance >= options.clearance);
   }
   if (rec->refused_tracking) return;
