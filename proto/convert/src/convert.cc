@@ -15,7 +15,6 @@
 namespace aquavis::convert {
 namespace {
 
-
 Status Invalid(const std::string& field, const std::string& reason) {
   return Status::InvalidArgument(field, reason);
 }
