@@ -48,7 +48,8 @@
 //         clearance + spot / 2 from them keeps the clearance from it, from any direction.
 //     Not a rim: a hole's edge whose block holds two faces (a spot over a box's convex edge):
 //     there the 13-direction closing along the edge and the rims of the faces beside it are all
-//     that act (docs/benchmarks.md measures that case). Nothing within the keep-clear radius
+//     that act, and a 0.6 m spot on a 1 m box's corner leaves poses the map allows 0.53 m from
+//     the true corner (docs/benchmarks.md). Nothing within the keep-clear radius
 //     (plus the margins) of the start or the goal is grown. The price: a real opening bounded
 //     by sheet edges (not box edges) narrows by spot_size.
 //  6. Noise. A stated sensor noise sigma (metres, one standard deviation) inflates every cloud box
