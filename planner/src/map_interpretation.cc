@@ -465,6 +465,38 @@ std::vector<int> BlockCounts(const std::vector<VoxelKey>& sorted, const VoxelOcc
   return counts;
 }
 
+// The occupied offsets of k's block: their mean and principal axes (eigenvalues ascending,
+// voxels squared).
+struct BlockShape {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d values = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+};
+
+BlockShape ShapeAt(const VoxelKey& k, const VoxelOccupancy& occ) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+  double n = 0;
+  const BlockRows rows = RowsAt(k, occ);
+  for (int dz = -kEdgeBlock; dz <= kEdgeBlock; ++dz) {
+    for (int dy = -kEdgeBlock; dy <= kEdgeBlock; ++dy) {
+      for (std::uint64_t r = rows[dy + kEdgeBlock][dz + kEdgeBlock]; r != 0; r &= r - 1) {
+        const Eigen::Vector3d o(__builtin_ctzll(r) - kEdgeBlock, dy, dz);
+        sum += o;
+        outer += o * o.transpose();
+        n += 1;
+      }
+    }
+  }
+  BlockShape b;
+  b.mean = sum / n;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(outer / n - b.mean * b.mean.transpose());
+  b.values = eig.eigenvalues();
+  b.axes = eig.eigenvectors();
+  return b;
+}
+
 // The local surface at an edge voxel from its block: the normal (least-variance direction of the
 // occupied offsets) and the outward direction (away from the block's centroid, in the plane).
 struct EdgeFrame {
@@ -472,27 +504,10 @@ struct EdgeFrame {
 };
 
 EdgeFrame FrameAt(const VoxelKey& k, const VoxelOccupancy& occ) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
-  double n = 0;
-  for (int dz = -kEdgeBlock; dz <= kEdgeBlock; ++dz) {
-    for (int dy = -kEdgeBlock; dy <= kEdgeBlock; ++dy) {
-      for (int dx = -kEdgeBlock; dx <= kEdgeBlock; ++dx) {
-        if (!occ.Has({k[0] + dx, k[1] + dy, k[2] + dz})) continue;
-        const Eigen::Vector3d o(dx, dy, dz);
-        sum += o;
-        outer += o * o.transpose();
-        n += 1;
-      }
-    }
-  }
+  const BlockShape b = ShapeAt(k, occ);
   EdgeFrame f;
-  const Eigen::Vector3d mean = sum / n;
-  const Eigen::Matrix3d cov = outer / n - mean * mean.transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(cov);
-  f.normal = eig.eigenvectors().col(0).normalized();
-  const Eigen::Vector3d in_plane = mean - mean.dot(f.normal) * f.normal;
+  f.normal = b.axes.col(0).normalized();
+  const Eigen::Vector3d in_plane = b.mean - b.mean.dot(f.normal) * f.normal;
   if (in_plane.norm() > 1e-9) f.outward = -in_plane.normalized();
   return f;
 }
@@ -597,38 +612,6 @@ bool SparseBlock(const VoxelKey& k, const VoxelOccupancy& occ, double threshold)
     for (std::uint64_t r : plane) n += RowCount(r);
   }
   return n < threshold;
-}
-
-// The occupied offsets of k's block: their mean and principal axes (eigenvalues ascending,
-// voxels squared).
-struct BlockShape {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  Eigen::Vector3d values = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
-};
-
-BlockShape ShapeAt(const VoxelKey& k, const VoxelOccupancy& occ) {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
-  double n = 0;
-  const BlockRows rows = RowsAt(k, occ);
-  for (int dz = -kEdgeBlock; dz <= kEdgeBlock; ++dz) {
-    for (int dy = -kEdgeBlock; dy <= kEdgeBlock; ++dy) {
-      for (std::uint64_t r = rows[dy + kEdgeBlock][dz + kEdgeBlock]; r != 0; r &= r - 1) {
-        const Eigen::Vector3d o(__builtin_ctzll(r) - kEdgeBlock, dy, dz);
-        sum += o;
-        outer += o * o.transpose();
-        n += 1;
-      }
-    }
-  }
-  BlockShape b;
-  b.mean = sum / n;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(outer / n - b.mean * b.mean.transpose());
-  b.values = eig.eigenvalues();
-  b.axes = eig.eigenvectors();
-  return b;
 }
 
 // A thin structure (a column, a cable, a rail): at most about two voxels across (or round), at
