@@ -11,6 +11,7 @@ add_library(aquavis_planner SHARED
   src/map_interpretation.cc
   src/objective_extractor.cc
   src/objective_memory.cc
+  src/observed_space.cc
   src/obstacle.cc
   src/optimizer_options.cc
   src/pcl_backend.cc

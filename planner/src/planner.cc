@@ -123,6 +123,7 @@ class PlanRun {
     BaselinePhase();
     if (RefinementApplies() && Baseline(safe_)) RefinePhase();
     Answer();
+    MeasureUnknown();
     return Done();
   }
 
@@ -314,6 +315,15 @@ class PlanRun {
   }
 
   void Answer();
+  // How much of the answer lies where no sensor looked (observed_space.h), when the caller said.
+  void MeasureUnknown() {
+    if (req_.scene.observations.empty() || out_.trajectory.empty()) return;
+    const Clock::time_point u0 = Clock::now();
+    const ObservedSpace space(req_.scene.observations, req_.scene.obstacle_cloud);
+    out_.unknown = MeasureUnknownSpace(space, out_.trajectory, req_.robot.body_size);
+    out_.unknown.seconds = Seconds(u0, Clock::now());
+    out_.timings.evaluation += out_.unknown.seconds;
+  }
   PlanResult Done() {
     out_.timings.total = Seconds(t0_, Clock::now());
     return std::move(out_);

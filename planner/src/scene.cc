@@ -18,7 +18,8 @@ Status Scene::Validate(const std::string& prefix) const {
   if (!obstacle_cloud.empty()) {
     AQUAVIS_RETURN_IF_ERROR(checks::CheckDimension(prefix + "voxel_size", voxel_size));
   }
-  return interpretation.Validate(prefix + "interpretation.");
+  AQUAVIS_RETURN_IF_ERROR(interpretation.Validate(prefix + "interpretation."));
+  return observations.Validate(prefix + "observations.", obstacle_cloud);
 }
 
 }  // namespace aquavis

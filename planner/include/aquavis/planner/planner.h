@@ -13,6 +13,7 @@
 
 #include "aquavis/planner/ipopt_solver.h"
 #include "aquavis/planner/objective_extractor.h"
+#include "aquavis/planner/observed_space.h"
 #include "aquavis/planner/optimizer_options.h"
 #include "aquavis/planner/pose.h"
 #include "aquavis/planner/robot_model.h"
@@ -124,6 +125,9 @@ struct PlanResult {
   /// What the obstacle cloud was taken as (Scene::interpretation); every safety statement of the
   /// result is against this interpreted map.
   MapReport map;
+  /// How much of `trajectory` lies in space no sensor has seen (Scene::observations; measured
+  /// only when they are given and a trajectory is returned).
+  UnknownSpaceReport unknown;
 };
 
 class Planner {

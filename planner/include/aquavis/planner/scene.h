@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "aquavis/planner/map_interpretation.h"
+#include "aquavis/planner/observed_space.h"
 #include "aquavis/planner/obstacle.h"
 #include "aquavis/planner/point_cloud.h"
 #include "aquavis/planner/status.h"
@@ -25,6 +26,9 @@ struct Scene {
   /// holes, noise; map_interpretation.h). CollisionWorld::Create itself takes the raw occupancy
   /// unless its options say otherwise.
   MapInterpretationOptions interpretation;
+  /// Where the sensor looked (observed_space.h); empty: no statement about unknown space. Plans
+  /// are not changed by it; PlanResult::unknown reports how much of the answer lies outside.
+  Observations observations;
 
   /// Checks every obstacle, every point (finite) and voxel_size; errors name the field under
   /// `prefix` (e.g. "scene.obstacle_cloud[17]: coordinates must be finite"), and the
