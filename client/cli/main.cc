@@ -83,9 +83,9 @@ aquavis::program::Flag& AddPoint(FlagTable* t, const std::string& name, std::siz
 }
 
 struct PlanFlags {
-  std::optional<std::string> request, obstacles, features, robot, memory;
-  std::optional<std::vector<double>> start, goal;
-  std::optional<double> voxel_size, budget, noise_sigma, edge_margin, spot_size;
+  std::optional<std::string> request, obstacles, features, robot, memory, free_points;
+  std::optional<std::vector<double>> start, goal, scan_origin;
+  std::optional<double> voxel_size, budget, noise_sigma, edge_margin, spot_size, observation_voxel;
   std::optional<long> states;
   bool aquanav = false, raw_map = false;
 };
@@ -111,6 +111,15 @@ void AddPlanFlags(FlagTable* t, PlanFlags* p) {
             "the largest untextured spot the map may have: surfaces' rims keep more clearance "
             "and thin structures' ends continue by it (Scene.interpretation.spot_size; default "
             "0.5; 0: neither)");
+  AddPoint(t, "--scan-origin", 3, &p->scan_origin, "X,Y,Z",
+           "the obstacle cloud was seen from here: one Scene.observations scan over all of it, "
+           "and the response says how much of the plan lies where no ray reached (unknown space)");
+  t->String("--free-points", &p->free_points, "FILE",
+            "points in observed free water (.pcd or .ply; an occupancy map's free cells): "
+            "Scene.observations.free_points");
+  t->Number("--observation-voxel", &p->observation_voxel, -kInf, kInf, false, "METRES",
+            "cell edge of the unknown-space statement (Scene.observations.voxel_size; default "
+            "0.2; the server checks it)");
   t->Switch("--raw-map", &p->raw_map,
             "plan against every point's voxel as it is: no isolated points dropped, no holes "
             "closed (Scene.interpretation.enabled = false)");
@@ -208,6 +217,22 @@ void Output(const OutputFlags& o, const google::protobuf::Message& m) {
   if (!f) Usage("--out " + *o.out + ": cannot write");
 }
 
+void ObservationsFromFlags(const PlanFlags& p, v1::Scene* scene) {
+  if (!p.scan_origin && !p.free_points && !p.observation_voxel) return;
+  v1::Observations* obs = scene->mutable_observations();
+  if (p.scan_origin) {
+    const std::size_t points = scene->obstacle_cloud().xyz().size() / 12;
+    if (points == 0) Usage("--scan-origin: needs an obstacle cloud (--obstacles or --request)");
+    const std::vector<double>& o = *p.scan_origin;
+    v1::SensorScan* scan = obs->add_scans();
+    *scan->mutable_origin() = v1::ToProto(Eigen::Vector3d(o[0], o[1], o[2]));
+    scan->set_first_point(0);
+    scan->set_point_count(points);
+  }
+  if (p.free_points) obs->mutable_free_points()->set_xyz(Cloud("--free-points", *p.free_points));
+  if (p.observation_voxel) obs->set_voxel_size(*p.observation_voxel);
+}
+
 v1::PlanRequest PlanRequestFromFlags(const PlanFlags& p) {
   v1::PlanRequest r;
   if (p.request) ParseJson("--request", *p.request, &r);
@@ -236,6 +261,7 @@ v1::PlanRequest PlanRequestFromFlags(const PlanFlags& p) {
   if (p.edge_margin) map->set_edge_margin(*p.edge_margin);
   if (p.spot_size) map->set_spot_size(*p.spot_size);
   if (p.raw_map) map->set_enabled(false);
+  ObservationsFromFlags(p, r.mutable_scene());
   if (p.robot) {
     const std::string& robot = *p.robot;
     if (robot.size() > 5 && robot.compare(robot.size() - 5, 5, ".json") == 0) {
@@ -345,6 +371,14 @@ class PlanCommand : public Command {
             " m, margin " + Fixed(m.margin(), 3) + " m, " + std::to_string(m.voxels_rims()) +
             " rim voxels +" + Fixed(m.rim_margin(), 3) + " m, " +
             std::to_string(m.voxels_line_ends()) + " voxels continuing thin ends";
+    }
+    if (resp.unknown().measured()) {
+      const v1::UnknownSpace& u = resp.unknown();
+      map += "; unknown space: " + Fixed(100 * u.overall(), 1) + "% of the swept volume";
+      if (u.worst_segment() >= 0) {
+        map += ", worst segment " + std::to_string(u.worst_segment()) + " at " +
+               Fixed(100 * u.worst(), 1) + "%";
+      }
     }
     std::fprintf(stderr,
                  "aquavis: %s%s, M %.3f, length %.2f m, min clearance %.3f m, %.1f ms "

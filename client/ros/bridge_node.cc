@@ -5,6 +5,13 @@
 //   map/features    sensor_msgs/PointCloud2 the feature map; never received: the obstacle map is
 //                                           used (the paper's setting, one stereo-VIO map)
 //   goal            geometry_msgs/PoseStamped the goal position (its orientation is not used)
+//   map/free_space  sensor_msgs/PointCloud2 optional: points in observed free water (an occupancy
+//                                           map's free cells), sent as scene.observations
+//                                           .free_points; with ~obstacles_are_scans each obstacle
+//                                           message is also one scan from the odometry position
+//                                           at its arrival. Either makes every response say how
+//                                           much of the plan lies where no sensor looked
+//                                           (diagnostics unknown_overall, unknown_worst).
 // replans through the client library's ReplanningSession (the objective memory carried from
 // plan to plan) at a new goal, every ~period seconds and after ~replan_distance metres, and
 // publishes ~plan, ~waypoints, ~markers (latched) and /diagnostics (ros_messages.h says what each
@@ -26,6 +33,7 @@
 #include <sstream>
 
 #include "aquavis/client/replanning_session.h"
+#include "aquavis/v1/eigen_conversions.h"
 #include "aquavis/v1/status_names.h"
 #include "bridge_options.h"
 #include "ros_messages.h"
@@ -48,6 +56,7 @@ class BridgeNode {
     subs_.push_back(nh.subscribe("map/obstacles", 1, &BridgeNode::OnObstacles, this));
     subs_.push_back(nh.subscribe("map/features", 1, &BridgeNode::OnFeatures, this));
     subs_.push_back(nh.subscribe("goal", 1, &BridgeNode::OnGoal, this));
+    subs_.push_back(nh.subscribe("map/free_space", 1, &BridgeNode::OnFreeSpace, this));
     timer_ = nh.createTimer(ros::Duration(kDefaultTick), &BridgeNode::OnTick, this);
   }
 
@@ -111,6 +120,26 @@ class BridgeNode {
   }
   void OnObstacles(const sensor_msgs::PointCloud2::ConstPtr& m) {
     ReadCloud(*m, "map/obstacles", &obstacles_, &obstacles_dropped_);
+    // A scan from where the vehicle is now; before the first odometry, no origin to say.
+    if (options_.obstacles_are_scans && obstacles_) scan_origin_ = position_;
+  }
+  void OnFreeSpace(const sensor_msgs::PointCloud2::ConstPtr& m) {
+    ReadCloud(*m, "map/free_space", &free_space_, &free_dropped_);
+  }
+
+  // scene.observations for the next plan: the free points, and the obstacle map as one scan.
+  v1::Observations Observations() const {
+    v1::Observations o;
+    if (free_space_ && !free_space_->empty()) {
+      o.mutable_free_points()->set_xyz(v1::PackCloud(*free_space_));
+    }
+    if (scan_origin_ && obstacles_ && !obstacles_->empty()) {
+      v1::SensorScan* s = o.add_scans();
+      *s->mutable_origin() = v1::ToProto(*scan_origin_);
+      s->set_first_point(0);
+      s->set_point_count(obstacles_->size());
+    }
+    return o;
   }
   void OnFeatures(const sensor_msgs::PointCloud2::ConstPtr& m) {
     ReadCloud(*m, "map/features", &features_, &features_dropped_);
@@ -140,6 +169,7 @@ class BridgeNode {
     const ros::Time stamp = ros::Time::now();
     v1::PlanResponse response;
     client::CallInfo info;
+    session_.set_observations(Observations());
     const auto t0 = std::chrono::steady_clock::now();
     const grpc::Status st = session_.Plan(*position_, orientation_, clock_.goal(), *obstacles_,
                                           features_ ? &*features_ : nullptr, &response, &info);
@@ -183,8 +213,9 @@ class BridgeNode {
   ros::Timer timer_;
   std::optional<Eigen::Vector3d> position_;
   Eigen::Quaterniond orientation_ = Eigen::Quaterniond::Identity();
-  std::optional<std::vector<Eigen::Vector3f>> obstacles_, features_;
-  std::size_t obstacles_dropped_ = 0, features_dropped_ = 0;
+  std::optional<std::vector<Eigen::Vector3f>> obstacles_, features_, free_space_;
+  std::optional<Eigen::Vector3d> scan_origin_;
+  std::size_t obstacles_dropped_ = 0, features_dropped_ = 0, free_dropped_ = 0;
   int plans_ = 0, failures_ = 0;
   std::string last_state_;
 };
@@ -241,7 +272,8 @@ bool ReadOptions(const ros::NodeHandle& pnh, BridgeOptions* o, std::string* erro
       Optional(pnh, "states", "an integer", &o->states, error) &&
       Optional(pnh, "time_budget", "a number", &o->time_budget, error) &&
       Optional(pnh, "objectives_ahead_only", "a bool", &o->objectives_ahead_only, error) &&
-      Optional(pnh, "voxel_size", "a number", &o->voxel_size, error);
+      Optional(pnh, "voxel_size", "a number", &o->voxel_size, error) &&
+      Param(pnh, "obstacles_are_scans", "a bool", &o->obstacles_are_scans, error);
   if (!ok) return false;
   if (pnh.hasParam("server")) o->servers = Split(servers);
   *error = o->Validate();

@@ -41,6 +41,11 @@ struct BridgeOptions {
   std::optional<double> time_budget;          ///< ~time_budget, seconds
   std::optional<bool> objectives_ahead_only;  ///< ~objectives_ahead_only
   std::optional<double> voxel_size;           ///< ~voxel_size, metres
+  /// ~obstacles_are_scans: each map/obstacles message is one sensor scan taken at the odometry
+  /// position of its arrival (a sonar sweep, a stereo frame), sent as scene.observations.scans;
+  /// false (default): the obstacle map is accumulated, and only map/free_space says where the
+  /// sensor looked.
+  bool obstacles_are_scans = false;
 
   /// "" when valid, else "~<param>: <reason>" for the first invalid parameter.
   std::string Validate() const;

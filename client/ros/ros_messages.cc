@@ -280,6 +280,11 @@ diagnostic_msgs::DiagnosticArray DiagnosticsMsg(const Report& rep, const std_msg
     v.push_back(Value("path_length", Number(r.metrics().path_length())));
     v.push_back(Value("states", std::to_string(r.trajectory_size())));
     v.push_back(Value("objectives", std::to_string(r.objectives_size())));
+    if (r.unknown().measured()) {
+      v.push_back(Value("unknown_overall", Number(r.unknown().overall())));
+      v.push_back(Value("unknown_worst", Number(r.unknown().worst())));
+      v.push_back(Value("unknown_worst_segment", std::to_string(r.unknown().worst_segment())));
+    }
   }
   v.push_back(Value("code", rep.code));
   v.push_back(Value("round_trip", Number(rep.round_trip)));

@@ -67,7 +67,8 @@ struct Report {
 /// *_SAFE outcomes and for NO_SAFE_TRAJECTORY (nothing published; the follower keeps the last
 /// plan), ERROR for a call that failed (message "CODE: message"); key-values outcome, m,
 /// min_clearance, path_length, round_trip, states, objectives, obstacle_points, feature_points,
-/// dropped_points, plans, failures, trigger, server_version.
+/// dropped_points, plans, failures, trigger, server_version; and unknown_overall, unknown_worst,
+/// unknown_worst_segment when the response measured unknown space (PlanResponse.unknown).
 diagnostic_msgs::DiagnosticArray DiagnosticsMsg(const Report& report,
                                                 const std_msgs::Header& header);
 

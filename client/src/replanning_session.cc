@@ -24,6 +24,9 @@ v1::PlanRequest ReplanningSession::Request(const Eigen::Vector3d& position,
     req.mutable_scene()->clear_feature_cloud();
   }
   *req.mutable_memory() = memory_;
+  if (observations_.scans_size() > 0 || !observations_.free_points().xyz().empty()) {
+    *req.mutable_scene()->mutable_observations() = observations_;
+  }
   return req;
 }
 

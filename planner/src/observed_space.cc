@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "aquavis/planner/field_checks.h"
 #include "aquavis/planner/motion_clearance.h"
@@ -55,6 +56,36 @@ Status CheckScan(const std::string& field, const SensorScan& s, std::size_t clou
   return Status::Ok();
 }
 
+// Ranges of one cloud must not overlap: each point was returned once (and the rays cast are
+// then at most the cloud's points).
+Status CheckDisjoint(const std::string& field, const std::vector<SensorScan>& scans) {
+  std::vector<std::pair<std::size_t, std::size_t>> r;  // (first, index)
+  for (std::size_t i = 0; i < scans.size(); ++i) r.emplace_back(scans[i].first, i);
+  std::sort(r.begin(), r.end());
+  for (std::size_t k = 1; k < r.size(); ++k) {
+    const SensorScan& prev = scans[r[k - 1].second];
+    if (prev.first + prev.count > r[k].first) {
+      return Status::InvalidArgument(field + "[" + std::to_string(r[k].second) + "].first",
+                                     "point " + std::to_string(r[k].first) + " is also in scans[" +
+                                         std::to_string(r[k - 1].second) +
+                                         "]; scans' point ranges must not overlap");
+    }
+  }
+  return Status::Ok();
+}
+
+// An upper bound on the traversal's steps: each ray steps at most the Manhattan distance of its
+// end cells (plus ties).
+double RaySteps(const std::vector<SensorScan>& scans, const PointCloud& cloud, double h) {
+  double steps = 0;
+  for (const SensorScan& s : scans) {
+    for (std::size_t i = s.first; i < s.first + s.count; ++i) {
+      steps += ((cloud[i].cast<double>() - s.origin) / h).cwiseAbs().sum() + 3;
+    }
+  }
+  return steps;
+}
+
 }  // namespace
 
 Status Observations::Validate(const std::string& prefix, const PointCloud& obstacle_cloud) const {
@@ -68,11 +99,21 @@ Status Observations::Validate(const std::string& prefix, const PointCloud& obsta
     AQUAVIS_RETURN_IF_ERROR(
         CheckScan(prefix + "scans[" + std::to_string(i) + "].", scans[i], obstacle_cloud.size()));
   }
+  AQUAVIS_RETURN_IF_ERROR(CheckDisjoint(prefix + "scans", scans));
   AQUAVIS_RETURN_IF_ERROR(checks::CheckCloud(prefix + "free_points", free_points));
   if (empty()) return Status::Ok();
   const GridBox box = BoxOf(*this, obstacle_cloud);
   const Eigen::Vector3d n = CellCounts(box, CellSize());
-  if (n.prod() > double(kMaxObservationCells)) {
+  if (n.prod() <= double(kMaxObservationCells)) {
+    const double steps = RaySteps(scans, obstacle_cloud, CellSize());
+    if (steps > double(kMaxRaySteps)) {
+      return Status::InvalidArgument(
+          prefix + "voxel_size", "the scans' rays cross up to " + checks::Num(steps) + " cells of " +
+                                     checks::Num(CellSize()) +
+                                     " m in all, more than 2^28; give a larger voxel_size, got " +
+                                     checks::Num(voxel_size));
+    }
+  } else {
     const Eigen::Vector3d ext = box.hi - box.lo;
     return Status::InvalidArgument(
         prefix + "voxel_size",

@@ -443,6 +443,38 @@ TEST_F(RosLoopback, AFailedPlanPublishesNothingButItsDiagnostics) {
   EXPECT_EQ(seen_.paths, latched);
 }
 
+// Last: its latched free-space message stays with the node.
+TEST_F(RosLoopback, FreeSpaceTravelsAsObservationsAndTheUnknownShareIsReported) {
+  ros::NodeHandle nh;
+  ros::Publisher free = nh.advertise<sensor_msgs::PointCloud2>("/map/free_space", 1, true);
+  ASSERT_TRUE(SpinUntil([&] { return free.getNumSubscribers() > 0; }, 30));
+  // Observed water: x in [-1, 2.5], |y| <= 1, z in [0, 2], a point every 0.1 m; the goal at
+  // x = 6 lies far beyond it.
+  std::vector<Eigen::Vector3f> water;
+  for (int i = -10; i <= 25; ++i) {
+    for (int j = -10; j <= 10; ++j) {
+      for (int k = 0; k <= 20; ++k) water.emplace_back(0.1f * i, 0.1f * j, 0.1f * k);
+    }
+  }
+  Odometry({0, 0, 1}, Eigen::Quaterniond::Identity());
+  map_.publish(Cloud(Pillar()));
+  free.publish(Cloud(water));
+  SpinUntil([] { return false; }, 0.5);
+  const int before = seen_.paths;
+  seen_.status.values.clear();
+  Goal({6, 0, 1});
+  ASSERT_TRUE(SpinUntil([&] { return seen_.paths > before; }, 90)) << seen_.status.message;
+  ASSERT_TRUE(SpinUntil([&] { return !seen_.status.values.empty(); }, 5));
+  std::map<std::string, std::string> values;
+  for (const auto& kv : seen_.status.values) values[kv.key] = kv.value;
+  ASSERT_TRUE(values.count("unknown_overall")) << seen_.status.message;
+  const double overall = std::stod(values["unknown_overall"]);
+  EXPECT_GT(overall, 0.2);  // the plan's second half is beyond the water
+  EXPECT_LT(overall, 0.9);  // its start is inside it
+  EXPECT_EQ(std::stod(values["unknown_worst"]), 1.0);
+  EXPECT_GE(std::stoi(values["unknown_worst_segment"]), 10);  // of 19, towards the goal
+}
+
 }  // namespace
 }  // namespace aquavis::ros_bridge
 

@@ -154,13 +154,33 @@ TEST(ObservedSpaceTest, ChecksNameTheField) {
   EXPECT_EQ(FieldOf(obs.Validate("scene.observations.", wall)), "scene.observations.voxel_size");
   // Origins 20 km apart at 2 cm: far more than 2^28 cells, refused rather than coarsened.
   obs.voxel_size = 0.02;
-  obs.scans.push_back({Eigen::Vector3d(20000, 20000, 0), 0, 3});
+  obs.scans.push_back({Eigen::Vector3d(20000, 20000, 0), 3, 3});
   s = obs.Validate("scene.observations.", wall);
   EXPECT_EQ(FieldOf(s), "scene.observations.voxel_size");
   EXPECT_NE(s.message().find("2^28"), std::string::npos) << s.ToString();
   obs.voxel_size = 0;
   obs.scans.pop_back();
   EXPECT_TRUE(obs.Validate("scene.observations.", wall).ok());
+  // Two scans claiming the same points.
+  obs.scans.push_back({Eigen::Vector3d(3, 0, 0), 2, 5});
+  s = obs.Validate("scene.observations.", wall);
+  EXPECT_EQ(FieldOf(s), "scene.observations.scans[1].first");
+  EXPECT_NE(s.message().find("overlap"), std::string::npos) << s.ToString();
+}
+
+TEST(ObservedSpaceTest, TooMuchRayWorkIsRefusedBeforeAnyIsDone) {
+  // 100,000 points on a 100 m line seen from 100 m behind its start, 2 cm cells: a small grid
+  // (10,000 x 3 x 3) but up to ~7.5e8 steps of traversal.
+  PointCloud line;
+  for (int i = 0; i < 100000; ++i) line.emplace_back(float(i * 1e-3), 0.f, 0.f);
+  Observations obs;
+  obs.voxel_size = 0.02;
+  obs.scans.push_back({Eigen::Vector3d(-100, 0, 0), 0, line.size()});
+  const Status s = obs.Validate("observations.", line);
+  EXPECT_EQ(FieldOf(s), "observations.voxel_size");
+  EXPECT_NE(s.message().find("rays"), std::string::npos) << s.ToString();
+  obs.voxel_size = 1;  // 200 steps a ray
+  EXPECT_TRUE(obs.Validate("observations.", line).ok());
 }
 
 PlanRequest WallBeside() {

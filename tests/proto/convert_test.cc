@@ -142,6 +142,67 @@ TEST(ConvertTest, TheMapInterpretationMapsAndItsReportGoesOut) {
       << big.status().message();
 }
 
+TEST(ConvertTest, ObservationsMapBothWaysAndTheirRangesAreThePlanners) {
+  v1::PlanRequest req = Minimal();
+  Scene scene;
+  scene.obstacle_cloud = {Eigen::Vector3f(3, 2, 0), Eigen::Vector3f(3, 2.1f, 0),
+                          Eigen::Vector3f(3, 2.2f, 0)};
+  scene.feature_cloud = scene.obstacle_cloud;
+  scene.observations.scans.push_back({Eigen::Vector3d(0, 0, 0), 0, 2});
+  scene.observations.scans.push_back({Eigen::Vector3d(1, 0, 0), 2, 1});
+  scene.observations.free_points = {Eigen::Vector3f(1, 1, 0)};
+  scene.observations.voxel_size = 0.3;
+  ToProto(scene, req.mutable_scene());
+  ASSERT_EQ(req.scene().observations().scans_size(), 2);
+  EXPECT_EQ(req.scene().observations().scans(1).first_point(), 2u);
+  const auto got = FromProto(req, Limits());
+  ASSERT_TRUE(got.ok()) << got.status().ToString();
+  const Observations& o = got->scene.observations;
+  ASSERT_EQ(o.scans.size(), 2u);
+  EXPECT_EQ(o.scans[1].origin, Eigen::Vector3d(1, 0, 0));
+  EXPECT_EQ(o.scans[1].first, 2u);
+  EXPECT_EQ(o.scans[1].count, 1u);
+  ASSERT_EQ(o.free_points.size(), 1u);
+  EXPECT_EQ(o.free_points[0], Eigen::Vector3f(1, 1, 0));
+  EXPECT_EQ(o.voxel_size, 0.3);
+  // Free points count towards the point limit.
+  Limits tight;
+  tight.max_points = 7;  // 3 obstacle, 3 feature and 1 free point
+  EXPECT_TRUE(FromProto(req, tight).ok());
+  tight.max_points = 6;
+  EXPECT_EQ(FromProto(req, tight).status().code(), StatusCode::kResourceExhausted);
+  // A range past the cloud, named as the wire spells it.
+  req.mutable_scene()->mutable_observations()->mutable_scans(1)->set_point_count(4);
+  const auto bad = FromProto(req, Limits());
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().message().rfind("scene.observations.scans[1].count: ", 0), 0u)
+      << bad.status().message();
+  req.mutable_scene()->mutable_observations()->mutable_free_points()->set_xyz("abcde");
+  EXPECT_EQ(FromProto(req, Limits()).status().message().rfind("scene.observations.free_points.xyz: ", 0), 0u);
+  // The report goes out as measured, and not at all when nothing was measured.
+  UnknownSpaceReport u;
+  v1::UnknownSpace none;
+  ToProto(u, &none);
+  EXPECT_FALSE(none.measured());
+  EXPECT_EQ(none.segment_unknown_size(), 0);
+  u.measured = true;
+  u.cell = 0.2;
+  u.segment_unknown = {0, 0.25, 1};
+  u.worst_segment = 2;
+  u.worst = 1;
+  u.overall = 0.4;
+  u.rays = 9;
+  v1::UnknownSpace out;
+  ToProto(u, &out);
+  EXPECT_TRUE(out.measured());
+  EXPECT_EQ(out.voxel_size(), 0.2);
+  ASSERT_EQ(out.segment_unknown_size(), 3);
+  EXPECT_EQ(out.segment_unknown(1), 0.25);
+  EXPECT_EQ(out.worst_segment(), 2);
+  EXPECT_EQ(out.overall(), 0.4);
+  EXPECT_EQ(out.rays(), 9u);
+}
+
 TEST(ConvertTest, FeatureCloudDefaultsToTheObstacleCloud) {
   v1::PlanRequest in = Minimal();
   in.mutable_scene()->mutable_obstacle_cloud()->set_xyz(EncodeCloud({{3, 3, 3}, {3, 3, 3.05f}}));

@@ -1,7 +1,8 @@
 <!-- aquavis_ros_bridge: replans through an AquaVis server and publishes the plan for the
      follower and RViz. Usage:
        roslaunch aquavis_ros_bridge aquavis_ros_bridge.launch server:=HOST:PORT
-     Topics in: odom, map/obstacles, map/features, goal (remap with the *_topic args).
+     Topics in: odom, map/obstacles, map/features, goal, map/free_space (optional: observed free
+     water, for the unknown-space report; remap with the *_topic args).
      Topics out: ~plan, ~waypoints, ~markers (latched), /diagnostics.
      Every parameter and its default: client/ros/bridge_options.h; here the loop's defaults. -->
 <launch>
@@ -25,6 +26,9 @@
   <arg name="obstacles_topic" default="map/obstacles"/>
   <arg name="features_topic" default="map/features"/>
   <arg name="goal_topic" default="goal"/>
+  <arg name="free_space_topic" default="map/free_space"/>
+  <!-- true: each obstacle message is one scan from the vehicle's position (a sonar sweep) -->
+  <arg name="obstacles_are_scans" default="false"/>
 
   <node pkg="aquavis_ros_bridge" type="aquavis_ros_bridge" name="aquavis_ros_bridge"
         output="screen" required="true">
@@ -41,9 +45,11 @@
     <param name="objectives_ahead_only" value="$(arg objectives_ahead_only)"/>
     <param name="frustum_range" value="$(arg frustum_range)"/>
     <param name="request" value="$(arg request)"/>
+    <param name="obstacles_are_scans" value="$(arg obstacles_are_scans)"/>
     <remap from="odom" to="$(arg odom_topic)"/>
     <remap from="map/obstacles" to="$(arg obstacles_topic)"/>
     <remap from="map/features" to="$(arg features_topic)"/>
     <remap from="goal" to="$(arg goal_topic)"/>
+    <remap from="map/free_space" to="$(arg free_space_topic)"/>
   </node>
 </launch>

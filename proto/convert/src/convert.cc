@@ -183,6 +183,19 @@ void InterpretationFromProto(const v1::MapInterpretation& in, MapInterpretationO
   if (in.has_spot_size()) out->spot_size = in.spot_size();
 }
 
+// Ranges are the planner's (Observations::Validate, run with the scene's); the free points'
+// byte length was checked with the other clouds.
+Status ObservationsFromProto(const v1::Observations& in, Observations* out) {
+  for (const v1::SensorScan& s : in.scans()) {
+    out->scans.push_back({FromProto(s.origin()), std::size_t(s.first_point()),
+                          std::size_t(s.point_count())});
+  }
+  AQUAVIS_RETURN_IF_ERROR(DecodeCloud("scene.observations.free_points.xyz",
+                                      in.free_points().xyz(), &out->free_points));
+  if (in.has_voxel_size()) out->voxel_size = in.voxel_size();
+  return Status::Ok();
+}
+
 Status SceneFromProto(const v1::Scene& in, Scene* out) {
   for (int i = 0; i < in.obstacles_size(); ++i) {
     Obstacle o;
@@ -200,7 +213,7 @@ Status SceneFromProto(const v1::Scene& in, Scene* out) {
     out->feature_cloud = out->obstacle_cloud;  // the paper's setting: one map for both
   }
   InterpretationFromProto(in.interpretation(), &out->interpretation);
-  return Status::Ok();
+  return ObservationsFromProto(in.observations(), &out->observations);
 }
 
 Status ExtractionFromProto(const v1::ExtractionOptions& in, ExtractionOptions* ex,
@@ -311,13 +324,15 @@ Status FromProto(const std::string& field, const v1::Pose& in, Pose* out) {
 }
 
 std::size_t RequestPoints(const v1::PlanRequest& in) {
-  return CloudPoints(in.scene().obstacle_cloud()) + CloudPoints(in.scene().feature_cloud());
+  return CloudPoints(in.scene().obstacle_cloud()) + CloudPoints(in.scene().feature_cloud()) +
+         CloudPoints(in.scene().observations().free_points());
 }
 std::size_t RequestPoints(const v1::ExtractObjectivesRequest& in) {
   return CloudPoints(in.features());
 }
 std::size_t RequestPoints(const v1::EvaluateTrajectoryRequest& in) {
-  return CloudPoints(in.scene().obstacle_cloud()) + CloudPoints(in.scene().feature_cloud());
+  return CloudPoints(in.scene().obstacle_cloud()) + CloudPoints(in.scene().feature_cloud()) +
+         CloudPoints(in.scene().observations().free_points());
 }
 
 // The optimizer's forms: collision, alignment, Hessian (UNSPECIFIED: each one's default).
@@ -364,6 +379,8 @@ Status FormsFromProto(const v1::PlanOptions& o, OptimizerOptions* opt) {
 StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits) {
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.obstacle_cloud", in.scene().obstacle_cloud()));
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.feature_cloud", in.scene().feature_cloud()));
+  AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.observations.free_points",
+                                          in.scene().observations().free_points()));
   AQUAVIS_RETURN_IF_ERROR(CheckPointLimit("scene", RequestPoints(in), limits));
   PlanRequest r;
   if (!in.has_start()) return Invalid("start", "required");
@@ -429,6 +446,8 @@ StatusOr<ExtractCall> FromProto(const v1::ExtractObjectivesRequest& in, const Li
 StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const Limits& limits) {
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.obstacle_cloud", in.scene().obstacle_cloud()));
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.feature_cloud", in.scene().feature_cloud()));
+  AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.observations.free_points",
+                                          in.scene().observations().free_points()));
   AQUAVIS_RETURN_IF_ERROR(CheckPointLimit("scene", RequestPoints(in), limits));
   EvaluateCall c;
   AQUAVIS_RETURN_IF_ERROR(RobotFromProto(in.has_robot(), in.robot(), &c.robot));
@@ -531,6 +550,20 @@ void ToProto(const PlanResult& r, double time_budget, v1::PlanResponse* out) {
   out->set_time_budget(time_budget);
   out->set_stop_reason(r.stop == StopReason::kNone ? "" : ToString(r.stop));
   ToProto(r.map, out->mutable_map());
+  ToProto(r.unknown, out->mutable_unknown());
+}
+
+void ToProto(const UnknownSpaceReport& u, v1::UnknownSpace* out) {
+  out->set_measured(u.measured);
+  if (!u.measured) return;
+  out->set_voxel_size(u.cell);
+  out->set_observed_cells(u.observed_cells);
+  out->set_rays(u.rays);
+  for (double f : u.segment_unknown) out->add_segment_unknown(f);
+  out->set_worst_segment(u.worst_segment);
+  out->set_worst(u.worst);
+  out->set_overall(u.overall);
+  out->set_seconds(u.seconds);
 }
 
 void ToProto(const MapReport& m, v1::MapReport* out) {
@@ -629,6 +662,18 @@ void ToProto(const Scene& scene, v1::Scene* out) {
   if (m.noise_k != defaults.noise_k) p->set_noise_k(m.noise_k);
   if (m.edge_margin != defaults.edge_margin) p->set_edge_margin(m.edge_margin);
   if (m.spot_size != defaults.spot_size) p->set_spot_size(m.spot_size);
+  if (scene.observations.empty()) return;
+  v1::Observations* o = out->mutable_observations();
+  for (const SensorScan& s : scene.observations.scans) {
+    v1::SensorScan* q = o->add_scans();
+    *q->mutable_origin() = ToProto(s.origin);
+    q->set_first_point(s.first);
+    q->set_point_count(s.count);
+  }
+  if (!scene.observations.free_points.empty()) {
+    o->mutable_free_points()->set_xyz(EncodeCloud(scene.observations.free_points));
+  }
+  if (scene.observations.voxel_size != 0) o->set_voxel_size(scene.observations.voxel_size);
 }
 
 v1::PlanRequest ToPlanRequest(const Pose& start, const Eigen::Vector3d& goal, const Scene& scene) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <utility>
 #include <vector>
 
 #include "aquavis/client/client.h"
@@ -31,6 +32,12 @@ class ReplanningSession {
                           const std::vector<Eigen::Vector3f>& obstacles,
                           const std::vector<Eigen::Vector3f>* features) const;
 
+  /// Where the sensor looked, sent as scene.observations with every following plan (empty:
+  /// none; the response's `unknown` then stays unmeasured). Scans' point ranges refer to the
+  /// obstacle cloud of the call they are sent with.
+  void set_observations(v1::Observations observations) { observations_ = std::move(observations); }
+  const v1::Observations& observations() const { return observations_; }
+
   const v1::ObjectiveMemory& memory() const { return memory_; }
   int plans() const { return plans_; }
 
@@ -38,6 +45,7 @@ class ReplanningSession {
   Client* client_;
   v1::PlanRequest base_;
   v1::ObjectiveMemory memory_;
+  v1::Observations observations_;
   int plans_ = 0;
 };
 

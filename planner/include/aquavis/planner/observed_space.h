@@ -39,6 +39,10 @@ namespace aquavis {
 /// an error naming observations.voxel_size, never coarsened silently.
 constexpr std::uint64_t kMaxObservationCells = std::uint64_t{1} << 28;
 
+/// The largest traversal work, cells stepped over all rays (bounded by the sum of the rays'
+/// Manhattan lengths in cells, computed when validating): about a second at most, refused beyond.
+constexpr std::uint64_t kMaxRaySteps = std::uint64_t{1} << 28;
+
 /// The default observation cell edge, metres, when Observations::voxel_size is 0: chosen by
 /// measurement (docs/benchmarks.md, "Unknown space"): at 1M points the rays cost about a fifth
 /// of 0.1 m cells' and the statement stays finer than the body's smallest extent.
@@ -63,9 +67,10 @@ struct Observations {
   bool empty() const { return scans.empty() && free_points.empty(); }
   /// kDefaultObservationVoxel when voxel_size is 0.
   double CellSize() const { return voxel_size > 0 ? voxel_size : kDefaultObservationVoxel; }
-  /// Ranges, origins, point ranges within `cloud_size` points, and the grid's size (at most
-  /// kMaxObservationCells over the box of the origins, the scans' points, the free points and
-  /// `obstacle_cloud`). Errors under `prefix` ("scene.observations.scans[2].count: ...").
+  /// Ranges, origins, point ranges within `obstacle_cloud` and not overlapping, the grid's size
+  /// (at most kMaxObservationCells over the box of the origins, the free points and
+  /// `obstacle_cloud`) and the rays' work (at most kMaxRaySteps). Errors under `prefix`
+  /// ("scene.observations.scans[2].count: ...").
   Status Validate(const std::string& prefix, const PointCloud& obstacle_cloud) const;
 };
 

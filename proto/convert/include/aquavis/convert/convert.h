@@ -93,6 +93,7 @@ void ToProto(const ExtractionResult& result, const std::vector<StoredObjective>&
              double seconds, v1::ExtractObjectivesResponse* out);
 void ToProto(const TrajectoryMetrics& metrics, v1::TrajectoryMetrics* out);
 void ToProto(const MapReport& report, v1::MapReport* out);
+void ToProto(const UnknownSpaceReport& report, v1::UnknownSpace* out);
 /// A scene as sent: primitives, the obstacle cloud with its voxel size, the feature cloud (always
 /// present, so that it is used as is).
 void ToProto(const Scene& scene, v1::Scene* out);
