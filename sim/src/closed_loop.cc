@@ -144,13 +144,15 @@ struct LoopState {
         vehicle(world.start, options.vehicle),
         features(options.map_voxel, options.max_map_points),
         obstacles(options.obstacle_voxel, options.max_obstacle_points),
+        free_water(options.observation_voxel > 0 ? options.observation_voxel : 1.0,
+                   options.max_free_points),
         prior_cloud(world.prior.obstacle_cloud.begin(), world.prior.obstacle_cloud.end()),
         expected_latency(options.latency >= 0 ? options.latency : options.first_latency_guess) {}
   v1::PlanRequest base;
   client::ReplanningSession session;
   Lidar lidar;
   Vehicle vehicle;
-  FeatureMap features, obstacles;
+  FeatureMap features, obstacles, free_water;
   std::vector<Eigen::Vector3f> prior_cloud;
   double expected_latency;
   std::size_t leg = 0;
@@ -204,6 +206,12 @@ void StartReplan(const SimWorld& world, const ClosedLoopOptions& options, double
   if (!options.dump_dir.empty()) {
     DumpRequest(st->base, st->session, from, goal, obstacles, features, options.dump_dir, replans);
   }
+  if (options.observation_voxel > 0) {
+    v1::Observations obs;
+    obs.mutable_free_points()->set_xyz(v1::PackCloud(st->free_water.Points()));
+    obs.set_voxel_size(options.observation_voxel);
+    st->session.set_observations(std::move(obs));
+  }
   v1::PlanResponse response;
   const auto t0 = std::chrono::steady_clock::now();
   const grpc::Status status =
@@ -231,6 +239,10 @@ void StartReplan(const SimWorld& world, const ClosedLoopOptions& options, double
   rec.plan_m = response.metrics().m();
   rec.plan_clearance = response.metrics().min_segment_clearance();
   rec.objectives = response.objectives_size();
+  if (response.unknown().measured()) {
+    rec.unknown_overall = response.unknown().overall();
+    rec.unknown_worst = response.unknown().worst();
+  }
   for (const auto& w : p.plan.waypoints) rec.waypoints.push_back({w.position, w.roll});
 }
 
@@ -294,6 +306,9 @@ void ScanInto(const SimWorld& world, const ClosedLoopOptions& options, double t,
   const PointCloud scan = st->lidar.Scan(world.sim, pose);
   st->features.Add(scan);
   if (!options.known_obstacles) st->obstacles.Add(st->lidar.ScanSurfaces(world.sim, pose));
+  if (options.observation_voxel > 0) {
+    st->free_water.Add(st->lidar.ScanFree(world.sim, pose, options.observation_voxel, 2));
+  }
   const bool observes = int(scan.size()) >= options.min_features;
   result->samples.push_back({t, pose, int(scan.size()), int(st->leg), observes});
 }

@@ -167,4 +167,23 @@ PointCloud Lidar::ScanSurfaces(const SimScene& scene, const Pose& body) const {
   return out;
 }
 
+PointCloud Lidar::ScanFree(const SimScene& scene, const Pose& body, double step,
+                           int stride) const {
+  PointCloud out;
+  const Eigen::Isometry3d sensor = body.ToIsometry() * options_.mount;
+  const Eigen::Vector3d origin = sensor.translation();
+  const int columns = options_.horizontal_rays;
+  for (std::size_t i = 0; i < directions_.size(); ++i) {
+    const int row = int(i) / columns, column = int(i) % columns;
+    if (row % stride != 0 || column % stride != 0) continue;
+    const Eigen::Vector3d d = sensor.linear() * directions_[i];
+    double t_hit = 0;
+    FirstHit(scene, origin, d, options_.range, &t_hit);
+    for (double t = step / 2; t < t_hit - step / 2; t += step) {
+      out.push_back((origin + t * d).cast<float>());
+    }
+  }
+  return out;
+}
+
 }  // namespace aquavis::sim

@@ -174,6 +174,41 @@ TEST(ClosedLoopTest, ThePlannerSeesOnlyWhatTheVehicleSensed) {
   EXPECT_GE(r.driven.min_segment_clearance(), sensed.clearance - 1e-9);
 }
 
+// Unknown space: with observation_voxel the free water the scans crossed travels with every
+// plan, and each answer says how much of it lies where no scan looked. The lidar looks forward
+// and down (40 degrees) to 6 m: the body's back at the start and the plan's far end are unseen,
+// the water just ahead is seen. The plans themselves do not change (the planner's test).
+TEST(ClosedLoopTest, ScansSayWhereTheyLookedAndEveryPlanReportsUnknownSpace) {
+  testing::ServerProcess server({"--workers", "1"});
+  auto client = Connect(server);
+  ASSERT_NE(client, nullptr);
+  ClosedLoopOptions o;
+  o.timeout = 8;
+  o.latency = 0.2;
+  o.observation_voxel = 0.3;
+  const ClosedLoopResult r = RunClosedLoop(client.get(), ShortPillars(), o);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  ASSERT_GE(r.replans.size(), 3u);
+  int measured = 0;
+  double sum = 0;
+  for (const ReplanRecord& p : r.replans) {
+    if (p.code != "OK" || p.waypoints.empty()) continue;
+    ++measured;
+    EXPECT_GE(p.unknown_overall, 0.0);
+    EXPECT_LE(p.unknown_overall, p.unknown_worst);
+    EXPECT_LE(p.unknown_worst, 1.0);
+    sum += p.unknown_overall;
+  }
+  ASSERT_GE(measured, 3);
+  EXPECT_GT(sum / measured, 0.02);
+  EXPECT_LT(sum / measured, 0.98);
+  ClosedLoopOptions none = o;
+  none.observation_voxel = 0;
+  const ClosedLoopResult n = RunClosedLoop(client.get(), ShortPillars(), none);
+  ASSERT_FALSE(n.replans.empty());
+  EXPECT_EQ(n.replans.front().unknown_overall, -1);  // nothing sent, nothing measured
+}
+
 // Planning takes time: a plan asked for at t starts from the pose predicted for t + latency and
 // is adopted then; the vehicle moved on its current plan in between, exactly as predicted.
 TEST(ClosedLoopTest, PlansStartWhereTheVehicleWillBeWhenTheyArrive) {

@@ -117,6 +117,31 @@ TEST(LidarTest, SurfaceScansReturnEveryFirstHitFeaturesOrNot) {
   EXPECT_TRUE(lidar.ScanSurfaces(far, Pose()).empty());
 }
 
+TEST(LidarTest, FreeWaterSamplesStopShortOfTheHitAndRunToTheRangeOtherwise) {
+  SimScene scene;
+  scene.obstacles = {Wall(3.0)};  // near face at x = 2.9
+  const Lidar lidar;
+  const PointCloud free = lidar.ScanFree(scene, Pose(), 0.2, 2);
+  ASSERT_FALSE(free.empty());
+  for (const Eigen::Vector3f& p : free) {
+    EXPECT_LT(p.x(), 2.9);  // in the water before the face (step / 2 short along its ray)
+    EXPECT_LE(p.cast<double>().norm(), 6.0 - 0.1 + 1e-5);
+  }
+  // Stride 2: a quarter of the rays; each ray's samples from 0.1 m every 0.2 m.
+  const PointCloud all_rays = lidar.ScanFree(scene, Pose(), 0.2, 1);
+  EXPECT_NEAR(double(free.size()) / double(all_rays.size()), 0.25, 0.03);
+  // Without the wall the rays run to their range: samples out to 6 - 0.1 m.
+  const PointCloud open = lidar.ScanFree(SimScene(), Pose(), 0.2, 2);
+  double open_far = 0;
+  for (const Eigen::Vector3f& p : open) open_far = std::max(open_far, p.cast<double>().norm());
+  EXPECT_GT(open_far, 5.7);
+  EXPECT_LT(free.size(), open.size() * 9 / 10);  // the wall cut the rays ahead short
+  // Every second row (38 of 75) and column (50 of 100): 1,900 rays of 29 or 30 samples.
+  EXPECT_EQ(open.size() % 1900, 0u);
+  EXPECT_GE(open.size() / 1900, 29u);
+  EXPECT_LE(open.size() / 1900, 30u);
+}
+
 TEST(LidarTest, RayPrimitiveDistancesAreExact) {
   const Eigen::Vector3d o = Eigen::Vector3d::Zero(), x = Eigen::Vector3d::UnitX();
   EXPECT_NEAR(RayHit(Obstacle::Sphere({5, 0, 0}, 1), o, x), 4.0, 1e-12);

@@ -80,6 +80,12 @@ struct ClosedLoopOptions {
   double first_latency_guess = 0.3;
   /// Metres: an intermediate leg's goal counts as reached within this (the next leg starts).
   double leg_radius = 1.0;
+  /// Unknown space (Scene.observations): > 0, every scan's free water (Lidar::ScanFree, every
+  /// second ray, a sample each observation_voxel) goes into a bounded map of cells this size,
+  /// sent as free_points, and each replan records how much of its plan lies where no scan
+  /// looked. 0 (default): none sent (the runs of docs/experiments.md).
+  double observation_voxel = 0;
+  std::size_t max_free_points = 100000;  ///< the free-water map's bound (oldest cells go first)
   /// When set, every plan request is written there as plan_NNN.json (protobuf's JSON mapping),
   /// replayable with `aquavis plan --request FILE`.
   std::string dump_dir;
@@ -124,6 +130,9 @@ struct ReplanRecord {
   /// not predicted: the plan was not safe, or check_tracking is off).
   double predicted_clearance = 0;
   bool refused_tracking = false;    ///< safe as planned, refused for its predicted path
+  /// With observation_voxel: PlanResponse.unknown's share of the plan's swept volume where no
+  /// scan looked, and its worst segment's (-1: not measured).
+  double unknown_overall = -1, unknown_worst = -1;
   Pose start;                       ///< the pose the plan started from (predicted)
   std::vector<Waypoint> waypoints;  ///< the plan's waypoints (empty without a trajectory)
 };

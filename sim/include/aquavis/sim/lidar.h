@@ -54,6 +54,10 @@ class Lidar {
   /// One scan of every surface: the first hit of every ray within range, feature-rich or not
   /// (what a range sensor returns for the obstacle map). At most rays() points.
   PointCloud ScanSurfaces(const SimScene& scene, const Pose& body) const;
+  /// Points in the water every `stride`-th ray (of rows and of columns) crossed before its first
+  /// hit (or its range): one every `step` metres from step / 2 on, none within step / 2 of the
+  /// hit. What the sensor saw to be free (Scene.observations.free_points); `step` > 0, stride >= 1.
+  PointCloud ScanFree(const SimScene& scene, const Pose& body, double step, int stride) const;
 
  private:
   LidarOptions options_;
