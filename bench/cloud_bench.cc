@@ -3,7 +3,8 @@
 // plan time p50/p95/max and each stage; the cloud index's build time and plan time over cloud
 // sizes from 10k to 1M points; merged boxes against one box per voxel side by side.
 //
-//   cloud_bench [--runs 30] [--sections scenes,sizes,representation,odd,map] [--scenes a,b,...]
+//   cloud_bench [--runs 30] [--sections scenes,sizes,representation,odd,map,unknown]
+//               [--scenes a,b,...]
 // (default sections: scenes, sizes, representation)
 #include <algorithm>
 #include <chrono>
@@ -17,6 +18,7 @@
 
 #include "aquavis/planner/collision_world.h"
 #include "aquavis/planner/motion_clearance.h"
+#include "aquavis/planner/observed_space.h"
 #include "aquavis/program/flag_table.h"
 #include "aquavis/scenes/degraded_maps.h"
 #include "aquavis/scenes/hard_scenes.h"
@@ -171,6 +173,77 @@ void MapStage(int runs) {
   }
 }
 
+// Scans from `n` origins along the start-goal line (1.5 m above it), each point owned by the
+// nearest origin: the cloud reordered so that every scan is one range.
+Observations ScansAlong(const BuiltinScene& s, int n, PointCloud* cloud) {
+  std::vector<Eigen::Vector3d> origins;
+  for (int i = 0; i < n; ++i) {
+    origins.push_back(s.start.position + (s.goal - s.start.position) * (i + 0.5) / n +
+                      Eigen::Vector3d(0, 0, 1.5));
+  }
+  std::vector<PointCloud> parts;
+  parts.resize(static_cast<std::size_t>(n));
+  for (const Eigen::Vector3f& p : s.scene.obstacle_cloud) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < origins.size(); ++i) {
+      if ((origins[i] - p.cast<double>()).norm() < (origins[best] - p.cast<double>()).norm()) {
+        best = i;
+      }
+    }
+    parts[best].push_back(p);
+  }
+  Observations obs;
+  cloud->clear();
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (parts[i].empty()) continue;
+    obs.scans.push_back({origins[i], cloud->size(), parts[i].size()});
+    cloud->insert(cloud->end(), parts[i].begin(), parts[i].end());
+  }
+  return obs;
+}
+
+void UnknownSpace(int runs) {
+  std::printf(
+      "\n## Unknown space: the observation grid's cost (10 scans along the route; %d runs)\n\n"
+      "| cloud | points | cell m | rays | observed cells | build ms (p50) | measure ms (p50, "
+      "30 states) | unknown share of the straight line "
+      "|\n|---|---:|---:|---:|---:|---:|---:|---:|\n",
+      runs);
+  for (double spacing : {0.05, 0.025}) {
+    const BuiltinScene s = AtSize(spacing, 0.1);
+    PointCloud cloud;
+    Observations obs = ScansAlong(s, 10, &cloud);
+    Trajectory line;
+    for (int i = 0; i < 30; ++i) {
+      line.emplace_back(s.start.position + (s.goal - s.start.position) * i / 29.0,
+                        s.start.orientation);
+    }
+    for (double cell : {0.1, 0.2, 0.3}) {
+      obs.voxel_size = cell;
+      if (!obs.Validate("", cloud).ok()) continue;
+      std::vector<double> build, measure;
+      UnknownSpaceReport r;
+      std::uint64_t rays = 0, observed = 0;
+      for (int k = 0; k < std::max(5, runs); ++k) {
+        auto t0 = Clock::now();
+        const ObservedSpace space(obs, cloud);
+        build.push_back(Ms(t0));
+        t0 = Clock::now();
+        r = MeasureUnknownSpace(space, line, RobotModel::Aqua2().body_size);
+        measure.push_back(Ms(t0));
+        rays = space.rays();
+        observed = space.observed_cells();
+      }
+      std::printf(
+          "| seabed_pillars, %.1f cm samples | %zu | %.1f | %llu | %llu | %.1f | %.2f | "
+          "%.3f |\n",
+          spacing * 100, cloud.size(), cell, (unsigned long long)rays, (unsigned long long)observed,
+          Summarize(build).median, Summarize(measure).median, r.overall);
+      std::fflush(stdout);
+    }
+  }
+}
+
 void Representation(int runs) {
   std::printf(
       "\n## Merged boxes against one box per voxel (same runs, side by side)\n\n| scene | "
@@ -288,8 +361,8 @@ int main(int argc, char** argv) {
                                 "Clouds at real scale: the hard scenes as primitives and as dense "
                                 "surface clouds (docs/benchmarks.md).");
   t.Int("--runs", &runs, 1, 100000, "N", "repetitions per measured case");
-  t.List("--sections", &sections, {"scenes", "sizes", "representation", "odd", "map"}, "LIST",
-         "what to measure");
+  t.List("--sections", &sections, {"scenes", "sizes", "representation", "odd", "map", "unknown"},
+         "LIST", "what to measure");
   t.List("--scenes", &scenes, {}, "LIST", "the hard scenes of the scenes section");
   t.ExitCode(0, "the tables were printed");
   t.ParseOrExit(argc, argv);
@@ -304,5 +377,6 @@ int main(int argc, char** argv) {
   if (has("representation")) Representation(runs);
   if (has("odd")) Odd();
   if (has("map")) MapStage(runs);
+  if (has("unknown")) UnknownSpace(runs);
   return 0;
 }

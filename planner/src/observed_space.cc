@@ -108,8 +108,8 @@ Status Observations::Validate(const std::string& prefix, const PointCloud& obsta
     const double steps = RaySteps(scans, obstacle_cloud, CellSize());
     if (steps > double(kMaxRaySteps)) {
       return Status::InvalidArgument(
-          prefix + "voxel_size", "the scans' rays cross up to " + checks::Num(steps) + " cells of " +
-                                     checks::Num(CellSize()) +
+          prefix + "voxel_size", "the scans' rays cross up to " + checks::Num(steps) +
+                                     " cells of " + checks::Num(CellSize()) +
                                      " m in all, more than 2^28; give a larger voxel_size, got " +
                                      checks::Num(voxel_size));
     }
@@ -126,15 +126,25 @@ Status Observations::Validate(const std::string& prefix, const PointCloud& obsta
 }
 
 ObservedSpace::ObservedSpace(const Observations& obs, const PointCloud& cloud)
-    : cell_(obs.CellSize()) {
+    : cell_(obs.CellSize()), inv_cell_(1.0 / cell_) {
   if (obs.empty()) return;
   const GridBox box = BoxOf(obs, cloud);
   lo_ = box.lo;
   dims_ = CellCounts(box, cell_).cast<int>();
   const auto cells = std::uint64_t(dims_.x()) * std::uint64_t(dims_.y()) * std::uint64_t(dims_.z());
   bits_.assign((cells + 63) / 64, 0);
-  for (const Eigen::Vector3f& p : cloud) Mark(Index(CellOf(p.cast<double>())));
   for (const Eigen::Vector3f& p : obs.free_points) Mark(Index(CellOf(p.cast<double>())));
+  // The scans' points are marked as their rays are cast; the others here (the ranges are
+  // disjoint: the gaps between them in order).
+  std::vector<std::pair<std::size_t, std::size_t>> ranges;
+  for (const SensorScan& s : obs.scans) ranges.emplace_back(s.first, s.first + s.count);
+  std::sort(ranges.begin(), ranges.end());
+  ranges.emplace_back(cloud.size(), cloud.size());
+  std::size_t next = 0;
+  for (const auto& [first, end] : ranges) {
+    for (std::size_t i = next; i < first; ++i) Mark(Index(CellOf(cloud[i].cast<double>())));
+    next = end;
+  }
   if (obs.scans.empty()) return;
   std::vector<std::uint64_t> ends(bits_.size(), 0);
   for (const SensorScan& s : obs.scans) CastScan(s, cloud, &ends);
@@ -148,6 +158,7 @@ void ObservedSpace::CastScan(const SensorScan& scan, const PointCloud& cloud,
   for (std::size_t i = scan.first; i < scan.first + scan.count; ++i) {
     const Eigen::Vector3d p = cloud[i].cast<double>();
     const std::int64_t e = Index(CellOf(p));
+    Mark(e);
     std::uint64_t& word = (*ends)[std::size_t(e >> 6)];
     const std::uint64_t bit = std::uint64_t{1} << (e & 63);
     if (word & bit) continue;
@@ -190,9 +201,13 @@ void ObservedSpace::MarkRay(const Eigen::Vector3d& a, const Eigen::Vector3d& b) 
 
 bool ObservedSpace::Observed(const Eigen::Vector3d& p) const {
   if (bits_.empty()) return false;
-  const Eigen::Vector3d f = ((p - lo_) / cell_).array().floor();
-  if ((f.array() < 0).any() || (f.array() >= dims_.cast<double>().array()).any()) return false;
-  const std::int64_t i = Index(f.cast<int>());
+  Eigen::Vector3i c;
+  for (int k = 0; k < 3; ++k) {  // as CellOf, without the clamp
+    const double f = std::floor((p[k] - lo_[k]) * inv_cell_);
+    if (f < 0 || f >= dims_[k]) return false;
+    c[k] = int(f);
+  }
+  const std::int64_t i = Index(c);
   return (bits_[std::size_t(i >> 6)] >> (i & 63)) & 1U;
 }
 
@@ -200,9 +215,14 @@ std::int64_t ObservedSpace::Index(const Eigen::Vector3i& c) const {
   return (std::int64_t(c.z()) * dims_.y() + c.y()) * dims_.x() + c.x();
 }
 
+// Scalar, with the reciprocal: a million points' cells are most of the build's cost.
 Eigen::Vector3i ObservedSpace::CellOf(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d f = ((p - lo_) / cell_).array().floor();
-  return f.cast<int>().cwiseMax(0).cwiseMin(dims_ - Eigen::Vector3i::Ones());
+  Eigen::Vector3i c;
+  for (int i = 0; i < 3; ++i) {
+    const double f = std::floor((p[i] - lo_[i]) * inv_cell_);
+    c[i] = f < 0 ? 0 : (f >= dims_[i] ? dims_[i] - 1 : int(f));
+  }
+  return c;
 }
 
 bool ObservedSpace::Inside(const Eigen::Vector3i& c) const {

@@ -167,8 +167,7 @@ PointCloud Lidar::ScanSurfaces(const SimScene& scene, const Pose& body) const {
   return out;
 }
 
-PointCloud Lidar::ScanFree(const SimScene& scene, const Pose& body, double step,
-                           int stride) const {
+PointCloud Lidar::ScanFree(const SimScene& scene, const Pose& body, double step, int stride) const {
   PointCloud out;
   const Eigen::Isometry3d sensor = body.ToIsometry() * options_.mount;
   const Eigen::Vector3d origin = sensor.translation();

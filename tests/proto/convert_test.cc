@@ -178,7 +178,9 @@ TEST(ConvertTest, ObservationsMapBothWaysAndTheirRangesAreThePlanners) {
   EXPECT_EQ(bad.status().message().rfind("scene.observations.scans[1].count: ", 0), 0u)
       << bad.status().message();
   req.mutable_scene()->mutable_observations()->mutable_free_points()->set_xyz("abcde");
-  EXPECT_EQ(FromProto(req, Limits()).status().message().rfind("scene.observations.free_points.xyz: ", 0), 0u);
+  EXPECT_EQ(
+      FromProto(req, Limits()).status().message().rfind("scene.observations.free_points.xyz: ", 0),
+      0u);
   // The report goes out as measured, and not at all when nothing was measured.
   UnknownSpaceReport u;
   v1::UnknownSpace none;

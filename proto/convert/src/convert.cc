@@ -187,11 +187,11 @@ void InterpretationFromProto(const v1::MapInterpretation& in, MapInterpretationO
 // byte length was checked with the other clouds.
 Status ObservationsFromProto(const v1::Observations& in, Observations* out) {
   for (const v1::SensorScan& s : in.scans()) {
-    out->scans.push_back({FromProto(s.origin()), std::size_t(s.first_point()),
-                          std::size_t(s.point_count())});
+    out->scans.push_back(
+        {FromProto(s.origin()), std::size_t(s.first_point()), std::size_t(s.point_count())});
   }
-  AQUAVIS_RETURN_IF_ERROR(DecodeCloud("scene.observations.free_points.xyz",
-                                      in.free_points().xyz(), &out->free_points));
+  AQUAVIS_RETURN_IF_ERROR(
+      DecodeCloud("scene.observations.free_points.xyz", in.free_points().xyz(), &out->free_points));
   if (in.has_voxel_size()) out->voxel_size = in.voxel_size();
   return Status::Ok();
 }
@@ -379,8 +379,8 @@ Status FormsFromProto(const v1::PlanOptions& o, OptimizerOptions* opt) {
 StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits) {
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.obstacle_cloud", in.scene().obstacle_cloud()));
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.feature_cloud", in.scene().feature_cloud()));
-  AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.observations.free_points",
-                                          in.scene().observations().free_points()));
+  AQUAVIS_RETURN_IF_ERROR(
+      CheckCloudBytes("scene.observations.free_points", in.scene().observations().free_points()));
   AQUAVIS_RETURN_IF_ERROR(CheckPointLimit("scene", RequestPoints(in), limits));
   PlanRequest r;
   if (!in.has_start()) return Invalid("start", "required");
@@ -446,8 +446,8 @@ StatusOr<ExtractCall> FromProto(const v1::ExtractObjectivesRequest& in, const Li
 StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const Limits& limits) {
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.obstacle_cloud", in.scene().obstacle_cloud()));
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.feature_cloud", in.scene().feature_cloud()));
-  AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.observations.free_points",
-                                          in.scene().observations().free_points()));
+  AQUAVIS_RETURN_IF_ERROR(
+      CheckCloudBytes("scene.observations.free_points", in.scene().observations().free_points()));
   AQUAVIS_RETURN_IF_ERROR(CheckPointLimit("scene", RequestPoints(in), limits));
   EvaluateCall c;
   AQUAVIS_RETURN_IF_ERROR(RobotFromProto(in.has_robot(), in.robot(), &c.robot));

@@ -44,8 +44,8 @@ constexpr std::uint64_t kMaxObservationCells = std::uint64_t{1} << 28;
 constexpr std::uint64_t kMaxRaySteps = std::uint64_t{1} << 28;
 
 /// The default observation cell edge, metres, when Observations::voxel_size is 0: chosen by
-/// measurement (docs/benchmarks.md, "Unknown space"): at 1M points the rays cost about a fifth
-/// of 0.1 m cells' and the statement stays finer than the body's smallest extent.
+/// measurement (docs/benchmarks.md, "Unknown space"): at 1M points a quarter of 0.1 m cells'
+/// rays and a third of their build time, and a cell still smaller than the body's width.
 constexpr double kDefaultObservationVoxel = 0.2;
 
 /// One sensor scan: the points [first, first + count) of the scene's obstacle_cloud were returned
@@ -99,6 +99,7 @@ class ObservedSpace {
   void CastScan(const SensorScan& scan, const PointCloud& cloud, std::vector<std::uint64_t>* ends);
 
   double cell_ = kDefaultObservationVoxel;
+  double inv_cell_ = 1.0 / kDefaultObservationVoxel;
   Eigen::Vector3d lo_ = Eigen::Vector3d::Zero();  ///< the grid's corner
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
   std::vector<std::uint64_t> bits_;

@@ -129,7 +129,7 @@ struct ReplanRecord {
   /// Min segment clearance of the follower's predicted path for this plan, metres (infinity when
   /// not predicted: the plan was not safe, or check_tracking is off).
   double predicted_clearance = 0;
-  bool refused_tracking = false;    ///< safe as planned, refused for its predicted path
+  bool refused_tracking = false;  ///< safe as planned, refused for its predicted path
   /// With observation_voxel: PlanResponse.unknown's share of the plan's swept volume where no
   /// scan looked, and its worst segment's (-1: not measured).
   double unknown_overall = -1, unknown_worst = -1;
