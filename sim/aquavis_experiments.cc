@@ -35,6 +35,7 @@ struct Args {
   std::uint64_t sweep_first = 1;
   double v_w = ClosedLoopOptions().v_w;
   double timeout = ClosedLoopOptions().timeout;
+  double observation_voxel = 0;  // > 0: closed-loop plans report unknown space
   std::vector<std::string> worlds = WorldNames();
   bool paper_formulation = true;  // also run AquaVis with every remembered objective
   bool deviations = true;         // measure our choices: AquaVis with each one undone
@@ -85,6 +86,7 @@ ClosedLoopOptions LoopOptions(const Args& args, const std::string& world, bool a
   o.v_w = args.v_w;
   o.objectives_ahead_only = !all_objectives;
   o.timeout = args.timeout;
+  o.observation_voxel = args.observation_voxel;
   if (!args.dump.empty()) {
     o.dump_dir = args.dump + "/" + world + (aquanav ? "_aquanav" : "_aquavis") +
                  (all_objectives ? "_all" : "");
@@ -188,6 +190,29 @@ void LoopTable(const std::vector<LoopRun>& runs, bool all_objectives, std::ostre
   md << "\n";
 }
 
+// The mean, with its standard error, of the followed plans' share of swept volume in unknown
+// space; "" when no plan measured it.
+std::string UnknownShare(const ClosedLoopResult& c) {
+  std::vector<double> v;
+  for (const ReplanRecord& p : c.replans) {
+    if (p.followed && p.unknown_overall >= 0) v.push_back(p.unknown_overall);
+  }
+  if (v.empty()) return "";
+  double mean = 0, var = 0;
+  for (double x : v) mean += x / double(v.size());
+  for (double x : v)
+    var += (x - mean) * (x - mean) / double(std::max<std::size_t>(1, v.size() - 1));
+  return Fixed(mean, 3) + " +- " + Fixed(std::sqrt(var / double(v.size())), 3) + " (" +
+         std::to_string(v.size()) + " plans)";
+}
+
+std::string UnknownShares(const ClosedLoopResult& vis, const ClosedLoopResult& nav) {
+  const std::string a = UnknownShare(vis), b = UnknownShare(nav);
+  if (a.empty() || b.empty()) return "";
+  return " Share of the followed plans' swept volume where no scan had looked: " + a +
+         " (AquaVis) versus " + b + " (AquaNav).";
+}
+
 // One line per world: AquaVis against AquaNav (the default formulation).
 void LoopComparison(const std::vector<LoopRun>& runs, double clearance, std::ostream& md) {
   for (std::size_t i = 0; i + 1 < runs.size(); ++i) {
@@ -199,7 +224,7 @@ void LoopComparison(const std::vector<LoopRun>& runs, double clearance, std::ost
        << "; driven clearance " << Fixed(vis.result.driven.min_segment_clearance(), 3) << " / "
        << Fixed(nav.result.driven.min_segment_clearance(), 3) << " m (d_safe " << clearance
        << " m); AquaVis rolls up to " << Fixed(MaxRollDeg(vis.result), 0) << " degrees, AquaNav "
-       << Fixed(MaxRollDeg(nav.result), 0) << ".\n";
+       << Fixed(MaxRollDeg(nav.result), 0) << "." << UnknownShares(vis.result, nav.result) << "\n";
   }
   md << "\n";
 }
@@ -815,6 +840,10 @@ void AddLoopFlags(program::FlagTable* t, Args* a) {
             "the closed loop's visibility weight v_w (the server checks its range)");
   t->Number("--timeout", &a->timeout, 1, 3600, false, "SECONDS",
             "simulated seconds a closed-loop run may take");
+  t->Number("--observation-voxel", &a->observation_voxel, 0, 10, false, "METRES",
+            "closed-loop plans send the water the scans crossed (Scene.observations, cells of "
+            "this edge) and the comparison says how much of each mode's plans lay where no scan "
+            "looked; 0 (default): not sent");
   t->Bool("--paper-formulation", &a->paper_formulation,
           "also run AquaVis with every remembered objective pulling every state (the paper's "
           "formulation as written) in pillars and shipwreck");

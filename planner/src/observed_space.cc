@@ -244,7 +244,7 @@ std::vector<Eigen::Vector3d> BodySamples(const Eigen::Vector3d& size, double spa
   Eigen::Vector3i n;
   for (int i = 0; i < 3; ++i) n[i] = std::max(1, int(std::ceil(size[i] / spacing)));
   std::vector<Eigen::Vector3d> out;
-  out.reserve(std::size_t((n.x() + 1) * (n.y() + 1) * (n.z() + 1)));
+  out.reserve(std::size_t(n.x() + 1) * std::size_t(n.y() + 1) * std::size_t(n.z() + 1));
   for (int i = 0; i <= n.x(); ++i) {
     for (int j = 0; j <= n.y(); ++j) {
       for (int k = 0; k <= n.z(); ++k) {

@@ -178,8 +178,9 @@ PointCloud Lidar::ScanFree(const SimScene& scene, const Pose& body, double step,
     const Eigen::Vector3d d = sensor.linear() * directions_[i];
     double t_hit = 0;
     FirstHit(scene, origin, d, options_.range, &t_hit);
-    for (double t = step / 2; t < t_hit - step / 2; t += step) {
-      out.push_back((origin + t * d).cast<float>());
+    // Samples at (k + 1/2) step, k counted (no accumulated rounding), short of the hit by step / 2.
+    for (int k = 0; (k + 1) * step < t_hit; ++k) {
+      out.push_back((origin + (k + 0.5) * step * d).cast<float>());
     }
   }
   return out;
