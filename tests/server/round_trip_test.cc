@@ -108,6 +108,28 @@ TEST(ServerTest, ExtractAndEvaluateRoundTrips) {
               static_cast<int>(local->states[i].visible_objectives.size()));
   }
   EXPECT_EQ(evr.objectives_size(), static_cast<int>(objectives.size()));
+  EXPECT_FALSE(evr.unknown().measured());  // no observations, no statement
+
+  // With observations (free water along the line's first 6 m): the unknown-space measure as the
+  // planner library computes it, segment by segment.
+  Scene observed = pillars.scene;
+  for (int i = 0; i <= 60; ++i) observed.observations.free_points.emplace_back(0.1f * i, 0.f, 0.f);
+  v1::Scene wire;
+  convert::ToProto(observed, &wire);
+  *ev.mutable_scene()->mutable_observations() = wire.observations();
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(stub->EvaluateTrajectory(&ctx, ev, &evr).ok());
+  }
+  const UnknownSpaceReport want =
+      MeasureUnknownSpace(ObservedSpace(observed.observations, observed.obstacle_cloud), straight,
+                          RobotModel::Aqua2().body_size);
+  ASSERT_TRUE(evr.unknown().measured());
+  ASSERT_EQ(evr.unknown().segment_unknown_size(), 29);
+  for (int i = 0; i < 29; ++i) EXPECT_EQ(evr.unknown().segment_unknown(i), want.segment_unknown[i]);
+  EXPECT_EQ(evr.unknown().overall(), want.overall);
+  EXPECT_GT(want.overall, 0.5);  // most of the body, and the line's second half, unseen
+  EXPECT_LT(want.overall, 1.0);
 }
 
 }  // namespace
