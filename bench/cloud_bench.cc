@@ -3,7 +3,7 @@
 // plan time p50/p95/max and each stage; the cloud index's build time and plan time over cloud
 // sizes from 10k to 1M points; merged boxes against one box per voxel side by side.
 //
-//   cloud_bench [--runs 30] [--sections scenes,sizes,representation,odd,map,unknown]
+//   cloud_bench [--runs 30] [--sections scenes,sizes,representation,odd,map,unknown,broadphase]
 //               [--scenes a,b,...]
 // (default sections: scenes, sizes, representation)
 #include <algorithm>
@@ -244,6 +244,69 @@ void UnknownSpace(int runs) {
   }
 }
 
+// One plan's wall time, ms, and whether it answered the trajectory `same` (when given).
+double TimedPlan(PlanRequest r, CandidateIndex index, PlanResult* out) {
+  r.planner.candidates = index;
+  const auto t0 = Clock::now();
+  *out = Planner::Plan(r);
+  return Ms(t0);
+}
+
+bool SameAnswer(const PlanResult& a, const PlanResult& b) {
+  if (a.outcome != b.outcome || a.trajectory.size() != b.trajectory.size()) return false;
+  for (std::size_t i = 0; i < a.trajectory.size(); ++i) {
+    if (a.trajectory[i].position != b.trajectory[i].position) return false;
+  }
+  return true;
+}
+
+// The candidate broadphase, grid against FCL's tree, interleaved plan by plan (AquaVis, budget
+// 20 s so that no plan is cut by its deadline and both must give the same answer).
+void Broadphase(int runs) {
+  std::printf(
+      "\n## The candidate broadphase: grid against FCL's tree (11 scenes, AquaVis, median of %d "
+      "interleaved plans each)\n\n| map | plans | same answers | grid p50 / p95 ms | tree p50 / "
+      "p95 ms | grid / tree, geometric mean of the scenes' ratios (+- 1 SE) |\n"
+      "|---|---:|---:|---|---|---|\n",
+      runs);
+  const std::vector<std::string> scenes = {"seabed_pillars",  "seabed_hull",    "ledge",
+                                           "column_forest:1", "wall_gap",       "dense_clutter:1",
+                                           "pillars",         "shipwreck",      "clutter:2",
+                                           "column_forest:2", "dense_clutter:3"};
+  for (const MapDegradation& d : StandardDegradations()) {
+    if (d.name == "sparse" || d.name == "strays") continue;
+    std::vector<double> grid_ms, tree_ms, log_ratio;
+    int same = 0;
+    for (const std::string& name : scenes) {
+      const BuiltinScene s = DegradedCloudForm(*MakeBuiltinScene(name), d, 0.1, 1);
+      PlanRequest r;
+      r.start = s.start;
+      r.goal = s.goal;
+      r.scene = s.scene;
+      r.planner.time_budget = 20;
+      std::vector<double> g, t;
+      PlanResult a, b;
+      for (int k = 0; k < std::max(1, runs); ++k) {
+        g.push_back(TimedPlan(r, CandidateIndex::kGrid, &a));
+        t.push_back(TimedPlan(r, CandidateIndex::kFclTree, &b));
+      }
+      same += SameAnswer(a, b) ? 1 : 0;
+      grid_ms.push_back(Summarize(g).median);
+      tree_ms.push_back(Summarize(t).median);
+      log_ratio.push_back(std::log(grid_ms.back() / tree_ms.back()));
+    }
+    double mean = 0, var = 0;
+    for (double x : log_ratio) mean += x / double(log_ratio.size());
+    for (double x : log_ratio) var += (x - mean) * (x - mean) / double(log_ratio.size() - 1);
+    const double se = std::sqrt(var / double(log_ratio.size()));
+    std::printf("| %s | %zu | %d | %.0f / %.0f | %.0f / %.0f | %.3f (%.3f - %.3f) |\n",
+                d.name.c_str(), scenes.size(), same, Summarize(grid_ms).median,
+                Summarize(grid_ms).p95, Summarize(tree_ms).median, Summarize(tree_ms).p95,
+                std::exp(mean), std::exp(mean - se), std::exp(mean + se));
+    std::fflush(stdout);
+  }
+}
+
 void Representation(int runs) {
   std::printf(
       "\n## Merged boxes against one box per voxel (same runs, side by side)\n\n| scene | "
@@ -361,8 +424,9 @@ int main(int argc, char** argv) {
                                 "Clouds at real scale: the hard scenes as primitives and as dense "
                                 "surface clouds (docs/benchmarks.md).");
   t.Int("--runs", &runs, 1, 100000, "N", "repetitions per measured case");
-  t.List("--sections", &sections, {"scenes", "sizes", "representation", "odd", "map", "unknown"},
-         "LIST", "what to measure");
+  t.List("--sections", &sections,
+         {"scenes", "sizes", "representation", "odd", "map", "unknown", "broadphase"}, "LIST",
+         "what to measure");
   t.List("--scenes", &scenes, {}, "LIST", "the hard scenes of the scenes section");
   t.ExitCode(0, "the tables were printed");
   t.ParseOrExit(argc, argv);
@@ -378,5 +442,6 @@ int main(int argc, char** argv) {
   if (has("odd")) Odd();
   if (has("map")) MapStage(runs);
   if (has("unknown")) UnknownSpace(runs);
+  if (has("broadphase")) Broadphase(runs);
   return 0;
 }

@@ -1,6 +1,7 @@
 # aquavis::planner — the pure planning library: Eigen, FCL, PCL, Ipopt only. It must never link
 # gRPC, protobuf or prometheus; the link line below is the enforcement.
 add_library(aquavis_planner SHARED
+  src/aabb_grid.cc
   src/attempt_runner.cc
   src/answer_choice.cc
   src/clearance_constraints.cc

@@ -21,6 +21,7 @@
 #include <tuple>
 #include <unordered_set>
 
+#include "aabb_grid.h"
 #include "voxel_boxes.h"
 
 namespace aquavis {
@@ -79,10 +80,6 @@ Eigen::Vector3d BoxSupport(const Eigen::Vector3d& size, const Pose& pose,
   const Eigen::Vector3d corner(d_body.x() >= 0 ? h.x() : -h.x(), d_body.y() >= 0 ? h.y() : -h.y(),
                                d_body.z() >= 0 ? h.z() : -h.z());
   return pose.ToWorld(corner);
-}
-
-std::size_t IndexOf(const CollisionObjectd* o) {
-  return static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(o->getUserData()));
 }
 
 // A query volume: the FCL object plus what is needed to split witness gradients.
@@ -244,6 +241,7 @@ struct CollisionWorld::Impl {
   std::vector<std::size_t> owner;
   std::vector<std::unique_ptr<CollisionObjectd>> objects;
   fcl::DynamicAABBTreeCollisionManagerd manager;
+  internal::AabbGrid grid;  // the candidate queries' broadphase (aabb_grid.h)
   std::size_t num_voxels = 0;
   std::size_t num_cloud_boxes = 0;
   std::size_t num_closed_gaps = 0;
@@ -403,34 +401,44 @@ struct CollisionWorld::Impl {
   };
 
   // Obstacles whose bounding box comes within `reach` of the query's, by increasing gap.
-  std::vector<Candidate> Candidates(const QueryVolume& q, double reach) const {
-    const fcl::AABBd& box = q.object->getAABB();
-    const Eigen::Vector3d lo = box.min_ - Eigen::Vector3d::Constant(reach);
-    const Eigen::Vector3d hi = box.max_ + Eigen::Vector3d::Constant(reach);
+  // FCL's tree: every object whose bounding box meets [lo, hi], through a probe box.
+  template <typename F>
+  void TreeOverlaps(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, F& f) const {
     const Eigen::Vector3d ext = hi - lo;
     fcl::Transform3d t = fcl::Transform3d::Identity();
     t.translation() = 0.5 * (lo + hi);
     CollisionObjectd probe(std::make_shared<fcl::Boxd>(ext.x(), ext.y(), ext.z()), t);
-    // The tree reports box overlaps with the reach-inflated box; the Euclidean gap between the
-    // two bounding boxes then drops the corners of that box.
     struct Data {
-      std::vector<Candidate>* out;
+      F* f;
       CollisionObjectd* probe;
-      const fcl::AABBd* query;
-      double reach;
     };
-    std::vector<Candidate> out;
     auto cb = [](CollisionObjectd* o1, CollisionObjectd* o2, void* p) {
       auto* d = static_cast<Data*>(p);
       CollisionObjectd* other = o1 == d->probe ? o2 : o1;
-      const fcl::AABBd& b = other->getAABB();
-      const double gap =
-          (b.min_ - d->query->max_).cwiseMax(d->query->min_ - b.max_).cwiseMax(0.0).norm();
-      if (gap <= d->reach) d->out->push_back({gap, IndexOf(other)});
+      (*d->f)(static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(other->getUserData())));
       return false;
     };
-    Data data{&out, &probe, &box, reach};
+    Data data{&f, &probe};
     manager.collide(&probe, &data, cb);
+  }
+
+  std::vector<Candidate> Candidates(const QueryVolume& q, double reach) const {
+    const fcl::AABBd& box = q.object->getAABB();
+    const Eigen::Vector3d lo = box.min_ - Eigen::Vector3d::Constant(reach);
+    const Eigen::Vector3d hi = box.max_ + Eigen::Vector3d::Constant(reach);
+    // The grid reports the boxes that meet the reach-inflated box; the Euclidean gap between the
+    // two bounding boxes then drops the corners of that box.
+    std::vector<Candidate> out;
+    auto consider = [&](std::size_t i) {
+      const fcl::AABBd& b = objects[i]->getAABB();
+      const double gap = (b.min_ - box.max_).cwiseMax(box.min_ - b.max_).cwiseMax(0.0).norm();
+      if (gap <= reach) out.push_back({gap, i});
+    };
+    if (options.candidates == CandidateIndex::kGrid) {
+      grid.ForEachOverlap(lo, hi, consider);
+    } else {
+      TreeOverlaps(lo, hi, consider);
+    }
     std::sort(out.begin(), out.end(), [](const Candidate& x, const Candidate& y) {
       return x.gap != y.gap ? x.gap < y.gap : x.index < y.index;
     });
@@ -545,6 +553,16 @@ struct CollisionWorld::Impl {
     return r;
   }
 };
+
+const char* ToString(CandidateIndex i) {
+  switch (i) {
+    case CandidateIndex::kGrid:
+      return "grid";
+    case CandidateIndex::kFclTree:
+      return "fcl_tree";
+  }
+  return "UNKNOWN";
+}
 
 const char* ToString(CloudRepresentation r) {
   switch (r) {
@@ -666,6 +684,15 @@ Status CollisionWorld::Impl::BuildObjects(const StopCondition& stop) {
   }
   manager.registerObjects(raw);
   manager.setup();
+  if (options.candidates != CandidateIndex::kGrid) return Status::Ok();
+  std::vector<Eigen::Vector3d> lo, hi;
+  lo.reserve(objects.size());
+  hi.reserve(objects.size());
+  for (const auto& o : objects) {
+    lo.push_back(o->getAABB().min_);
+    hi.push_back(o->getAABB().max_);
+  }
+  grid = internal::AabbGrid(lo, hi);
   return Status::Ok();
 }
 

@@ -132,6 +132,7 @@ class PlanRun {
   bool Prepare() {
     if (Status s = req_.Validate(); !s.ok()) return Invalid(s);
     CollisionWorldOptions world_options;
+    world_options.candidates = req_.planner.candidates;
     world_options.interpretation = ResolveMapInterpretation(req_.scene.interpretation, req_.robot,
                                                             {req_.start.position, req_.goal});
     StatusOr<CollisionWorld> world = CollisionWorld::Create(req_.scene, world_options, stop_);

@@ -6,7 +6,8 @@ set(_planner_tests
   collision_world scene_cost dbscan objective_memory objective_extractor trajectory_evaluator
   trajectory_problem planner rrt_connect robot_model pose builtin_scenes hard_scenes
   motion_clearance warm_starts stop_condition ipopt_solver
-  voxel_boxes answer_choice attempt_runner cost_terms map_interpretation observed_space)
+  voxel_boxes answer_choice attempt_runner cost_terms map_interpretation observed_space
+  aabb_grid)
 list(TRANSFORM _planner_tests APPEND _test.cc)
 add_executable(planner_tests ${_planner_tests})
 target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)

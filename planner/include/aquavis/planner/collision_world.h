@@ -95,9 +95,26 @@ enum class CloudRepresentation {
 /// "merged_boxes", "voxel_boxes" (every planner enum's ToString is lower_snake_case).
 const char* ToString(CloudRepresentation representation);
 
+/// How the distance queries find their candidate obstacles (the boxes within reach of a query
+/// volume's bounding box). Both give the same candidates, so the same answers; only the time
+/// differs.
+enum class CandidateIndex {
+  /// Default. A static uniform grid of the objects' bounding boxes (cells of at least 0.3 m):
+  /// measured side by side against kFclTree on noisy, holed sensor maps of ~20,000 small boxes,
+  /// where the tree's traversal was a third of a plan (docs/benchmarks.md, "The candidate
+  /// broadphase").
+  kGrid,
+  /// FCL's dynamic AABB tree with a probe box per query (the index before the grid).
+  kFclTree,
+};
+/// "grid", "fcl_tree".
+const char* ToString(CandidateIndex index);
+
 struct CollisionWorldOptions {
   /// Obstacle cloud representation (see CloudRepresentation).
   CloudRepresentation cloud = CloudRepresentation::kMergedBoxes;
+  /// The distance queries' broadphase (see CandidateIndex).
+  CandidateIndex candidates = CandidateIndex::kGrid;
   /// Occupy every free voxel whose two neighbours along x, y or z are occupied (two passes,
   /// for holes skipped along two axes; a hole two voxels wide along every axis stays open), before
   /// either representation. Surfaces sampled about as densely as the voxels (5 cm samples in 5 cm

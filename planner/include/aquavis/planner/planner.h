@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "aquavis/planner/collision_world.h"
 #include "aquavis/planner/ipopt_solver.h"
 #include "aquavis/planner/objective_extractor.h"
 #include "aquavis/planner/observed_space.h"
@@ -58,6 +59,9 @@ struct PlannerOptions {
   /// Reported-safe trajectories clear every obstacle by at least d_safe - this, metres, >= 0.
   double acceptance_tolerance = 0.005;
   EvaluatorOptions evaluator;  ///< for the final metrics (clearance_tolerance is set from above)
+  /// The collision world's candidate broadphase (collision_world.h); the same answers either way,
+  /// kept selectable for side-by-side measurement (bench/cloud_bench --sections broadphase).
+  CandidateIndex candidates = CandidateIndex::kGrid;
 
   Status Validate(const std::string& prefix = "") const;
 };
