@@ -177,6 +177,7 @@ void MapStage(int runs) {
 // nearest origin: the cloud reordered so that every scan is one range.
 Observations ScansAlong(const BuiltinScene& s, int n, PointCloud* cloud) {
   std::vector<Eigen::Vector3d> origins;
+  origins.reserve(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     origins.push_back(s.start.position + (s.goal - s.start.position) * (i + 0.5) / n +
                       Eigen::Vector3d(0, 0, 1.5));
