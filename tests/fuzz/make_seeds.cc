@@ -64,6 +64,23 @@ void RequestSeeds(const fs::path& dir) {
     }
     *eval.add_objectives() = aquavis::convert::ToProto(scene->goal);
     Write(dir, "seed-evaluate-" + file, std::string(1, '\2') + eval.SerializeAsString());
+
+    // Where the sensor looked (Scene.observations): the cloud seen from the start, a free point.
+    const std::size_t points = plan.scene().obstacle_cloud().xyz().size() / 12;
+    if (points == 0) continue;
+    v1::Observations obs;
+    v1::SensorScan* scan = obs.add_scans();
+    *scan->mutable_origin() = aquavis::convert::ToProto(scene->start.position);
+    scan->set_point_count(points);
+    aquavis::Scene free_water;
+    free_water.obstacle_cloud = {scene->start.position.cast<float>()};
+    v1::Scene packed;
+    aquavis::convert::ToProto(free_water, &packed);
+    *obs.mutable_free_points() = packed.obstacle_cloud();
+    *plan.mutable_scene()->mutable_observations() = obs;
+    *eval.mutable_scene()->mutable_observations() = obs;
+    Write(dir, "seed-plan-observed-" + file, std::string(1, '\0') + plan.SerializeAsString());
+    Write(dir, "seed-evaluate-observed-" + file, std::string(1, '\2') + eval.SerializeAsString());
   }
 }
 
