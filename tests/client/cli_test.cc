@@ -313,6 +313,57 @@ TEST_F(CliTest, AStrayPointByTheGoalIsDroppedAndSaidSo) {
   EXPECT_NE(raw.out.find("[" + std::to_string(stray) + "]"), std::string::npos) << raw.out;
 }
 
+// Unknown space from the CLI: a seabed 1 m below the route seen from the start (--scan-origin),
+// then with free water along the whole route (--free-points); the summary and the response say
+// how much of the plan lies where no sensor looked, and a bad cell is refused by name.
+TEST_F(CliTest, TheScanOriginAndFreePointsSayWhereTheSensorLooked) {
+  std::size_t n = 0;
+  std::ostringstream body;
+  for (int i = 0; i <= 120; ++i) {
+    for (int j = 0; j <= 60; ++j, ++n) body << -2 + 0.1 * i << " " << -3 + 0.1 * j << " -1\n";
+  }
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex %N%\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n";
+  auto ply = [&](const std::string& path, std::size_t count, const std::string& points) {
+    std::string h = header;
+    h.replace(h.find("%N%"), 3, std::to_string(count));
+    std::ofstream(path) << h << points;
+  };
+  ply(dir_ + "/map.ply", n, body.str());
+  std::ostringstream water;
+  std::size_t m = 0;
+  for (int i = -10; i <= 110; ++i) {
+    for (int j = -5; j <= 5; ++j) {
+      for (int k = -3; k <= 3; ++k, ++m)
+        water << 0.1 * i << " " << 0.1 * j << " " << 0.1 * k << "\n";
+    }
+  }
+  ply(dir_ + "/water.ply", m, water.str());
+  const std::string flags = "plan " + Conn() + " --start 0,0,0 --goal 10,0,0 --obstacles " + dir_ +
+                            "/map.ply --states 15 --aquanav --scan-origin 0,0,0";
+  const CliRun scan = Cli(flags + " --out " + dir_ + "/scan.json");
+  ASSERT_EQ(scan.code, 0) << scan.out;
+  EXPECT_NE(scan.out.find("unknown space: "), std::string::npos) << scan.out;
+  v1::PlanResponse a, b;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(Read(dir_ + "/scan.json"), &a).ok());
+  ASSERT_TRUE(a.unknown().measured());
+  EXPECT_EQ(a.unknown().segment_unknown_size(), 14);
+  EXPECT_EQ(a.unknown().voxel_size(), 0.2);
+  // The rays from the start fan down to the seabed: the route 1 m above it is mostly crossed
+  // near the start only.
+  EXPECT_GT(a.unknown().overall(), 0.3);
+  const CliRun both =
+      Cli(flags + " --free-points " + dir_ + "/water.ply --out " + dir_ + "/both.json");
+  ASSERT_EQ(both.code, 0) << both.out;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(Read(dir_ + "/both.json"), &b).ok());
+  EXPECT_LT(b.unknown().overall(), 0.05);               // the water around the whole route was seen
+  EXPECT_EQ(a.trajectory_size(), b.trajectory_size());  // the plan itself is the same
+  const CliRun bad = Cli(flags + " --observation-voxel 0.001");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("scene.observations.voxel_size"), std::string::npos) << bad.out;
+}
+
 TEST_F(CliTest, ExtractEvaluateAndHealth) {
   std::string features_pcd = dir_ + "/f.pcd";
   {
