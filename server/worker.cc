@@ -162,11 +162,10 @@ void Evaluate(const worker::WorkerRequest& job, worker::WorkerReply* reply) {
   v1::EvaluateTrajectoryResponse out;
   ToProto(*m, out.mutable_metrics());
   for (const Eigen::Vector3d& o : call->objectives) *out.add_objectives() = ToProto(o);
-  if (!call->scene.observations.empty()) {
-    const ObservedSpace space(call->scene.observations, call->scene.obstacle_cloud);
-    ToProto(MeasureUnknownSpace(space, call->trajectory, call->robot.body_size),
-            out.mutable_unknown());
-  }
+  const UnknownSpaceReport unknown =
+      MeasureUnknownSpace(call->scene.observations, call->scene.obstacle_cloud, call->trajectory,
+                          call->robot.body_size);
+  if (unknown.measured) ToProto(unknown, out.mutable_unknown());
   out.set_seconds(Since(t0));
   reply->set_has_m(true);
   reply->set_m(m->m);

@@ -201,12 +201,8 @@ void ObservedSpace::MarkRay(const Eigen::Vector3d& a, const Eigen::Vector3d& b) 
 
 bool ObservedSpace::Observed(const Eigen::Vector3d& p) const {
   if (bits_.empty()) return false;
-  Eigen::Vector3i c;
-  for (int k = 0; k < 3; ++k) {  // as CellOf, without the clamp
-    const double f = std::floor((p[k] - lo_[k]) * inv_cell_);
-    if (f < 0 || f >= dims_[k]) return false;
-    c[k] = int(f);
-  }
+  const Eigen::Vector3i c = RawCell(p);
+  if (!Inside(c)) return false;
   const std::int64_t i = Index(c);
   return (bits_[std::size_t(i >> 6)] >> (i & 63)) & 1U;
 }
@@ -215,14 +211,16 @@ std::int64_t ObservedSpace::Index(const Eigen::Vector3i& c) const {
   return (std::int64_t(c.z()) * dims_.y() + c.y()) * dims_.x() + c.x();
 }
 
-// Scalar, with the reciprocal: a million points' cells are most of the build's cost.
-Eigen::Vector3i ObservedSpace::CellOf(const Eigen::Vector3d& p) const {
+// Scalar, with the reciprocal: a million points' cells are most of the build's cost. Within
+// the workspace (|p| <= 1e5 m, cells >= 0.02 m) every index fits an int.
+Eigen::Vector3i ObservedSpace::RawCell(const Eigen::Vector3d& p) const {
   Eigen::Vector3i c;
-  for (int i = 0; i < 3; ++i) {
-    const double f = std::floor((p[i] - lo_[i]) * inv_cell_);
-    c[i] = f < 0 ? 0 : (f >= dims_[i] ? dims_[i] - 1 : int(f));
-  }
+  for (int i = 0; i < 3; ++i) c[i] = int(std::floor((p[i] - lo_[i]) * inv_cell_));
   return c;
+}
+
+Eigen::Vector3i ObservedSpace::CellOf(const Eigen::Vector3d& p) const {
+  return RawCell(p).cwiseMax(0).cwiseMin(dims_ - Eigen::Vector3i::Ones());
 }
 
 bool ObservedSpace::Inside(const Eigen::Vector3i& c) const {
@@ -291,6 +289,18 @@ UnknownSpaceReport MeasureUnknownSpace(const ObservedSpace& space, const Traject
     all += n;
   }
   r.overall = all > 0 ? double(unknown_all) / double(all) : 0.0;
+  return r;
+}
+
+UnknownSpaceReport MeasureUnknownSpace(const Observations& observations,
+                                       const PointCloud& obstacle_cloud,
+                                       const Trajectory& trajectory,
+                                       const Eigen::Vector3d& body_size) {
+  if (observations.empty()) return {};
+  const auto t0 = std::chrono::steady_clock::now();
+  const ObservedSpace space(observations, obstacle_cloud);
+  UnknownSpaceReport r = MeasureUnknownSpace(space, trajectory, body_size);
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 

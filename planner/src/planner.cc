@@ -318,11 +318,9 @@ class PlanRun {
   void Answer();
   // How much of the answer lies where no sensor looked (observed_space.h), when the caller said.
   void MeasureUnknown() {
-    if (req_.scene.observations.empty() || out_.trajectory.empty()) return;
-    const Clock::time_point u0 = Clock::now();
-    const ObservedSpace space(req_.scene.observations, req_.scene.obstacle_cloud);
-    out_.unknown = MeasureUnknownSpace(space, out_.trajectory, req_.robot.body_size);
-    out_.unknown.seconds = Seconds(u0, Clock::now());
+    if (out_.trajectory.empty()) return;
+    out_.unknown = MeasureUnknownSpace(req_.scene.observations, req_.scene.obstacle_cloud,
+                                       out_.trajectory, req_.robot.body_size);
     out_.timings.evaluation += out_.unknown.seconds;
   }
   PlanResult Done() {

@@ -93,7 +93,8 @@ class ObservedSpace {
 
  private:
   std::int64_t Index(const Eigen::Vector3i& c) const;
-  Eigen::Vector3i CellOf(const Eigen::Vector3d& p) const;
+  Eigen::Vector3i RawCell(const Eigen::Vector3d& p) const;  ///< unclamped
+  Eigen::Vector3i CellOf(const Eigen::Vector3d& p) const;   ///< clamped into the grid
   bool Inside(const Eigen::Vector3i& c) const;
   void Mark(std::int64_t index);
   void CastScan(const SensorScan& scan, const PointCloud& cloud, std::vector<std::uint64_t>* ends);
@@ -123,6 +124,13 @@ struct UnknownSpaceReport {
 
 /// The measure of the header comment for a box body of full extents `body_size`.
 UnknownSpaceReport MeasureUnknownSpace(const ObservedSpace& space, const Trajectory& trajectory,
+                                       const Eigen::Vector3d& body_size);
+/// The same from validated observations of `obstacle_cloud`: the grid built, the trajectory
+/// measured, `seconds` the wall time of both. Not measured (measured = false) when
+/// `observations` is empty. What the planner and the service's evaluation report.
+UnknownSpaceReport MeasureUnknownSpace(const Observations& observations,
+                                       const PointCloud& obstacle_cloud,
+                                       const Trajectory& trajectory,
                                        const Eigen::Vector3d& body_size);
 
 }  // namespace aquavis
