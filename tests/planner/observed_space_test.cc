@@ -9,6 +9,7 @@
 #include <set>
 #include <tuple>
 
+#include "aquavis/planner/motion_clearance.h"
 #include "aquavis/planner/planner.h"
 #include "aquavis/planner/rng.h"
 
@@ -108,6 +109,66 @@ TEST(ObservedSpaceTest, AWallScannedFromOneSideLeavesItsBackUnknown) {
   EXPECT_EQ(through.segment_unknown.back(), 1.0);
   EXPECT_EQ(through.worst_segment, 5);
   EXPECT_NEAR(through.overall, 0.5, 0.1);
+}
+
+// Against the exact geometry: a 5 cm plate at x = 4 (y in [-1, 3], z in [-1.5, 1.5]) seen from
+// the origin. The truly observed water is the pyramid from the origin to the plate's rectangle,
+// in front of the plate; an independent sampling of each segment's swept body (finer than the
+// measure's) gives the true share. A line from the origin through the plate to x = 6, turning
+// half round on the way: the report is never above the truth (+ sampling), and it is within a
+// few samples of it except near the apex, where the pyramid is thinner than a cell and the
+// grazed cells make it optimistic, and at the plate, whose cells are seen surface.
+TEST(ObservedSpaceTest, AgreesWithTheExactPyramidBehindAThinPlate) {
+  PointCloud plate;
+  for (double y = -1; y <= 3 + 1e-9; y += 0.05) {
+    for (double z = -1.5; z <= 1.5 + 1e-9; z += 0.05) {
+      plate.emplace_back(4.f, float(y), float(z));
+      plate.emplace_back(4.05f, float(y), float(z));
+    }
+  }
+  Observations obs;
+  obs.scans.push_back({Eigen::Vector3d::Zero(), 0, plate.size()});
+  ASSERT_TRUE(obs.Validate("", plate).ok());
+  const ObservedSpace space(obs, plate);
+  auto truly_seen = [](const Eigen::Vector3d& q) {
+    if (q.x() <= 0 || q.x() >= 4.0) return false;
+    const Eigen::Vector3d hit = q * (4.0 / q.x());
+    return hit.y() >= -1 && hit.y() <= 3 && hit.z() >= -1.5 && hit.z() <= 1.5;
+  };
+  Trajectory t;
+  for (int i = 0; i <= 24; ++i) {
+    const Eigen::Quaterniond yaw(Eigen::AngleAxisd(3.14159 * i / 24, Eigen::Vector3d::UnitZ()));
+    t.emplace_back(Eigen::Vector3d(0.25 * i, 0, 0), yaw);
+  }
+  const Eigen::Vector3d body(0.65, 0.45, 0.13);
+  const UnknownSpaceReport r = MeasureUnknownSpace(space, t, body);
+  ASSERT_EQ(r.segment_unknown.size(), 24U);
+  for (std::size_t k = 0; k < 24; ++k) {
+    int unknown = 0, all = 0;
+    for (int j = 0; j <= 40; ++j) {
+      const Pose p = InterpolateMotion(t[k], t[k + 1], j / 40.0);
+      for (int a = 0; a <= 12; ++a) {
+        for (int b = 0; b <= 8; ++b) {
+          for (int c = 0; c <= 2; ++c) {
+            const Eigen::Vector3d s = body.cwiseProduct(
+                Eigen::Vector3d(a / 12.0, b / 8.0, c / 2.0) - Eigen::Vector3d::Constant(0.5));
+            unknown += truly_seen(p.ToWorld(s)) ? 0 : 1;
+            ++all;
+          }
+        }
+      }
+    }
+    const double truth = double(unknown) / all;
+    EXPECT_LE(r.segment_unknown[k], truth + 0.03) << "segment " << k;  // never pessimistic
+    // Within 0.6 m of the plate (half the body's diagonal and a cell) the body overlaps the
+    // plate's own cells, observed by definition (a seen surface), so there the report is lower
+    // than the water-only truth; near the apex the grazed cells are.
+    const double x0 = t[k].position.x(), x1 = t[k + 1].position.x();
+    if (x1 > 3.4 && x0 < 4.6) continue;
+    const double slack = x0 < 1.5 ? 0.3 : 0.03;
+    EXPECT_GE(r.segment_unknown[k], truth - slack) << "segment " << k;
+  }
+  EXPECT_EQ(r.segment_unknown.back(), 1.0);  // behind the plate
 }
 
 TEST(ObservedSpaceTest, FreePointsMarkTheirCellsAndHalfAVolumeIsHalfUnknown) {
