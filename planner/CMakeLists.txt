@@ -25,6 +25,7 @@ add_library(aquavis_planner SHARED
   src/scene.cc
   src/scene_cost.cc
   src/status.cc
+  src/surface_closing.cc
   src/stop_condition.cc
   src/trajectory_evaluator.cc
   src/trajectory_problem.cc

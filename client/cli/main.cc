@@ -87,7 +87,7 @@ struct PlanFlags {
   std::optional<std::vector<double>> start, goal, scan_origin;
   std::optional<double> voxel_size, budget, noise_sigma, edge_margin, spot_size, observation_voxel;
   std::optional<long> states;
-  bool aquanav = false, raw_map = false;
+  bool aquanav = false, raw_map = false, open_surfaces = false;
 };
 
 void AddPlanFlags(FlagTable* t, PlanFlags* p) {
@@ -123,6 +123,9 @@ void AddPlanFlags(FlagTable* t, PlanFlags* p) {
   t->Switch("--raw-map", &p->raw_map,
             "plan against every point's voxel as it is: no isolated points dropped, no holes "
             "closed (Scene.interpretation.enabled = false)");
+  t->Switch("--no-close-surfaces", &p->open_surfaces,
+            "keep the map's dents and slits up to two voxels across open (only single-voxel "
+            "gaps closed; Scene.interpretation.close_surfaces = false)");
   t->String("--robot", &p->robot, "PRESET|FILE",
             "a preset name (aqua2, aqua2_dual) or a RobotConfig in protobuf JSON (*.json)");
   t->Switch("--aquanav", &p->aquanav, "plan as AquaNav (no visibility cost)");
@@ -261,6 +264,7 @@ v1::PlanRequest PlanRequestFromFlags(const PlanFlags& p) {
   if (p.edge_margin) map->set_edge_margin(*p.edge_margin);
   if (p.spot_size) map->set_spot_size(*p.spot_size);
   if (p.raw_map) map->set_enabled(false);
+  if (p.open_surfaces) map->set_close_surfaces(false);
   ObservationsFromFlags(p, r.mutable_scene());
   if (p.robot) {
     const std::string& robot = *p.robot;
@@ -367,6 +371,7 @@ class PlanCommand : public Command {
       const v1::MapReport& m = resp.map();
       map = "; map: " + std::to_string(m.points_in()) + " points, " +
             std::to_string(m.points_isolated()) + " isolated dropped, " +
+            std::to_string(m.voxels_surface_closed()) + " voxels closing surfaces, " +
             std::to_string(m.voxels_closed()) + " voxels closed, spacing " + Fixed(m.spacing(), 3) +
             " m, margin " + Fixed(m.margin(), 3) + " m, " + std::to_string(m.voxels_rims()) +
             " rim voxels +" + Fixed(m.rim_margin(), 3) + " m, " +

@@ -75,6 +75,7 @@ MapInterpretation ResolveMapInterpretation(const MapInterpretationOptions& optio
   m.isolated_radius = options.isolated_radius;
   m.hole_span = options.hole_span ? *options.hole_span : LosslessHoleSpan(robot);
   m.edge_margin = options.edge_margin;
+  m.close_surfaces = options.close_surfaces;
   m.rim_margin = RimMargin(options.spot_size);
   m.line_end_margin = options.spot_size;
   m.margin = options.noise_k * options.noise_sigma;
@@ -345,9 +346,9 @@ void FillsAlong(const std::vector<VoxelKey>& sorted, const VoxelOccupancy& occ, 
 
 // The same on the bit grid's linear indices (every step stays inside the padded grid): a third
 // of the time, the index arithmetic done once per voxel.
-void DenseFillsAlong(const std::vector<VoxelKey>& sorted, const VoxelOccupancy& occ,
-                     const VoxelKey& d, std::int64_t max_t, int slack, VoxelOccupancy* once,
-                     std::vector<VoxelKey>* fills) {
+void DenseFillsAlong(const std::vector<VoxelKey>& sorted, const std::vector<std::int64_t>& index,
+                     const VoxelOccupancy& occ, const VoxelKey& d, std::int64_t max_t, int slack,
+                     VoxelOccupancy* once, std::vector<VoxelKey>* fills) {
   const std::int64_t s = occ.Stride(d);
   const auto any = [&](std::int64_t i, std::int64_t step) {
     for (int j = 1; j <= slack; ++j) {
@@ -355,9 +356,10 @@ void DenseFillsAlong(const std::vector<VoxelKey>& sorted, const VoxelOccupancy& 
     }
     return false;
   };
-  for (const VoxelKey& u : sorted) {
-    const std::int64_t i = occ.IndexOf(u);
+  for (std::size_t n = 0; n < sorted.size(); ++n) {
+    const std::int64_t i = index[n];
     if (occ.Test(i + s) || !any(i, -s)) continue;
+    const VoxelKey& u = sorted[n];
     for (std::int64_t t = 2; t <= max_t; ++t) {
       if (!occ.Test(i + t * s)) continue;
       if (any(i + t * s, s)) {
@@ -384,12 +386,17 @@ std::size_t CloseHoles(std::vector<VoxelKey>* sorted, double voxel, double span,
   const VoxelOccupancy occ(*sorted, reach);
   VoxelOccupancy once = occ;
   std::vector<VoxelKey> fills;
+  std::vector<std::int64_t> index;  // the voxels' bit-grid indices, computed once
+  if (occ.dense()) {
+    index.reserve(sorted->size());
+    for (const VoxelKey& u : *sorted) index.push_back(occ.IndexOf(u));
+  }
   for (const VoxelKey& d : Directions()) {
     const double len = std::sqrt(double(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]));
     const std::int64_t max_t = max_steps(len);
     if (max_t < 2) continue;
     if (occ.dense()) {
-      DenseFillsAlong(*sorted, occ, d, max_t, slack, &once, &fills);
+      DenseFillsAlong(*sorted, index, occ, d, max_t, slack, &once, &fills);
     } else {
       FillsAlong(*sorted, occ, d, max_t, slack, &once, &fills);
     }

@@ -78,6 +78,17 @@ struct IsolatedRemoval {
 IsolatedRemoval RemoveIsolated(std::vector<VoxelKey>* sorted, std::vector<std::uint32_t>* counts,
                                double voxel, double radius, int min_points);
 
+/// Step 2b (map_interpretation.h): the closing of the occupancy by the 3 x 3 x 3 voxel cube
+/// (dilation, then erosion). Adds every free voxel that no free 3 x 3 x 3 block of voxels contains
+/// and nothing else; a free voxel inside such a block stays free. Returns the voxels added;
+/// *sorted stays sorted and distinct. A bit grid over the bounding box grown by 2 voxels when that
+/// has at most VoxelOccupancy::kMaxBits cells (six word-parallel passes), else
+/// CloseSurfacesByLists.
+std::size_t CloseSurfaces(std::vector<VoxelKey>* sorted);
+/// The same on sorted lists only (six merge passes): for sparse maps with a huge bounding box, and
+/// the reference the bit grid is tested against.
+std::size_t CloseSurfacesByLists(std::vector<VoxelKey>* sorted);
+
 /// Step 3: closes holes narrower than `span` (map_interpretation.h), the surface continuing
 /// within `slack` voxels on both sides. Returns the voxels added; *sorted stays sorted, distinct.
 std::size_t CloseHoles(std::vector<VoxelKey>* sorted, double voxel, double span, double margin,

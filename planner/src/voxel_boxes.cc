@@ -330,8 +330,10 @@ StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, b
                                    bool close_gaps, const MapInterpretation& map) {
   VoxelBoxes out;
   out.report.points_in = cloud.size();
+  // Closing the surfaces (step 2b) fills every single-voxel gap too, so that pass is skipped.
+  const bool single_gaps = close_gaps && !(map.enabled && map.close_surfaces);
   StatusOr<std::vector<Key>> voxels =
-      SortedVoxels(cloud, voxel_size, close_gaps, map, &out.report, &out.filled);
+      SortedVoxels(cloud, voxel_size, single_gaps, map, &out.report, &out.filled);
   if (!voxels.ok()) return voxels.status();
   out.report.voxels_single_gaps = out.filled;
   if (map.enabled) {
@@ -342,6 +344,7 @@ StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, b
     out.report.hole_span = std::min(map.hole_span, kMaxHoleVoxels * voxel_size);
     out.report.edge_margin = std::min(map.edge_margin, kMaxEdgeVoxels * voxel_size);
     out.report.margin = map.margin;
+    if (map.close_surfaces) out.report.voxels_surface_closed = CloseSurfaces(&*voxels);
     std::vector<Key> surface;
     if (out.report.edge_margin > 0) surface = *voxels;
     out.report.voxels_closed =

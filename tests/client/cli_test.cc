@@ -313,6 +313,40 @@ TEST_F(CliTest, AStrayPointByTheGoalIsDroppedAndSaidSo) {
   EXPECT_NE(raw.out.find("[" + std::to_string(stray) + "]"), std::string::npos) << raw.out;
 }
 
+// A seabed 1 m below the route with a slit two samples wide across it: the default closes it as a
+// dent of the surface (step 2b) and says so; --no-close-surfaces leaves it to hole closing.
+TEST_F(CliTest, SurfaceClosingIsReportedAndCanBeTurnedOff) {
+  std::size_t n = 0;
+  std::ostringstream body;
+  for (int i = 0; i <= 120; ++i) {
+    if (i == 50 || i == 51) continue;
+    for (int j = 0; j <= 60; ++j, ++n) {
+      body << -2 + 0.1 * i + 0.05 << " " << -3 + 0.1 * j + 0.05 << " -0.95\n";
+    }
+  }
+  std::ofstream(dir_ + "/slit.ply") << "ply\nformat ascii 1.0\nelement vertex " << n
+                                    << "\nproperty float x\nproperty float y\nproperty float z\n"
+                                       "end_header\n"
+                                    << body.str();
+  const std::string flags = "plan " + Conn() + " --start 0,0,0 --goal 10,0,0 --obstacles " + dir_ +
+                            "/slit.ply --voxel-size 0.1 --states 15 --out " + dir_ + "/p.json";
+  const CliRun on = Cli(flags);
+  ASSERT_EQ(on.code, 0) << on.out;
+  v1::PlanResponse resp;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(Read(dir_ + "/p.json"), &resp).ok());
+  EXPECT_GE(resp.map().voxels_surface_closed(), 2u * 61);
+  EXPECT_NE(
+      on.out.find(std::to_string(resp.map().voxels_surface_closed()) + " voxels closing surfaces"),
+      std::string::npos)
+      << on.out;
+  const CliRun off = Cli(flags + " --no-close-surfaces");
+  ASSERT_EQ(off.code, 0) << off.out;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(Read(dir_ + "/p.json"), &resp).ok());
+  EXPECT_EQ(resp.map().voxels_surface_closed(), 0u);
+  EXPECT_GE(resp.map().voxels_closed(), 2u * 61);  // the slit is still a hole in the surface
+  EXPECT_NE(off.out.find(" 0 voxels closing surfaces"), std::string::npos) << off.out;
+}
+
 // Unknown space from the CLI: a seabed 1 m below the route seen from the start (--scan-origin),
 // then with free water along the whole route (--free-points); the summary and the response say
 // how much of the plan lies where no sensor looked, and a bad cell is refused by name.

@@ -42,6 +42,7 @@ struct Args {
   bool interpret = true;
   double edge_margin = -1;  // < 0: the default
   double spot_size = -1;    // < 0: the default
+  bool close_surfaces = true;
 };
 
 std::vector<std::string> Split(const std::string& s) {
@@ -76,6 +77,9 @@ bool ParseArgs(int argc, char** argv, Args* a) {
       a->edge_margin = std::atof(v.c_str());
     } else if (f == "--spot-size") {
       a->spot_size = std::atof(v.c_str());
+    } else if (f == "--close-surfaces") {
+      if (v != "on" && v != "off") return false;
+      a->close_surfaces = v == "on";
     } else if (f == "--interpretation") {
       if (v != "on" && v != "off") return false;
       a->interpret = v == "on";
@@ -139,6 +143,7 @@ void RunOne(const aquavis::BuiltinScene& truth, const aquavis::BuiltinScene& map
   req.scene.interpretation.enabled = args.interpret;
   if (args.edge_margin >= 0) req.scene.interpretation.edge_margin = args.edge_margin;
   if (args.spot_size >= 0) req.scene.interpretation.spot_size = args.spot_size;
+  req.scene.interpretation.close_surfaces = args.close_surfaces;
   req.aquanav_mode = mode == "aquanav";
   req.planner.time_budget = args.budget;
   aquavis::PlanResult res;
@@ -197,7 +202,8 @@ int main(int argc, char** argv) {
         stderr,
         "usage: degraded_maps [--scenes a,b] [--maps dense,sparse,noise,strays,holes,"
         "combined] [--modes aquavis,aquanav] [--seeds N] [--runs R] [--budget S] "
-        "[--step M] [--voxel V] [--interpretation on|off] [--edge-margin M] [--spot-size M]\n");
+        "[--step M] [--voxel V] [--interpretation on|off] [--edge-margin M] [--spot-size M]\n"
+        "       [--close-surfaces on|off]\n");
     return 2;
   }
   std::map<std::string, aquavis::MapDegradation> known;

@@ -91,6 +91,7 @@ TEST(ConvertTest, TheMapInterpretationMapsAndItsReportGoesOut) {
   m->set_noise_k(2);
   m->set_edge_margin(0.3);
   m->set_spot_size(0.4);
+  m->set_close_surfaces(false);
   const auto got = FromProto(req, Limits());
   ASSERT_TRUE(got.ok()) << got.status().ToString();
   const MapInterpretationOptions& o = got->scene.interpretation;
@@ -102,6 +103,7 @@ TEST(ConvertTest, TheMapInterpretationMapsAndItsReportGoesOut) {
   EXPECT_EQ(o.noise_k, 2);
   EXPECT_EQ(o.edge_margin, 0.3);
   EXPECT_EQ(o.spot_size, 0.4);
+  EXPECT_FALSE(o.close_surfaces);
   // Back to the wire and again: the same options.
   v1::Scene back;
   ToProto(got->scene, &back);
@@ -122,6 +124,7 @@ TEST(ConvertTest, TheMapInterpretationMapsAndItsReportGoesOut) {
   r.rim_margin = 0.11;
   r.voxels_line_ends = 3;
   r.line_end_margin = 0.75;
+  r.voxels_surface_closed = 13;
   v1::MapReport out;
   ToProto(r, &out);
   EXPECT_TRUE(out.interpreted());
@@ -134,6 +137,7 @@ TEST(ConvertTest, TheMapInterpretationMapsAndItsReportGoesOut) {
   EXPECT_EQ(out.rim_margin(), 0.11);
   EXPECT_EQ(out.voxels_line_ends(), 3u);
   EXPECT_EQ(out.line_end_margin(), 0.75);
+  EXPECT_EQ(out.voxels_surface_closed(), 13u);
   m->set_noise_sigma(0);
   m->set_spot_size(2.5);
   const auto big = FromProto(req, Limits());

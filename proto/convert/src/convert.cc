@@ -181,6 +181,7 @@ void InterpretationFromProto(const v1::MapInterpretation& in, MapInterpretationO
   if (in.has_noise_k()) out->noise_k = in.noise_k();
   if (in.has_edge_margin()) out->edge_margin = in.edge_margin();
   if (in.has_spot_size()) out->spot_size = in.spot_size();
+  if (in.has_close_surfaces()) out->close_surfaces = in.close_surfaces();
 }
 
 // Ranges are the planner's (Observations::Validate, run with the scene's); the free points'
@@ -586,6 +587,7 @@ void ToProto(const MapReport& m, v1::MapReport* out) {
   out->set_rim_margin(m.rim_margin);
   out->set_voxels_line_ends(m.voxels_line_ends);
   out->set_line_end_margin(m.line_end_margin);
+  out->set_voxels_surface_closed(m.voxels_surface_closed);
 }
 
 void ToProto(const RobotModel& robot, v1::Robot* out) {
@@ -662,6 +664,7 @@ void ToProto(const Scene& scene, v1::Scene* out) {
   if (m.noise_k != defaults.noise_k) p->set_noise_k(m.noise_k);
   if (m.edge_margin != defaults.edge_margin) p->set_edge_margin(m.edge_margin);
   if (m.spot_size != defaults.spot_size) p->set_spot_size(m.spot_size);
+  if (m.close_surfaces != defaults.close_surfaces) p->set_close_surfaces(m.close_surfaces);
   if (scene.observations.empty()) return;
   v1::Observations* o = out->mutable_observations();
   for (const SensorScan& s : scene.observations.scans) {

@@ -14,6 +14,16 @@
 //     its points: a stray point near the goal no longer refuses a plan. A real obstacle seen by
 //     fewer points than that within r of each other is taken as noise too; isolated_min_points = 0
 //     keeps every point.
+//  2b. Surfaces (close_surfaces, default on). Noise spreads a surface's samples over a ragged
+//     layer one to three voxels thick, with dents, pits and slits between its voxels, and the
+//     exact merge breaks such a layer into thousands of small boxes that every distance query
+//     meets (19,644 boxes on a holed, noisy seabed map whose dense form has 269). The occupancy
+//     is closed by the 3 x 3 x 3 voxel cube (dilated by it, then eroded): a free voxel becomes
+//     occupied exactly when no free 3 x 3 x 3 block of voxels contains it. What it adds lies
+//     within one voxel (Chebyshev) of the occupancy, in dents and slits at most two voxels across
+//     and in concave corners, so a distance shrinks by less than a voxel's diagonal and only near
+//     such a dent; an opening at least three voxels wide keeps its width, and convex shapes are
+//     unchanged. It subsumes the single-voxel gaps. Closing only adds occupancy.
 //  3. Holes. An untextured patch leaves a hole in the mapped surface that the optimizer would hug
 //     or pass through. A gap narrower than the body's smallest extent plus twice the clearance,
 //     L = min(body_size) + 2 d_safe (1.33 m for aqua2), can never be passed, so closing it loses no
@@ -101,6 +111,9 @@ struct MapInterpretationOptions {
   /// The sensor's noise, one standard deviation, metres, >= 0 (0: none stated, no margin).
   double noise_sigma = 0;
   double noise_k = 1;  ///< margin = noise_k * noise_sigma, in [0, 10]
+  /// Step 2b: close the occupancy by the 3 x 3 x 3 voxel cube. Default on, chosen by measurement
+  /// (docs/benchmarks.md, "Surface closing"); false: the single-voxel gaps only.
+  bool close_surfaces = true;
 
   /// Ranges, errors under `prefix` (e.g. "scene.interpretation.noise_sigma: ...").
   Status Validate(const std::string& prefix = "") const;
@@ -119,11 +132,12 @@ double RimMargin(double spot);
 struct MapInterpretation {
   bool enabled = false;
   int isolated_min_points = 0;
-  double isolated_radius = 0;  ///< metres; 0: auto from the measured spacing
-  double hole_span = 0;        ///< metres; 0: no hole closing
-  double edge_margin = 0;      ///< metres; 0: surface edges not grown
-  double rim_margin = 0;       ///< metres added around the rims' boxes; 0: no rims split off
-  double line_end_margin = 0;  ///< metres; 0: thin structures' ends not continued
+  double isolated_radius = 0;   ///< metres; 0: auto from the measured spacing
+  bool close_surfaces = false;  ///< step 2b
+  double hole_span = 0;         ///< metres; 0: no hole closing
+  double edge_margin = 0;       ///< metres; 0: surface edges not grown
+  double rim_margin = 0;        ///< metres added around the rims' boxes; 0: no rims split off
+  double line_end_margin = 0;   ///< metres; 0: thin structures' ends not continued
   /// Grown edges (a guess at unseen surface) stay out of these balls (ResolveMapInterpretation:
   /// the start, where the vehicle is, and the goal), so that a guess never refuses a plan that the
   /// measured map allows.
@@ -141,25 +155,26 @@ MapInterpretation ResolveMapInterpretation(const MapInterpretationOptions& optio
 
 /// What the map was taken as (proto PlanResponse.map).
 struct MapReport {
-  bool interpreted = false;            ///< the stage ran (an obstacle cloud and enabled)
-  std::size_t points_in = 0;           ///< obstacle cloud points
-  std::size_t points_isolated = 0;     ///< of which dropped as isolated
-  std::size_t voxels_in = 0;           ///< occupied by the points, before the stage
-  std::size_t voxels_isolated = 0;     ///< of which dropped
-  std::size_t voxels_single_gaps = 0;  ///< single-voxel gaps closed
-  std::size_t voxels_closed = 0;       ///< voxels added by hole closing
-  std::size_t voxels_edges = 0;        ///< voxels added growing surface edges
-  std::size_t voxels_rims = 0;         ///< of the voxels out, at a rim (grown by rim_margin)
-  std::size_t voxels_line_ends = 0;    ///< voxels added continuing thin structures' ends
-  std::size_t voxels_out = 0;          ///< occupied voxels planned against
-  double spacing = 0;                  ///< measured point spacing, metres (0: not measured)
-  double isolated_radius = 0;          ///< as applied, metres
-  int isolated_min_points = 0;         ///< as applied
-  double hole_span = 0;                ///< as applied, metres
-  double edge_margin = 0;              ///< as applied, metres
-  double rim_margin = 0;               ///< as applied, metres (beyond margin)
-  double line_end_margin = 0;          ///< as applied, metres
-  double margin = 0;                   ///< as applied, metres
+  bool interpreted = false;               ///< the stage ran (an obstacle cloud and enabled)
+  std::size_t points_in = 0;              ///< obstacle cloud points
+  std::size_t points_isolated = 0;        ///< of which dropped as isolated
+  std::size_t voxels_in = 0;              ///< occupied by the points, before the stage
+  std::size_t voxels_isolated = 0;        ///< of which dropped
+  std::size_t voxels_single_gaps = 0;     ///< single-voxel gaps closed
+  std::size_t voxels_surface_closed = 0;  ///< voxels added closing surfaces (step 2b)
+  std::size_t voxels_closed = 0;          ///< voxels added by hole closing
+  std::size_t voxels_edges = 0;           ///< voxels added growing surface edges
+  std::size_t voxels_rims = 0;            ///< of the voxels out, at a rim (grown by rim_margin)
+  std::size_t voxels_line_ends = 0;       ///< voxels added continuing thin structures' ends
+  std::size_t voxels_out = 0;             ///< occupied voxels planned against
+  double spacing = 0;                     ///< measured point spacing, metres (0: not measured)
+  double isolated_radius = 0;             ///< as applied, metres
+  int isolated_min_points = 0;            ///< as applied
+  double hole_span = 0;                   ///< as applied, metres
+  double edge_margin = 0;                 ///< as applied, metres
+  double rim_margin = 0;                  ///< as applied, metres (beyond margin)
+  double line_end_margin = 0;             ///< as applied, metres
+  double margin = 0;                      ///< as applied, metres
 };
 
 /// For an error about a cloud box (type kVoxel, from `cloud`): which points of the cloud lie in it
