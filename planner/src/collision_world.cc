@@ -467,6 +467,12 @@ struct CollisionWorld::Impl {
                 [&seen](const ObstacleDistance& d) { return !seen.insert(d.obstacle).second; }),
             c.end());
     if (!query.all_within_reach && c.size() > 1) c.resize(1);
+    if (query.all_within_reach && !c.empty() && std::isfinite(query.band)) {
+      const double cut = c.front().distance + query.band;
+      c.erase(std::find_if(c.begin(), c.end(),
+                           [cut](const ObstacleDistance& d) { return d.distance > cut; }),
+              c.end());
+    }
     if (query.all_within_reach && query.max_contacts > 0 && c.size() > query.max_contacts) {
       c.resize(query.max_contacts);
     }
@@ -484,12 +490,18 @@ struct CollisionWorld::Impl {
       auto before = [](const ObstacleDistance& x, const ObstacleDistance& y) {
         return x.distance != y.distance ? x.distance < y.distance : x.obstacle < y.obstacle;
       };
+      double nearest = std::numeric_limits<double>::infinity();
       for (const Candidate& c : Candidates(q, reach)) {
         if (k > 0 && r.contacts.size() == k && c.gap > std::max(0.0, r.contacts.front().distance)) {
           break;
         }
+        // A candidate whose boxes are apart is at least its gap away; every later one is beyond
+        // the band of the nearest so far (which can only come closer). Boxes that overlap (gap
+        // 0) bound nothing: any of them may be the deepest.
+        if (c.gap > std::max(0.0, nearest + query.band)) break;
         ObstacleDistance d = Narrow(q, c.index, query.exact_split);
         ++r.narrowphase_tests;
+        nearest = std::min(nearest, d.distance);
         // A mesh's pieces are one obstacle: keep only its nearest among the k.
         auto same =
             k == 0

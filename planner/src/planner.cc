@@ -219,6 +219,14 @@ class PlanRun {
         {"straight", StraightWarmStart(req_.start, req_.goal, req_.optimizer.states)}};
     // Later initializations are made only when needed (RRT-Connect costs time).
     bool rrt_tried = !req_.planner.sampling_warm_start && !req_.planner.detours;
+    if (req_.planner.sampling_warm_start && req_.planner.sample_first_when_blocked &&
+        Blocked(inits[0].trajectory)) {
+      // The straight line runs through an obstacle: the optimizer would spend tens of iterations
+      // pushing it out (or give up), where a collision-free sampled path converges in a few.
+      rrt_tried = true;
+      MoreInitializations(&inits);
+      if (inits.size() > 1 && inits[1].name == "rrt_connect") std::swap(inits[0], inits[1]);
+    }
     for (std::size_t i = 0; i < inits.size() && !stop_.ShouldStop(); ++i) {
       const bool last = i + 1 == inits.size() && rrt_tried;
       Attempt(&problem, inits[i], "aquanav", false, last);
@@ -228,6 +236,14 @@ class PlanRun {
         MoreInitializations(&inits);
       }
     }
+  }
+
+  // Some segment's swept body (the follower's motion) overlaps an obstacle.
+  bool Blocked(const Trajectory& t) const {
+    for (std::size_t k = 0; k + 1 < t.size(); ++k) {
+      if (MotionClearance(*world_, req_.robot.body_size, t[k], t[k + 1], 0.0) < 0) return true;
+    }
+    return false;
   }
 
   void MoreInitializations(std::vector<WarmStart>* inits) {

@@ -95,6 +95,28 @@ TEST_P(RandomSceneTest, SweptDistanceMatchesBruteForce) {
         EXPECT_NEAR(kf.contacts[i].alpha, kb.contacts[i].alpha, 1e-6);
       }
     }
+    // A band about the nearest (what the clearance constraints ask for): the full list's
+    // contacts within the band of its first, the nearest 8 of them.
+    DistanceQuery full;
+    full.reach = 1.5;
+    full.all_within_reach = true;
+    full.exact_split = true;
+    const DistanceResult every = w.SweptDistanceBruteForce(kBody, a, b, full);
+    for (const double band : {0.0, 0.05, 0.2}) {
+      DistanceQuery q = full;
+      q.max_contacts = 8;
+      q.band = band;
+      const DistanceResult got = w.SweptDistance(kBody, a, b, q);
+      std::vector<std::size_t> want;
+      for (const ObstacleDistance& c : every.contacts) {
+        if (c.distance <= every.min_distance() + band && want.size() < 8)
+          want.push_back(c.obstacle);
+      }
+      ASSERT_EQ(got.contacts.size(), want.size()) << "band " << band;
+      for (std::size_t i = 0; i < want.size(); ++i) {
+        EXPECT_EQ(got.contacts[i].obstacle, want[i]) << "band " << band;
+      }
+    }
   }
 }
 
@@ -122,6 +144,25 @@ TEST(CollisionWorldTest, NearestContactsPruneADenseVoxelFloor) {
   ASSERT_EQ(rn.contacts.size(), 16u);
   for (std::size_t i = 0; i < 16; ++i) EXPECT_EQ(rn.contacts[i].obstacle, ra.contacts[i].obstacle);
   EXPECT_LT(2 * rn.narrowphase_tests, ra.narrowphase_tests);
+  // A band half way to the 16th contact: fewer contacts, fewer narrowphase tests, the same
+  // first ones. The second pose tilted too, so that one corner is lowest (a level bottom face
+  // ties every voxel under it).
+  const Pose c = Pose::FromXyzRpy(3.4, 5.1, 0.7, 0.2, 0.25, 0.2);
+  const DistanceResult tilted = w.SweptDistance(kBody, a, c, all);
+  const DistanceResult rn16 = w.SweptDistance(kBody, a, c, near);
+  ASSERT_GT(tilted.contacts.size(), 16u);
+  DistanceQuery banded = near;
+  banded.band = 0.5 * (tilted.contacts[15].distance - tilted.min_distance());
+  ASSERT_GT(banded.band, 0);
+  const DistanceResult rb = w.SweptDistance(kBody, a, c, banded);
+  ASSERT_FALSE(rb.empty());
+  ASSERT_LT(rb.contacts.size(), 16u);
+  for (std::size_t i = 0; i < rb.contacts.size(); ++i) {
+    EXPECT_EQ(rb.contacts[i].obstacle, tilted.contacts[i].obstacle);
+    EXPECT_LE(rb.contacts[i].distance, rb.min_distance() + banded.band);
+  }
+  EXPECT_GT(tilted.contacts[rb.contacts.size()].distance, rb.min_distance() + banded.band);
+  EXPECT_LT(rb.narrowphase_tests, rn16.narrowphase_tests);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, RandomSceneTest, ::testing::Values(1u, 2u, 3u, 4u, 5u));

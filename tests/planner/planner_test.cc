@@ -165,7 +165,8 @@ TEST(PlannerTest, NarrowPassageIsSolvedSafely) {
 // Where the straight line does not converge to a safe trajectory, the warm starts answer: clutter
 // seed 21, whose straight-line solve fails, converges from RRT-Connect's path.
 TEST(PlannerTest, WarmStartAnswersWhenTheStraightLineFails) {
-  const PlanRequest req = RequestFor(ClutterScene(19));
+  PlanRequest req = RequestFor(ClutterScene(19));
+  req.planner.sample_first_when_blocked = false;  // the straight line first, as it fails
   const PlanResult res = Planner::Plan(req);
   ASSERT_EQ(res.outcome, PlanOutcome::kConvergedAfterRetry) << res.reason;
   ASSERT_GE(res.attempts.size(), 2u);
@@ -188,6 +189,29 @@ TEST(PlannerTest, WarmStartAnswersWhenTheStraightLineFails) {
   EXPECT_LE(res.attempts[0].iterations,
             req.optimizer.gauss_newton_iterations + req.optimizer.stall.infeasible_iterations + 1);
   EXPECT_GT(none.attempts[0].iterations, 2 * res.attempts[0].iterations);
+}
+
+// Clutter 19's straight line runs through a box: the sampled start is tried first and answers
+// in fewer iterations than the straight line first; a free straight line (Pillars) still goes
+// first.
+TEST(PlannerTest, ABlockedStraightLineTriesTheSampledStartFirst) {
+  const PlanRequest req = RequestFor(ClutterScene(19));
+  const PlanResult res = Planner::Plan(req);
+  ASSERT_TRUE(IsSafe(res.outcome)) << res.reason;
+  ASSERT_FALSE(res.attempts.empty());
+  EXPECT_EQ(res.attempts[0].initialization, "rrt_connect");
+  EXPECT_EQ(res.initialization, "rrt_connect");
+  ExpectHonest(req, res);
+  PlanRequest straight_first = req;
+  straight_first.planner.sample_first_when_blocked = false;
+  const PlanResult old = Planner::Plan(straight_first);
+  ASSERT_TRUE(IsSafe(old.outcome)) << old.reason;
+  EXPECT_EQ(old.attempts[0].initialization, "straight");
+  EXPECT_LT(res.iterations, old.iterations);
+  const PlanResult free = Planner::Plan(RequestFor(PillarsScene()));
+  ASSERT_FALSE(free.attempts.empty());
+  EXPECT_EQ(free.attempts[0].initialization, "straight");
+  EXPECT_EQ(free.outcome, PlanOutcome::kConverged);
 }
 
 // Table I's v_w row: more visibility weight, closer to the objectives, longer trajectory.

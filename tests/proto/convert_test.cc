@@ -48,6 +48,7 @@ TEST(ConvertTest, AbsentFieldsTakeTheDocumentedDefaults) {
   EXPECT_EQ(r->planner.time_budget, 1.5);
   EXPECT_EQ(r->planner.seed, 1u);
   EXPECT_TRUE(r->planner.sampling_warm_start);
+  EXPECT_TRUE(r->planner.sample_first_when_blocked);
   EXPECT_EQ(r->weights.v_w, 1.0);
   EXPECT_EQ(r->weights.o_w, 20.0);
   EXPECT_EQ(r->extraction.dbscan.eps, 0.2);
@@ -60,6 +61,17 @@ TEST(ConvertTest, AbsentFieldsTakeTheDocumentedDefaults) {
 
 // PlanOptions.alignment: absent is the squared term, NORM the paper's, anything else refused by
 // name.
+TEST(ConvertTest, TheWarmStartChoicesMap) {
+  v1::PlanRequest req = Minimal();
+  req.mutable_options()->set_sample_first_when_blocked(false);
+  req.mutable_options()->set_detours(false);
+  const auto r = FromProto(req, Limits());
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_FALSE(r->planner.sample_first_when_blocked);
+  EXPECT_FALSE(r->planner.detours);
+  EXPECT_TRUE(r->planner.sampling_warm_start);
+}
+
 TEST(ConvertTest, TheAlignmentFormMapsAndAnUnknownOneIsRefused) {
   EXPECT_EQ(FromProto(Minimal(), Limits())->optimizer.alignment, AlignmentForm::kSquared);
   v1::PlanRequest req = Minimal();

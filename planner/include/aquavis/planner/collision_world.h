@@ -60,6 +60,12 @@ struct DistanceQuery {
   /// branch and bound, so dense voxel clouds cost only the narrowphase tests the bound cannot
   /// prune. The same contacts as the full list truncated. 0: no limit.
   std::size_t max_contacts = 0;
+  /// With all_within_reach: only obstacles within `band` metres of the nearest one's distance
+  /// (the full list filtered, then truncated to max_contacts), so that the branch and bound stops
+  /// once the candidates' box gaps pass the nearest distance plus the band. A soft minimum of
+  /// temperature beta gives a contact band b farther than the nearest a weight below exp(-b /
+  /// beta): what such a caller drops is negligible. Infinity (default): no band.
+  double band = std::numeric_limits<double>::infinity();
   /// Swept queries: decompose each witness over the hull's vertices for exact alpha and
   /// witness_a/b (what gradients need; costs up to ~2x per query on flat contacts). Off: alpha from
   /// the two support points, exact when one pose's body owns the witness or for hull edges.

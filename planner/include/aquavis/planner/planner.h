@@ -45,8 +45,12 @@ struct PlannerOptions {
   double time_budget = 2.0;         ///< seconds of wall time for the whole plan, > 0
   std::uint64_t seed = 1;           ///< seeds the sampling warm start (same seed, same plan)
   bool sampling_warm_start = true;  ///< RRT-Connect initialization when the straight line fails
-  bool detours = true;              ///< lateral and vertical detour initializations
-  double detour_amplitude = 2.0;    ///< metres, > 0
+  /// With sampling_warm_start: when the straight line's swept body overlaps an obstacle, the
+  /// RRT-Connect initialization is tried before it (the straight line second, then the
+  /// detours). Measured on the degraded-map harness (docs/benchmarks.md, "The slow tail").
+  bool sample_first_when_blocked = true;
+  bool detours = true;            ///< lateral and vertical detour initializations
+  double detour_amplitude = 2.0;  ///< metres, > 0
   /// Plan only against objectives on the way: with a = goal - p_start and
   /// t = (v - p_start) . a / |a|^2, those with 0 < t <= 1 (ahead of the start, not beyond the
   /// goal) and |v - (p_start + t a)| <= |a| (no farther from the straight path than its length,

@@ -28,7 +28,9 @@
 //   c_k = smin_beta({ sd(L_k, o) : o within d_safe + margin + delta_k }
 //                   U { d_safe + margin + delta_k }) - delta_k
 //   constraint form: c_k >= d_safe;  penalty form: c_k + t_k >= d_safe
-// smin_beta is the soft minimum (below the true minimum, so conservative); each sd's gradient is
+// over the 16 nearest obstacles within 10 beta of the nearest (the rest weigh under exp(-10) each;
+// clearance_constraints.cc). smin_beta is the soft minimum (below the true minimum, so
+// conservative, with or without the far contacts); each sd's gradient is
 // alpha n at state k and (1 - alpha) n at state k + 1, with rotation parts from the hull's support
 // points (collision_world.h). Separated pairs have exact gradients (Ipopt's derivative checker
 // agrees); for penetrating pairs FCL's MPR depth is used and the gradient is a descent direction
