@@ -10,11 +10,6 @@
 namespace aquavis::internal {
 namespace {
 constexpr std::size_t kMaxContacts = 16;  // nearest obstacles per segment in the soft minimum
-// Contacts farther than this many temperatures beyond a segment's nearest do not enter: each
-// would weigh less than exp(-10) = 4.5e-5 in the soft minimum, so the 16 of them move its value
-// by under beta log(1 + 16 exp(-10)) = 1.5e-5 m, a tenth of Ipopt's constraint tolerance, while
-// a ragged map's nearby boxes no longer each cost a narrowphase test.
-constexpr double kBandTemperatures = 10;
 // Floor of cos(theta / 2) in the sweep bound's slope (theta near pi: the bound is r, its slope
 // finite).
 constexpr double kMinSweepRoot = 1e-3;
@@ -52,7 +47,10 @@ void ClearanceConstraints::Compute(const TrajectoryStates& s) const {
   q.all_within_reach = true;
   q.max_contacts = kMaxContacts;
   q.exact_split = true;
-  q.band = kBandTemperatures * options_.temperature;
+  // At the default band of 10 temperatures a dropped contact would weigh under exp(-10) =
+  // 4.5e-5 in the soft minimum, so 16 of them move its value by under beta log(1 + 16 exp(-10))
+  // = 1.5e-5 m, a tenth of Ipopt's constraint tolerance.
+  q.band = options_.band * options_.temperature;
   for (int k = 0; k < segments; ++k) {
     // The motion between the states rotates; its clearance is at least sd(L_k) - delta_k.
     const Eigen::Matrix3d mm = s.r[k].transpose() * s.r[k + 1];

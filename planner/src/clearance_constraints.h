@@ -19,6 +19,7 @@ struct ClearanceOptions {
   double d_safe = 0.6;        ///< the robot's clearance, metres
   double margin = 0.3;        ///< obstacles beyond d_safe + margin (+ sweep) do not enter, metres
   double temperature = 0.02;  ///< beta of the soft minimum, metres
+  double band = 10;           ///< contacts within band * beta of the nearest enter (> 0)
 };
 
 class ClearanceConstraints {

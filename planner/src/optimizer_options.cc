@@ -65,6 +65,10 @@ Status OptimizerOptions::Validate(const std::string& prefix) const {
       checks::CheckPositive(prefix + "visibility_temperature", visibility_temperature));
   AQUAVIS_RETURN_IF_ERROR(
       checks::CheckPositive(prefix + "collision_temperature", collision_temperature));
+  if (!(collision_band > 0)) {  // infinity allowed: no band
+    return Status::InvalidArgument(prefix + "collision_band",
+                                   "must be > 0, got " + checks::Num(collision_band));
+  }
   AQUAVIS_RETURN_IF_ERROR(checks::CheckNonNegative(prefix + "align_epsilon", align_epsilon));
   AQUAVIS_RETURN_IF_ERROR(checks::CheckIterationCount(prefix + "max_iterations", max_iterations));
   AQUAVIS_RETURN_IF_ERROR(checks::CheckPositive(prefix + "tolerance", tolerance));

@@ -59,7 +59,8 @@ TrajectoryProblem::Impl::Impl(const RobotModel& robot, const CollisionWorld& wor
       d_safe(robot.clearance),
       w(weights),
       clearance(world, robot.body_size,
-                {robot.clearance, options.collision_margin, options.collision_temperature}) {
+                {robot.clearance, options.collision_margin, options.collision_temperature,
+                 options.collision_band}) {
   internal::VisibilityInputs vis;
   for (const Camera& c : robot.cameras) {
     vis.camera_points.push_back(c.extrinsic * Eigen::Vector3d(robot.d_vis, 0, 0));

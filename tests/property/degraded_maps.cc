@@ -43,6 +43,8 @@ struct Args {
   double edge_margin = -1;  // < 0: the default
   double spot_size = -1;    // < 0: the default
   bool close_surfaces = true;
+  bool sample_first = true;
+  double band = 10;  // collision temperatures; inf: none
 };
 
 std::vector<std::string> Split(const std::string& s) {
@@ -77,6 +79,11 @@ bool ParseArgs(int argc, char** argv, Args* a) {
       a->edge_margin = std::atof(v.c_str());
     } else if (f == "--spot-size") {
       a->spot_size = std::atof(v.c_str());
+    } else if (f == "--sample-first") {
+      if (v != "on" && v != "off") return false;
+      a->sample_first = v == "on";
+    } else if (f == "--band") {
+      a->band = std::atof(v.c_str());  // "inf" parses as infinity
     } else if (f == "--close-surfaces") {
       if (v != "on" && v != "off") return false;
       a->close_surfaces = v == "on";
@@ -88,7 +95,7 @@ bool ParseArgs(int argc, char** argv, Args* a) {
     }
   }
   return argc % 2 == 1 && a->seeds > 0 && a->runs > 0 && a->budget > 0 && a->step > 0 &&
-         a->voxel > 0;
+         a->voxel > 0 && a->band > 0;
 }
 
 struct Row {
@@ -144,6 +151,8 @@ void RunOne(const aquavis::BuiltinScene& truth, const aquavis::BuiltinScene& map
   if (args.edge_margin >= 0) req.scene.interpretation.edge_margin = args.edge_margin;
   if (args.spot_size >= 0) req.scene.interpretation.spot_size = args.spot_size;
   req.scene.interpretation.close_surfaces = args.close_surfaces;
+  req.planner.sample_first_when_blocked = args.sample_first;
+  req.optimizer.collision_band = args.band;
   req.aquanav_mode = mode == "aquanav";
   req.planner.time_budget = args.budget;
   aquavis::PlanResult res;
@@ -203,7 +212,7 @@ int main(int argc, char** argv) {
         "usage: degraded_maps [--scenes a,b] [--maps dense,sparse,noise,strays,holes,"
         "combined] [--modes aquavis,aquanav] [--seeds N] [--runs R] [--budget S] "
         "[--step M] [--voxel V] [--interpretation on|off] [--edge-margin M] [--spot-size M]\n"
-        "       [--close-surfaces on|off]\n");
+        "       [--close-surfaces on|off] [--sample-first on|off] [--band TEMPERATURES|inf]\n");
     return 2;
   }
   std::map<std::string, aquavis::MapDegradation> known;

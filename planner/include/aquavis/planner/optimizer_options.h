@@ -106,6 +106,12 @@ struct OptimizerOptions {
   /// minimum is below the true one by at most beta log(contacts + 1), so the constraint is
   /// conservative; it makes the constraint smooth where the nearest obstacle changes.
   double collision_temperature = 0.02;
+  /// Contacts farther than this many collision temperatures beyond a segment's nearest do not
+  /// enter its soft minimum (> 0; infinity: the 16 nearest within reach, the rule before).
+  /// Default 10: each weighs under exp(-10), so together they move the constraint by under
+  /// 1.5e-5 m, and a ragged map's nearby boxes no longer each cost a narrowphase test (measured
+  /// 2.6x less time per iteration on a cluttered map; docs/benchmarks.md, "The slow tail").
+  double collision_band = 10;
   /// Temperature of the smooth minimum over objectives and cameras in Vis(s) (metres, > 0):
   /// Vis = -tau log sum_j exp(-d_j / tau), within tau log(#pairs) of the exact min.
   double visibility_temperature = 0.1;
