@@ -112,7 +112,7 @@ struct MapInterpretationOptions {
   double noise_sigma = 0;
   double noise_k = 1;  ///< margin = noise_k * noise_sigma, in [0, 10]
   /// Step 2b: close the occupancy by the 3 x 3 x 3 voxel cube. Default on, chosen by measurement
-  /// (docs/benchmarks.md, "Surface closing"); false: the single-voxel gaps only.
+  /// (docs/benchmarks.md, "Ragged surfaces and the slow tail"); false: the single-voxel gaps only.
   bool close_surfaces = true;
 
   /// Ranges, errors under `prefix` (e.g. "scene.interpretation.noise_sigma: ...").

@@ -110,7 +110,8 @@ struct OptimizerOptions {
   /// enter its soft minimum (> 0; infinity: the 16 nearest within reach, the rule before).
   /// Default 10: each weighs under exp(-10), so together they move the constraint by under
   /// 1.5e-5 m, and a ragged map's nearby boxes no longer each cost a narrowphase test (measured
-  /// 2.6x less time per iteration on a cluttered map; docs/benchmarks.md, "The slow tail").
+  /// 2.6x less time per iteration on a cluttered map; docs/benchmarks.md, "Ragged surfaces and the
+  /// slow tail").
   double collision_band = 10;
   /// Temperature of the smooth minimum over objectives and cameras in Vis(s) (metres, > 0):
   /// Vis = -tau log sum_j exp(-d_j / tau), within tau log(#pairs) of the exact min.

@@ -47,7 +47,8 @@ struct PlannerOptions {
   bool sampling_warm_start = true;  ///< RRT-Connect initialization when the straight line fails
   /// With sampling_warm_start: when the straight line's swept body overlaps an obstacle, the
   /// RRT-Connect initialization is tried before it (the straight line second, then the
-  /// detours). Measured on the degraded-map harness (docs/benchmarks.md, "The slow tail").
+  /// detours). Measured on the degraded-map harness (docs/benchmarks.md, "Ragged surfaces and the
+  /// slow tail").
   bool sample_first_when_blocked = true;
   bool detours = true;            ///< lateral and vertical detour initializations
   double detour_amplitude = 2.0;  ///< metres, > 0
