@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "aquavis/planner/map_interpretation.h"
@@ -81,12 +82,15 @@ IsolatedRemoval RemoveIsolated(std::vector<VoxelKey>* sorted, std::vector<std::u
 /// Step 2b (map_interpretation.h): the closing of the occupancy by the 3 x 3 x 3 voxel cube
 /// (dilation, then erosion). Adds every free voxel that no free 3 x 3 x 3 block of voxels contains
 /// and nothing else; a free voxel inside such a block stays free. Returns the voxels added;
-/// *sorted stays sorted and distinct. A bit grid over the bounding box grown by 2 voxels when that
-/// has at most VoxelOccupancy::kMaxBits cells (six word-parallel passes), else
-/// CloseSurfacesByLists.
-std::size_t CloseSurfaces(std::vector<VoxelKey>* sorted);
-/// The same on sorted lists only (six merge passes): for sparse maps with a huge bounding box, and
-/// the reference the bit grid is tested against.
+/// *sorted stays sorted and distinct. Six word-parallel passes on a bit grid over the bounding
+/// box grown by 2 voxels, each axis's empty runs longer than 4 voxels shrunk to 4 (which changes
+/// no answer: a voxel's closing depends on the occupancy within 2 of it), so clusters far apart
+/// cost their own extent. When even that grid would exceed VoxelOccupancy::kMaxBits cells (a
+/// scatter of voxels with distinct coordinates over kilometres), nothing is changed and nullopt
+/// returned: memory stays bounded by the bit grid's 16 MiB, and the caller closes single gaps.
+std::optional<std::size_t> CloseSurfaces(std::vector<VoxelKey>* sorted);
+/// The same on sorted lists (six merge passes, up to 27 times the voxels in memory): the
+/// reference the bit grid is tested against, not used by the stage.
 std::size_t CloseSurfacesByLists(std::vector<VoxelKey>* sorted);
 
 /// Step 3: closes holes narrower than `span` (map_interpretation.h), the surface continuing

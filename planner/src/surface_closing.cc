@@ -8,7 +8,9 @@
 // word; on a sorted list a merge, because shifting every key by the same step keeps the (z, y, x)
 // order.
 #include <algorithm>
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "map_stage.h"
@@ -17,6 +19,53 @@ namespace aquavis::internal {
 namespace {
 
 // ---- the bit grid ---------------------------------------------------------------------------
+
+// A voxel's closing depends on the occupancy within Chebyshev distance 2 of it (dilation by one,
+// then erosion by one), and a voxel more than one from every occupied one is never added. So a
+// run of empty coordinates along an axis longer than kKeptGap - 1 can shrink to kKeptGap - 1
+// empty ones without changing the answer: the two voxels on each side of the run keep their
+// neighbourhoods. The grid works in these compressed coordinates, so that clusters far apart
+// (a sparse map over kilometres) cost what their occupied extent costs.
+constexpr std::int64_t kKeptGap = 5;
+
+// One axis's compression: the occupied coordinates, their compressed values, and the original
+// coordinate of every compressed one within the padded range.
+struct AxisMap {
+  std::vector<std::int64_t> coords;  // distinct occupied coordinates, ascending
+  std::vector<std::int64_t> comp;    // their compressed coordinates (the first is kPad)
+  std::vector<std::int64_t> back;    // compressed -> original, [0, comp.back() + kPad]
+  // Original -> compressed by table over [coords.front(), coords.back()] when that span is
+  // small (the usual map), else by binary search in coords.
+  std::vector<std::int64_t> table;
+};
+
+// The distinct values of one axis: by a presence table over the span when it is small (a
+// linear pass instead of a sort of every voxel's coordinate), else sorted.
+std::vector<std::int64_t> DistinctCoordinates(const std::vector<VoxelKey>& sorted, int axis,
+                                              std::vector<char>* present, std::int64_t* lo) {
+  std::int64_t min = sorted.front()[axis], max = min;
+  for (const VoxelKey& k : sorted) {
+    min = std::min(min, k[axis]);
+    max = std::max(max, k[axis]);
+  }
+  std::vector<std::int64_t> out;
+  *lo = min;
+  const std::uint64_t span = static_cast<std::uint64_t>(max - min) + 1;
+  if (span <= 4 * sorted.size() + 65536) {
+    present->assign(span, 0);
+    for (const VoxelKey& k : sorted) (*present)[static_cast<std::size_t>(k[axis] - min)] = 1;
+    for (std::size_t i = 0; i < span; ++i) {
+      if ((*present)[i] != 0) out.push_back(min + static_cast<std::int64_t>(i));
+    }
+    return out;
+  }
+  present->clear();
+  out.reserve(sorted.size());
+  for (const VoxelKey& k : sorted) out.push_back(k[axis]);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
 
 // The occupancy's bounding box grown by kPad cells on every side: after one dilation the cells on
 // the grid's faces are still free, so a shift never carries a bit from the end of one row (or
@@ -56,41 +105,75 @@ void Pass(std::vector<std::uint64_t>* w, std::vector<std::uint64_t>* tmp, std::u
   w->swap(*tmp);
 }
 
-bool MakeGrid(const std::vector<VoxelKey>& sorted, BitGrid* g) {
-  VoxelKey lo = sorted.front(), hi = sorted.front();
-  for (const VoxelKey& k : sorted) {
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], k[a]);
-      hi[a] = std::max(hi[a], k[a]);
+AxisMap CompressAxis(const std::vector<VoxelKey>& sorted, int axis) {
+  AxisMap m;
+  std::vector<char> present;
+  std::int64_t lo = 0;
+  m.coords = DistinctCoordinates(sorted, axis, &present, &lo);
+  m.comp.resize(m.coords.size());
+  m.comp[0] = kPad;
+  for (std::size_t i = 1; i < m.coords.size(); ++i) {
+    m.comp[i] = m.comp[i - 1] + std::min(m.coords[i] - m.coords[i - 1], kKeptGap);
+  }
+  // Each compressed coordinate within kPad of an occupied one maps to that one's neighbour; the
+  // positions a run kept lie within kPad of one of its ends, so none is left over.
+  m.back.assign(static_cast<std::size_t>(m.comp.back() + kPad + 1), 0);
+  for (std::size_t i = 0; i < m.coords.size(); ++i) {
+    for (std::int64_t d = -kPad; d <= kPad; ++d) {
+      m.back[static_cast<std::size_t>(m.comp[i] + d)] = m.coords[i] + d;
     }
   }
+  if (!present.empty()) {
+    m.table.assign(present.size(), 0);
+    for (std::size_t i = 0; i < m.coords.size(); ++i) {
+      m.table[static_cast<std::size_t>(m.coords[i] - lo)] = m.comp[i];
+    }
+  }
+  return m;
+}
+
+std::int64_t Compressed(const AxisMap& m, std::int64_t c) {
+  if (!m.table.empty()) return m.table[static_cast<std::size_t>(c - m.coords.front())];
+  const auto it = std::lower_bound(m.coords.begin(), m.coords.end(), c);
+  return m.comp[static_cast<std::size_t>(it - m.coords.begin())];
+}
+
+// The grid over the compressed bounding box (every compressed coordinate is >= kPad), false when
+// it would have more than kMaxBits cells.
+bool MakeGrid(const std::vector<VoxelKey>& sorted, const std::array<AxisMap, 3>& axes, BitGrid* g) {
   double cells = 1;
   for (int a = 0; a < 3; ++a) {
-    g->lo[a] = lo[a] - kPad;
-    g->dims[a] = hi[a] - lo[a] + 1 + 2 * kPad;
+    g->lo[a] = 0;
+    g->dims[a] = axes[static_cast<std::size_t>(a)].comp.back() + kPad + 1;
     cells *= static_cast<double>(g->dims[a]);
   }
   if (cells > static_cast<double>(VoxelOccupancy::kMaxBits)) return false;
   g->words.assign((static_cast<std::size_t>(cells) + 63) / 64, 0);
   for (const VoxelKey& k : sorted) {
-    const auto i = static_cast<std::uint64_t>(
-        ((k[2] - g->lo[2]) * g->dims[1] + (k[1] - g->lo[1])) * g->dims[0] + (k[0] - g->lo[0]));
+    const std::int64_t x = Compressed(axes[0], k[0]), y = Compressed(axes[1], k[1]),
+                       z = Compressed(axes[2], k[2]);
+    const auto i = static_cast<std::uint64_t>((z * g->dims[1] + y) * g->dims[0] + x);
     g->words[i >> 6] |= std::uint64_t{1} << (i & 63);
   }
   return true;
 }
 
-// The set bits as voxels; the linear index is (z, y, x) order, so the list comes out sorted.
-std::vector<VoxelKey> GridVoxels(const BitGrid& g, std::size_t reserve) {
+// The set bits as voxels in original coordinates; the linear index is (z, y, x) order and the
+// compression keeps each axis's order, so the list comes out sorted.
+std::vector<VoxelKey> GridVoxels(const BitGrid& g, const std::array<AxisMap, 3>& axes,
+                                 std::size_t reserve) {
   std::vector<VoxelKey> out;
   out.reserve(reserve);
+  const auto back = [&](int a, std::int64_t c) {
+    return axes[static_cast<std::size_t>(a)].back[static_cast<std::size_t>(c)];
+  };
   for (std::size_t w = 0; w < g.words.size(); ++w) {
     std::uint64_t bits = g.words[w];
     while (bits != 0) {
       const auto i = static_cast<std::int64_t>(64 * w) + __builtin_ctzll(bits);
       bits &= bits - 1;
       const std::int64_t t = i / g.dims[0];
-      out.push_back({g.lo[0] + i % g.dims[0], g.lo[1] + t % g.dims[1], g.lo[2] + t / g.dims[1]});
+      out.push_back({back(0, i % g.dims[0]), back(1, t % g.dims[1]), back(2, t / g.dims[1])});
     }
   }
   return out;
@@ -153,17 +236,19 @@ std::size_t CloseSurfacesByLists(std::vector<VoxelKey>* sorted) {
   return sorted->size() - before;
 }
 
-std::size_t CloseSurfaces(std::vector<VoxelKey>* sorted) {
+std::optional<std::size_t> CloseSurfaces(std::vector<VoxelKey>* sorted) {
   if (sorted->empty()) return 0;
+  const std::array<AxisMap, 3> axes = {CompressAxis(*sorted, 0), CompressAxis(*sorted, 1),
+                                       CompressAxis(*sorted, 2)};
   BitGrid g;
-  if (!MakeGrid(*sorted, &g)) return CloseSurfacesByLists(sorted);
+  if (!MakeGrid(*sorted, axes, &g)) return std::nullopt;
   const std::size_t before = sorted->size();
   const auto dx = static_cast<std::uint64_t>(g.dims[0]);
   const std::uint64_t steps[3] = {1, dx, dx * static_cast<std::uint64_t>(g.dims[1])};
   std::vector<std::uint64_t> tmp;
   for (const std::uint64_t s : steps) Pass(&g.words, &tmp, s, true);
   for (const std::uint64_t s : steps) Pass(&g.words, &tmp, s, false);
-  *sorted = GridVoxels(g, before + before / 4);
+  *sorted = GridVoxels(g, axes, before + before / 4);
   return sorted->size() - before;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <optional>
 #include <string>
 #include <tuple>
 
@@ -344,7 +345,14 @@ StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, b
     out.report.hole_span = std::min(map.hole_span, kMaxHoleVoxels * voxel_size);
     out.report.edge_margin = std::min(map.edge_margin, kMaxEdgeVoxels * voxel_size);
     out.report.margin = map.margin;
-    if (map.close_surfaces) out.report.voxels_surface_closed = CloseSurfaces(&*voxels);
+    if (map.close_surfaces) {
+      if (const std::optional<std::size_t> closed = CloseSurfaces(&*voxels)) {
+        out.report.voxels_surface_closed = *closed;
+      } else if (close_gaps) {  // too scattered for the bounded grid: the single gaps instead
+        *voxels = CloseSingleGaps(std::move(*voxels), &out.filled);
+        out.report.voxels_single_gaps = out.filled;
+      }
+    }
     std::vector<Key> surface;
     if (out.report.edge_margin > 0) surface = *voxels;
     out.report.voxels_closed =

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "aquavis/planner/map_interpretation.h"
@@ -80,7 +81,7 @@ TEST(SurfaceClosingTest, BothImplementationsAreTheDefinition) {
       const std::vector<VoxelKey> occ = RandomOccupancy(seed, density, 10);
       const std::vector<VoxelKey> want = ClosingByDefinition(occ);
       std::vector<VoxelKey> grid = occ, lists = occ;
-      const std::size_t added = internal::CloseSurfaces(&grid);
+      const std::size_t added = internal::CloseSurfaces(&grid).value();
       internal::CloseSurfacesByLists(&lists);
       EXPECT_EQ(grid, want) << "seed " << seed << ", density " << density;
       EXPECT_EQ(lists, want) << "seed " << seed << ", density " << density;
@@ -109,10 +110,10 @@ TEST(SurfaceClosingTest, ASlitTwoVoxelsWideIsClosedAndThreeKeepsItsWidth) {
   std::vector<VoxelKey> two = TwoWalls(2);
   // Every block that contains a voxel of the slit reaches a wall, the slit's border rows
   // included: all 2 x 12 x 12 are filled, and nothing beyond the walls' ends.
-  EXPECT_EQ(internal::CloseSurfaces(&two), 2u * 12 * 12);
+  EXPECT_EQ(internal::CloseSurfaces(&two), std::optional<std::size_t>(2u * 12 * 12));
   EXPECT_EQ(two.size(), 4u * 12 * 12);
   std::vector<VoxelKey> three = TwoWalls(3);
-  EXPECT_EQ(internal::CloseSurfaces(&three), 0u);
+  EXPECT_EQ(internal::CloseSurfaces(&three), std::optional<std::size_t>(0));
   EXPECT_EQ(three, TwoWalls(3));
 }
 
@@ -126,28 +127,70 @@ TEST(SurfaceClosingTest, ConvexShapesAreUnchanged) {
   for (const std::vector<VoxelKey>& shape :
        {Sorted(box), Sorted({{3, 4, 5}}), Sorted({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}})}) {
     std::vector<VoxelKey> grid = shape, lists = shape;
-    EXPECT_EQ(internal::CloseSurfaces(&grid), 0u);
+    EXPECT_EQ(internal::CloseSurfaces(&grid), std::optional<std::size_t>(0));
     EXPECT_EQ(internal::CloseSurfacesByLists(&lists), 0u);
     EXPECT_EQ(grid, shape);
   }
   std::vector<VoxelKey> none;
-  EXPECT_EQ(internal::CloseSurfaces(&none), 0u);
+  EXPECT_EQ(internal::CloseSurfaces(&none), std::optional<std::size_t>(0));
 }
 
-TEST(SurfaceClosingTest, ABoundingBoxTooLargeForTheBitGridGivesTheSameAnswer) {
-  // Two dents 10^6 voxels apart: a bounding box of ~10^7 x 10 x 10 cells, beyond kMaxBits.
+TEST(SurfaceClosingTest, ClustersFarApartAreClosedAsIfAlone) {
+  // Two slits 10^7 voxels apart along x and 10^6 along z: a bounding box of 10^14 cells, whose
+  // compressed grid is small.
   std::vector<VoxelKey> near = TwoWalls(2), far = TwoWalls(1);
   std::set<VoxelKey> both(near.begin(), near.end());
-  for (VoxelKey k : far) both.insert({k[0] + 10'000'000, k[1], k[2]});
+  for (VoxelKey k : far) both.insert({k[0] + 10'000'000, k[1], k[2] - 1'000'000});
   std::vector<VoxelKey> occ = Sorted(both), lists = occ;
   internal::CloseSurfacesByLists(&lists);
-  internal::CloseSurfaces(&near);
-  internal::CloseSurfaces(&far);
+  ASSERT_TRUE(internal::CloseSurfaces(&near).has_value());
+  ASSERT_TRUE(internal::CloseSurfaces(&far).has_value());
   std::set<VoxelKey> want(near.begin(), near.end());
-  for (VoxelKey k : far) want.insert({k[0] + 10'000'000, k[1], k[2]});
-  EXPECT_EQ(internal::CloseSurfaces(&occ), want.size() - both.size());
+  for (VoxelKey k : far) want.insert({k[0] + 10'000'000, k[1], k[2] - 1'000'000});
+  EXPECT_EQ(internal::CloseSurfaces(&occ), std::optional<std::size_t>(want.size() - both.size()));
   EXPECT_EQ(occ, Sorted(want));
   EXPECT_EQ(lists, Sorted(want));
+  // Random occupancies spread apart by random gaps agree with the definition too.
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    Rng rng(seed);
+    std::set<VoxelKey> s;
+    for (int i = 0; i < 60; ++i) {
+      const auto at = [&] { return static_cast<std::int64_t>(rng.Uniform(0, 4)) * 7; };
+      s.insert({at() + static_cast<std::int64_t>(rng.Uniform(0, 3)), at(), at()});
+    }
+    std::vector<VoxelKey> v = Sorted(s);
+    const std::vector<VoxelKey> by_definition = ClosingByDefinition(v);
+    ASSERT_TRUE(internal::CloseSurfaces(&v).has_value());
+    EXPECT_EQ(v, by_definition) << "seed " << seed;
+  }
+}
+
+TEST(SurfaceClosingTest, AScatterBeyondTheBoundedGridClosesSingleGapsInstead) {
+  // 120 pairs of points one voxel gap apart, on a diagonal 1 m a step: even compressed, the grid
+  // would have ~3e8 cells.
+  PointCloud cloud;
+  for (int i = 0; i < 120; ++i) {
+    const float c = 1.0f * static_cast<float>(i) + 0.05f;
+    cloud.emplace_back(c, c, c);
+    cloud.emplace_back(c + 0.2f, c, c);
+  }
+  std::vector<VoxelKey> keys;
+  for (const Eigen::Vector3f& p : cloud) {
+    keys.push_back({static_cast<std::int64_t>(std::floor(p.x() / 0.1f)),
+                    static_cast<std::int64_t>(std::floor(p.y() / 0.1f)),
+                    static_cast<std::int64_t>(std::floor(p.z() / 0.1f))});
+  }
+  std::vector<VoxelKey> sorted = Sorted({keys.begin(), keys.end()}), copy = sorted;
+  EXPECT_FALSE(internal::CloseSurfaces(&copy).has_value());
+  EXPECT_EQ(copy, sorted);  // unchanged
+  MapInterpretation map;
+  map.enabled = true;
+  map.close_surfaces = true;
+  const auto v = internal::VoxelizeCloud(cloud, 0.1, true, true, map);
+  ASSERT_TRUE(v.ok());
+  EXPECT_EQ(v->report.voxels_surface_closed, 0u);
+  EXPECT_EQ(v->report.voxels_single_gaps, 120u);
+  EXPECT_EQ(v->boxes.size(), 120u);
 }
 
 // A horizontal 6 x 6 m seabed sampled every 12 cm with 2 cm noise (the harness's combined map):

@@ -23,7 +23,9 @@
 //     within one voxel (Chebyshev) of the occupancy, in dents and slits at most two voxels across
 //     and in concave corners, so a distance shrinks by less than a voxel's diagonal and only near
 //     such a dent; an opening at least three voxels wide keeps its width, and convex shapes are
-//     unchanged. It subsumes the single-voxel gaps. Closing only adds occupancy.
+//     unchanged. It subsumes the single-voxel gaps. Closing only adds occupancy. Its bit grid is
+//     bounded (16 MiB): a map scattered so widely that even its compressed grid exceeds that is
+//     closed by single gaps only (MapReport: voxels_surface_closed 0, voxels_single_gaps > 0).
 //  3. Holes. An untextured patch leaves a hole in the mapped surface that the optimizer would hug
 //     or pass through. A gap narrower than the body's smallest extent plus twice the clearance,
 //     L = min(body_size) + 2 d_safe (1.33 m for aqua2), can never be passed, so closing it loses no
