@@ -724,6 +724,10 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
 const std::vector<Obstacle>& CollisionWorld::obstacles() const { return impl_->obstacles; }
 std::size_t CollisionWorld::num_voxels() const { return impl_->num_voxels; }
 const MapReport& CollisionWorld::map_report() const { return impl_->map_report; }
+Eigen::AlignedBox3d CollisionWorld::bounds() const {
+  if (impl_->objects.empty()) return {};
+  return {impl_->scene_min, impl_->scene_max};
+}
 std::size_t CollisionWorld::num_cloud_boxes() const { return impl_->num_cloud_boxes; }
 std::size_t CollisionWorld::num_closed_gaps() const { return impl_->num_closed_gaps; }
 

@@ -647,6 +647,7 @@ RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double rim_margi
   const VoxelOccupancy occ(*sorted, kEdgeBlock);
   const double threshold = kEdgeShare * MedianBlockCount(*sorted, occ);
   const auto reach = static_cast<std::int64_t>(std::floor(line_end_margin / voxel + 1e-9));
+  const auto bridge = static_cast<std::int64_t>(std::floor(kLineBridge / voxel + 1e-9));
   std::vector<VoxelKey> fills;
   std::size_t kept = 0;
   const double keep_rim = keep_radius + std::sqrt(3.0) * rim_margin;  // a grown box's corner
@@ -673,7 +674,19 @@ RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double rim_margi
                       k[2] + std::lround(c.z())};
     };
     while (!end.isZero() && t <= kEdgeBlock && occ.Has(at(t))) ++t;
-    for (; !end.isZero() && added < reach; ++t, ++added) {
+    // A thin structure stands on something: where occupancy lies within kLineBridge along the
+    // axis (a column's foot on the seabed below a stretch no sample saw), the end continues to
+    // it; else by `reach`.
+    std::int64_t run = reach;
+    if (!end.isZero() && reach > 0) {
+      for (std::int64_t j = 0; j < bridge; ++j) {
+        if (occ.Has(at(t + j))) {
+          run = std::max(reach, j);
+          break;
+        }
+      }
+    }
+    for (; !end.isZero() && added < run; ++t, ++added) {
       const VoxelKey g = at(t);
       if (occ.Has(g) || NearAny(g, voxel, keep_clear, keep_radius)) break;
       fills.push_back(g);

@@ -128,7 +128,8 @@ std::size_t DilateEdges(std::vector<VoxelKey>* sorted, const std::vector<VoxelKe
 /// cross-section thin or round; l2 >= kLineLength and l2 >= kLineAspect l1)
 /// at its end (block mean at least kLineEndShift voxels along the axis) are continued along the
 /// axis by `line_end_margin` metres past the structure's last voxel (stopping at an occupied
-/// voxel); the others are rims, moved
+/// voxel), or up to the occupancy the axis meets within kLineBridge metres (a structure stands
+/// on something); the others are rims, moved
 /// out of *sorted into RimSplit::rims. *sorted stays sorted and distinct. No voxel within
 /// keep_radius + sqrt(3) rim_margin of a `keep_clear` point is a rim, none within keep_radius is
 /// added.
@@ -138,6 +139,7 @@ constexpr double kLineWidth = 0.3;
 constexpr double kLineAspect = 2.5;
 constexpr double kLineLength = 0.5;
 constexpr double kLineEndShift = 0.5;
+constexpr double kLineBridge = 3.0;  ///< metres: a line end meeting occupancy this near joins it
 struct RimSplit {
   std::vector<VoxelKey> rims;       ///< sorted
   std::size_t line_end_voxels = 0;  ///< added to *sorted

@@ -1,7 +1,10 @@
 #include "aquavis/planner/rrt_connect.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+
+#include <Eigen/Geometry>
 
 #include "aquavis/planner/rng.h"
 
@@ -22,6 +25,25 @@ struct Tree {
   }
 };
 
+// The sampling boxes (RrtOptions::bounds_margin): [0] start, goal and the primitives' centres,
+// [1] that with every obstacle's extent (cloud boxes included). A route round a wall or through
+// a door lies within [1] however far it is from the line (a cloud's door 3.5 m beside the line
+// was out of reach of [0]); [0] holds the first half of the samples, where most paths are, so
+// that a path [0] finds is found as soon as before.
+std::array<Eigen::AlignedBox3d, 2> SamplingBoxes(const CollisionWorld& world,
+                                                 const Eigen::Vector3d& start,
+                                                 const Eigen::Vector3d& goal, double margin) {
+  Eigen::AlignedBox3d near(start.cwiseMin(goal), start.cwiseMax(goal));
+  for (const Obstacle& o : world.obstacles()) {
+    if (o.type != ShapeType::kVoxel) near.extend(o.pose.translation());
+  }
+  Eigen::AlignedBox3d whole = near;
+  if (const Eigen::AlignedBox3d all = world.bounds(); !all.isEmpty()) whole.extend(all);
+  const Eigen::Vector3d m = Eigen::Vector3d::Constant(margin);
+  return {Eigen::AlignedBox3d(near.min() - m, near.max() + m),
+          Eigen::AlignedBox3d(whole.min() - m, whole.max() + m)};
+}
+
 }  // namespace
 
 std::optional<std::vector<Eigen::Vector3d>> RrtConnect(
@@ -39,15 +61,8 @@ std::optional<std::vector<Eigen::Vector3d>> RrtConnect(
   };
   if (edge_ok(start, goal)) return std::vector<Eigen::Vector3d>{start, goal};
 
-  Eigen::Vector3d lo = start.cwiseMin(goal), hi = start.cwiseMax(goal);
-  for (const Obstacle& o : world.obstacles()) {
-    if (o.type == ShapeType::kVoxel) continue;  // clouds: bounded by start/goal plus margin
-    lo = lo.cwiseMin(o.pose.translation());
-    hi = hi.cwiseMax(o.pose.translation());
-  }
-  lo -= Eigen::Vector3d::Constant(options.bounds_margin);
-  hi += Eigen::Vector3d::Constant(options.bounds_margin);
-
+  const std::array<Eigen::AlignedBox3d, 2> boxes =
+      SamplingBoxes(world, start, goal, options.bounds_margin);
   Rng rng(seed);
   Tree ta{{start}, {-1}}, tb{{goal}, {-1}};
   Tree* a = &ta;
@@ -68,8 +83,10 @@ std::optional<std::vector<Eigen::Vector3d>> RrtConnect(
   };
   for (int it = 0; it < options.max_samples; ++it) {
     if ((it & 15) == 0 && stop.ShouldStop()) return std::nullopt;
-    const Eigen::Vector3d sample(rng.Uniform(lo.x(), hi.x()), rng.Uniform(lo.y(), hi.y()),
-                                 rng.Uniform(lo.z(), hi.z()));
+    const Eigen::AlignedBox3d& in = boxes[it >= options.max_samples / 2 ? it & 1 : 0];
+    const Eigen::Vector3d sample(rng.Uniform(in.min().x(), in.max().x()),
+                                 rng.Uniform(in.min().y(), in.max().y()),
+                                 rng.Uniform(in.min().z(), in.max().z()));
     const int added = extend(*a, sample);
     if (added >= 0) {
       // Connect: grow the other tree towards the new node until it is reached or blocked.

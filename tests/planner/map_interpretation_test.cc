@@ -413,6 +413,41 @@ TEST(MapInterpretationTest, AThinColumnsHiddenEndContinues) {
   EXPECT_GT(added, 0u);
 }
 
+TEST(MapInterpretationTest, AColumnsUnseenFootJoinsTheFloorWithinTheBridge) {
+  // A column (radius 5 cm) seen only from `seen_from` to 3 m above a seabed at z = 0 (4 x 4 m);
+  // nothing of its lower part was sampled. The lowest voxel within 0.3 m of its axis, above the
+  // floor's own voxels.
+  const auto lowest = [](double seen_from, bool floor) {
+    PointCloud c;
+    for (double z = seen_from; z <= 3.0; z += 0.04) {
+      for (int a = 0; a < 8; ++a) {
+        const double t = 2 * kPi * a / 8;
+        c.emplace_back(float(2.05 + 0.045 * std::cos(t)), float(2.05 + 0.045 * std::sin(t)),
+                       float(z));
+      }
+    }
+    for (double x = 0.01; floor && x < 4; x += 0.05) {
+      for (double y = 0.01; y < 4; y += 0.05) c.emplace_back(float(x), float(y), 0.02f);
+    }
+    const auto b = internal::VoxelizeCloud(c, kV, true, true, On());
+    double z = INFINITY;
+    for (const VoxelKey& k : Keys(*b)) {
+      const double dx = (double(k[0]) + 0.5) * kV - 2.05, dy = (double(k[1]) + 0.5) * kV - 2.05;
+      if (k[2] > 0 && std::hypot(dx, dy) < 0.3) z = std::min(z, double(k[2]) * kV);
+    }
+    return z;
+  };
+  // Floor 1.5 m below the seen end (within kLineBridge): the column reaches it.
+  EXPECT_LE(lowest(1.5, true), 0.1 + 1e-9);
+  // No floor: the end continues by the spot size only.
+  const double floating = lowest(1.5, false);
+  EXPECT_GE(floating, 1.5 - kSpotSize - 0.15);
+  EXPECT_LE(floating, 1.5 - kSpotSize + 0.15);
+  // A floor farther than the bridge: the spot size only, as without it.
+  EXPECT_GE(lowest(internal::kLineBridge + 0.5, true),
+            internal::kLineBridge + 0.5 - kSpotSize - 0.15);
+}
+
 TEST(MapInterpretationTest, RangesAreCheckedWithTheFieldName) {
   Scene s;
   s.interpretation.noise_sigma = -0.1;

@@ -44,7 +44,8 @@ struct Args {
   double spot_size = -1;    // < 0: the default
   bool close_surfaces = true;
   bool sample_first = true;
-  double band = 10;  // collision temperatures; inf: none
+  double band = 10;       // collision temperatures; inf: none
+  bool attempts = false;  // print each plan's attempts (initialization, phase, solve, iterations)
 };
 
 std::vector<std::string> Split(const std::string& s) {
@@ -87,6 +88,9 @@ bool ParseArgs(int argc, char** argv, Args* a) {
     } else if (f == "--close-surfaces") {
       if (v != "on" && v != "off") return false;
       a->close_surfaces = v == "on";
+    } else if (f == "--attempts") {
+      if (v != "on" && v != "off") return false;
+      a->attempts = v == "on";
     } else if (f == "--interpretation") {
       if (v != "on" && v != "off") return false;
       a->interpret = v == "on";
@@ -166,6 +170,14 @@ void RunOne(const aquavis::BuiltinScene& truth, const aquavis::BuiltinScene& map
     best_ms = std::min(best_ms, ms);
   }
   ++row->plans;
+  if (args.attempts) {
+    for (const aquavis::AttemptReport& a : res.attempts) {
+      std::printf(
+          "    attempt %-12s %-8s solve %-16s %4d its, safe %d, clearance %.3f, cost %.3f\n",
+          a.initialization.c_str(), a.phase.c_str(), aquavis::ToString(a.solve), a.iterations,
+          a.safe ? 1 : 0, a.min_clearance, a.cost);
+    }
+  }
   const char* outcome = aquavis::ToString(res.outcome);
   if (!aquavis::IsSafe(res.outcome)) {
     ++row->refused;
@@ -212,7 +224,8 @@ int main(int argc, char** argv) {
         "usage: degraded_maps [--scenes a,b] [--maps dense,sparse,noise,strays,holes,"
         "combined] [--modes aquavis,aquanav] [--seeds N] [--runs R] [--budget S] "
         "[--step M] [--voxel V] [--interpretation on|off] [--edge-margin M] [--spot-size M]\n"
-        "       [--close-surfaces on|off] [--sample-first on|off] [--band TEMPERATURES|inf]\n");
+        "       [--close-surfaces on|off] [--sample-first on|off] [--band TEMPERATURES|inf]\n"
+        "       [--attempts on|off]\n");
     return 2;
   }
   std::map<std::string, aquavis::MapDegradation> known;

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <limits>
 #include <memory>
 #include <vector>
@@ -169,6 +170,9 @@ class CollisionWorld {
   std::size_t num_cloud_boxes() const;
   /// What the obstacle cloud was taken as (CollisionWorldOptions::interpretation).
   const MapReport& map_report() const;
+  /// The axis-aligned box holding every collision object as built (cloud boxes with their
+  /// margins; world frame, metres); empty (isEmpty()) when the scene has no obstacle.
+  Eigen::AlignedBox3d bounds() const;
 
   /// Signed distance from the body box (extents `body_size`) at `pose` to the scene.
   DistanceResult BodyDistance(const Eigen::Vector3d& body_size, const Pose& pose,

@@ -54,7 +54,9 @@
 //     along every axis (a surface's interior covers its footprint however thick noise makes it):
 //       - a thin structure's (block eigenvalues: cross-section narrow or round, the axis 2.5 times
 //         longer) end continues along its axis by spot_size past its last voxel, stopping at
-//         anything occupied: the column's hidden top is there;
+//         anything occupied: the column's hidden top is there; where the axis meets occupancy
+//         within 3 m (kLineBridge), the end continues all the way to it: a column whose foot no
+//         sample saw stands on the seabed below;
 //       - the others are rims and keep RimMargin = spot_size / 2 more clearance: a surface point
 //         a spot hid lies within spot / 2 of the samples at the hole's rim, so a body that keeps
 //         clearance + spot / 2 from them keeps the clearance from it, from any direction.

@@ -16,8 +16,10 @@ namespace aquavis {
 struct RrtOptions {
   double step = 0.6;        ///< longest tree edge, metres
   int max_samples = 20000;  ///< samples before giving up
-  double bounds_margin =
-      3.0;  ///< sampling box: start, goal and obstacles' box grown by this, metres
+  /// Metres. The first half of the samples fall in the box of start, goal and the primitives'
+  /// centres grown by this; the rest alternate between it and the box that also holds every
+  /// obstacle's extent (cloud boxes included), grown by this.
+  double bounds_margin = 3.0;
   int shortcut_attempts = 60;  ///< random shortcut tries after a path is found
 };
 
