@@ -12,6 +12,7 @@ add_library(aquavis_planner SHARED
   src/map_interpretation.cc
   src/objective_extractor.cc
   src/objective_memory.cc
+  src/objective_points.cc
   src/observed_space.cc
   src/obstacle.cc
   src/optimizer_options.cc
@@ -30,6 +31,7 @@ add_library(aquavis_planner SHARED
   src/trajectory_evaluator.cc
   src/trajectory_problem.cc
   src/trajectory_states.cc
+  src/visibility.cc
   src/voxel_boxes.cc
   src/warm_starts.cc
 )

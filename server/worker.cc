@@ -161,7 +161,8 @@ void Evaluate(const worker::WorkerRequest& job, worker::WorkerReply* reply) {
   }
   v1::EvaluateTrajectoryResponse out;
   ToProto(*m, out.mutable_metrics());
-  for (const Eigen::Vector3d& o : call->objectives) *out.add_objectives() = ToProto(o);
+  for (const ObjectivePoints& o : call->objectives) *out.add_objectives() = ToProto(o.centre);
+  convert::PointSetsToProto(call->objectives, out.mutable_objective_points());
   const UnknownSpaceReport unknown =
       MeasureUnknownSpace(call->scene.observations, call->scene.obstacle_cloud, call->trajectory,
                           call->robot.body_size);

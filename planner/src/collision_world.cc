@@ -247,6 +247,21 @@ struct CollisionWorld::Impl {
   std::size_t num_closed_gaps = 0;
   MapReport map_report;
   Eigen::Vector3d scene_min = Eigen::Vector3d::Zero(), scene_max = Eigen::Vector3d::Zero();
+  // The cloud's boxes are obstacles [first_cloud, obstacles.size()): the first cloud_plain grown
+  // by the noise margin, the rest (rims) by it and the rim margin (AddCloudBoxes).
+  std::size_t first_cloud = 0, cloud_plain = 0;
+  double voxel_size = 0;  // 0: no obstacle cloud
+
+  // True when the segment from a to b (world frame) meets piece i: exact for every shape, cloud
+  // boxes as their voxels (without Growth) (SightLineFree).
+  bool PieceMeetsSegment(std::size_t i, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+
+  // How much AddCloudBoxes grew obstacle `i` beyond its voxels (0 for every other shape).
+  double Growth(std::size_t i) const {
+    if (i < first_cloud) return 0;
+    return i - first_cloud < cloud_plain ? map_report.margin
+                                         : map_report.margin + map_report.rim_margin;
+  }
 
   // The steps of Create, in order: the cloud's boxes appended to the obstacles, the pieces (a
   // mesh split into its triangles), the FCL objects and their broadphase.
@@ -621,6 +636,9 @@ Status CollisionWorld::Impl::AddCloudBoxes(const Scene& scene, const StopConditi
   // rims' boxes grow by the rim margin besides.
   const double m = map_report.margin;  // 0 unless the stage ran
   obstacles.reserve(obstacles.size() + num_cloud_boxes);
+  first_cloud = obstacles.size();
+  cloud_plain = cells->boxes.size();
+  voxel_size = v;
   const auto add = [&](const internal::VoxelBox& b, double grow) {
     Obstacle o;
     o.type = ShapeType::kVoxel;
@@ -780,6 +798,135 @@ bool CollisionWorld::SegmentFree(const Eigen::Vector3d& from, const Eigen::Vecto
   };
   impl_->manager.collide(&seg, &data, cb);
   return !data.hit;
+}
+
+namespace {
+
+// The slab test: true when the segment a + t (b - a), t in [0, 1], meets the box [lo, hi].
+bool SegmentMeetsBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& lo,
+                     const Eigen::Vector3d& hi) {
+  double t0 = 0, t1 = 1;
+  const Eigen::Vector3d d = b - a;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-15) {
+      if (a[k] < lo[k] || a[k] > hi[k]) return false;
+      continue;
+    }
+    double u = (lo[k] - a[k]) / d[k], w = (hi[k] - a[k]) / d[k];
+    if (u > w) std::swap(u, w);
+    t0 = std::max(t0, u);
+    t1 = std::min(t1, w);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// The segment (shape frame) meets the sphere of radius r about the origin: its closest point is
+// within r.
+bool SegmentMeetsSphere(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
+  const Eigen::Vector3d d = b - a;
+  const double dd = d.squaredNorm();
+  const double t = dd > 0 ? std::clamp(-a.dot(d) / dd, 0.0, 1.0) : 0.0;
+  return (a + t * d).squaredNorm() <= r * r;
+}
+
+// The segment (shape frame) meets the cylinder of radius r about the z axis, |z| <= half: the
+// parameter interval inside the slab and the one inside the infinite cylinder overlap.
+bool SegmentMeetsCylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r,
+                          double half) {
+  const Eigen::Vector3d d = b - a;
+  double t0 = 0, t1 = 1;
+  if (std::abs(d.z()) < 1e-15) {
+    if (std::abs(a.z()) > half) return false;
+  } else {
+    double u = (-half - a.z()) / d.z(), w = (half - a.z()) / d.z();
+    if (u > w) std::swap(u, w);
+    t0 = std::max(t0, u);
+    t1 = std::min(t1, w);
+  }
+  const double qa = d.head<2>().squaredNorm(), qb = a.head<2>().dot(d.head<2>());
+  const double qc = a.head<2>().squaredNorm() - r * r;
+  if (qa < 1e-30) return qc <= 0 && t0 <= t1;
+  const double disc = qb * qb - qa * qc;  // the roots of qa t^2 + 2 qb t + qc
+  if (disc < 0) return false;
+  const double s = std::sqrt(disc);
+  t0 = std::max(t0, (-qb - s) / qa);
+  t1 = std::min(t1, (-qb + s) / qa);
+  return t0 <= t1;
+}
+
+// The segment meets the triangle (Moller and Trumbore's test, both faces).
+bool SegmentMeetsTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                          const std::vector<Eigen::Vector3d>& v) {
+  const Eigen::Vector3d d = b - a, e1 = v[1] - v[0], e2 = v[2] - v[0];
+  const Eigen::Vector3d p = d.cross(e2);
+  const double det = e1.dot(p);
+  if (std::abs(det) < 1e-15) return false;  // parallel: a sight line along a plane sees past it
+  const Eigen::Vector3d s = a - v[0];
+  const double u = s.dot(p) / det;
+  if (u < 0 || u > 1) return false;
+  const Eigen::Vector3d q = s.cross(e1);
+  const double w = d.dot(q) / det;
+  if (w < 0 || u + w > 1) return false;
+  const double t = e2.dot(q) / det;
+  return t >= 0 && t <= 1;
+}
+
+}  // namespace
+
+bool CollisionWorld::SightLineFree(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                                   double end_tolerance) const {
+  const Eigen::Vector3d ray = target - eye;
+  const double len = ray.norm();
+  if (len <= end_tolerance || impl_->objects.empty()) return true;
+  const Eigen::Vector3d end = eye + ray * ((len - end_tolerance) / len);
+  fcl::Transform3d t = fcl::Transform3d::Identity();
+  t.linear() =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), ray / len).toRotationMatrix();
+  t.translation() = 0.5 * (eye + end);
+  // The broadphase with a capsule of negligible radius; each candidate tested exactly.
+  CollisionObjectd seg(std::make_shared<fcl::Capsuled>(1e-4, len - end_tolerance), t);
+  struct Data {
+    const Impl* impl;
+    const CollisionObjectd* seg;
+    Eigen::Vector3d a, b;
+    bool hit = false;
+  } data{impl_.get(), &seg, eye, end};
+  auto cb = [](CollisionObjectd* o1, CollisionObjectd* o2, void* p) {
+    auto* d = static_cast<Data*>(p);
+    CollisionObjectd* other = o1 == d->seg ? o2 : o1;
+    const auto i = static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(other->getUserData()));
+    d->hit = d->impl->PieceMeetsSegment(i, d->a, d->b);
+    return d->hit;  // stop at the first hit
+  };
+  impl_->manager.collide(&seg, &data, cb);
+  return !data.hit;
+}
+
+bool CollisionWorld::Impl::PieceMeetsSegment(std::size_t i, const Eigen::Vector3d& a,
+                                             const Eigen::Vector3d& b) const {
+  const Obstacle& o = pieces[i];
+  const Eigen::Isometry3d inv = o.pose.inverse();
+  const Eigen::Vector3d la = inv * a, lb = inv * b;
+  switch (o.type) {
+    case ShapeType::kVoxel: {
+      const Eigen::Vector3d h = 0.5 * o.size - Eigen::Vector3d::Constant(Growth(owner[i]));
+      return SegmentMeetsBox(la, lb, -h, h);
+    }
+    case ShapeType::kBox:
+      return SegmentMeetsBox(la, lb, -0.5 * o.size, 0.5 * o.size);
+    case ShapeType::kSphere:
+      return SegmentMeetsSphere(la, lb, o.radius);
+    case ShapeType::kCylinder:
+      return SegmentMeetsCylinder(la, lb, o.radius, 0.5 * o.length);
+    case ShapeType::kMesh:  // a piece is one triangle (SplitIntoPieces)
+      return SegmentMeetsTriangle(la, lb, o.vertices);
+  }
+  return true;
+}
+
+double CollisionWorld::sight_tolerance() const {
+  return impl_->voxel_size > 0 ? std::sqrt(3.0) * impl_->voxel_size : kPrimitiveSightTolerance;
 }
 
 }  // namespace aquavis

@@ -2,6 +2,9 @@
 
 #include "aquavis/planner/field_checks.h"
 
+#include <algorithm>
+#include <limits>
+
 namespace aquavis {
 
 std::vector<Eigen::Vector3d> ClusterCentroids(const PointCloud& points, const DbscanResult& result,
@@ -21,12 +24,67 @@ std::vector<Eigen::Vector3d> ClusterCentroids(const PointCloud& points, const Db
   return sum;
 }
 
+namespace {
+
+// Farthest-point subsample of `members` (indices into points) down to k, from the member
+// farthest from `centre` (ties: the lowest index).
+std::vector<Eigen::Vector3d> FarthestPoints(const PointCloud& points,
+                                            const std::vector<int>& members,
+                                            const Eigen::Vector3d& centre, int k) {
+  std::vector<Eigen::Vector3d> out;
+  if (members.empty()) return out;
+  std::vector<double> gap(members.size(), -1.0);  // distance to the nearest chosen point
+  std::size_t next = 0;
+  for (std::size_t i = 0; i < members.size(); ++i) {
+    gap[i] = (points[members[i]].cast<double>() - centre).squaredNorm();
+    if (gap[i] > gap[next]) next = i;
+  }
+  std::fill(gap.begin(), gap.end(), std::numeric_limits<double>::infinity());
+  const std::size_t want = std::min<std::size_t>(static_cast<std::size_t>(k), members.size());
+  while (out.size() < want) {
+    const Eigen::Vector3d p = points[members[next]].cast<double>();
+    out.push_back(p);
+    std::size_t far = next;
+    double best = -1;
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      gap[i] = std::min(gap[i], (points[members[i]].cast<double>() - p).squaredNorm());
+      if (gap[i] > best) best = gap[i], far = i;
+    }
+    if (best <= 0) break;  // every member coincides with a chosen point
+    next = far;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<ObjectivePoints> ClusterObjectives(const PointCloud& points, const DbscanResult& result,
+                                               int max_points) {
+  const std::vector<Eigen::Vector3d> centroids = ClusterCentroids(points, result);
+  std::vector<std::vector<int>> members(centroids.size());
+  for (std::size_t i = 0; i < points.size() && i < result.labels.size(); ++i) {
+    if (result.labels[i] >= 0) members[result.labels[i]].push_back(static_cast<int>(i));
+  }
+  std::vector<ObjectivePoints> out(centroids.size());
+  for (std::size_t l = 0; l < centroids.size(); ++l) {
+    out[l].centre = centroids[l];
+    out[l].points = FarthestPoints(points, members[l], centroids[l], max_points);
+  }
+  return out;
+}
+
 StatusOr<ExtractionResult> ExtractObjectives(const PointCloud& features,
                                              const ExtractionOptions& options,
                                              ObjectiveMemory* memory) {
   if (!(options.prefilter_voxel >= 0 && std::isfinite(options.prefilter_voxel))) {
     return Status::InvalidArgument(
         "prefilter_voxel", "must be finite and >= 0, got " + checks::Num(options.prefilter_voxel));
+  }
+  if (options.objective_points < 1 ||
+      options.objective_points > static_cast<int>(kMaxObjectivePoints)) {
+    return Status::InvalidArgument(
+        "objective_points", "must be in [1, " + std::to_string(kMaxObjectivePoints) + "], got " +
+                                std::to_string(options.objective_points));
   }
   if (const long bad = FirstNonFinitePoint(features); bad >= 0) {
     return Status::InvalidArgument("feature_cloud[" + std::to_string(bad) + "]",
@@ -59,8 +117,9 @@ StatusOr<ExtractionResult> ExtractObjectives(const PointCloud& features,
   ExtractionResult r;
   r.points_used = pts.size();
   r.centroids = ClusterCentroids(pts, *labels, &r.cluster_sizes);
+  r.objectives = ClusterObjectives(pts, *labels, options.objective_points);
   if (memory) {
-    StatusOr<MemoryUpdateReport> rep = memory->Update(r.centroids);
+    StatusOr<MemoryUpdateReport> rep = memory->Update(r.objectives);
     if (!rep.ok()) return rep.status();
     r.memory_report = *rep;
   }
@@ -77,6 +136,15 @@ StatusOr<std::vector<Eigen::Vector3d>> CombineObjectives(
     }
     out.push_back(user_objectives[i]);
   }
+  return out;
+}
+
+StatusOr<std::vector<ObjectivePoints>> CombineObjectivePoints(
+    const ObjectiveMemory& memory, const std::vector<Eigen::Vector3d>& user_objectives) {
+  StatusOr<std::vector<Eigen::Vector3d>> centres = CombineObjectives(memory, user_objectives);
+  if (!centres.ok()) return centres.status();
+  std::vector<ObjectivePoints> out = memory.Objectives();
+  for (const Eigen::Vector3d& u : user_objectives) out.push_back({u, {}});
   return out;
 }
 

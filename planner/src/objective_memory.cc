@@ -29,6 +29,17 @@ StatusOr<ObjectiveMemory> ObjectiveMemory::FromStored(std::vector<StoredObjectiv
     if (!stored[i].position.allFinite()) {
       return Status::InvalidArgument(field + ".position", "coordinates must be finite");
     }
+    if (stored[i].points.size() > kMaxObjectivePoints) {
+      return Status::InvalidArgument(
+          field + ".points", "holds " + std::to_string(stored[i].points.size()) +
+                                 " points, more than " + std::to_string(kMaxObjectivePoints));
+    }
+    for (std::size_t k = 0; k < stored[i].points.size(); ++k) {
+      if (!stored[i].points[k].allFinite()) {
+        return Status::InvalidArgument(field + ".points[" + std::to_string(k) + "]",
+                                       "coordinates must be finite");
+      }
+    }
     if (!stamps.insert(stored[i].stamp).second) {
       return Status::InvalidArgument(field + ".stamp",
                                      "duplicate stamp " + std::to_string(stored[i].stamp));
@@ -41,15 +52,31 @@ StatusOr<ObjectiveMemory> ObjectiveMemory::FromStored(std::vector<StoredObjectiv
 
 StatusOr<MemoryUpdateReport> ObjectiveMemory::Update(
     const std::vector<Eigen::Vector3d>& centroids) {
+  return Update(ObjectivePoints::FromCentres(centroids));
+}
+
+StatusOr<MemoryUpdateReport> ObjectiveMemory::Update(
+    const std::vector<ObjectivePoints>& centroids) {
   for (std::size_t i = 0; i < centroids.size(); ++i) {
-    if (!centroids[i].allFinite()) {
-      return Status::InvalidArgument("centroids[" + std::to_string(i) + "]",
-                                     "coordinates must be finite");
+    const std::string field = "centroids[" + std::to_string(i) + "]";
+    if (!centroids[i].centre.allFinite()) {
+      return Status::InvalidArgument(field, "coordinates must be finite");
+    }
+    if (centroids[i].points.size() > kMaxObjectivePoints) {
+      return Status::InvalidArgument(field + ".points",
+                                     "more than " + std::to_string(kMaxObjectivePoints));
+    }
+    for (std::size_t k = 0; k < centroids[i].points.size(); ++k) {
+      if (!centroids[i].points[k].allFinite()) {
+        return Status::InvalidArgument(field + ".points[" + std::to_string(k) + "]",
+                                       "coordinates must be finite");
+      }
     }
   }
   MemoryUpdateReport report;
   const double r2 = options_.merge_radius * options_.merge_radius;
-  for (const Eigen::Vector3d& c : centroids) {
+  for (const ObjectivePoints& o : centroids) {
+    const Eigen::Vector3d& c = o.centre;
     // Rule 1: the closest stored objective within the merge radius (ties: lowest index).
     long closest = -1;
     double best = 0;
@@ -62,20 +89,28 @@ StatusOr<MemoryUpdateReport> ObjectiveMemory::Update(
     }
     if (closest >= 0) {
       stored_[closest].position = c;
+      stored_[closest].points = o.points;
       stored_[closest].stamp = next_stamp_++;
       ++report.merged;
     } else if (stored_.size() < options_.capacity) {  // Rule 2
-      stored_.push_back({c, next_stamp_++});
+      stored_.push_back({c, next_stamp_++, o.points});
       ++report.added;
     } else {  // Rule 3: replace the oldest (smallest stamp; stamps are unique)
       auto oldest = std::min_element(
           stored_.begin(), stored_.end(),
           [](const StoredObjective& a, const StoredObjective& b) { return a.stamp < b.stamp; });
-      *oldest = {c, next_stamp_++};
+      *oldest = {c, next_stamp_++, o.points};
       ++report.replaced;
     }
   }
   return report;
+}
+
+std::vector<ObjectivePoints> ObjectiveMemory::Objectives() const {
+  std::vector<ObjectivePoints> out;
+  out.reserve(stored_.size());
+  for (const auto& s : stored_) out.push_back({s.position, s.points});
+  return out;
 }
 
 std::vector<Eigen::Vector3d> ObjectiveMemory::Positions() const {

@@ -152,27 +152,30 @@ class PlanRun {
     if (!extracted.ok()) {
       return Invalid(Status::InvalidArgument("extraction", extracted.status().message()));
     }
-    StatusOr<std::vector<Eigen::Vector3d>> objectives =
-        CombineObjectives(*memory, req_.user_objectives);
+    StatusOr<std::vector<ObjectivePoints>> objectives =
+        CombineObjectivePoints(*memory, req_.user_objectives);
     if (!objectives.ok()) return Invalid(objectives.status());
-    objectives_ = *objectives;
+    seen_by_ = std::move(*objectives);
     if (req_.planner.objectives_ahead_only) KeepObjectivesAhead();
+    objectives_ = ObjectivePoints::Centres(seen_by_);
     out_.extraction = *extracted;
     out_.memory = memory->stored();
     out_.objectives = objectives_;
+    out_.objective_points = seen_by_;
     out_.timings.objectives = Seconds(t0_, Clock::now());
     return !StoppedEarly("after objective extraction");
   }
 
   void KeepObjectivesAhead() {
     const Eigen::Vector3d ahead = req_.goal - req_.start.position;
-    std::vector<Eigen::Vector3d> kept;
-    for (const Eigen::Vector3d& v : objectives_) {
+    std::vector<ObjectivePoints> kept;
+    for (ObjectivePoints& o : seen_by_) {
+      const Eigen::Vector3d& v = o.centre;
       const double t = (v - req_.start.position).dot(ahead) / ahead.squaredNorm();
       const double off = (v - (req_.start.position + t * ahead)).norm();
-      if (t > 0 && t <= 1 && off <= ahead.norm()) kept.push_back(v);
+      if (t > 0 && t <= 1 && off <= ahead.norm()) kept.push_back(std::move(o));
     }
-    objectives_ = std::move(kept);
+    seen_by_ = std::move(kept);
   }
 
   // Start and goal bodies clear of obstacles by the clearance.
@@ -321,7 +324,7 @@ class PlanRun {
     if (objectives_.empty() || req_.robot.cameras.empty()) return 0.0;
     TrajectoryEvaluator evaluator(req_.robot, *world_, EvaluatorFor());
     int seeing = 0;
-    for (const Pose& p : t) seeing += evaluator.VisibleObjectives(p, objectives_).empty() ? 0 : 1;
+    for (const Pose& p : t) seeing += evaluator.VisibleObjectives(p, seen_by_).empty() ? 0 : 1;
     return double(seeing) / double(t.size());
   }
 
@@ -365,7 +368,8 @@ class PlanRun {
   Clock::time_point t0_, deadline_;
   StopCondition stop_;
   std::optional<CollisionWorld> world_;
-  std::vector<Eigen::Vector3d> objectives_;
+  std::vector<Eigen::Vector3d> objectives_;  // centres: what the cost terms pull towards
+  std::vector<ObjectivePoints> seen_by_;     // with their points: what M is judged by
   std::vector<Candidate> safe_;
   PlanResult out_;
 };
@@ -378,7 +382,7 @@ void PlanRun::Answer() {
     const Candidate& c = safe_[*pick];
     const Clock::time_point e0 = Clock::now();
     TrajectoryEvaluator evaluator(req_.robot, *world_, EvaluatorFor());
-    StatusOr<TrajectoryMetrics> m = evaluator.Evaluate(c.trajectory, objectives_);
+    StatusOr<TrajectoryMetrics> m = evaluator.Evaluate(c.trajectory, seen_by_);
     out_.timings.evaluation += Seconds(e0, Clock::now());
     if (m.ok() && m->collision_free) {
       out_.metrics = *m;

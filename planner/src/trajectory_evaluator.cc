@@ -13,34 +13,34 @@ TrajectoryEvaluator::TrajectoryEvaluator(const RobotModel& robot, const Collisio
     : robot_(robot), world_(&world), options_(options) {}
 
 std::vector<int> TrajectoryEvaluator::VisibleObjectives(
-    const Pose& state, const std::vector<Eigen::Vector3d>& objectives) const {
+    const Pose& state, const std::vector<ObjectivePoints>& objectives,
+    std::vector<int>* points_seen) const {
+  VisibilityOptions vis;
+  vis.check_occlusion = options_.check_occlusion;
+  vis.tolerance = options_.sight_tolerance;
   std::vector<int> out;
-  const Eigen::Isometry3d world_body = state.ToIsometry();
+  if (points_seen != nullptr) points_seen->clear();
   for (std::size_t v = 0; v < objectives.size(); ++v) {
-    for (const Camera& cam : robot_.cameras) {
-      const Eigen::Isometry3d world_cam = world_body * cam.extrinsic;
-      if (!cam.SeesPointInCameraFrame(world_cam.inverse() * objectives[v])) continue;
-      if (options_.check_occlusion) {
-        const Eigen::Vector3d origin = world_cam.translation();
-        const Eigen::Vector3d ray = objectives[v] - origin;
-        const double len = ray.norm();
-        // Objectives sit on obstacle surfaces: the last `margin` metres of the sight line are not
-        // tested, or every objective would occlude itself.
-        if (len > options_.occlusion_end_margin &&
-            !world_->SegmentFree(origin,
-                                 origin + ray * ((len - options_.occlusion_end_margin) / len))) {
-          continue;
-        }
-      }
-      out.push_back(static_cast<int>(v));
-      break;
-    }
+    const int n = PointsSeen(*world_, robot_, state, objectives[v], vis);
+    if (n == 0) continue;
+    out.push_back(static_cast<int>(v));
+    if (points_seen != nullptr) points_seen->push_back(n);
   }
   return out;
 }
 
+std::vector<int> TrajectoryEvaluator::VisibleObjectives(
+    const Pose& state, const std::vector<Eigen::Vector3d>& objectives) const {
+  return VisibleObjectives(state, ObjectivePoints::FromCentres(objectives));
+}
+
 StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
     const Trajectory& traj, const std::vector<Eigen::Vector3d>& objectives) const {
+  return Evaluate(traj, ObjectivePoints::FromCentres(objectives));
+}
+
+StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
+    const Trajectory& traj, const std::vector<ObjectivePoints>& objectives) const {
   const std::size_t n = traj.size();
   if (n < 2) {
     return Status::InvalidArgument("trajectory",
@@ -50,8 +50,12 @@ StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
     AQUAVIS_RETURN_IF_ERROR(checks::CheckPose("trajectory[" + std::to_string(i) + "]", traj[i]));
   }
   for (std::size_t v = 0; v < objectives.size(); ++v) {
-    AQUAVIS_RETURN_IF_ERROR(
-        checks::CheckPosition("objectives[" + std::to_string(v) + "]", objectives[v]));
+    const std::string field = "objectives[" + std::to_string(v) + "]";
+    AQUAVIS_RETURN_IF_ERROR(checks::CheckPosition(field, objectives[v].centre));
+    for (std::size_t k = 0; k < objectives[v].points.size(); ++k) {
+      AQUAVIS_RETURN_IF_ERROR(checks::CheckPosition(field + ".points[" + std::to_string(k) + "]",
+                                                    objectives[v].points[k]));
+    }
   }
 
   TrajectoryMetrics m;
@@ -66,7 +70,7 @@ StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
     StateMetrics& s = m.states[i];
     s.clearance = world_->BodyDistance(robot_.body_size, traj[i]).min_distance();
     m.min_state_clearance = std::min(m.min_state_clearance, s.clearance);
-    s.visible_objectives = VisibleObjectives(traj[i], objectives);
+    s.visible_objectives = VisibleObjectives(traj[i], objectives, &s.points_seen);
     if (!s.visible_objectives.empty()) ++m.states_seeing;
 
     // Eq. gen_vis with the single projected point per camera of Eq. spec_vis.
@@ -75,7 +79,7 @@ StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
       for (const Camera& cam : robot_.cameras) {
         const Eigen::Vector3d f =
             traj[i].ToIsometry() * (cam.extrinsic * Eigen::Vector3d(robot_.d_vis, 0, 0));
-        for (const auto& v : objectives) best = std::min(best, (f - v).norm());
+        for (const auto& v : objectives) best = std::min(best, (f - v.centre).norm());
       }
       s.d_obj = best;
       sum_obj += best;

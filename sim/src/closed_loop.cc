@@ -247,7 +247,8 @@ void StartReplan(const SimWorld& world, const ClosedLoopOptions& options, double
 }
 
 // The driven path (one state per scan), scored by the server against the ground truth (every
-// solid, the feature regions' centres as objectives) at d_safe itself, into result->driven.
+// solid, the feature regions' surface points as objectives, visibility.h) at d_safe itself, into
+// result->driven.
 // Returns the error, empty when the call worked.
 std::string ScoreDrivenPath(client::Client* client, const v1::PlanRequest& base,
                             const ClosedLoopOptions& options, const SimWorld& world,
@@ -260,7 +261,11 @@ std::string ScoreDrivenPath(client::Client* client, const v1::PlanRequest& base,
   for (const ClosedLoopSample& s : result->samples) {
     *eval.add_trajectory() = v1::ToProto(s.pose.position, s.pose.orientation);
   }
-  for (const Eigen::Vector3d& c : world.feature_centres) *eval.add_objectives() = v1::ToProto(c);
+  for (std::size_t i = 0; i < world.feature_centres.size(); ++i) {
+    *eval.add_objectives() = v1::ToProto(world.feature_centres[i]);
+    v1::ObjectivePointSet* set = eval.add_objective_points();
+    for (const Eigen::Vector3d& p : world.feature_points[i]) *set->add_points() = v1::ToProto(p);
+  }
   if (eval.trajectory_size() < 2) {
     const v1::Pose only = eval.trajectory(0);
     *eval.add_trajectory() = only;

@@ -1,5 +1,7 @@
 #include "aquavis/sim/worlds.h"
 
+#include <cmath>
+
 namespace aquavis::sim {
 namespace {
 
@@ -10,10 +12,66 @@ Obstacle FloorBox(double top) {
   return Obstacle::Box(pose, Eigen::Vector3d(60, 40, 1.0));
 }
 
+// `q` (shape frame) moved onto the surface of the box, sphere or cylinder `o`: the nearest face
+// of a box, radially for a sphere, radially or to the nearer cap for a cylinder.
+Eigen::Vector3d OntoSurface(const Obstacle& o, Eigen::Vector3d q) {
+  if (o.type == ShapeType::kSphere) return q.normalized() * o.radius;
+  if (o.type == ShapeType::kCylinder) {
+    const Eigen::Vector2d r(q.x(), q.y());
+    const double side = o.radius - r.norm(), cap = 0.5 * o.length - std::abs(q.z());
+    if (side <= cap && r.norm() > 1e-9) {
+      const Eigen::Vector2d on = r.normalized() * o.radius;
+      return {on.x(), on.y(), q.z()};
+    }
+    q.z() = q.z() >= 0 ? 0.5 * o.length : -0.5 * o.length;
+    return q;
+  }
+  const Eigen::Vector3d h = 0.5 * o.size;
+  int axis = 0;
+  double best = INFINITY;
+  for (int a = 0; a < 3; ++a) {
+    const double d = h[a] - std::abs(q[a]);
+    if (d < best) best = d, axis = a;
+  }
+  q[axis] = q[axis] >= 0 ? h[axis] : -h[axis];
+  return q;
+}
+
+// Up to 16 points of the solid's surface inside the region (a 7 x 7 x 7 grid of the box moved
+// onto the surface, those still inside, then a farthest-point pick from the first).
+std::vector<Eigen::Vector3d> RegionPoints(const Obstacle& o, const Eigen::AlignedBox3d& box) {
+  std::vector<Eigen::Vector3d> on;
+  const Eigen::AlignedBox3d grown(box.min().array() - 1e-6, box.max().array() + 1e-6);
+  for (int i = 0; i < 7; ++i) {
+    for (int j = 0; j < 7; ++j) {
+      for (int k = 0; k < 7; ++k) {
+        const Eigen::Vector3d t(i / 6.0, j / 6.0, k / 6.0);
+        const Eigen::Vector3d q = OntoSurface(o, box.min() + t.cwiseProduct(box.max() - box.min()));
+        if (grown.contains(q)) on.push_back(q);
+      }
+    }
+  }
+  std::vector<Eigen::Vector3d> out;
+  std::vector<double> gap(on.size(), INFINITY);
+  std::size_t next = 0;
+  while (!on.empty() && out.size() < 16) {
+    out.push_back(o.pose * on[next]);
+    double best = -1;
+    for (std::size_t i = 0; i < on.size(); ++i) {
+      gap[i] = std::min(gap[i], (on[i] - on[next]).squaredNorm());
+      if (gap[i] > best) best = gap[i], next = i;
+    }
+    if (best <= 1e-12) break;
+  }
+  return out;
+}
+
 void AddRegion(SimWorld* w, std::size_t obstacle, const Eigen::Vector3d& lo,
                const Eigen::Vector3d& hi) {
   w->sim.features.push_back({obstacle, Eigen::AlignedBox3d(lo, hi)});
   w->feature_centres.push_back(w->sim.obstacles[obstacle].pose * (0.5 * (lo + hi)));
+  w->feature_points.push_back(
+      RegionPoints(w->sim.obstacles[obstacle], Eigen::AlignedBox3d(lo, hi)));
 }
 
 // The parts every world takes from its built-in scene: name, start, the prior map, the solids.

@@ -7,7 +7,7 @@ set(_planner_tests
   trajectory_problem planner rrt_connect robot_model pose builtin_scenes hard_scenes
   motion_clearance warm_starts stop_condition ipopt_solver
   voxel_boxes answer_choice attempt_runner cost_terms map_interpretation observed_space
-  aabb_grid surface_closing)
+  aabb_grid surface_closing visibility)
 list(TRANSFORM _planner_tests APPEND _test.cc)
 add_executable(planner_tests ${_planner_tests})
 target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)

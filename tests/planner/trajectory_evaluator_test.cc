@@ -65,7 +65,7 @@ TEST(TrajectoryEvaluatorTest, MIsTheFractionOfStatesSeeingSomething) {
   EXPECT_DOUBLE_EQ(m->m, 3.0 / 5.0);
   EXPECT_TRUE(m->states[3].visible_objectives.empty());
   // No objectives at all: M = 0, d_obj undefined.
-  auto none = e.Evaluate(Line({V(0, 0, 0), V(1, 0, 0)}), {});
+  auto none = e.Evaluate(Line({V(0, 0, 0), V(1, 0, 0)}), std::vector<Eigen::Vector3d>{});
   EXPECT_EQ(none->m, 0.0);
   EXPECT_TRUE(std::isnan(none->mean_d_obj));
 }
@@ -106,7 +106,7 @@ TEST(TrajectoryEvaluatorTest, OccludedObjectivesAreNotVisibleByDefault) {
 TEST(TrajectoryEvaluatorTest, PathLength) {
   const CollisionWorld w = World(Scene{});
   TrajectoryEvaluator e(SimpleRobot(), w);
-  auto m = e.Evaluate(Line({V(0, 0, 0), V(3, 4, 0), V(3, 4, 2)}), {});
+  auto m = e.Evaluate(Line({V(0, 0, 0), V(3, 4, 0), V(3, 4, 2)}), std::vector<Eigen::Vector3d>{});
   EXPECT_DOUBLE_EQ(m->path_length, 7.0);
 }
 
@@ -115,7 +115,7 @@ TEST(TrajectoryEvaluatorTest, StateAndSweptClearanceAndSafetyFlag) {
   s.obstacles.push_back(Obstacle::Sphere(V(0, 1, 0), 0.5));
   const CollisionWorld w = World(s);
   TrajectoryEvaluator e(SimpleRobot(), w);
-  auto m = e.Evaluate(Line({V(-2, 0, 0), V(2, 0, 0)}), {});
+  auto m = e.Evaluate(Line({V(-2, 0, 0), V(2, 0, 0)}), std::vector<Eigen::Vector3d>{});
   ASSERT_TRUE(m.ok());
   // States: nearest body point (+-1.675, 0.225, 0) to the centre (0,1,0), minus the radius.
   const double state = std::hypot(1.675, 0.775) - 0.5;
@@ -126,14 +126,14 @@ TEST(TrajectoryEvaluatorTest, StateAndSweptClearanceAndSafetyFlag) {
   EXPECT_FALSE(m->collision_free);  // 0.275 < 0.6 although both states have 1.35 m
   EXPECT_EQ(m->first_unsafe_segment, 0);
   // Further out the same segment is safe.
-  auto far = e.Evaluate(Line({V(-2, -0.5, 0), V(2, -0.5, 0)}), {});
+  auto far = e.Evaluate(Line({V(-2, -0.5, 0), V(2, -0.5, 0)}), std::vector<Eigen::Vector3d>{});
   EXPECT_NEAR(far->min_segment_clearance, 0.775, 1e-6);
   EXPECT_TRUE(far->collision_free);
   // A clearance tolerance accepts a near miss.
   EvaluatorOptions tol;
   tol.clearance_tolerance = 0.35;
   EXPECT_TRUE(TrajectoryEvaluator(SimpleRobot(), w, tol)
-                  .Evaluate(Line({V(-2, 0, 0), V(2, 0, 0)}), {})
+                  .Evaluate(Line({V(-2, 0, 0), V(2, 0, 0)}), std::vector<Eigen::Vector3d>{})
                   ->collision_free);
 }
 
@@ -160,7 +160,7 @@ TEST(TrajectoryEvaluatorTest, DAlignUsesAverageSegmentLength) {
   opt.align_epsilon = 0.05;
   TrajectoryEvaluator e(SimpleRobot(), w, opt);
   // av(S) = 3 / 2 = 1.5, projected 1.45 ahead: |1.45 - 1| and |1 + 1.45 - 3|.
-  auto m = e.Evaluate(Line({V(0, 0, 0), V(1, 0, 0), V(3, 0, 0)}), {});
+  auto m = e.Evaluate(Line({V(0, 0, 0), V(1, 0, 0), V(3, 0, 0)}), std::vector<Eigen::Vector3d>{});
   EXPECT_NEAR(m->states[0].d_align, 0.45, 1e-12);
   EXPECT_NEAR(m->states[1].d_align, 0.55, 1e-12);
   EXPECT_TRUE(std::isnan(m->states[2].d_align));
@@ -168,19 +168,23 @@ TEST(TrajectoryEvaluatorTest, DAlignUsesAverageSegmentLength) {
   // Facing +y while the next waypoint is along +x.
   Trajectory t = Line({V(0, 0, 0), V(1, 0, 0)});
   t[0] = Pose::FromXyzRpy(0, 0, 0, 0, 0, kPi / 2);
-  EXPECT_NEAR(e.Evaluate(t, {})->states[0].d_align, std::hypot(1.0, 0.95), 1e-12);
+  EXPECT_NEAR(e.Evaluate(t, std::vector<Eigen::Vector3d>{})->states[0].d_align,
+              std::hypot(1.0, 0.95), 1e-12);
 }
 
 TEST(TrajectoryEvaluatorTest, BadTrajectoriesNameTheField) {
   const CollisionWorld w = World(Scene{});
   TrajectoryEvaluator e(SimpleRobot(), w);
-  EXPECT_EQ(e.Evaluate(Line({V(0, 0, 0)}), {}).status().message(),
+  EXPECT_EQ(e.Evaluate(Line({V(0, 0, 0)}), std::vector<Eigen::Vector3d>{}).status().message(),
             "trajectory: needs at least 2 states, got 1");
-  EXPECT_EQ(e.Evaluate(Line({V(0, 0, 0), V(NAN, 0, 0)}), {}).status().message(),
+  EXPECT_EQ(e.Evaluate(Line({V(0, 0, 0), V(NAN, 0, 0)}), std::vector<Eigen::Vector3d>{})
+                .status()
+                .message(),
             "trajectory[1].position: coordinates must be finite");
   Trajectory t = Line({V(0, 0, 0), V(1, 0, 0)});
   t[0].orientation.coeffs() *= 2.0;
-  EXPECT_EQ(e.Evaluate(t, {}).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(e.Evaluate(t, std::vector<Eigen::Vector3d>{}).status().code(),
+            StatusCode::kInvalidArgument);
   EXPECT_EQ(e.Evaluate(Line({V(0, 0, 0), V(1, 0, 0)}), {V(0, INFINITY, 0)}).status().message(),
             "objectives[0]: coordinates must be finite");
 }

@@ -79,7 +79,7 @@ inline void ExpectSafeThroughTheWire(const BuiltinScene& scene, const v1::PlanRe
   eo.clearance_tolerance = 0.01;
   const RobotModel robot = RobotModel::Aqua2();
   TrajectoryEvaluator e(robot, *world, eo);
-  auto m = e.Evaluate(t, {});
+  auto m = e.Evaluate(t, std::vector<Eigen::Vector3d>{});
   ASSERT_TRUE(m.ok());
   EXPECT_TRUE(m->collision_free);
   EXPECT_GE(m->min_segment_clearance, robot.clearance - 0.01);

@@ -235,6 +235,32 @@ Status ExtractionFromProto(const v1::ExtractionOptions& in, ExtractionOptions* e
   if (in.has_prefilter_voxel()) ex->prefilter_voxel = in.prefilter_voxel();
   if (in.has_memory_capacity()) mem->capacity = in.memory_capacity();
   if (in.has_merge_radius()) mem->merge_radius = in.merge_radius();
+  if (in.has_objective_points()) {
+    if (in.objective_points() < 1 ||
+        in.objective_points() > static_cast<int>(kMaxObjectivePoints)) {
+      return Invalid("extraction.objective_points",
+                     "must be in [1, " + std::to_string(kMaxObjectivePoints) + "], got " +
+                         std::to_string(in.objective_points()));
+    }
+    ex->objective_points = in.objective_points();
+  }
+  return Status::Ok();
+}
+
+Status PointSetFromProto(const std::string& field,
+                         const google::protobuf::RepeatedPtrField<v1::Vector3>& in,
+                         std::vector<Eigen::Vector3d>* out) {
+  if (static_cast<std::size_t>(in.size()) > kMaxObjectivePoints) {
+    return Invalid(field, "holds " + std::to_string(in.size()) + " points, more than " +
+                              std::to_string(kMaxObjectivePoints));
+  }
+  for (int k = 0; k < in.size(); ++k) {
+    const Eigen::Vector3d q = FromProto(in.Get(k));
+    if (!q.allFinite()) {
+      return Invalid(field + "[" + std::to_string(k) + "]", "coordinates must be finite");
+    }
+    out->push_back(q);
+  }
   return Status::Ok();
 }
 
@@ -252,6 +278,8 @@ Status MemoryFromProto(const v1::ObjectiveMemory& in, const ObjectiveMemoryOptio
     o.position = FromProto(in.objectives(i).position());
     o.stamp = in.objectives(i).stamp();
     if (!o.position.allFinite()) return Invalid(field + ".position", "coordinates must be finite");
+    AQUAVIS_RETURN_IF_ERROR(
+        PointSetFromProto(field + ".points", in.objectives(i).points(), &o.points));
     if (!stamps.insert(o.stamp).second) {
       return Invalid(field + ".stamp", "duplicate stamp " + std::to_string(o.stamp));
     }
@@ -265,6 +293,7 @@ void MemoryToProto(const std::vector<StoredObjective>& memory, v1::ObjectiveMemo
     v1::StoredObjective* p = out->add_objectives();
     *p->mutable_position() = ToProto(o.position);
     p->set_stamp(o.stamp);
+    for (const Eigen::Vector3d& q : o.points) *p->add_points() = ToProto(q);
   }
 }
 
@@ -480,13 +509,23 @@ StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const 
   unlimited.capacity = static_cast<std::size_t>(in.memory().objectives_size()) + 1;
   std::vector<StoredObjective> memory;
   AQUAVIS_RETURN_IF_ERROR(MemoryFromProto(in.memory(), unlimited, &memory));
-  for (const StoredObjective& o : memory) c.objectives.push_back(o.position);
+  for (const StoredObjective& o : memory) c.objectives.push_back({o.position, o.points});
+  if (in.objective_points_size() != 0 && in.objective_points_size() != in.objectives_size()) {
+    return Invalid("objective_points", "has " + std::to_string(in.objective_points_size()) +
+                                           " sets for " + std::to_string(in.objectives_size()) +
+                                           " objectives (empty or one each)");
+  }
   for (int i = 0; i < in.objectives_size(); ++i) {
     const Eigen::Vector3d v = FromProto(in.objectives(i));
     if (!v.allFinite()) {
       return Invalid("objectives[" + std::to_string(i) + "]", "coordinates must be finite");
     }
-    c.objectives.push_back(v);
+    ObjectivePoints o{v, {}};
+    if (in.objective_points_size() != 0) {
+      AQUAVIS_RETURN_IF_ERROR(PointSetFromProto("objective_points[" + std::to_string(i) + "]",
+                                                in.objective_points(i).points(), &o.points));
+    }
+    c.objectives.push_back(std::move(o));
   }
   if (in.has_check_occlusion()) c.options.check_occlusion = in.check_occlusion();
   AQUAVIS_RETURN_IF_ERROR(CheckOptionalNonNegative(
@@ -508,6 +547,7 @@ void ToProto(const TrajectoryMetrics& m, v1::TrajectoryMetrics* out) {
   for (const StateMetrics& s : m.states) {
     v1::StateMetrics* p = out->add_states();
     for (int v : s.visible_objectives) p->add_visible_objectives(v);
+    for (int n : s.points_seen) p->add_points_seen(n);
     p->set_clearance(s.clearance);
     p->set_d_obj(s.d_obj);
     p->set_d_align(s.d_align);
@@ -530,6 +570,7 @@ void ToProto(const PlanResult& r, double time_budget, v1::PlanResponse* out) {
   }
   MemoryToProto(r.memory, out->mutable_memory());
   for (const Eigen::Vector3d& o : r.objectives) *out->add_objectives() = ToProto(o);
+  PointSetsToProto(r.objective_points, out->mutable_objective_points());
   for (const Eigen::Vector3d& c : r.extraction.centroids) *out->add_extracted() = ToProto(c);
   MemoryUpdateToProto(r.extraction.memory_report, out->mutable_memory_update());
   if (IsSafe(r.outcome)) ToProto(r.metrics, out->mutable_metrics());
@@ -688,6 +729,14 @@ v1::PlanRequest ToPlanRequest(const Pose& start, const Eigen::Vector3d& goal, co
   *r.mutable_goal() = ToProto(goal);
   ToProto(scene, r.mutable_scene());
   return r;
+}
+
+void PointSetsToProto(const std::vector<ObjectivePoints>& objectives,
+                      google::protobuf::RepeatedPtrField<v1::ObjectivePointSet>* out) {
+  for (const ObjectivePoints& o : objectives) {
+    v1::ObjectivePointSet* p = out->Add();
+    for (const Eigen::Vector3d& q : o.points) *p->add_points() = ToProto(q);
+  }
 }
 
 }  // namespace aquavis::convert

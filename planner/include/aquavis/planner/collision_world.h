@@ -138,6 +138,10 @@ struct CollisionWorldOptions {
   double contact_tolerance = 1e-9;
 };
 
+/// Metres: the sight line's end tolerance without an obstacle cloud (objective points on the
+/// surfaces of primitives and meshes, to float precision).
+constexpr double kPrimitiveSightTolerance = 1e-3;
+
 class CollisionWorld {
  public:
   /// Validates the scene (errors name fields under "scene.") and builds the index: primitives as
@@ -183,6 +187,17 @@ class CollisionWorld {
                                const DistanceQuery& query = {}) const;
   /// True when the open segment from `from` to `to` touches no obstacle (line of sight).
   bool SegmentFree(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
+  /// A camera's sight line (visibility.h): true when the segment from `eye` to `target`, less its
+  /// last `end_tolerance` metres, touches no obstacle, with the obstacle cloud's boxes as their
+  /// voxels occupy space (without the map stage's noise and rim margins, which keep the body's
+  /// clearance and say nothing of what hides what). Exact for every shape: voxel boxes by the
+  /// slab test, the rest by FCL.
+  bool SightLineFree(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
+                     double end_tolerance) const;
+  /// The sight line's end tolerance this world's geometry warrants (visibility.h): the voxel's
+  /// diagonal, sqrt(3) voxel_size, with an obstacle cloud (a point on a mapped surface lies
+  /// anywhere in its voxel), else kPrimitiveSightTolerance.
+  double sight_tolerance() const;
 
   /// Reference implementations without the broadphase: every obstacle is tested. For tests and
   /// benchmarks; the results equal the indexed ones.

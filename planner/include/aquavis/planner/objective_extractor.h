@@ -8,6 +8,7 @@
 
 #include "aquavis/planner/dbscan.h"
 #include "aquavis/planner/objective_memory.h"
+#include "aquavis/planner/objective_points.h"
 #include "aquavis/planner/point_cloud.h"
 #include "aquavis/planner/status.h"
 
@@ -19,10 +20,17 @@ struct ExtractionOptions {
   /// Voxel-filter edge applied to the feature cloud before DBSCAN (PCL VoxelGrid), metres;
   /// 0 disables it (default: exact DBSCAN on the raw points).
   double prefilter_voxel = 0.0;
+  /// Representative points kept per cluster (visibility.h), in [1, kMaxObjectivePoints]: a
+  /// farthest-point subsample of the cluster, deterministic (it starts from the cluster's point
+  /// farthest from its centroid, ties by index). Default 16: a patch of 0.4 m keeps points about
+  /// 0.1 m apart, a ring round a pillar keeps one every 22 degrees.
+  int objective_points = 16;
 };
 
 struct ExtractionResult {
   std::vector<Eigen::Vector3d> centroids;  ///< this frame's clusters, in cluster-id order
+  /// The same clusters with their representative points (ExtractionOptions::objective_points).
+  std::vector<ObjectivePoints> objectives;
   std::vector<int> cluster_sizes;
   MemoryUpdateReport memory_report;
   std::size_t points_used = 0;  ///< after the optional prefilter
@@ -37,11 +45,18 @@ StatusOr<ExtractionResult> ExtractObjectives(const PointCloud& features,
 std::vector<Eigen::Vector3d> ClusterCentroids(const PointCloud& points, const DbscanResult& result,
                                               std::vector<int>* sizes = nullptr);
 
+/// Each cluster's centroid and up to `max_points` representative points (the farthest-point
+/// subsample of ExtractionOptions::objective_points), in cluster-id order.
+std::vector<ObjectivePoints> ClusterObjectives(const PointCloud& points, const DbscanResult& result,
+                                               int max_points);
 /// The objectives the planner uses: memory positions followed by the user-defined ones.
 /// User objectives must be finite (error names "user_objectives[i]").
 StatusOr<std::vector<Eigen::Vector3d>> CombineObjectives(
     const ObjectiveMemory& memory, const std::vector<Eigen::Vector3d>& user_objectives);
 
+/// The same with the memory's representative points (a user objective: its centre alone).
+StatusOr<std::vector<ObjectivePoints>> CombineObjectivePoints(
+    const ObjectiveMemory& memory, const std::vector<Eigen::Vector3d>& user_objectives);
 /// PCL VoxelGrid filter (centroid per occupied voxel). Points must be finite and the cloud's box
 /// at most 2^31 - 1 cells of edge `voxel` (ExtractObjectives checks both).
 PointCloud VoxelFilter(const PointCloud& points, double voxel);

@@ -3,7 +3,8 @@
 //
 // Update rule, for each new centroid c in order:
 //   1. if some stored objective lies within merge_radius of c, the closest one (ties: lowest index)
-//      takes c as its centre and is stamped as newest;
+//      takes c as its centre (and c's representative points, visibility.h) and is stamped as
+//      newest;
 //   2. else, while fewer than `capacity` objectives are stored, c is appended;
 //   3. else c replaces the oldest objective (smallest stamp, i.e. least recently added or updated,
 //      which favours locality as the paper intends).
@@ -15,6 +16,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "aquavis/planner/objective_points.h"
 #include "aquavis/planner/status.h"
 
 namespace aquavis {
@@ -26,9 +28,16 @@ struct ObjectiveMemoryOptions {
   Status Validate(const std::string& prefix = "") const;
 };
 
+/// Most representative points one objective may carry (ExtractionOptions::objective_points,
+/// stored objectives coming back in a request).
+constexpr std::size_t kMaxObjectivePoints = 256;
+
 struct StoredObjective {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< world frame, metres
   std::uint64_t stamp = 0;                             ///< larger = more recent; unique
+  /// The cluster's representative points (visibility.h), at most kMaxObjectivePoints; empty:
+  /// the position alone (an old client's memory).
+  std::vector<Eigen::Vector3d> points;
 };
 
 struct MemoryUpdateReport {
@@ -49,9 +58,14 @@ class ObjectiveMemory {
   /// Applies the update rule to every centroid in order. Centroids must be finite (checked:
   /// InvalidArgument naming "centroids[i]").
   StatusOr<MemoryUpdateReport> Update(const std::vector<Eigen::Vector3d>& centroids);
+  /// The same, each centroid with its representative points (errors name
+  /// "centroids[i].points[k]").
+  StatusOr<MemoryUpdateReport> Update(const std::vector<ObjectivePoints>& centroids);
 
   const std::vector<StoredObjective>& stored() const { return stored_; }
   std::vector<Eigen::Vector3d> Positions() const;
+  /// Positions with their points, in order.
+  std::vector<ObjectivePoints> Objectives() const;
   const ObjectiveMemoryOptions& options() const { return options_; }
   std::size_t size() const { return stored_.size(); }
 

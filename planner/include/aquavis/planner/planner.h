@@ -14,6 +14,7 @@
 #include "aquavis/planner/collision_world.h"
 #include "aquavis/planner/ipopt_solver.h"
 #include "aquavis/planner/objective_extractor.h"
+#include "aquavis/planner/objective_points.h"
 #include "aquavis/planner/observed_space.h"
 #include "aquavis/planner/optimizer_options.h"
 #include "aquavis/planner/pose.h"
@@ -125,7 +126,9 @@ struct PlanResult {
   std::vector<Waypoint> waypoints;
   TrajectoryMetrics metrics;                ///< of `trajectory`
   std::vector<Eigen::Vector3d> objectives;  ///< memory then user objectives, as planned against
-  std::vector<StoredObjective> memory;      ///< updated memory, to send back next time
+  /// The same objectives with the representative points M was judged by (visibility.h).
+  std::vector<ObjectivePoints> objective_points;
+  std::vector<StoredObjective> memory;  ///< updated memory, to send back next time
   ExtractionResult extraction;
   std::string initialization;  ///< which initialization produced the answer
   int iterations = 0;          ///< Ipopt iterations over all attempts

@@ -2,10 +2,8 @@
 // metrics every comparison in the paper is made with.
 //
 //   M       (Eq. eq_M_exec) = |{ s_i : F_{s_i} ∩ V != ∅ }| / n, where an objective v is in F_s when
-//           some camera's frustum contains it (|azimuth| <= hfov/2, |elevation| <= vfov/2,
-//           min_range <= range <= max_range) and, with check_occlusion, the line of sight from the
-//           camera to v (shortened by occlusion_end_margin at the objective end, since objectives
-//           lie on obstacle surfaces) touches no obstacle.
+//           some camera sees one of its points (visibility.h: in the frustum and, with
+//           check_occlusion, the sight line free but for the world's sight tolerance).
 //   d_obj(s)   (Eq. gen_vis with Eq. spec_vis) = min over cameras c and objectives v of
 //              | T_w^s T_r^c [d_vis 0 0 1]^T - v |.
 //   d_align(s_i) (Eq. spec_align, i = 1..n-1) = | T_w^{s_i} [av(S) - eps 0 0 1]^T - p_{i+1} |,
@@ -25,18 +23,22 @@
 #include "aquavis/planner/pose.h"
 #include "aquavis/planner/robot_model.h"
 #include "aquavis/planner/status.h"
+#include "aquavis/planner/visibility.h"
 
 namespace aquavis {
 
 struct EvaluatorOptions {
-  bool check_occlusion = true;        ///< line of sight must be free (default on)
-  double occlusion_end_margin = 0.3;  ///< metres of the sight line, at the objective, not checked
-  double align_epsilon = 0.05;        ///< the paper's small positive epsilon, metres
-  double clearance_tolerance = 0.0;   ///< collision_free accepts d_safe - tolerance, metres, >= 0
+  bool check_occlusion = true;  ///< the sight line must be free (default on; visibility.h)
+  /// Metres of the sight line at the objective's point not checked; negative (default): the
+  /// world's sight_tolerance() (visibility.h).
+  double sight_tolerance = -1;
+  double align_epsilon = 0.05;       ///< the paper's small positive epsilon, metres
+  double clearance_tolerance = 0.0;  ///< collision_free accepts d_safe - tolerance, metres, >= 0
 };
 
 struct StateMetrics {
   std::vector<int> visible_objectives;  ///< indices into the objective list, ascending
+  std::vector<int> points_seen;         ///< per visible objective: how many of its points
   double clearance = std::numeric_limits<double>::infinity();  ///< body at this state, metres
   double d_obj = std::numeric_limits<double>::quiet_NaN();     ///< NaN without objectives/cameras
   double d_align = std::numeric_limits<double>::quiet_NaN();   ///< NaN for the last state
@@ -66,9 +68,16 @@ class TrajectoryEvaluator {
   /// Errors: fewer than 2 states, non-finite or non-unit orientations (field "trajectory[i]"),
   /// non-finite objectives ("objectives[i]").
   StatusOr<TrajectoryMetrics> Evaluate(const Trajectory& trajectory,
+                                       const std::vector<ObjectivePoints>& objectives) const;
+  /// Each centre its own one point (ObjectivePoints::FromCentres).
+  StatusOr<TrajectoryMetrics> Evaluate(const Trajectory& trajectory,
                                        const std::vector<Eigen::Vector3d>& objectives) const;
 
-  /// Objectives visible from one state (indices, ascending), as used for M.
+  /// Objectives visible from one state (indices, ascending), as used for M; `points_seen`, when
+  /// given, gets how many points of each.
+  std::vector<int> VisibleObjectives(const Pose& state,
+                                     const std::vector<ObjectivePoints>& objectives,
+                                     std::vector<int>* points_seen = nullptr) const;
   std::vector<int> VisibleObjectives(const Pose& state,
                                      const std::vector<Eigen::Vector3d>& objectives) const;
 

@@ -35,6 +35,9 @@ struct SimWorld {
   SimScene sim;
   /// Objectives' ground truth: the centres of the feature regions, world frame.
   std::vector<Eigen::Vector3d> feature_centres;
+  /// Each region's ground-truth surface points (visibility.h's representative points, at most
+  /// 16 per region, spread over the region's part of the solid's surface), world frame.
+  std::vector<std::vector<Eigen::Vector3d>> feature_points;
 
   const Eigen::Vector3d& goal() const { return legs.back().goal; }
   /// The ground truth as a planner scene: every solid of `sim` (the floor box included).

@@ -73,7 +73,7 @@ struct EvaluateCall {
   RobotModel robot;
   Scene scene;
   Trajectory trajectory;
-  std::vector<Eigen::Vector3d> objectives;  ///< memory positions, then the request's list
+  std::vector<ObjectivePoints> objectives;  ///< memory's, then the request's list, with points
   EvaluatorOptions options;
 };
 StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const Limits& limits);
@@ -92,6 +92,9 @@ void ToProto(const PlanResult& result, double time_budget, v1::PlanResponse* out
 void ToProto(const ExtractionResult& result, const std::vector<StoredObjective>& memory,
              double seconds, v1::ExtractObjectivesResponse* out);
 void ToProto(const TrajectoryMetrics& metrics, v1::TrajectoryMetrics* out);
+/// Each objective's representative points (proto ObjectivePointSet), in order.
+void PointSetsToProto(const std::vector<ObjectivePoints>& objectives,
+                      google::protobuf::RepeatedPtrField<v1::ObjectivePointSet>* out);
 void ToProto(const MapReport& report, v1::MapReport* out);
 void ToProto(const UnknownSpaceReport& report, v1::UnknownSpace* out);
 /// A scene as sent: primitives, the obstacle cloud with its voxel size, the feature cloud (always

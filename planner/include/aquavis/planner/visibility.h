@@ -1,0 +1,48 @@
+// What "a camera sees an objective" means: one definition, used by the evaluator (M, Eq.
+// eq_M_exec), the planner's answers, the closed loop and the experiments.
+//
+// An objective is a set of representative points of the surface it was extracted from (its
+// cluster's points, ObjectiveExtractor; a user objective or an old client's stored one: its centre
+// alone). Camera c on the body at pose s sees objective v when at least one point p of v
+//   1. lies in c's frustum: |azimuth| <= hfov/2, |elevation| <= vfov/2, min_range <= range <=
+//      max_range (Camera::SeesPointInCameraFrame), and
+//   2. with occlusion checked, the segment from c's centre to p touches no obstacle except within
+//      its last `tolerance` metres (CollisionWorld::SightLineFree). The obstacle cloud's boxes
+//      count as their voxels occupy space, without the map stage's margins.
+// The tolerance comes from the scene's own geometry (CollisionWorld::sight_tolerance): the
+// voxel's diagonal, sqrt(3) voxel_size, with an obstacle cloud (a mapped point lies anywhere in
+// its voxel), else 1 mm (points on the surfaces of primitives). A point on a solid's surface is
+// therefore seen from the side it faces and hidden from behind, where the sight line crosses the
+// solid; a cloud's surface thinner than the tolerance hides nothing behind it within the
+// tolerance.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "aquavis/planner/collision_world.h"
+#include "aquavis/planner/objective_points.h"
+#include "aquavis/planner/pose.h"
+#include "aquavis/planner/robot_model.h"
+
+namespace aquavis {
+
+struct VisibilityOptions {
+  bool check_occlusion = true;  ///< the sight line must be free (default on)
+  /// Metres of the sight line at the point left untested; negative (default): the world's
+  /// CollisionWorld::sight_tolerance().
+  double tolerance = -1;
+};
+
+/// True when the camera at `world_cam` (camera -> world) sees `p` (the definition above).
+bool SeesPoint(const CollisionWorld& world, const Camera& camera,
+               const Eigen::Isometry3d& world_cam, const Eigen::Vector3d& p,
+               const VisibilityOptions& options = {});
+
+/// How many of `objective`'s points (its centre when it has none) some camera of `robot` at
+/// `state` sees; 0 when none. A point counts once however many cameras see it.
+int PointsSeen(const CollisionWorld& world, const RobotModel& robot, const Pose& state,
+               const ObjectivePoints& objective, const VisibilityOptions& options = {});
+
+}  // namespace aquavis
