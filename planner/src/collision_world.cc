@@ -878,25 +878,30 @@ bool CollisionWorld::SightLineFree(const Eigen::Vector3d& eye, const Eigen::Vect
                                    double end_tolerance) const {
   const Eigen::Vector3d ray = target - eye;
   const double len = ray.norm();
-  if (len <= end_tolerance || impl_->objects.empty()) return true;
-  const Eigen::Vector3d end = eye + ray * ((len - end_tolerance) / len);
+  // Cloud boxes leave end_tolerance of the line untested, the other shapes at most 1 mm.
+  const double cloud_tol = end_tolerance;
+  const double shape_tol = std::min(end_tolerance, kPrimitiveSightTolerance);
+  if (len <= shape_tol || impl_->objects.empty()) return true;
+  const auto cut = [&](double tol) { return eye + ray * (std::max(0.0, len - tol) / len); };
+  const Eigen::Vector3d shape_end = cut(shape_tol), cloud_end = cut(cloud_tol);
   fcl::Transform3d t = fcl::Transform3d::Identity();
   t.linear() =
       Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), ray / len).toRotationMatrix();
-  t.translation() = 0.5 * (eye + end);
+  t.translation() = 0.5 * (eye + shape_end);
   // The broadphase with a capsule of negligible radius; each candidate tested exactly.
-  CollisionObjectd seg(std::make_shared<fcl::Capsuled>(1e-4, len - end_tolerance), t);
+  CollisionObjectd seg(std::make_shared<fcl::Capsuled>(1e-4, len - shape_tol), t);
   struct Data {
     const Impl* impl;
     const CollisionObjectd* seg;
-    Eigen::Vector3d a, b;
+    Eigen::Vector3d a, shape_end, cloud_end;
     bool hit = false;
-  } data{impl_.get(), &seg, eye, end};
+  } data{impl_.get(), &seg, eye, shape_end, cloud_end};
   auto cb = [](CollisionObjectd* o1, CollisionObjectd* o2, void* p) {
     auto* d = static_cast<Data*>(p);
     CollisionObjectd* other = o1 == d->seg ? o2 : o1;
     const auto i = static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(other->getUserData()));
-    d->hit = d->impl->PieceMeetsSegment(i, d->a, d->b);
+    const bool voxel = d->impl->pieces[i].type == ShapeType::kVoxel;
+    d->hit = d->impl->PieceMeetsSegment(i, d->a, voxel ? d->cloud_end : d->shape_end);
     return d->hit;  // stop at the first hit
   };
   impl_->manager.collide(&seg, &data, cb);

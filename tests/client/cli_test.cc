@@ -436,6 +436,106 @@ TEST_F(CliTest, ExtractEvaluateAndHealth) {
   EXPECT_EQ(r.out, "SERVING\n");
 }
 
+// visibility.h through the service: `extract` keeps each cluster's points in the memory, and
+// `evaluate` judges M by them. A ring of features all round a pillar (its centroid on the axis)
+// is seen from a path that faces the pillar; a patch behind a 1 cm plate is never seen.
+TEST_F(CliTest, APillarsRingIsSeenAndAPlateCoveredPatchIsNot) {
+  const auto write_pcd = [](const std::string& path, const std::vector<Eigen::Vector3d>& pts) {
+    std::ofstream pcd(path);
+    pcd << "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH " << pts.size()
+        << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << pts.size() << "\nDATA ascii\n";
+    for (const Eigen::Vector3d& p : pts) pcd << p.x() << " " << p.y() << " " << p.z() << "\n";
+  };
+  const auto evaluate = [&](const Scene& scene, const v1::ObjectiveMemory& memory,
+                            const std::vector<Pose>& path, v1::EvaluateTrajectoryResponse* out) {
+    v1::EvaluateTrajectoryRequest ev;
+    convert::ToProto(scene, ev.mutable_scene());
+    for (const Pose& p : path) *ev.add_trajectory() = convert::ToProto(p);
+    *ev.mutable_memory() = memory;
+    std::string json;
+    google::protobuf::util::MessageToJsonString(ev, &json);
+    std::ofstream(dir_ + "/ev.json") << json;
+    const CliRun r = Cli("evaluate " + Conn() + " --request " + dir_ + "/ev.json");
+    ASSERT_EQ(r.code, 0) << r.out;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, out).ok()) << r.out;
+  };
+  const auto extract = [&](const std::vector<Eigen::Vector3d>& pts,
+                           v1::ExtractObjectivesResponse* ex) {
+    write_pcd(dir_ + "/f.pcd", pts);
+    const CliRun r =
+        Cli("extract " + Conn() + " --features " + dir_ + "/f.pcd --out " + dir_ + "/ex.json");
+    ASSERT_EQ(r.code, 0) << r.out;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(Read(dir_ + "/ex.json"), ex).ok());
+  };
+  constexpr double kPi = 3.14159265358979323846;
+  // The pillar: radius 0.4 at (6, 2.5), features all round at z in [-0.2, 0.2].
+  Scene pillar;
+  Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+  at.translation() = Eigen::Vector3d(6, 2.5, 0);
+  pillar.obstacles.push_back(Obstacle::Cylinder(at, 0.4, 4.0));
+  std::vector<Eigen::Vector3d> ring;
+  for (int a = 0; a < 90; ++a) {
+    for (double z = -0.2; z <= 0.2 + 1e-9; z += 0.05) {
+      const double t = 2 * kPi * a / 90;
+      ring.emplace_back(6 + 0.401 * std::cos(t), 2.5 + 0.401 * std::sin(t), z);
+    }
+  }
+  v1::ExtractObjectivesResponse ex;
+  extract(ring, &ex);
+  ASSERT_EQ(ex.memory().objectives_size(), 1);
+  EXPECT_EQ(ex.memory().objectives(0).points_size(), 16);
+  // A path along x = 0..12 at y = 0, the body turned so that the (tilted-down, forward) camera
+  // faces the pillar at every state; level with the ring, so the camera is raised by the tilt:
+  // the states sit 1.6 m above the ring.
+  std::vector<Pose> path;
+  for (int i = 0; i < 13; ++i) {
+    const Eigen::Vector3d p(i, 0, 1.6);
+    const Eigen::Vector3d to = Eigen::Vector3d(6, 2.5, 0) - p;
+    path.push_back(Pose::FromXyzRpy(p.x(), p.y(), p.z(), 0, 0, std::atan2(to.y(), to.x())));
+  }
+  v1::EvaluateTrajectoryResponse seen;
+  evaluate(pillar, ex.memory(), path, &seen);
+  EXPECT_GT(seen.metrics().m(), 0.5);
+  ASSERT_EQ(seen.objective_points_size(), 1);
+  EXPECT_EQ(seen.objective_points(0).points_size(), 16);
+  // The same memory as an old client sends it, centres only: the centroid inside the pillar is
+  // never seen.
+  v1::ObjectiveMemory centres = ex.memory();
+  centres.mutable_objectives(0)->clear_points();
+  v1::EvaluateTrajectoryResponse old;
+  evaluate(pillar, centres, path, &old);
+  EXPECT_EQ(old.metrics().m(), 0.0);
+
+  // A wall (x = 8) with two patches on its face, one behind a 1 cm plate 0.3 m in front (2 x 2 m:
+  // wide enough that no state of the path sees past its edges).
+  Scene wall;
+  at.translation() = Eigen::Vector3d(8.15, 0, 0);
+  wall.obstacles.push_back(Obstacle::Box(at, Eigen::Vector3d(0.3, 6, 4)));
+  at.translation() = Eigen::Vector3d(7.7, 1.0, 0);
+  wall.obstacles.push_back(Obstacle::Box(at, Eigen::Vector3d(0.01, 2.0, 2.0)));
+  std::vector<Eigen::Vector3d> patches;
+  for (double y : {1.0, -1.0}) {
+    for (double dy = -0.2; dy <= 0.2 + 1e-9; dy += 0.05) {
+      for (double dz = -0.2; dz <= 0.2 + 1e-9; dz += 0.05) patches.emplace_back(7.999, y + dy, dz);
+    }
+  }
+  extract(patches, &ex);
+  ASSERT_EQ(ex.memory().objectives_size(), 2);
+  const int covered = ex.memory().objectives(0).position().y() > 0 ? 0 : 1;
+  path.clear();
+  for (int i = 0; i < 7; ++i) path.push_back(Pose::FromXyzRpy(i, 0, 1.6, 0, 0, 0));
+  v1::EvaluateTrajectoryResponse plate;
+  evaluate(wall, ex.memory(), path, &plate);
+  int saw_open = 0;
+  for (const v1::StateMetrics& st : plate.metrics().states()) {
+    for (int v : st.visible_objectives()) {
+      EXPECT_NE(v, covered) << "the patch behind the plate was seen";
+      saw_open += v == 1 - covered ? 1 : 0;
+    }
+  }
+  EXPECT_GT(saw_open, 0);
+}
+
 TEST_F(CliTest, ErrorsNameTheCodeTheFlagOrTheFile) {
   // A server error: the gRPC code and the server's message on one line, exit 1.
   CliRun r = Cli("plan " + Conn() + " --request " + dir_ + "/pillars.json --states 2");

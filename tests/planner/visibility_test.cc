@@ -61,6 +61,15 @@ TEST(VisibilityTest, ACentimetrePlateInFrontOfAPatchHidesIt) {
   Scene covered = open;
   covered.obstacles.push_back(BoxAt({-0.3, 0, 0}, {0.01, 0.6, 0.6}));  // 1 cm, 0.3 m in front
   EXPECT_EQ(SeenCount(World(covered), cam, patch), 0);
+  // With a mapped sea floor in the scene (voxel 0.2 m, its tolerance 0.35 m), the primitive plate
+  // still hides: a primitive's tolerance stays 1 mm.
+  Scene mixed = covered;
+  mixed.voxel_size = 0.2;
+  for (double x = -3; x <= 3; x += 0.1) {
+    for (double y = -3; y <= 3; y += 0.1) mixed.obstacle_cloud.emplace_back(x, y, -2.0);
+  }
+  EXPECT_NEAR(World(mixed).sight_tolerance(), std::sqrt(3.0) * 0.2, 1e-12);
+  EXPECT_EQ(SeenCount(World(mixed), cam, patch), 0);
   // Through the planner's objective view: the covered objective is not seen.
   RobotModel robot;
   robot.cameras = {Camera{}};

@@ -187,16 +187,18 @@ class CollisionWorld {
                                const DistanceQuery& query = {}) const;
   /// True when the open segment from `from` to `to` touches no obstacle (line of sight).
   bool SegmentFree(const Eigen::Vector3d& from, const Eigen::Vector3d& to) const;
-  /// A camera's sight line (visibility.h): true when the segment from `eye` to `target`, less its
-  /// last `end_tolerance` metres, touches no obstacle, with the obstacle cloud's boxes as their
-  /// voxels occupy space (without the map stage's noise and rim margins, which keep the body's
-  /// clearance and say nothing of what hides what). Exact for every shape: voxel boxes by the
-  /// slab test, the rest by FCL.
+  /// A camera's sight line (visibility.h): true when the segment from `eye` to `target` touches
+  /// no obstacle short of its last metres: `end_tolerance` of them untested against the obstacle
+  /// cloud's boxes, min(end_tolerance, kPrimitiveSightTolerance) against every other shape. The
+  /// cloud's boxes count as their voxels occupy space (without the map stage's noise and rim
+  /// margins, which keep the body's clearance and say nothing of what hides what). Exact for
+  /// every shape (slab, sphere, cylinder and triangle tests).
   bool SightLineFree(const Eigen::Vector3d& eye, const Eigen::Vector3d& target,
                      double end_tolerance) const;
   /// The sight line's end tolerance this world's geometry warrants (visibility.h): the voxel's
   /// diagonal, sqrt(3) voxel_size, with an obstacle cloud (a point on a mapped surface lies
-  /// anywhere in its voxel), else kPrimitiveSightTolerance.
+  /// anywhere in its voxel; SightLineFree applies at most 1 mm of it to other shapes), else
+  /// kPrimitiveSightTolerance.
   double sight_tolerance() const;
 
   /// Reference implementations without the broadphase: every obstacle is tested. For tests and

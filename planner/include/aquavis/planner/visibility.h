@@ -9,9 +9,9 @@
 //   2. with occlusion checked, the segment from c's centre to p touches no obstacle except within
 //      its last `tolerance` metres (CollisionWorld::SightLineFree). The obstacle cloud's boxes
 //      count as their voxels occupy space, without the map stage's margins.
-// The tolerance comes from the scene's own geometry (CollisionWorld::sight_tolerance): the
-// voxel's diagonal, sqrt(3) voxel_size, with an obstacle cloud (a mapped point lies anywhere in
-// its voxel), else 1 mm (points on the surfaces of primitives). A point on a solid's surface is
+// The tolerance comes from the scene's own geometry (CollisionWorld::sight_tolerance): against
+// the obstacle cloud's voxels their diagonal, sqrt(3) voxel_size (a mapped point lies anywhere in
+// its voxel); against primitives and meshes 1 mm (points on their surfaces). A point on a solid's surface is
 // therefore seen from the side it faces and hidden from behind, where the sight line crosses the
 // solid; a cloud's surface thinner than the tolerance hides nothing behind it within the
 // tolerance.
