@@ -884,6 +884,27 @@ bool CollisionWorld::SightLineFree(const Eigen::Vector3d& eye, const Eigen::Vect
   if (len <= shape_tol || impl_->objects.empty()) return true;
   const auto cut = [&](double tol) { return eye + ray * (std::max(0.0, len - tol) / len); };
   const Eigen::Vector3d shape_end = cut(shape_tol), cloud_end = cut(cloud_tol);
+  const auto meets = [&](std::size_t i) {
+    const bool voxel = impl_->pieces[i].type == ShapeType::kVoxel;
+    return impl_->PieceMeetsSegment(i, eye, voxel ? cloud_end : shape_end);
+  };
+  if (impl_->options.candidates == CandidateIndex::kGrid) {
+    // The grid, queried with the boxes of pieces of the line about two cells long (a long
+    // diagonal line's own box would hold most of the map), in order from the eye, stopping at
+    // the first piece met.
+    const double span = len - shape_tol;
+    const double cell = std::max(impl_->grid.cell(), internal::AabbGrid::kMinCell);
+    const int chunks = std::max(1, static_cast<int>(std::ceil(span / (2 * cell))));
+    bool hit = false;
+    for (int c = 0; c < chunks && !hit; ++c) {
+      const Eigen::Vector3d p0 = eye + (shape_end - eye) * (double(c) / chunks);
+      const Eigen::Vector3d p1 = eye + (shape_end - eye) * (double(c + 1) / chunks);
+      const Eigen::Vector3d lo = p0.cwiseMin(p1).array() - 1e-9,
+                            hi = p0.cwiseMax(p1).array() + 1e-9;
+      impl_->grid.ForEachOverlap(lo, hi, [&](std::size_t i) { hit = hit || meets(i); });
+    }
+    return !hit;
+  }
   fcl::Transform3d t = fcl::Transform3d::Identity();
   t.linear() =
       Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), ray / len).toRotationMatrix();

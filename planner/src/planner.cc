@@ -322,9 +322,19 @@ class PlanRun {
 
   double M(const Trajectory& t) const {
     if (objectives_.empty() || req_.robot.cameras.empty()) return 0.0;
-    TrajectoryEvaluator evaluator(req_.robot, *world_, EvaluatorFor());
+    const EvaluatorOptions eo = EvaluatorFor();
+    VisibilityOptions vis;
+    vis.check_occlusion = eo.check_occlusion;
+    vis.tolerance = eo.sight_tolerance;
     int seeing = 0;
-    for (const Pose& p : t) seeing += evaluator.VisibleObjectives(p, seen_by_).empty() ? 0 : 1;
+    for (const Pose& p : t) {
+      for (const ObjectivePoints& o : seen_by_) {
+        if (Sees(*world_, req_.robot, p, o, vis)) {
+          ++seeing;
+          break;
+        }
+      }
+    }
     return double(seeing) / double(t.size());
   }
 

@@ -1,5 +1,7 @@
 #include "aquavis/planner/visibility.h"
 
+#include <limits>
+
 namespace aquavis {
 
 bool SeesPoint(const CollisionWorld& world, const Camera& camera,
@@ -11,8 +13,11 @@ bool SeesPoint(const CollisionWorld& world, const Camera& camera,
   return world.SightLineFree(world_cam.translation(), p, tolerance);
 }
 
-int PointsSeen(const CollisionWorld& world, const RobotModel& robot, const Pose& state,
-               const ObjectivePoints& objective, const VisibilityOptions& options) {
+namespace {
+
+// Counts the points some camera sees, stopping once `enough` are.
+int CountSeen(const CollisionWorld& world, const RobotModel& robot, const Pose& state,
+              const ObjectivePoints& objective, const VisibilityOptions& options, int enough) {
   const Eigen::Isometry3d world_body = state.ToIsometry();
   std::vector<Eigen::Isometry3d> cams;
   cams.reserve(robot.cameras.size());
@@ -25,8 +30,23 @@ int PointsSeen(const CollisionWorld& world, const RobotModel& robot, const Pose&
   };
   if (objective.points.empty()) return seen(objective.centre) ? 1 : 0;
   int n = 0;
-  for (const Eigen::Vector3d& p : objective.points) n += seen(p) ? 1 : 0;
+  for (const Eigen::Vector3d& p : objective.points) {
+    n += seen(p) ? 1 : 0;
+    if (n >= enough) break;
+  }
   return n;
+}
+
+}  // namespace
+
+int PointsSeen(const CollisionWorld& world, const RobotModel& robot, const Pose& state,
+               const ObjectivePoints& objective, const VisibilityOptions& options) {
+  return CountSeen(world, robot, state, objective, options, std::numeric_limits<int>::max());
+}
+
+bool Sees(const CollisionWorld& world, const RobotModel& robot, const Pose& state,
+          const ObjectivePoints& objective, const VisibilityOptions& options) {
+  return CountSeen(world, robot, state, objective, options, 1) > 0;
 }
 
 }  // namespace aquavis

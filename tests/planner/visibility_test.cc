@@ -320,9 +320,13 @@ TEST(VisibilityTest, TheDefinitionAgreesWithAnIndependentCasterOnPrimitives) {
       }
     }
     const CollisionWorld w = World(s);
+    CollisionWorldOptions tree;
+    tree.candidates = CandidateIndex::kFclTree;
+    const CollisionWorld w_tree = World(s, tree);
     const double tol = w.sight_tolerance();
     for (const Triple& t : RandomTriples(&rng, w, 120)) {
       const bool ours = SeesPoint(w, Camera{}, t.cam, t.point);
+      EXPECT_EQ(ours, SeesPoint(w_tree, Camera{}, t.cam, t.point));  // either broadphase
       const bool theirs = CasterSees(s.obstacles, {}, 0, t.cam, t.point, tol);
       ++compared;
       seen += theirs ? 1 : 0;
@@ -371,10 +375,13 @@ TEST(VisibilityTest, TheDefinitionAgreesWithAnIndependentCasterOnClouds) {
     CollisionWorldOptions wo;
     wo.close_single_voxel_gaps = false;
     const CollisionWorld w = World(s, wo);
+    wo.candidates = CandidateIndex::kFclTree;
+    const CollisionWorld w_tree = World(s, wo);
     ASSERT_EQ(w.num_voxels(), voxels.size());
     const double tol = w.sight_tolerance();
     for (const Triple& t : RandomTriples(&rng, w, 220)) {
       const bool ours = SeesPoint(w, Camera{}, t.cam, t.point);
+      EXPECT_EQ(ours, SeesPoint(w_tree, Camera{}, t.cam, t.point));  // either broadphase
       const bool theirs = CasterSees({}, voxels, 0.1, t.cam, t.point, tol);
       ++compared;
       seen += theirs ? 1 : 0;

@@ -44,5 +44,8 @@ bool SeesPoint(const CollisionWorld& world, const Camera& camera,
 /// `state` sees; 0 when none. A point counts once however many cameras see it.
 int PointsSeen(const CollisionWorld& world, const RobotModel& robot, const Pose& state,
                const ObjectivePoints& objective, const VisibilityOptions& options = {});
+/// PointsSeen(...) > 0, stopping at the first point seen.
+bool Sees(const CollisionWorld& world, const RobotModel& robot, const Pose& state,
+          const ObjectivePoints& objective, const VisibilityOptions& options = {});
 
 }  // namespace aquavis
