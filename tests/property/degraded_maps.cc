@@ -106,6 +106,7 @@ struct Row {
   long plans = 0, safe = 0, unsafe = 0, refused = 0;
   long unseen = 0;  ///< of `unsafe`, by a surface the map has no point near (MapGap)
   double worst = INFINITY;
+  double m_sum = 0, m_true_sum = 0, m_diff_max = 0;  ///< M reported, M by the true surfaces
   std::vector<double> ms;
   std::map<std::string, long> refusals;
 };
@@ -206,12 +207,22 @@ void RunOne(const aquavis::BuiltinScene& truth, const aquavis::BuiltinScene& map
         "%zu, %ld samples\n",
         c.worst_segment, w.x(), w.y(), w.z(), q.w(), q.x(), q.y(), q.z(), c.worst_piece, c.samples);
   }
+  // M again, with the objectives' points as the response gives them, against the true surfaces
+  // (visibility.h's definition, which the conformance test checks against a caster of its own).
+  const aquavis::CollisionWorld truth_world =
+      std::move(aquavis::CollisionWorld::Create(truth.scene)).value();
+  const double m_true = aquavis::TrajectoryEvaluator(req.robot, truth_world)
+                            .Evaluate(res.trajectory, res.objective_points)
+                            ->m;
+  row->m_sum += res.metrics.m;
+  row->m_true_sum += m_true;
+  row->m_diff_max = std::max(row->m_diff_max, std::abs(res.metrics.m - m_true));
   std::printf(
-      "  %-28s %-8s %-22s true clearance %.3f m%s, M %.3f, %.0f ms; map: %zu points, %zu "
-      "isolated, %zu voxels closed, spacing %.3f, margin %.3f\n",
+      "  %-28s %-8s %-22s true clearance %.3f m%s, M %.3f (true surfaces %.3f), %.0f ms; map: %zu "
+      "points, %zu isolated, %zu voxels closed, spacing %.3f, margin %.3f\n",
       map.name.c_str(), mode.c_str(), outcome, c.min_clearance, c.violated ? " BELOW" : "",
-      res.metrics.m, best_ms, res.map.points_in, res.map.points_isolated, res.map.voxels_closed,
-      res.map.spacing, res.map.margin);
+      res.metrics.m, m_true, best_ms, res.map.points_in, res.map.points_isolated,
+      res.map.voxels_closed, res.map.spacing, res.map.margin);
 }
 
 }  // namespace
@@ -253,8 +264,9 @@ int main(int argc, char** argv) {
   long unsafe = 0, unseen = 0;
   std::printf(
       "\n| map | mode | plans | reported safe | below d_safe - 5 mm | of which unseen | worst true "
-      "clearance m | refused | p50 ms | p95 ms |\n"
-      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+      "clearance m | refused | p50 ms | p95 ms | mean M | mean M, true surfaces | max M "
+      "difference |\n"
+      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& m : args.maps) {
     for (const std::string& mode : args.modes) {
       const Row& r = rows[m + " " + mode];
@@ -263,9 +275,12 @@ int main(int argc, char** argv) {
       std::string refusals;
       for (const auto& [outcome, n] : r.refusals)
         refusals += " " + outcome + " " + std::to_string(n);
-      std::printf("| %s | %s | %ld | %ld | %ld | %ld | %.3f | %ld%s | %.0f | %.0f |\n", m.c_str(),
-                  mode.c_str(), r.plans, r.safe, r.unsafe, r.unseen, r.worst, r.refused,
-                  refusals.c_str(), Percentile(r.ms, 0.5), Percentile(r.ms, 0.95));
+      const double n = std::max<double>(1, double(r.safe));
+      std::printf(
+          "| %s | %s | %ld | %ld | %ld | %ld | %.3f | %ld%s | %.0f | %.0f | %.3f | %.3f | %.3f |\n",
+          m.c_str(), mode.c_str(), r.plans, r.safe, r.unsafe, r.unseen, r.worst, r.refused,
+          refusals.c_str(), Percentile(r.ms, 0.5), Percentile(r.ms, 0.95), r.m_sum / n,
+          r.m_true_sum / n, r.m_diff_max);
     }
   }
   // The promise (map_interpretation.h) covers the surfaces the map has points near; a plan below
