@@ -11,10 +11,10 @@
 //      count as their voxels occupy space, without the map stage's margins.
 // The tolerance comes from the scene's own geometry (CollisionWorld::sight_tolerance): against
 // the obstacle cloud's voxels their diagonal, sqrt(3) voxel_size (a mapped point lies anywhere in
-// its voxel); against primitives and meshes 1 mm (points on their surfaces). A point on a solid's surface is
-// therefore seen from the side it faces and hidden from behind, where the sight line crosses the
-// solid; a cloud's surface thinner than the tolerance hides nothing behind it within the
-// tolerance.
+// its voxel); against primitives and meshes 1 mm (points on their surfaces). A point on a solid's
+// surface is therefore seen from the side it faces and hidden from behind, where the sight line
+// crosses the solid; a cloud's surface thinner than the tolerance hides nothing behind it within
+// the tolerance.
 #pragma once
 
 #include <Eigen/Core>
