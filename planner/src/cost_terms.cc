@@ -212,16 +212,21 @@ class VisibilityTerm : public CostTerm {
     v->diff.clear();
     v->dist.clear();
     v->camera.clear();
+    const std::vector<char>* usable =
+        static_cast<std::size_t>(i) < in_.usable.size() ? &in_.usable[i] : nullptr;
     for (std::size_t ci = 0; ci < in_.camera_points.size(); ++ci) {
       const Eigen::Vector3d f = s.p[i] + s.r[i] * in_.camera_points[ci];
-      for (const Eigen::Vector3d& o : in_.objectives) {
+      for (std::size_t oi = 0; oi < in_.objectives.size(); ++oi) {
+        if (usable != nullptr && oi < usable->size() && (*usable)[oi] == 0) continue;
+        const Eigen::Vector3d& o = in_.objectives[oi];
         v->diff.push_back(f - o);
         v->dist.push_back(
             std::sqrt(v->diff.back().squaredNorm() + kVisibilitySmoothing * kVisibilitySmoothing));
         v->camera.push_back(static_cast<int>(ci));
       }
     }
-    v->value = SoftMin(v->dist, in_.temperature, &v->weight);
+    v->weight.clear();
+    v->value = v->dist.empty() ? 0.0 : SoftMin(v->dist, in_.temperature, &v->weight);
   }
 
   double w_;

@@ -47,6 +47,9 @@ struct VisibilityInputs {
   std::vector<Eigen::Vector3d> camera_points;
   std::vector<Eigen::Vector3d> objectives;
   double temperature = 0.1;  ///< tau of the smooth minimum, metres
+  /// usable[i][o] == 0: state i's cameras are not pulled towards objective o (its sight line
+  /// is blocked, visibility.h); a state with no usable objective adds nothing. Empty: every pair.
+  std::vector<std::vector<char>> usable;
 };
 
 /// The terms of `weights` that act (weight > 0; visibility also needs cameras and objectives), in

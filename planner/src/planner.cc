@@ -276,7 +276,38 @@ class PlanRun {
     // among the AquaNav candidates only (answer_choice.h).
     const Candidate base = safe_[*Baseline(safe_)];
     if (stop_.ShouldStop()) return;
+    if (req_.planner.occlusion_aware_visibility) {
+      problem.SetVisibilityMask(SightMask(base.trajectory));
+    }
     Attempt(&problem, {base.initialization, base.trajectory}, "aquavis", true, true);
+  }
+
+  // usable[i][o]: some camera of state i of `t` (at its position there, any orientation) has a
+  // free sight line to a point of objective o (PlannerOptions::occlusion_aware_visibility).
+  std::vector<std::vector<char>> SightMask(const Trajectory& t) const {
+    const double tol = req_.planner.evaluator.sight_tolerance >= 0
+                           ? req_.planner.evaluator.sight_tolerance
+                           : world_->sight_tolerance();
+    std::vector<std::vector<char>> usable(t.size(), std::vector<char>(seen_by_.size(), 0));
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const Eigen::Isometry3d body = t[i].ToIsometry();
+      for (std::size_t o = 0; o < seen_by_.size(); ++o) {
+        usable[i][o] = SightFromBody(body, seen_by_[o], tol) ? 1 : 0;
+      }
+    }
+    return usable;
+  }
+
+  // Some camera's centre on `body` has a free sight line to a point of `v` (its centre if none).
+  bool SightFromBody(const Eigen::Isometry3d& body, const ObjectivePoints& v, double tol) const {
+    for (const Camera& c : req_.robot.cameras) {
+      const Eigen::Vector3d eye = body * c.extrinsic.translation();
+      if (v.points.empty() && world_->SightLineFree(eye, v.centre, tol)) return true;
+      for (const Eigen::Vector3d& p : v.points) {
+        if (world_->SightLineFree(eye, p, tol)) return true;
+      }
+    }
+    return false;
   }
 
   // One attempt under its share of the remaining budget; safe results become candidates.

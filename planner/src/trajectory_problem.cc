@@ -30,6 +30,9 @@ struct TrajectoryProblem::Impl {
   double d_safe;
   CostWeights w;
   std::vector<std::unique_ptr<internal::CostTerm>> terms;
+  internal::VisibilityInputs vis;  // kept to rebuild the terms with a mask
+  double align_epsilon;
+  AlignmentForm alignment;
   internal::ClearanceConstraints clearance;
   std::vector<Eigen::Matrix3d> r_ref;
   std::vector<Eigen::Vector3d> p_ref;
@@ -58,16 +61,17 @@ TrajectoryProblem::Impl::Impl(const RobotModel& robot, const CollisionWorld& wor
       goal(goal_position),
       d_safe(robot.clearance),
       w(weights),
+      align_epsilon(options.align_epsilon),
+      alignment(options.alignment),
       clearance(world, robot.body_size,
                 {robot.clearance, options.collision_margin, options.collision_temperature,
                  options.collision_band}) {
-  internal::VisibilityInputs vis;
   for (const Camera& c : robot.cameras) {
     vis.camera_points.push_back(c.extrinsic * Eigen::Vector3d(robot.d_vis, 0, 0));
   }
   vis.objectives = std::move(objectives);
   vis.temperature = options.visibility_temperature;
-  terms = internal::MakeCostTerms(weights, options.align_epsilon, vis, options.alignment);
+  terms = internal::MakeCostTerms(weights, align_epsilon, vis, alignment);
   BuildJacobianStructure();
   BuildHessianStructure();
 }
@@ -111,6 +115,12 @@ void TrajectoryProblem::Impl::BuildHessianStructure() {
     }
     seg_nz.push_back(t);
   }
+}
+
+void TrajectoryProblem::SetVisibilityMask(std::vector<std::vector<char>> usable) {
+  impl_->vis.usable = std::move(usable);
+  impl_->terms =
+      internal::MakeCostTerms(impl_->w, impl_->align_epsilon, impl_->vis, impl_->alignment);
 }
 
 TrajectoryProblem::TrajectoryProblem(const RobotModel& robot, const CollisionWorld& world,

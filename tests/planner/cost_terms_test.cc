@@ -106,6 +106,43 @@ TEST(CostTermsTest, EachGradientMatchesFiniteDifferences) {
   }
 }
 
+// The occlusion mask (VisibilityInputs::usable): a masked pair adds nothing, a state with every
+// pair masked adds nothing at all, and the masked term's gradient still matches finite
+// differences.
+TEST(CostTermsTest, TheVisibilityMaskDropsPairsAndKeepsTheGradient) {
+  const TrajectoryStates s = WavyStates(9);
+  CostWeights only_v;
+  only_v.t_w = only_v.r_w = only_v.d_w = only_v.a_w = 0;
+  only_v.v_w = 1.7;
+  VisibilityInputs masked = TwoCamerasThreeObjectives();
+  masked.usable.assign(9, {1, 1, 1});
+  for (int i = 0; i < 9; ++i) masked.usable[i][i % 3] = 0;  // one objective out per state
+  masked.usable[4] = {0, 0, 0};                             // state 4: nothing usable
+  const auto full = MakeCostTerms(only_v, 0.05, TwoCamerasThreeObjectives());
+  const auto term = MakeCostTerms(only_v, 0.05, masked);
+  ASSERT_EQ(term.size(), 1u);
+  // The soft minimum over fewer pairs is larger.
+  EXPECT_GT(ValueAt(*term[0], s), ValueAt(*full[0], s));
+  StateGradient g(s.size());
+  term[0]->Value(s, PathGeometry::Of(s), &g);
+  EXPECT_EQ(g.p[4].norm() + g.d[4].norm(), 0.0);  // nothing pulls state 4
+  constexpr double h = 1e-6;
+  double worst = 0, scale = 1e-12;
+  for (int i = 0; i < s.size(); ++i) {
+    for (int a = 0; a < 6; ++a) {
+      const double fd =
+          (ValueAt(*term[0], Moved(s, i, a, h)) - ValueAt(*term[0], Moved(s, i, a, -h))) / (2 * h);
+      const double an = a < 3 ? g.p[i][a] : g.d[i][a - 3];
+      worst = std::max(worst, std::abs(fd - an));
+      scale = std::max(scale, std::abs(an));
+    }
+  }
+  EXPECT_LT(worst, 1e-6 * scale + 1e-7);
+  // Every pair masked: the term is zero.
+  masked.usable.assign(9, {0, 0, 0});
+  EXPECT_EQ(ValueAt(*MakeCostTerms(only_v, 0.05, masked)[0], s), 0.0);
+}
+
 TEST(CostTermsTest, GaussNewtonBlocksAreSymmetricPositiveSemiDefiniteAndNotEmpty) {
   const TrajectoryStates s = WavyStates(9);
   double av = 0;

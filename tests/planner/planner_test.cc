@@ -470,3 +470,48 @@ TEST(PlannerTest, WarmUpPlansAndConverges) {
 
 }  // namespace
 }  // namespace aquavis
+
+namespace aquavis {
+namespace {
+
+// A wall (0.2 m thick, 6 m long, 4 m tall) 2 m beside a 12 m line, and a rich patch field on its
+// far face: never visible from the path. With the occlusion-aware visibility cost the AquaVis
+// refinement is not pulled towards it and answers the AquaNav path (no length traded); the
+// occlusion-blind cost bends the path towards the hidden patches. Neither sees them.
+TEST(PlannerTest, APatchFieldBehindAWallIsNeitherSeenNorPaidFor) {
+  BuiltinScene b;
+  b.start = Pose::FromXyzRpy(0, 0, 0, 0, 0, 0);
+  b.goal = Eigen::Vector3d(12, 0, 0);
+  Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+  at.translation() = Eigen::Vector3d(6, 2.1, 0);
+  b.scene.obstacles.push_back(Obstacle::Box(at, Eigen::Vector3d(6, 0.2, 4)));
+  for (double x = 4; x <= 8 + 1e-9; x += 0.5) {  // 9 patches, 0.3 m square, 5 cm samples
+    for (double dx = -0.15; dx <= 0.15 + 1e-9; dx += 0.05) {
+      for (double dz = -0.15; dz <= 0.15 + 1e-9; dz += 0.05) {
+        b.scene.feature_cloud.emplace_back(float(x + dx), 2.201f, float(0.5 + dz));
+      }
+    }
+  }
+  PlanRequest nav = RequestFor(b, true);
+  const PlanResult baseline = Planner::Plan(nav);
+  ASSERT_TRUE(IsSafe(baseline.outcome)) << baseline.reason;
+  PlanRequest aware = RequestFor(b);
+  const PlanResult a = Planner::Plan(aware);
+  ASSERT_TRUE(IsSafe(a.outcome)) << a.reason;
+  ExpectHonest(aware, a);
+  PlanRequest blind = aware;
+  blind.planner.occlusion_aware_visibility = false;
+  const PlanResult o = Planner::Plan(blind);
+  ASSERT_TRUE(IsSafe(o.outcome)) << o.reason;
+  ASSERT_GE(a.objectives.size(), 1u);
+  EXPECT_EQ(a.metrics.m, 0.0);
+  EXPECT_EQ(o.metrics.m, 0.0);
+  EXPECT_LE(a.metrics.path_length, baseline.metrics.path_length + 0.01);
+  EXPECT_GE(a.metrics.min_segment_clearance, baseline.metrics.min_segment_clearance - 0.01);
+  // The blind refinement bends the path towards the hidden patches and pays length for nothing
+  // (measured: 12.41 m against 12.00).
+  EXPECT_GT(o.metrics.path_length, a.metrics.path_length + 0.1);
+}
+
+}  // namespace
+}  // namespace aquavis

@@ -44,6 +44,7 @@ struct Args {
   double spot_size = -1;    // < 0: the default
   bool close_surfaces = true;
   bool sample_first = true;
+  bool occlusion_aware = true;
   double band = 10;       // collision temperatures; inf: none
   bool attempts = false;  // print each plan's attempts (initialization, phase, solve, iterations)
 };
@@ -80,6 +81,9 @@ bool ParseArgs(int argc, char** argv, Args* a) {
       a->edge_margin = std::atof(v.c_str());
     } else if (f == "--spot-size") {
       a->spot_size = std::atof(v.c_str());
+    } else if (f == "--occlusion-aware") {
+      if (v != "on" && v != "off") return false;
+      a->occlusion_aware = v == "on";
     } else if (f == "--sample-first") {
       if (v != "on" && v != "off") return false;
       a->sample_first = v == "on";
@@ -157,6 +161,7 @@ void RunOne(const aquavis::BuiltinScene& truth, const aquavis::BuiltinScene& map
   if (args.spot_size >= 0) req.scene.interpretation.spot_size = args.spot_size;
   req.scene.interpretation.close_surfaces = args.close_surfaces;
   req.planner.sample_first_when_blocked = args.sample_first;
+  req.planner.occlusion_aware_visibility = args.occlusion_aware;
   req.optimizer.collision_band = args.band;
   req.aquanav_mode = mode == "aquanav";
   req.planner.time_budget = args.budget;
@@ -236,7 +241,7 @@ int main(int argc, char** argv) {
         "combined] [--modes aquavis,aquanav] [--seeds N] [--runs R] [--budget S] "
         "[--step M] [--voxel V] [--interpretation on|off] [--edge-margin M] [--spot-size M]\n"
         "       [--close-surfaces on|off] [--sample-first on|off] [--band TEMPERATURES|inf]\n"
-        "       [--attempts on|off]\n");
+        "       [--attempts on|off] [--occlusion-aware on|off]\n");
     return 2;
   }
   std::map<std::string, aquavis::MapDegradation> known;

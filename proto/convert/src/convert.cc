@@ -445,6 +445,9 @@ StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits)
   if (o.has_seed()) r.planner.seed = o.seed();
   if (o.has_sampling_warm_start()) r.planner.sampling_warm_start = o.sampling_warm_start();
   if (o.has_detours()) r.planner.detours = o.detours();
+  if (o.has_occlusion_aware_visibility()) {
+    r.planner.occlusion_aware_visibility = o.occlusion_aware_visibility();
+  }
   if (o.has_sample_first_when_blocked()) {
     r.planner.sample_first_when_blocked = o.sample_first_when_blocked();
   }

@@ -51,6 +51,12 @@ struct PlannerOptions {
   /// detours). Measured on the degraded-map harness (docs/benchmarks.md, "Ragged surfaces and the
   /// slow tail").
   bool sample_first_when_blocked = true;
+  /// The AquaVis refinement pulls state i's cameras only towards the objectives some point of
+  /// which has a free sight line (visibility.h) from that state of the AquaNav answer it starts
+  /// from, whatever the body's orientation; the others add nothing to its cost (Eqs. gen_vis,
+  /// spec_vis over the visible pairs). Chosen by measurement (docs/benchmarks.md, "Occlusion in
+  /// the optimizer"). false: every pair, as the paper.
+  bool occlusion_aware_visibility = true;
   bool detours = true;            ///< lateral and vertical detour initializations
   double detour_amplitude = 2.0;  ///< metres, > 0
   /// Plan only against objectives on the way: with a = goal - p_start and

@@ -60,6 +60,10 @@ class TrajectoryProblem {
   TrajectoryProblem(const TrajectoryProblem&) = delete;
   TrajectoryProblem& operator=(const TrajectoryProblem&) = delete;
 
+  /// The visibility term's pairs (cost_terms.h's VisibilityInputs::usable): usable[i][o] == 0
+  /// stops state i's cameras being pulled towards objective o. Empty: every pair (the default).
+  void SetVisibilityMask(std::vector<std::vector<char>> usable);
+
   int states() const { return n_; }
   /// Where each variable is in the decision vector.
   const VariableLayout& layout() const;
