@@ -24,40 +24,6 @@ std::vector<Eigen::Vector3d> ClusterCentroids(const PointCloud& points, const Db
   return sum;
 }
 
-namespace {
-
-// Farthest-point subsample of `members` (indices into points) down to k, from the member
-// farthest from `centre` (ties: the lowest index).
-std::vector<Eigen::Vector3d> FarthestPoints(const PointCloud& points,
-                                            const std::vector<int>& members,
-                                            const Eigen::Vector3d& centre, int k) {
-  std::vector<Eigen::Vector3d> out;
-  if (members.empty()) return out;
-  std::vector<double> gap(members.size(), -1.0);  // distance to the nearest chosen point
-  std::size_t next = 0;
-  for (std::size_t i = 0; i < members.size(); ++i) {
-    gap[i] = (points[members[i]].cast<double>() - centre).squaredNorm();
-    if (gap[i] > gap[next]) next = i;
-  }
-  std::fill(gap.begin(), gap.end(), std::numeric_limits<double>::infinity());
-  const std::size_t want = std::min<std::size_t>(static_cast<std::size_t>(k), members.size());
-  while (out.size() < want) {
-    const Eigen::Vector3d p = points[members[next]].cast<double>();
-    out.push_back(p);
-    std::size_t far = next;
-    double best = -1;
-    for (std::size_t i = 0; i < members.size(); ++i) {
-      gap[i] = std::min(gap[i], (points[members[i]].cast<double>() - p).squaredNorm());
-      if (gap[i] > best) best = gap[i], far = i;
-    }
-    if (best <= 0) break;  // every member coincides with a chosen point
-    next = far;
-  }
-  return out;
-}
-
-}  // namespace
-
 std::vector<ObjectivePoints> ClusterObjectives(const PointCloud& points, const DbscanResult& result,
                                                int max_points) {
   const std::vector<Eigen::Vector3d> centroids = ClusterCentroids(points, result);
@@ -68,7 +34,18 @@ std::vector<ObjectivePoints> ClusterObjectives(const PointCloud& points, const D
   std::vector<ObjectivePoints> out(centroids.size());
   for (std::size_t l = 0; l < centroids.size(); ++l) {
     out[l].centre = centroids[l];
-    out[l].points = FarthestPoints(points, members[l], centroids[l], max_points);
+    // From the member farthest from the centroid (ties: the lowest index).
+    std::vector<Eigen::Vector3d> pts;
+    pts.reserve(members[l].size());
+    std::size_t first = 0;
+    for (const int i : members[l]) {
+      pts.push_back(points[i].cast<double>());
+      if ((pts.back() - centroids[l]).squaredNorm() > (pts[first] - centroids[l]).squaredNorm()) {
+        first = pts.size() - 1;
+      }
+    }
+    out[l].points =
+        FarthestPointSubsample(pts, first, static_cast<std::size_t>(std::max(max_points, 0)));
   }
   return out;
 }

@@ -29,17 +29,7 @@ StatusOr<ObjectiveMemory> ObjectiveMemory::FromStored(std::vector<StoredObjectiv
     if (!stored[i].position.allFinite()) {
       return Status::InvalidArgument(field + ".position", "coordinates must be finite");
     }
-    if (stored[i].points.size() > kMaxObjectivePoints) {
-      return Status::InvalidArgument(
-          field + ".points", "holds " + std::to_string(stored[i].points.size()) +
-                                 " points, more than " + std::to_string(kMaxObjectivePoints));
-    }
-    for (std::size_t k = 0; k < stored[i].points.size(); ++k) {
-      if (!stored[i].points[k].allFinite()) {
-        return Status::InvalidArgument(field + ".points[" + std::to_string(k) + "]",
-                                       "coordinates must be finite");
-      }
-    }
+    AQUAVIS_RETURN_IF_ERROR(CheckObjectivePoints(field + ".points", stored[i].points));
     if (!stamps.insert(stored[i].stamp).second) {
       return Status::InvalidArgument(field + ".stamp",
                                      "duplicate stamp " + std::to_string(stored[i].stamp));
@@ -62,16 +52,7 @@ StatusOr<MemoryUpdateReport> ObjectiveMemory::Update(
     if (!centroids[i].centre.allFinite()) {
       return Status::InvalidArgument(field, "coordinates must be finite");
     }
-    if (centroids[i].points.size() > kMaxObjectivePoints) {
-      return Status::InvalidArgument(field + ".points",
-                                     "more than " + std::to_string(kMaxObjectivePoints));
-    }
-    for (std::size_t k = 0; k < centroids[i].points.size(); ++k) {
-      if (!centroids[i].points[k].allFinite()) {
-        return Status::InvalidArgument(field + ".points[" + std::to_string(k) + "]",
-                                       "coordinates must be finite");
-      }
-    }
+    AQUAVIS_RETURN_IF_ERROR(CheckObjectivePoints(field + ".points", centroids[i].points));
   }
   MemoryUpdateReport report;
   const double r2 = options_.merge_radius * options_.merge_radius;

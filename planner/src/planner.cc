@@ -285,9 +285,7 @@ class PlanRun {
   // usable[i][o]: some camera of state i of `t` (at its position there, any orientation) has a
   // free sight line to a point of objective o (PlannerOptions::occlusion_aware_visibility).
   std::vector<std::vector<char>> SightMask(const Trajectory& t) const {
-    const double tol = req_.planner.evaluator.sight_tolerance >= 0
-                           ? req_.planner.evaluator.sight_tolerance
-                           : world_->sight_tolerance();
+    const double tol = SightTolerance(*world_, EvaluatorFor().visibility());
     std::vector<std::vector<char>> usable(t.size(), std::vector<char>(seen_by_.size(), 0));
     for (std::size_t i = 0; i < t.size(); ++i) {
       const Eigen::Isometry3d body = t[i].ToIsometry();
@@ -353,10 +351,7 @@ class PlanRun {
 
   double M(const Trajectory& t) const {
     if (objectives_.empty() || req_.robot.cameras.empty()) return 0.0;
-    const EvaluatorOptions eo = EvaluatorFor();
-    VisibilityOptions vis;
-    vis.check_occlusion = eo.check_occlusion;
-    vis.tolerance = eo.sight_tolerance;
+    const VisibilityOptions vis = EvaluatorFor().visibility();
     int seeing = 0;
     for (const Pose& p : t) {
       for (const ObjectivePoints& o : seen_by_) {

@@ -15,9 +15,7 @@ TrajectoryEvaluator::TrajectoryEvaluator(const RobotModel& robot, const Collisio
 std::vector<int> TrajectoryEvaluator::VisibleObjectives(
     const Pose& state, const std::vector<ObjectivePoints>& objectives,
     std::vector<int>* points_seen) const {
-  VisibilityOptions vis;
-  vis.check_occlusion = options_.check_occlusion;
-  vis.tolerance = options_.sight_tolerance;
+  const VisibilityOptions vis = options_.visibility();
   std::vector<int> out;
   if (points_seen != nullptr) points_seen->clear();
   for (std::size_t v = 0; v < objectives.size(); ++v) {

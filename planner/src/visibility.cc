@@ -4,13 +4,16 @@
 
 namespace aquavis {
 
+double SightTolerance(const CollisionWorld& world, const VisibilityOptions& options) {
+  return options.tolerance >= 0 ? options.tolerance : world.sight_tolerance();
+}
+
 bool SeesPoint(const CollisionWorld& world, const Camera& camera,
                const Eigen::Isometry3d& world_cam, const Eigen::Vector3d& p,
                const VisibilityOptions& options) {
   if (!camera.SeesPointInCameraFrame(world_cam.inverse() * p)) return false;
   if (!options.check_occlusion) return true;
-  const double tolerance = options.tolerance >= 0 ? options.tolerance : world.sight_tolerance();
-  return world.SightLineFree(world_cam.translation(), p, tolerance);
+  return world.SightLineFree(world_cam.translation(), p, SightTolerance(world, options));
 }
 
 namespace {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "aquavis/planner/objective_points.h"
+
 namespace aquavis::sim {
 namespace {
 
@@ -51,18 +53,8 @@ std::vector<Eigen::Vector3d> RegionPoints(const Obstacle& o, const Eigen::Aligne
       }
     }
   }
-  std::vector<Eigen::Vector3d> out;
-  std::vector<double> gap(on.size(), INFINITY);
-  std::size_t next = 0;
-  while (!on.empty() && out.size() < 16) {
-    out.push_back(o.pose * on[next]);
-    double best = -1;
-    for (std::size_t i = 0; i < on.size(); ++i) {
-      gap[i] = std::min(gap[i], (on[i] - on[next]).squaredNorm());
-      if (gap[i] > best) best = gap[i], next = i;
-    }
-    if (best <= 1e-12) break;
-  }
+  std::vector<Eigen::Vector3d> out = FarthestPointSubsample(on, 0, 16, 1e-12);
+  for (Eigen::Vector3d& p : out) p = o.pose * p;
   return out;
 }
 

@@ -85,13 +85,16 @@ TEST(ObjectiveMemoryTest, RoundTripsThroughPlainDataAndStaysDeterministic) {
 
 TEST(ObjectiveMemoryTest, BadStoredDataIsRejectedWithTheField) {
   const ObjectiveMemoryOptions opt{2, 0.5};
-  EXPECT_EQ(ObjectiveMemory::FromStored({{V(0, 0, 0), 1}, {V(1, 0, 0), 2}, {V(2, 0, 0), 3}}, opt)
+  EXPECT_EQ(ObjectiveMemory::FromStored(
+                {{V(0, 0, 0), 1, {}}, {V(1, 0, 0), 2, {}}, {V(2, 0, 0), 3, {}}}, opt)
                 .status()
                 .message(),
             "objective_memory: holds 3 objectives, more than capacity 2");
-  EXPECT_EQ(ObjectiveMemory::FromStored({{V(0, 0, 0), 4}, {V(1, 0, 0), 4}}, opt).status().message(),
+  EXPECT_EQ(ObjectiveMemory::FromStored({{V(0, 0, 0), 4, {}}, {V(1, 0, 0), 4, {}}}, opt)
+                .status()
+                .message(),
             "objective_memory[1].stamp: duplicate stamp 4");
-  EXPECT_EQ(ObjectiveMemory::FromStored({{V(0, std::nan(""), 0), 1}}, opt).status().message(),
+  EXPECT_EQ(ObjectiveMemory::FromStored({{V(0, std::nan(""), 0), 1, {}}}, opt).status().message(),
             "objective_memory[0].position: coordinates must be finite");
   EXPECT_EQ(ObjectiveMemory::FromStored({}, {0, 0.5}).status().message(),
             "memory_options.capacity: must be >= 1, got 0");
@@ -104,7 +107,7 @@ TEST(ObjectiveMemoryTest, BadStoredDataIsRejectedWithTheField) {
 }
 
 TEST(ObjectiveMemoryTest, RestoredStampsContinueAfterTheLargest) {
-  auto m = ObjectiveMemory::FromStored({{V(0, 0, 0), 7}, {V(5, 0, 0), 3}}, {3, 0.5});
+  auto m = ObjectiveMemory::FromStored({{V(0, 0, 0), 7, {}}, {V(5, 0, 0), 3, {}}}, {3, 0.5});
   ASSERT_TRUE(m->Update({V(9, 0, 0)}).ok());
   EXPECT_EQ(m->stored()[2].stamp, 8u);
   ASSERT_TRUE(m->Update({V(20, 0, 0)}).ok());  // full: evicts stamp 3

@@ -28,10 +28,6 @@ struct ObjectiveMemoryOptions {
   Status Validate(const std::string& prefix = "") const;
 };
 
-/// Most representative points one objective may carry (ExtractionOptions::objective_points,
-/// stored objectives coming back in a request).
-constexpr std::size_t kMaxObjectivePoints = 256;
-
 struct StoredObjective {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< world frame, metres
   std::uint64_t stamp = 0;                             ///< larger = more recent; unique

@@ -2,9 +2,17 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
+#include <string>
 #include <vector>
 
+#include "aquavis/planner/status.h"
+
 namespace aquavis {
+
+/// Most representative points one objective may carry (ExtractionOptions::objective_points,
+/// stored objectives coming back in a request).
+constexpr std::size_t kMaxObjectivePoints = 256;
 
 /// An objective as visibility sees it: its centre (what the optimizer's d_obj pulls towards, Eq.
 /// gen_vis) and its representative points (world frame, metres). Empty points: the centre alone.
@@ -17,5 +25,16 @@ struct ObjectivePoints {
   /// The centres, in order.
   static std::vector<Eigen::Vector3d> Centres(const std::vector<ObjectivePoints>& objectives);
 };
+
+/// At most kMaxObjectivePoints, every one finite; errors name `field` ("... holds N points, more
+/// than 256") or `field[k]` ("coordinates must be finite").
+Status CheckObjectivePoints(const std::string& field, const std::vector<Eigen::Vector3d>& points);
+
+/// Farthest-point subsample: from points[first], repeatedly the point farthest from those chosen
+/// (ties: the lowest index), until k are chosen or every remaining point lies within
+/// sqrt(min_gap2) of a chosen one. Deterministic.
+std::vector<Eigen::Vector3d> FarthestPointSubsample(const std::vector<Eigen::Vector3d>& points,
+                                                    std::size_t first, std::size_t k,
+                                                    double min_gap2 = 0);
 
 }  // namespace aquavis

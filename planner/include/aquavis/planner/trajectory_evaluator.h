@@ -34,6 +34,9 @@ struct EvaluatorOptions {
   double sight_tolerance = -1;
   double align_epsilon = 0.05;       ///< the paper's small positive epsilon, metres
   double clearance_tolerance = 0.0;  ///< collision_free accepts d_safe - tolerance, metres, >= 0
+
+  /// The visibility.h options these stand for (check_occlusion, sight_tolerance).
+  VisibilityOptions visibility() const { return {check_occlusion, sight_tolerance}; }
 };
 
 struct StateMetrics {

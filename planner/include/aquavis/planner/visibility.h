@@ -35,6 +35,9 @@ struct VisibilityOptions {
   double tolerance = -1;
 };
 
+/// The tolerance `options` asks for: its own, or the world's sight_tolerance() when negative.
+double SightTolerance(const CollisionWorld& world, const VisibilityOptions& options);
+
 /// True when the camera at `world_cam` (camera -> world) sees `p` (the definition above).
 bool SeesPoint(const CollisionWorld& world, const Camera& camera,
                const Eigen::Isometry3d& world_cam, const Eigen::Vector3d& p,
