@@ -35,7 +35,8 @@ inline PlanRequest Request(const BuiltinScene& s, int states = 30) {
   const int pad = std::max(0, 15 - extracted);
   const std::size_t nf = s.scene.feature_cloud.size();
   for (int k = 0; k < pad && nf > 0; ++k) {
-    r.user_objectives.push_back(s.scene.feature_cloud[(k * 7919 + 13) % nf].cast<double>());
+    r.user_objectives.push_back(
+        {s.scene.feature_cloud[(k * 7919 + 13) % nf].cast<double>(), {}, {}});
   }
   return r;
 }

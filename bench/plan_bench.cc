@@ -96,7 +96,7 @@ OmplResult Ompl(const PlanRequest& req, const CollisionWorld& world, unsigned se
   if (t.size() > 1) t.back().orientation = t[t.size() - 2].orientation;
   ObjectiveMemory m;
   (void)ExtractObjectives(req.scene.feature_cloud, {}, &m);
-  auto objectives = CombineObjectives(m, req.user_objectives);
+  auto objectives = CombineObjectivePoints(m, req.user_objectives);
   TrajectoryEvaluator e(req.robot, world);
   auto metrics = e.Evaluate(t, *objectives);
   out.solved = metrics.ok();

@@ -25,7 +25,7 @@ std::vector<Eigen::Vector3d> ClusterCentroids(const PointCloud& points, const Db
 }
 
 std::vector<ObjectivePoints> ClusterObjectives(const PointCloud& points, const DbscanResult& result,
-                                               int max_points) {
+                                               int max_points, double normal_radius) {
   const std::vector<Eigen::Vector3d> centroids = ClusterCentroids(points, result);
   std::vector<std::vector<int>> members(centroids.size());
   for (std::size_t i = 0; i < points.size() && i < result.labels.size(); ++i) {
@@ -46,6 +46,7 @@ std::vector<ObjectivePoints> ClusterObjectives(const PointCloud& points, const D
     }
     out[l].points =
         FarthestPointSubsample(pts, first, static_cast<std::size_t>(std::max(max_points, 0)));
+    out[l].normals = SurfaceNormals(pts, out[l].points, normal_radius);
   }
   return out;
 }
@@ -94,7 +95,7 @@ StatusOr<ExtractionResult> ExtractObjectives(const PointCloud& features,
   ExtractionResult r;
   r.points_used = pts.size();
   r.centroids = ClusterCentroids(pts, *labels, &r.cluster_sizes);
-  r.objectives = ClusterObjectives(pts, *labels, options.objective_points);
+  r.objectives = ClusterObjectives(pts, *labels, options.objective_points, options.dbscan.eps);
   if (memory) {
     StatusOr<MemoryUpdateReport> rep = memory->Update(r.objectives);
     if (!rep.ok()) return rep.status();
@@ -117,11 +118,18 @@ StatusOr<std::vector<Eigen::Vector3d>> CombineObjectives(
 }
 
 StatusOr<std::vector<ObjectivePoints>> CombineObjectivePoints(
-    const ObjectiveMemory& memory, const std::vector<Eigen::Vector3d>& user_objectives) {
-  StatusOr<std::vector<Eigen::Vector3d>> centres = CombineObjectives(memory, user_objectives);
-  if (!centres.ok()) return centres.status();
+    const ObjectiveMemory& memory, const std::vector<ObjectivePoints>& user_objectives) {
   std::vector<ObjectivePoints> out = memory.Objectives();
-  for (const Eigen::Vector3d& u : user_objectives) out.push_back({u, {}});
+  for (std::size_t i = 0; i < user_objectives.size(); ++i) {
+    const std::string field = "user_objectives[" + std::to_string(i) + "]";
+    const ObjectivePoints& u = user_objectives[i];
+    if (!u.centre.allFinite()) {
+      return Status::InvalidArgument(field, "coordinates must be finite");
+    }
+    AQUAVIS_RETURN_IF_ERROR(
+        CheckObjectivePoints(field + ".points", u.points, field + ".normals", u.normals));
+    out.push_back(u);
+  }
   return out;
 }
 

@@ -29,7 +29,8 @@ StatusOr<ObjectiveMemory> ObjectiveMemory::FromStored(std::vector<StoredObjectiv
     if (!stored[i].position.allFinite()) {
       return Status::InvalidArgument(field + ".position", "coordinates must be finite");
     }
-    AQUAVIS_RETURN_IF_ERROR(CheckObjectivePoints(field + ".points", stored[i].points));
+    AQUAVIS_RETURN_IF_ERROR(CheckObjectivePoints(field + ".points", stored[i].points,
+                                                 field + ".normals", stored[i].normals));
     if (!stamps.insert(stored[i].stamp).second) {
       return Status::InvalidArgument(field + ".stamp",
                                      "duplicate stamp " + std::to_string(stored[i].stamp));
@@ -52,7 +53,8 @@ StatusOr<MemoryUpdateReport> ObjectiveMemory::Update(
     if (!centroids[i].centre.allFinite()) {
       return Status::InvalidArgument(field, "coordinates must be finite");
     }
-    AQUAVIS_RETURN_IF_ERROR(CheckObjectivePoints(field + ".points", centroids[i].points));
+    AQUAVIS_RETURN_IF_ERROR(CheckObjectivePoints(field + ".points", centroids[i].points,
+                                                 field + ".normals", centroids[i].normals));
   }
   MemoryUpdateReport report;
   const double r2 = options_.merge_radius * options_.merge_radius;
@@ -71,16 +73,17 @@ StatusOr<MemoryUpdateReport> ObjectiveMemory::Update(
     if (closest >= 0) {
       stored_[closest].position = c;
       stored_[closest].points = o.points;
+      stored_[closest].normals = o.normals;
       stored_[closest].stamp = next_stamp_++;
       ++report.merged;
     } else if (stored_.size() < options_.capacity) {  // Rule 2
-      stored_.push_back({c, next_stamp_++, o.points});
+      stored_.push_back({c, next_stamp_++, o.points, o.normals});
       ++report.added;
     } else {  // Rule 3: replace the oldest (smallest stamp; stamps are unique)
       auto oldest = std::min_element(
           stored_.begin(), stored_.end(),
           [](const StoredObjective& a, const StoredObjective& b) { return a.stamp < b.stamp; });
-      *oldest = {c, next_stamp_++, o.points};
+      *oldest = {c, next_stamp_++, o.points, o.normals};
       ++report.replaced;
     }
   }
@@ -90,7 +93,7 @@ StatusOr<MemoryUpdateReport> ObjectiveMemory::Update(
 std::vector<ObjectivePoints> ObjectiveMemory::Objectives() const {
   std::vector<ObjectivePoints> out;
   out.reserve(stored_.size());
-  for (const auto& s : stored_) out.push_back({s.position, s.points});
+  for (const auto& s : stored_) out.push_back({s.position, s.points, s.normals});
   return out;
 }
 

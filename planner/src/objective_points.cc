@@ -1,7 +1,11 @@
 #include "aquavis/planner/objective_points.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <limits>
+
+#include "aquavis/planner/field_checks.h"
 
 namespace aquavis {
 
@@ -20,7 +24,9 @@ std::vector<Eigen::Vector3d> ObjectivePoints::Centres(
   return out;
 }
 
-Status CheckObjectivePoints(const std::string& field, const std::vector<Eigen::Vector3d>& points) {
+Status CheckObjectivePoints(const std::string& field, const std::vector<Eigen::Vector3d>& points,
+                            const std::string& normals_field,
+                            const std::vector<Eigen::Vector3d>& normals) {
   if (points.size() > kMaxObjectivePoints) {
     return Status::InvalidArgument(field, "holds " + std::to_string(points.size()) +
                                               " points, more than " +
@@ -32,7 +38,53 @@ Status CheckObjectivePoints(const std::string& field, const std::vector<Eigen::V
                                      "coordinates must be finite");
     }
   }
+  if (!normals.empty() && normals.size() != points.size()) {
+    return Status::InvalidArgument(
+        normals_field, "has " + std::to_string(normals.size()) + " normals for " +
+                           std::to_string(points.size()) + " points (empty or one each)");
+  }
+  for (std::size_t k = 0; k < normals.size(); ++k) {
+    const double n = normals[k].norm();
+    if (!normals[k].allFinite() || (n != 0 && std::abs(n - 1) > 1e-3)) {
+      return Status::InvalidArgument(
+          normals_field + "[" + std::to_string(k) + "]",
+          "must be a unit vector or zero (no normal), got length " + checks::Num(n));
+    }
+  }
   return Status::Ok();
+}
+
+std::vector<Eigen::Vector3d> SurfaceNormals(const std::vector<Eigen::Vector3d>& cloud,
+                                            const std::vector<Eigen::Vector3d>& at, double radius) {
+  std::vector<Eigen::Vector3d> out(at.size(), Eigen::Vector3d::Zero());
+  const double r2 = radius * radius;
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    // The covariance about the neighbours' mean, accumulated in one pass relative to at[k]
+    // (the neighbourhood is small, so the shifted sums keep their precision).
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();
+    std::size_t n = 0;
+    for (const Eigen::Vector3d& q : cloud) {
+      const Eigen::Vector3d d = q - at[k];
+      if (d.squaredNorm() > r2) continue;
+      sum += d;
+      outer += d * d.transpose();
+      ++n;
+    }
+    if (n < kMinNormalPoints) continue;
+    const Eigen::Vector3d mean = sum / double(n);
+    const Eigen::Matrix3d cov = outer / double(n) - mean * mean.transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    if (eig.info() != Eigen::Success) continue;
+    const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
+    if (!(lambda[1] > 0) || lambda[0] > kMaxNormalFlatness * lambda[1]) continue;
+    Eigen::Vector3d normal = eig.eigenvectors().col(0).normalized();
+    Eigen::Index largest = 0;
+    normal.cwiseAbs().maxCoeff(&largest);
+    if (normal[largest] < 0) normal = -normal;
+    out[k] = normal;
+  }
+  return out;
 }
 
 std::vector<Eigen::Vector3d> FarthestPointSubsample(const std::vector<Eigen::Vector3d>& points,

@@ -11,6 +11,7 @@
 #include "aquavis/planner/collision_world.h"
 #include "aquavis/planner/field_checks.h"
 #include "aquavis/planner/motion_clearance.h"
+#include "aquavis/planner/visibility.h"
 #include "aquavis/planner/warm_starts.h"
 #include "attempt_runner.h"
 
@@ -97,8 +98,11 @@ Status PlanRequest::Validate() const {
         "must be >= 1, got " + std::to_string(extraction.dbscan.min_points));
   }
   for (std::size_t i = 0; i < user_objectives.size(); ++i) {
+    const std::string field = "user_objectives[" + std::to_string(i) + "]";
+    const ObjectivePoints& u = user_objectives[i];
+    AQUAVIS_RETURN_IF_ERROR(checks::CheckPosition(field, u.centre));
     AQUAVIS_RETURN_IF_ERROR(
-        checks::CheckPosition("user_objectives[" + std::to_string(i) + "]", user_objectives[i]));
+        CheckObjectivePoints(field + ".points", u.points, field + ".normals", u.normals));
   }
   return ObjectiveMemory::FromStored(memory, memory_options).status();
 }
@@ -301,8 +305,8 @@ class PlanRun {
     for (const Camera& c : req_.robot.cameras) {
       const Eigen::Vector3d eye = body * c.extrinsic.translation();
       if (v.points.empty() && world_->SightLineFree(eye, v.centre, tol)) return true;
-      for (const Eigen::Vector3d& p : v.points) {
-        if (world_->SightLineFree(eye, p, tol)) return true;
+      for (std::size_t k = 0; k < v.points.size(); ++k) {
+        if (SightFree(*world_, eye, v.points[k], v.NormalAt(k), tol)) return true;
       }
     }
     return false;

@@ -50,10 +50,8 @@ StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
   for (std::size_t v = 0; v < objectives.size(); ++v) {
     const std::string field = "objectives[" + std::to_string(v) + "]";
     AQUAVIS_RETURN_IF_ERROR(checks::CheckPosition(field, objectives[v].centre));
-    for (std::size_t k = 0; k < objectives[v].points.size(); ++k) {
-      AQUAVIS_RETURN_IF_ERROR(checks::CheckPosition(field + ".points[" + std::to_string(k) + "]",
-                                                    objectives[v].points[k]));
-    }
+    AQUAVIS_RETURN_IF_ERROR(CheckObjectivePoints(field + ".points", objectives[v].points,
+                                                 field + ".normals", objectives[v].normals));
   }
 
   TrajectoryMetrics m;

@@ -7,11 +7,13 @@ set(_planner_tests
   trajectory_problem planner rrt_connect robot_model pose builtin_scenes hard_scenes
   motion_clearance warm_starts stop_condition ipopt_solver
   voxel_boxes answer_choice attempt_runner cost_terms map_interpretation observed_space
-  aabb_grid surface_closing visibility)
+  aabb_grid surface_closing visibility objective_points)
 list(TRANSFORM _planner_tests APPEND _test.cc)
 add_executable(planner_tests ${_planner_tests})
 target_include_directories(planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/planner/src)
-target_link_libraries(planner_tests PRIVATE aquavis::scenes GTest::gtest_main aquavis_warnings)
+# aquavis_convex_distance: the tests' own geometry (the ray caster of the visibility conformance).
+target_link_libraries(planner_tests PRIVATE aquavis::scenes aquavis_convex_distance
+                      GTest::gtest_main aquavis_warnings)
 # Every test source parses these; compiled once.
 target_precompile_headers(planner_tests PRIVATE <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry>
                           <vector> <string>)

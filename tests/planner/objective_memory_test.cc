@@ -86,16 +86,17 @@ TEST(ObjectiveMemoryTest, RoundTripsThroughPlainDataAndStaysDeterministic) {
 TEST(ObjectiveMemoryTest, BadStoredDataIsRejectedWithTheField) {
   const ObjectiveMemoryOptions opt{2, 0.5};
   EXPECT_EQ(ObjectiveMemory::FromStored(
-                {{V(0, 0, 0), 1, {}}, {V(1, 0, 0), 2, {}}, {V(2, 0, 0), 3, {}}}, opt)
+                {{V(0, 0, 0), 1, {}, {}}, {V(1, 0, 0), 2, {}, {}}, {V(2, 0, 0), 3, {}, {}}}, opt)
                 .status()
                 .message(),
             "objective_memory: holds 3 objectives, more than capacity 2");
-  EXPECT_EQ(ObjectiveMemory::FromStored({{V(0, 0, 0), 4, {}}, {V(1, 0, 0), 4, {}}}, opt)
+  EXPECT_EQ(ObjectiveMemory::FromStored({{V(0, 0, 0), 4, {}, {}}, {V(1, 0, 0), 4, {}, {}}}, opt)
                 .status()
                 .message(),
             "objective_memory[1].stamp: duplicate stamp 4");
-  EXPECT_EQ(ObjectiveMemory::FromStored({{V(0, std::nan(""), 0), 1, {}}}, opt).status().message(),
-            "objective_memory[0].position: coordinates must be finite");
+  EXPECT_EQ(
+      ObjectiveMemory::FromStored({{V(0, std::nan(""), 0), 1, {}, {}}}, opt).status().message(),
+      "objective_memory[0].position: coordinates must be finite");
   EXPECT_EQ(ObjectiveMemory::FromStored({}, {0, 0.5}).status().message(),
             "memory_options.capacity: must be >= 1, got 0");
   EXPECT_EQ(ObjectiveMemory::FromStored({}, {3, -1}).status().message(),
@@ -106,8 +107,31 @@ TEST(ObjectiveMemoryTest, BadStoredDataIsRejectedWithTheField) {
   EXPECT_EQ(m.size(), 0u);  // nothing applied from a rejected batch
 }
 
+TEST(ObjectiveMemoryTest, NormalsAreStoredReplacedAndChecked) {
+  ObjectiveMemory m = Memory(3);
+  ObjectivePoints o{V(0, 0, 0), {V(0.1, 0, 0)}, {V(0, 0, 1)}};
+  ASSERT_TRUE(m.Update(std::vector<ObjectivePoints>{o}).ok());
+  EXPECT_EQ(m.stored()[0].normals, std::vector<V>{V(0, 0, 1)});
+  EXPECT_EQ(m.Objectives()[0].normals, std::vector<V>{V(0, 0, 1)});
+  // Merged (within the radius): the new cluster's points and normals replace the old.
+  o.centre = V(0.1, 0, 0);
+  o.normals = {V(1, 0, 0)};
+  ASSERT_TRUE(m.Update(std::vector<ObjectivePoints>{o}).ok());
+  ASSERT_EQ(m.size(), 1u);
+  EXPECT_EQ(m.stored()[0].normals, std::vector<V>{V(1, 0, 0)});
+  o.normals = {V(0, 0, 3)};
+  EXPECT_EQ(m.Update(std::vector<ObjectivePoints>{o}).status().message(),
+            "centroids[0].normals[0]: must be a unit vector or zero (no normal), got length 3");
+  EXPECT_EQ(ObjectiveMemory::FromStored({{V(0, 0, 0), 1, {V(0, 0, 0)}, {V(0, 0, 1), V(0, 1, 0)}}},
+                                        {3, 0.5})
+                .status()
+                .message(),
+            "objective_memory[0].normals: has 2 normals for 1 points (empty or one each)");
+}
+
 TEST(ObjectiveMemoryTest, RestoredStampsContinueAfterTheLargest) {
-  auto m = ObjectiveMemory::FromStored({{V(0, 0, 0), 7, {}}, {V(5, 0, 0), 3, {}}}, {3, 0.5});
+  auto m =
+      ObjectiveMemory::FromStored({{V(0, 0, 0), 7, {}, {}}, {V(5, 0, 0), 3, {}, {}}}, {3, 0.5});
   ASSERT_TRUE(m->Update({V(9, 0, 0)}).ok());
   EXPECT_EQ(m->stored()[2].stamp, 8u);
   ASSERT_TRUE(m->Update({V(20, 0, 0)}).ok());  // full: evicts stamp 3

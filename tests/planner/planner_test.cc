@@ -376,7 +376,7 @@ TEST(PlannerTest, InvalidInputNamesTheField) {
       {[](PlanRequest& r) { r.scene.voxel_size = -0.1; },
        "scene.voxel_size: must be in (0, 100000] m, got -0.1"},
       {[](PlanRequest& r) {
-         r.user_objectives = {{0, NAN, 0}};
+         r.user_objectives = {{Eigen::Vector3d(0, NAN, 0), {}, {}}};
        },
        "user_objectives[0]: coordinates must be finite"},
       {[](PlanRequest& r) { r.extraction.dbscan.min_points = 0; },
@@ -511,6 +511,40 @@ TEST(PlannerTest, APatchFieldBehindAWallIsNeitherSeenNorPaidFor) {
   // The blind refinement bends the path towards the hidden patches and pays length for nothing
   // (measured: 12.41 m against 12.00).
   EXPECT_GT(o.metrics.path_length, a.metrics.path_length + 0.1);
+}
+
+// A user objective given by its points: a pillar's centre lies inside the pillar, so by its centre
+// alone no camera ever sees it; with points on the pillar's face (and their normals) the same
+// objective is seen, and bad points are refused with their field.
+TEST(PlannerTest, AUserObjectivesPointsAreWhatItIsSeenBy) {
+  BuiltinScene b;
+  b.start = Pose::FromXyzRpy(0, 0, 0, 0, 0, 0);
+  b.goal = Eigen::Vector3d(10, 0, 0);
+  Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+  at.translation() = Eigen::Vector3d(5, 2.5, 0);
+  b.scene.obstacles.push_back(Obstacle::Cylinder(at, 0.5, 3.0));
+  PlanRequest centre = RequestFor(b, true);
+  centre.user_objectives = {{Eigen::Vector3d(5, 2.5, 0), {}, {}}};
+  const PlanResult c = Planner::Plan(centre);
+  ASSERT_TRUE(IsSafe(c.outcome)) << c.reason;
+  EXPECT_EQ(c.metrics.m, 0.0);
+  PlanRequest points = centre;
+  ObjectivePoints& u = points.user_objectives[0];
+  for (double a = -0.6; a <= 0.6 + 1e-9; a += 0.3) {  // on the face towards the route
+    const Eigen::Vector3d n(std::sin(a), -std::cos(a), 0);
+    u.points.push_back(Eigen::Vector3d(5, 2.5, 0) + 0.505 * n);
+    u.normals.push_back(n);
+  }
+  const PlanResult p = Planner::Plan(points);
+  ASSERT_TRUE(IsSafe(p.outcome)) << p.reason;
+  EXPECT_GT(p.metrics.m, 0.3);
+  ASSERT_EQ(p.objective_points.size(), 1u);
+  EXPECT_EQ(p.objective_points[0].points.size(), 5u);
+  EXPECT_EQ(p.objective_points[0].normals.size(), 5u);
+  u.normals[2] *= 2;
+  EXPECT_EQ(Planner::Plan(points).reason,
+            "user_objectives[0].normals[2]: must be a unit vector or zero (no normal), got length "
+            "2");
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // visibility.h: what a camera sees. Occluder scenes (a plate, a grate, a pillar's ring of
-// features, a wall's far side) and a conformance test against a ray caster written here, on
-// primitives and on voxelized clouds.
+// features, a wall's far side) and a conformance test against a ray caster written in the tests
+// (tests/property/ray_caster.h), on primitives and on voxelized clouds.
 #include "aquavis/planner/visibility.h"
 
 #include <gtest/gtest.h>
@@ -10,6 +10,7 @@
 
 #include "aquavis/planner/objective_extractor.h"
 #include "aquavis/planner/rng.h"
+#include "ray_caster.h"
 
 namespace aquavis {
 namespace {
@@ -74,8 +75,48 @@ TEST(VisibilityTest, ACentimetrePlateInFrontOfAPatchHidesIt) {
   RobotModel robot;
   robot.cameras = {Camera{}};
   const Pose state(V(-2, 0, 0), Eigen::Quaterniond::Identity());
-  EXPECT_GT(PointsSeen(World(open), robot, state, {V(0, 0, 0), patch}), 0);
-  EXPECT_EQ(PointsSeen(World(covered), robot, state, {V(0, 0, 0), patch}), 0);
+  EXPECT_GT(PointsSeen(World(open), robot, state, {V(0, 0, 0), patch, {}}), 0);
+  EXPECT_EQ(PointsSeen(World(covered), robot, state, {V(0, 0, 0), patch, {}}), 0);
+}
+
+// A mapped wall whose face (y = 2.095) stands in the voxel layer y in [2.0, 2.1): its voxels
+// reach 0.085 m in front of a feature 1 cm off the face. Cameras on the line y = 0 see the
+// feature at 17 to 90 degrees to the face.
+TEST(VisibilityTest, ANormalKeepsASurfacesOwnVoxelsFromHidingItFromObliqueCameras) {
+  Scene wall;
+  wall.voxel_size = 0.1;
+  for (double x = -6; x <= 2; x += 0.05) {
+    for (double z = -1; z <= 1; z += 0.05) wall.obstacle_cloud.emplace_back(x, 2.095, z);
+  }
+  const V p(0, 2.085, 0), n(0, 1, 0);
+  Scene truth;  // the wall as it is
+  truth.obstacles.push_back(BoxAt({-2, 2.245, 0}, {8, 0.3, 2}));
+  Scene plated = wall;  // and with a 1 cm plate 0.3 m in front of the feature
+  for (double x = -1.5; x <= 0.5; x += 0.05) {  // wide enough to cover the oblique lines
+    for (double z = -0.5; z <= 0.5; z += 0.05) plated.obstacle_cloud.emplace_back(x, 1.785, z);
+  }
+  const CollisionWorld w = World(wall), w_plated = World(plated);
+  const Camera c;
+  for (const double x : {-5.0, -3.0, -1.5, 0.0}) {
+    const V eye(x, 0, 0);
+    const Eigen::Isometry3d cam = CameraAt(eye, p - eye);
+    // Against the true face the feature is in sight from every one of these cameras ...
+    EXPECT_TRUE(property::CasterSightFree(truth.obstacles, {}, 0, eye, p, 1e-3)) << x;
+    // ... and with its normal the map agrees; without it the face's own voxels hide it from
+    // the most oblique camera (23 degrees: the line leaves the layer 0.22 m from p, beyond the
+    // 0.173 m tolerance).
+    EXPECT_TRUE(SeesPoint(w, c, cam, p, n)) << x;
+    if (x == -5.0) {
+      EXPECT_FALSE(SeesPoint(w, c, cam, p)) << x;
+    }
+    // The plate hides it from every angle, with the normal or without.
+    EXPECT_FALSE(SeesPoint(w_plated, c, cam, p, n)) << x;
+    EXPECT_FALSE(SeesPoint(w_plated, c, cam, p)) << x;
+  }
+  // The untested end: tolerance / sin(angle), never more than at 15 degrees.
+  EXPECT_NEAR(SightEnd(V(0, 0, 0), p, n, 0.1), 0.1, 1e-12);
+  EXPECT_NEAR(SightEnd(V(-100, 2.0, 0), p, n, 0.1), 0.1 / kMinSightSine, 1e-12);
+  EXPECT_NEAR(SightEnd(V(-5, 0, 0), p, V::Zero(), 0.1), 0.1, 1e-12);
 }
 
 TEST(VisibilityTest, AGrateHidesWhatIsBehindItsSlatsAndShowsWhatIsBetween) {
@@ -125,7 +166,7 @@ TEST(VisibilityTest, FeaturesAllRoundAPillarAreSeenFromEverySide) {
     const Pose state(eye, Eigen::Quaterniond::FromTwoVectors(V::UnitX(), -eye));
     EXPECT_GT(PointsSeen(w, robot, state, ring), 0) << "side " << side;
     // The centre alone (what a centroid-only objective was) is inside the pillar: never seen.
-    EXPECT_EQ(PointsSeen(w, robot, state, {ring.centre, {}}), 0) << "side " << side;
+    EXPECT_EQ(PointsSeen(w, robot, state, {ring.centre, {}, {}}), 0) << "side " << side;
   }
   // The memory keeps the ring's points.
   ASSERT_EQ(memory.stored().size(), 1u);
@@ -174,96 +215,13 @@ TEST(VisibilityTest, TheMapStagesMarginsDoNotHide) {
 
 // ---- conformance: the definition against a ray caster written here --------------------------
 
-// The first parameter t in [0, 1] at which a + t (b - a) enters the primitive (shape frame
-// given by `pose`), or +inf. Boxes by slabs, spheres and cylinders by their quadrics.
-double EntryBox(const V& a, const V& b, const V& h) {
-  double t0 = 0, t1 = 1;
-  const V d = b - a;
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(d[k]) < 1e-15) {
-      if (std::abs(a[k]) > h[k]) return INFINITY;
-      continue;
-    }
-    double u = (-h[k] - a[k]) / d[k], w = (h[k] - a[k]) / d[k];
-    if (u > w) std::swap(u, w);
-    t0 = std::max(t0, u);
-    t1 = std::min(t1, w);
-    if (t0 > t1) return INFINITY;
-  }
-  return t0;
-}
-
-double EntrySphere(const V& a, const V& b, double r) {
-  const V d = b - a;
-  const double A = d.squaredNorm(), B = 2 * a.dot(d), C = a.squaredNorm() - r * r;
-  if (C <= 0) return 0;
-  const double disc = B * B - 4 * A * C;
-  if (disc < 0) return INFINITY;
-  const double t = (-B - std::sqrt(disc)) / (2 * A);
-  return t >= 0 && t <= 1 ? t : INFINITY;
-}
-
-double EntryCylinder(const V& a, const V& b, double r, double half) {
-  const V d = b - a;
-  double t0 = 0, t1 = 1;
-  // The slab |z| <= half.
-  if (std::abs(d.z()) < 1e-15) {
-    if (std::abs(a.z()) > half) return INFINITY;
-  } else {
-    double u = (-half - a.z()) / d.z(), w = (half - a.z()) / d.z();
-    if (u > w) std::swap(u, w);
-    t0 = std::max(t0, u);
-    t1 = std::min(t1, w);
-  }
-  // The infinite cylinder x^2 + y^2 <= r^2.
-  const double A = d.x() * d.x() + d.y() * d.y();
-  const double B = 2 * (a.x() * d.x() + a.y() * d.y());
-  const double C = a.x() * a.x() + a.y() * a.y() - r * r;
-  if (A < 1e-15) {
-    if (C > 0) return INFINITY;
-  } else {
-    const double disc = B * B - 4 * A * C;
-    if (disc < 0) return INFINITY;
-    t0 = std::max(t0, (-B - std::sqrt(disc)) / (2 * A));
-    t1 = std::min(t1, (-B + std::sqrt(disc)) / (2 * A));
-  }
-  return t0 <= t1 ? t0 : INFINITY;
-}
-
-// The independent answer: in the frustum (azimuth and elevation computed here) and no primitive
-// or voxel met by the sight line short of `tol` from the point. `margin` widens or narrows the
-// tolerance (to find the cases on its edge).
-bool CasterSees(const std::vector<Obstacle>& prims, const std::set<std::array<long, 3>>& voxels,
-                double voxel, const Eigen::Isometry3d& cam, const V& p, double tol) {
-  const V q = cam.inverse() * p;
-  const double range = q.norm();
-  if (q.x() <= 0 || range > 6.0) return false;
-  if (std::abs(std::atan2(q.y(), q.x())) > kPi / 3 || std::abs(std::atan2(q.z(), q.x())) > kPi / 4)
-    return false;
-  const V eye = cam.translation();
-  const double len = (p - eye).norm();
-  if (len <= tol) return true;
-  const V end = eye + (p - eye) * ((len - tol) / len);
-  for (const Obstacle& o : prims) {
-    const Eigen::Isometry3d inv = o.pose.inverse();
-    const V a = inv * eye, b = inv * end;
-    double t = INFINITY;
-    if (o.type == ShapeType::kBox) t = EntryBox(a, b, 0.5 * o.size);
-    if (o.type == ShapeType::kSphere) t = EntrySphere(a, b, o.radius);
-    if (o.type == ShapeType::kCylinder) t = EntryCylinder(a, b, o.radius, 0.5 * o.length);
-    if (std::isfinite(t)) return false;
-  }
-  for (const auto& k : voxels) {
-    const V lo(k[0] * voxel, k[1] * voxel, k[2] * voxel);
-    const V c = lo + V::Constant(0.5 * voxel);
-    if (std::isfinite(EntryBox(eye - c, end - c, V::Constant(0.5 * voxel)))) return false;
-  }
-  return true;
-}
+// The independent answer (tests/property/ray_caster.h): its own entry tests and frustum.
+using property::CasterSees;
 
 struct Triple {
   Eigen::Isometry3d cam;
   V point;
+  V normal = V::Zero();  ///< every other triple: a random unit normal (the rule for any normal)
 };
 
 // Random cameras (positions in the 8 m cube, facing near the point) and points: a third on a
@@ -290,7 +248,9 @@ std::vector<Triple> RandomTriples(Rng* rng, const CollisionWorld& w, int n) {
       }
       p = probe + hi * d;
     }
-    out.push_back({CameraAt(eye, p - eye + 0.3 * random_point(1)), p});
+    const V n = random_point(1);
+    out.push_back({CameraAt(eye, p - eye + 0.3 * random_point(1)), p,
+                   out.size() % 2 == 0 && n.norm() > 0.1 ? V(n.normalized()) : V::Zero()});
   }
   return out;
 }
@@ -325,17 +285,17 @@ TEST(VisibilityTest, TheDefinitionAgreesWithAnIndependentCasterOnPrimitives) {
     const CollisionWorld w_tree = World(s, tree);
     const double tol = w.sight_tolerance();
     for (const Triple& t : RandomTriples(&rng, w, 120)) {
-      const bool ours = SeesPoint(w, Camera{}, t.cam, t.point);
-      EXPECT_EQ(ours, SeesPoint(w_tree, Camera{}, t.cam, t.point));  // either broadphase
-      const bool theirs = CasterSees(s.obstacles, {}, 0, t.cam, t.point, tol);
+      const bool ours = SeesPoint(w, Camera{}, t.cam, t.point, t.normal);
+      EXPECT_EQ(ours, SeesPoint(w_tree, Camera{}, t.cam, t.point, t.normal));  // either broadphase
+      const bool theirs = CasterSees(s.obstacles, {}, 0, t.cam, t.point, tol, {}, t.normal);
       ++compared;
       seen += theirs ? 1 : 0;
       // In the frustum and hidden: what the occlusion test decides.
       occluded += !theirs && CasterSees({}, {}, 0, t.cam, t.point, tol) ? 1 : 0;
       if (ours == theirs) continue;
       // Within the stated tolerance: the caster's answer flips when the tolerance moves by 1 mm.
-      if (CasterSees(s.obstacles, {}, 0, t.cam, t.point, tol + 1e-3) !=
-          CasterSees(s.obstacles, {}, 0, t.cam, t.point, std::max(0.0, tol - 1e-3))) {
+      if (CasterSees(s.obstacles, {}, 0, t.cam, t.point, tol + 1e-3, {}, t.normal) !=
+          CasterSees(s.obstacles, {}, 0, t.cam, t.point, std::max(0.0, tol - 1e-3), {}, t.normal)) {
         ++edge;
         continue;
       }
@@ -380,16 +340,16 @@ TEST(VisibilityTest, TheDefinitionAgreesWithAnIndependentCasterOnClouds) {
     ASSERT_EQ(w.num_voxels(), voxels.size());
     const double tol = w.sight_tolerance();
     for (const Triple& t : RandomTriples(&rng, w, 220)) {
-      const bool ours = SeesPoint(w, Camera{}, t.cam, t.point);
-      EXPECT_EQ(ours, SeesPoint(w_tree, Camera{}, t.cam, t.point));  // either broadphase
-      const bool theirs = CasterSees({}, voxels, 0.1, t.cam, t.point, tol);
+      const bool ours = SeesPoint(w, Camera{}, t.cam, t.point, t.normal);
+      EXPECT_EQ(ours, SeesPoint(w_tree, Camera{}, t.cam, t.point, t.normal));  // either broadphase
+      const bool theirs = CasterSees({}, voxels, 0.1, t.cam, t.point, tol, {}, t.normal);
       ++compared;
       seen += theirs ? 1 : 0;
       // In the frustum and hidden: what the occlusion test decides.
       occluded += !theirs && CasterSees({}, {}, 0, t.cam, t.point, tol) ? 1 : 0;
       if (ours == theirs) continue;
-      if (CasterSees({}, voxels, 0.1, t.cam, t.point, tol + 1e-3) !=
-          CasterSees({}, voxels, 0.1, t.cam, t.point, std::max(0.0, tol - 1e-3))) {
+      if (CasterSees({}, voxels, 0.1, t.cam, t.point, tol + 1e-3, {}, t.normal) !=
+          CasterSees({}, voxels, 0.1, t.cam, t.point, std::max(0.0, tol - 1e-3), {}, t.normal)) {
         ++edge;
         continue;
       }

@@ -1,7 +1,7 @@
 # The randomized safety property (safety_property.cc) and its independent distance routine.
 # ctest runs 200 problems; the 10,000-problem runs are recorded in docs/hardening.md.
 include(GoogleTest)
-add_library(aquavis_convex_distance STATIC convex_distance.cc motion_check.cc)
+add_library(aquavis_convex_distance STATIC convex_distance.cc motion_check.cc ray_caster.cc)
 target_include_directories(aquavis_convex_distance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(aquavis_convex_distance PUBLIC aquavis::planner PRIVATE aquavis_warnings)
 # The checker is the property runs' hot loop: it keeps the build type's optimization.
@@ -52,3 +52,13 @@ set_tests_properties(property.degraded_maps.surfaces property.degraded_maps.nois
   PASS_REGULAR_EXPRESSION "interpretation on, 0 plans below d_safe - 5 mm")
 set_tests_properties(property.degraded_maps.combined PROPERTIES
   PASS_REGULAR_EXPRESSION "interpretation on, [0-9]+ plans below d_safe - 5 mm against the true surfaces, 0 by seen surfaces")
+
+# The occluder scenes (issue 27): the occlusion-aware visibility cost against the blind one, on
+# the exact primitives and on their dense surface clouds, M judged by the tests' own ray caster
+# against the true primitives. Fails when a plan reported safe comes below d_safe - 5 mm, or
+# when the aware cost does not gain in mean M on either map (exit status).
+add_test(NAME property.occluders
+  COMMAND degraded_maps --scenes occluders:1,occluders:2,occluders:3,occluders:4,occluders:5,occluders:6,occluders:7,occluders:8
+          --maps primitives,dense --modes aquavis,aquavis-blind --budget 2 --step 0.02)
+set_tests_properties(property.occluders PROPERTIES LABELS property TIMEOUT 600
+  FAIL_REGULAR_EXPRESSION "beats blind on every map: no")

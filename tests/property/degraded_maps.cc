@@ -4,11 +4,19 @@
 // exact primitives along the follower's continuous motion by the independent checker
 // (motion_check.h, GJK written in the tests), at d_safe - 5 mm.
 //
-// Usage: degraded_maps [--scenes a,b,..] [--maps dense,sparse,..] [--modes aquavis,aquanav]
-//          [--seeds N] [--budget S] [--step M] [--voxel V] [--interpretation on|off] [--runs R]
+// Each answer's M is judged again against the true primitives by the tests' own ray caster
+// (ray_caster.h), with the objective points the answer returns.
+//
+// Usage: degraded_maps [--scenes a,b,..] [--maps primitives,dense,sparse,..]
+//          [--modes aquavis,aquanav,aquavis-blind] [--seeds N] [--budget S] [--step M]
+//          [--voxel V] [--interpretation on|off] [--runs R]
+// The map "primitives" is the exact scene itself; the mode "aquavis-blind" is AquaVis with the
+// occlusion-blind visibility cost (PlannerOptions::occlusion_aware_visibility off).
 // One line per plan, then per map: plans, reported safe, below d_safe - 5 mm, worst true
-// clearance, refusals, p50/p95 planning time. Exit status 1 when any reported-safe plan comes
-// below d_safe - 5 mm against the true surfaces.
+// clearance, refusals, p50/p95 planning time, M reported and by the caster. With both aquavis
+// and aquavis-blind, the paired gain in the caster's M per map. Exit status 1 when any
+// reported-safe plan comes below d_safe - 5 mm against the true surfaces, or when the
+// occlusion-aware cost does not gain on average on some map.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,6 +32,7 @@
 #include "aquavis/scenes/degraded_maps.h"
 #include "aquavis/scenes/hard_scenes.h"
 #include "motion_check.h"
+#include "ray_caster.h"
 
 namespace {
 
@@ -102,6 +111,9 @@ bool ParseArgs(int argc, char** argv, Args* a) {
       return false;
     }
   }
+  for (const std::string& m : a->modes) {
+    if (m != "aquavis" && m != "aquanav" && m != "aquavis-blind") return false;
+  }
   return argc % 2 == 1 && a->seeds > 0 && a->runs > 0 && a->budget > 0 && a->step > 0 &&
          a->voxel > 0 && a->band > 0;
 }
@@ -111,7 +123,9 @@ struct Row {
   long unseen = 0;  ///< of `unsafe`, by a surface the map has no point near (MapGap)
   double worst = INFINITY;
   double m_sum = 0, m_true_sum = 0, m_diff_max = 0;  ///< M reported, M by the true surfaces
+  long m_far = 0;  ///< plans whose reported M is more than 0.05 from the caster's
   std::vector<double> ms;
+  std::map<std::string, double> m_true;  ///< per plan (map name), M by the caster
   std::map<std::string, long> refusals;
 };
 
@@ -161,7 +175,7 @@ void RunOne(const aquavis::BuiltinScene& truth, const aquavis::BuiltinScene& map
   if (args.spot_size >= 0) req.scene.interpretation.spot_size = args.spot_size;
   req.scene.interpretation.close_surfaces = args.close_surfaces;
   req.planner.sample_first_when_blocked = args.sample_first;
-  req.planner.occlusion_aware_visibility = args.occlusion_aware;
+  req.planner.occlusion_aware_visibility = args.occlusion_aware && mode != "aquavis-blind";
   req.optimizer.collision_band = args.band;
   req.aquanav_mode = mode == "aquanav";
   req.planner.time_budget = args.budget;
@@ -188,7 +202,7 @@ void RunOne(const aquavis::BuiltinScene& truth, const aquavis::BuiltinScene& map
   if (!aquavis::IsSafe(res.outcome)) {
     ++row->refused;
     ++row->refusals[outcome];
-    std::printf("  %-28s %-8s %-22s %s\n", map.name.c_str(), mode.c_str(), outcome,
+    std::printf("  %-28s %-13s %-22s %s\n", map.name.c_str(), mode.c_str(), outcome,
                 res.reason.c_str());
     return;
   }
@@ -212,22 +226,54 @@ void RunOne(const aquavis::BuiltinScene& truth, const aquavis::BuiltinScene& map
         "%zu, %ld samples\n",
         c.worst_segment, w.x(), w.y(), w.z(), q.w(), q.x(), q.y(), q.z(), c.worst_piece, c.samples);
   }
-  // M again, with the objectives' points as the response gives them, against the true surfaces
-  // (visibility.h's definition, which the conformance test checks against a caster of its own).
-  const aquavis::CollisionWorld truth_world =
-      std::move(aquavis::CollisionWorld::Create(truth.scene)).value();
-  const double m_true = aquavis::TrajectoryEvaluator(req.robot, truth_world)
-                            .Evaluate(res.trajectory, res.objective_points)
-                            ->m;
+  // M again, with the objectives' points as the response gives them, against the true
+  // primitives by the tests' own ray caster (ray_caster.h), 1 mm short of each point.
+  std::vector<aquavis::property::CasterCamera> cameras;
+  for (const aquavis::Camera& cam : req.robot.cameras)
+    cameras.push_back({cam.extrinsic, {cam.hfov, cam.vfov, cam.min_range, cam.max_range}});
+  std::vector<std::vector<Eigen::Vector3d>> objectives;
+  for (const aquavis::ObjectivePoints& o : res.objective_points)
+    objectives.push_back(o.points.empty() ? std::vector<Eigen::Vector3d>{o.centre} : o.points);
+  const double m_true =
+      aquavis::property::CasterM(truth.scene.obstacles, cameras, res.trajectory, objectives, 1e-3);
+  row->m_true[map.name] = m_true;
+  if (std::abs(res.metrics.m - m_true) > 0.05) ++row->m_far;
   row->m_sum += res.metrics.m;
   row->m_true_sum += m_true;
   row->m_diff_max = std::max(row->m_diff_max, std::abs(res.metrics.m - m_true));
   std::printf(
-      "  %-28s %-8s %-22s true clearance %.3f m%s, M %.3f (true surfaces %.3f), %.0f ms; map: %zu "
+      "  %-28s %-13s %-22s true clearance %.3f m%s, M %.3f (caster %.3f), %.0f ms; map: %zu "
       "points, %zu isolated, %zu voxels closed, spacing %.3f, margin %.3f\n",
       map.name.c_str(), mode.c_str(), outcome, c.min_clearance, c.violated ? " BELOW" : "",
       res.metrics.m, m_true, best_ms, res.map.points_in, res.map.points_isolated,
       res.map.voxels_closed, res.map.spacing, res.map.margin);
+}
+
+// The occlusion-aware cost against the occlusion-blind one, per map: the paired differences of
+// M by the caster over the plans both answered safely.
+bool PrintOcclusionGain(const Args& args, const std::map<std::string, Row>& rows) {
+  bool every = true;
+  for (const std::string& m : args.maps) {
+    const Row& aware = rows.at(m + " aquavis");
+    const Row& blind = rows.at(m + " aquavis-blind");
+    std::vector<double> d;
+    for (const auto& [name, ma] : aware.m_true) {
+      const auto b = blind.m_true.find(name);
+      if (b != blind.m_true.end()) d.push_back(ma - b->second);
+    }
+    double mean = 0, var = 0;
+    for (double x : d) mean += x / double(d.size());
+    for (double x : d) var += (x - mean) * (x - mean) / std::max(1.0, double(d.size()) - 1);
+    const long higher = std::count_if(d.begin(), d.end(), [](double x) { return x > 1e-9; });
+    const long lower = std::count_if(d.begin(), d.end(), [](double x) { return x < -1e-9; });
+    every = every && !d.empty() && mean > 0;
+    std::printf(
+        "occlusion-aware over blind on %s: M by the caster %+.3f (1 SE %.3f) over %zu plans, %ld "
+        "higher, %ld lower\n",
+        m.c_str(), mean, std::sqrt(var / std::max(1.0, double(d.size()))), d.size(), higher, lower);
+  }
+  std::printf("occlusion-aware beats blind on every map: %s\n", every ? "yes" : "no");
+  return every;
 }
 
 }  // namespace
@@ -254,6 +300,11 @@ int main(int argc, char** argv) {
       return 2;
     }
     for (const std::string& m : args.maps) {
+      if (m == "primitives") {  // the exact scene itself as the map
+        for (const std::string& mode : args.modes)
+          RunOne(*truth, *truth, mode, args, &rows[m + " " + mode]);
+        continue;
+      }
       if (known.count(m) == 0) {
         std::fprintf(stderr, "degraded_maps: unknown map %s\n", m.c_str());
         return 2;
@@ -269,9 +320,9 @@ int main(int argc, char** argv) {
   long unsafe = 0, unseen = 0;
   std::printf(
       "\n| map | mode | plans | reported safe | below d_safe - 5 mm | of which unseen | worst true "
-      "clearance m | refused | p50 ms | p95 ms | mean M | mean M, true surfaces | max M "
-      "difference |\n"
-      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+      "clearance m | refused | p50 ms | p95 ms | mean M | mean M, caster | max M "
+      "difference | M off the caster's by > 0.05 |\n"
+      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& m : args.maps) {
     for (const std::string& mode : args.modes) {
       const Row& r = rows[m + " " + mode];
@@ -282,17 +333,21 @@ int main(int argc, char** argv) {
         refusals += " " + outcome + " " + std::to_string(n);
       const double n = std::max<double>(1, double(r.safe));
       std::printf(
-          "| %s | %s | %ld | %ld | %ld | %ld | %.3f | %ld%s | %.0f | %.0f | %.3f | %.3f | %.3f |\n",
+          "| %s | %s | %ld | %ld | %ld | %ld | %.3f | %ld%s | %.0f | %.0f | %.3f | %.3f | %.3f | "
+          "%ld |\n",
           m.c_str(), mode.c_str(), r.plans, r.safe, r.unsafe, r.unseen, r.worst, r.refused,
           refusals.c_str(), Percentile(r.ms, 0.5), Percentile(r.ms, 0.95), r.m_sum / n,
-          r.m_true_sum / n, r.m_diff_max);
+          r.m_true_sum / n, r.m_diff_max, r.m_far);
     }
   }
+  const bool compared = std::count(args.modes.begin(), args.modes.end(), "aquavis-blind") > 0 &&
+                        std::count(args.modes.begin(), args.modes.end(), "aquavis") > 0;
+  const bool beats = !compared || PrintOcclusionGain(args, rows);
   // The promise (map_interpretation.h) covers the surfaces the map has points near; a plan below
   // by a surface with no map point within half the default spot size is counted apart.
   std::printf(
       "degraded maps: interpretation %s, %ld plans below d_safe - 5 mm against the true surfaces, "
       "%ld by seen surfaces, %ld by unseen ones\n",
       args.interpret ? "on" : "off", unsafe, unsafe - unseen, unseen);
-  return unsafe - unseen == 0 ? 0 : 1;
+  return unsafe - unseen == 0 && beats ? 0 : 1;
 }

@@ -350,7 +350,7 @@ TEST(ConvertTest, PlanResultsMapToResponsesAndCodes) {
   res.trajectory = {Pose::FromXyzRpy(0, 0, 0, 0, 0, 0), Pose::FromXyzRpy(1, 0, 0, 1.5, 0, 0)};
   res.timestamps = {0, 2.5};
   res.waypoints = {{{0, 0, 0}, 0}, {{1, 0, 0}, 1.5}};
-  res.memory = {{{1, 2, 3}, 4}};
+  res.memory = {{{1, 2, 3}, 4, {}, {}}};
   res.metrics.m = 0.5;
   v1::PlanResponse out;
   ToProto(res, 2.0, &out);
@@ -361,6 +361,65 @@ TEST(ConvertTest, PlanResultsMapToResponsesAndCodes) {
   EXPECT_EQ(out.memory().objectives(0).stamp(), 4u);
   EXPECT_EQ(out.metrics().m(), 0.5);
   EXPECT_EQ(out.time_budget(), 2.0);
+}
+
+// Objective points and their normals travel in both directions: user objectives' sets beside
+// their centres, the memory's in and out, and every range is the planner's under the proto's
+// field names.
+TEST(ConvertTest, ObjectivePointsAndNormalsTravelWithTheirObjectives) {
+  v1::PlanRequest in = Minimal();
+  for (int i = 0; i < 2; ++i) in.add_user_objectives()->set_x(1 + i);
+  v1::ObjectivePointSet* first = in.add_user_objective_points();
+  first->add_points()->set_x(1.1);
+  first->add_points()->set_y(0.2);
+  first->add_normals()->set_z(1);
+  first->add_normals();            // zero: no normal there
+  in.add_user_objective_points();  // the second: its centre alone
+  v1::StoredObjective* stored = in.mutable_memory()->add_objectives();
+  stored->set_stamp(3);
+  stored->add_points()->set_x(4);
+  stored->add_normals()->set_y(-1);
+  const auto r = FromProto(in, Limits());
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  ASSERT_EQ(r->user_objectives.size(), 2u);
+  EXPECT_EQ(r->user_objectives[0].centre, Eigen::Vector3d(1, 0, 0));
+  ASSERT_EQ(r->user_objectives[0].points.size(), 2u);
+  EXPECT_EQ(r->user_objectives[0].normals[0], Eigen::Vector3d::UnitZ());
+  EXPECT_TRUE(r->user_objectives[0].normals[1].isZero(0));
+  EXPECT_TRUE(r->user_objectives[1].points.empty());
+  ASSERT_EQ(r->memory.size(), 1u);
+  EXPECT_EQ(r->memory[0].normals, std::vector<Eigen::Vector3d>{-Eigen::Vector3d::UnitY()});
+  // Out again: the memory's normals and the response's point sets.
+  PlanResult res;
+  res.memory = r->memory;
+  res.objective_points = r->user_objectives;
+  v1::PlanResponse out;
+  ToProto(res, 1.0, &out);
+  EXPECT_EQ(out.memory().objectives(0).normals(0).y(), -1);
+  EXPECT_EQ(out.objective_points(0).normals_size(), 2);
+  EXPECT_EQ(out.objective_points(0).normals(0).z(), 1);
+
+  v1::PlanRequest bad = in;
+  bad.mutable_user_objective_points()->RemoveLast();
+  EXPECT_EQ(FromProto(bad, Limits()).status().message(),
+            "user_objective_points: has 1 sets for 2 user_objectives (empty or one each)");
+  bad = in;
+  bad.mutable_user_objective_points(0)->mutable_normals(1)->set_x(2);
+  EXPECT_EQ(FromProto(bad, Limits()).status().message(),
+            "user_objective_points[0].normals[1]: must be a unit vector or zero (no normal), got "
+            "length 2");
+  bad = in;
+  bad.mutable_user_objective_points(0)->add_normals();
+  EXPECT_EQ(FromProto(bad, Limits()).status().message(),
+            "user_objective_points[0].normals: has 3 normals for 2 points (empty or one each)");
+  bad = in;
+  for (int k = 0; k < 300; ++k) bad.mutable_user_objective_points(1)->add_points();
+  EXPECT_EQ(FromProto(bad, Limits()).status().message(),
+            "user_objective_points[1].points: holds 300 points, more than 256");
+  bad = in;
+  bad.mutable_memory()->mutable_objectives(0)->add_normals();
+  EXPECT_EQ(FromProto(bad, Limits()).status().message(),
+            "memory.objectives[0].normals: has 2 normals for 1 points (empty or one each)");
 }
 
 // The service's outcome names (metric labels, logs) are the response enum's for every answer.

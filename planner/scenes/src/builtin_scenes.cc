@@ -214,6 +214,7 @@ std::optional<BuiltinScene> MakeBuiltinScene(std::string_view name) {
   if (name == "dense_clutter") return DenseClutterScene(1);
   if (auto seed = SeedAfter(name, "column_forest:")) return ColumnForestScene(*seed);
   if (auto seed = SeedAfter(name, "dense_clutter:")) return DenseClutterScene(*seed);
+  if (auto seed = SeedAfter(name, "occluders:")) return OccluderScene(*seed);
   if (name == "pillars") return PillarsScene();
   if (name == "open_water") return OpenWaterScene();
   if (name == "shipwreck") return ShipwreckScene();

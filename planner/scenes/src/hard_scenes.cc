@@ -175,6 +175,94 @@ BuiltinScene DenseClutterScene(std::uint64_t seed) {
   return b;
 }
 
+namespace {
+enum class Station { kOpen, kPlate, kGrate, kWallFar, kPillarRing, kColumns };
+
+// A block standing on the seabed whose face towards the route is at |y| = d, with a feature
+// patch 1 cm off that face; returns the patch centre.
+Eigen::Vector3d BlockWithPatch(Scene* s, Rng* rng, double x, double side, double d) {
+  s->obstacles.push_back(Obstacle::Box(At(x, side * (d + 0.3), 0.5), {1.2, 0.6, 3.0}));
+  const Eigen::Vector3d c(x, side * (d - 0.01), 0.2);
+  Features(s, rng, c, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), 0.3, 0.3);
+  return c;
+}
+
+// Features all round a vertical cylinder (axis through (x, y)), 1 cm off it, heights z0..z1.
+void RingFeatures(Scene* s, Rng* rng, double x, double y, double r, double z0, double z1) {
+  const int na = int(std::ceil(2 * kPi * r / 0.04)), nz = int(std::floor((z1 - z0) / 0.04));
+  for (int i = 0; i < na; ++i) {
+    const double a = 2 * kPi * (i + rng->Uniform(-0.1, 0.1)) / na;
+    for (int k = 0; k <= nz; ++k) {
+      const double z = z0 + 0.04 * k + rng->Uniform(-0.005, 0.005);
+      s->feature_cloud.emplace_back(float(x + (r + 0.01) * std::cos(a)),
+                                    float(y + (r + 0.01) * std::sin(a)), float(z));
+    }
+  }
+}
+
+void AddStation(Scene* s, Rng* rng, Station kind, double x, double side, double d) {
+  const double top = 2.0;
+  switch (kind) {
+    case Station::kOpen:
+      BlockWithPatch(s, rng, x, side, d);
+      break;
+    case Station::kPlate: {
+      const Eigen::Vector3d c = BlockWithPatch(s, rng, x, side, d);
+      s->obstacles.push_back(Obstacle::Box(At(x, c.y() - side * 0.25, c.z()), {0.8, 0.01, 0.8}));
+      break;
+    }
+    case Station::kGrate: {
+      const Eigen::Vector3d c = BlockWithPatch(s, rng, x, side, d);
+      for (int k = -3; k <= 3; ++k) {
+        s->obstacles.push_back(
+            Obstacle::Box(At(x + 0.16 * k, c.y() - side * 0.3, c.z()), {0.04, 0.04, 1.0}));
+      }
+      break;
+    }
+    case Station::kWallFar:
+      s->obstacles.push_back(Obstacle::Box(At(x, side * (d + 0.1), 0.5), {2.4, 0.2, 3.0}));
+      for (double dx : {-0.6, 0.6}) {
+        Features(s, rng, {x + dx, side * (d + 0.21), 0.2}, Eigen::Vector3d::UnitX(),
+                 Eigen::Vector3d::UnitZ(), 0.25, 0.3);
+      }
+      break;
+    case Station::kPillarRing:
+      s->obstacles.push_back(Obstacle::Cylinder(At(x, side * (d + 0.4), 0.5 * (kSeabedTop + top)),
+                                                0.4, top - kSeabedTop));
+      RingFeatures(s, rng, x, side * (d + 0.4), 0.4, -0.1, 0.5);
+      break;
+    case Station::kColumns: {
+      BlockWithPatch(s, rng, x, side, d);
+      for (double dx : {-0.3, 0.0, 0.3}) {
+        s->obstacles.push_back(Obstacle::Cylinder(
+            At(x + dx, side * (d - 0.35), 0.5 * (kSeabedTop + top)), 0.06, top - kSeabedTop));
+      }
+      break;
+    }
+  }
+}
+}  // namespace
+
+BuiltinScene OccluderScene(std::uint64_t seed) {
+  BuiltinScene b = Route("occluders:" + std::to_string(seed),
+                         "16 m past six stations of patches behind plates, grates, walls, columns");
+  Seabed(&b.scene);
+  Rng rng(0x0cc1dULL + 15485863 * seed);
+  std::vector<Station> kinds = {Station::kOpen,    Station::kPlate,      Station::kGrate,
+                                Station::kWallFar, Station::kPillarRing, Station::kColumns};
+  for (std::size_t i = kinds.size() - 1; i > 0; --i) {  // Fisher-Yates, seeded
+    const auto j = static_cast<std::size_t>(rng.Uniform(0, double(i) + 1 - 1e-9));
+    std::swap(kinds[i], kinds[j]);
+  }
+  const double first_side = rng.Uniform(0, 1) < 0.5 ? 1.0 : -1.0;
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    const double x = 2.0 + 2.6 * double(i) + rng.Uniform(-0.3, 0.3);
+    const double side = i % 2 == 0 ? first_side : -first_side;
+    AddStation(&b.scene, &rng, kinds[i], x, side, rng.Uniform(1.6, 2.4));
+  }
+  return b;
+}
+
 std::vector<std::string> HardSceneNames() {
   return {"seabed_pillars",  "seabed_hull", "ledge",
           "column_forest:1", "wall_gap",    "dense_clutter:1"};

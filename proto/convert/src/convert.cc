@@ -247,19 +247,39 @@ Status ExtractionFromProto(const v1::ExtractionOptions& in, ExtractionOptions* e
   return Status::Ok();
 }
 
+// Points and normals read as sent; their ranges are the planner's (CheckObjectivePoints), checked
+// under the proto's field names `<field>.points` and `<field>.normals`.
 Status PointSetFromProto(const std::string& field,
-                         const google::protobuf::RepeatedPtrField<v1::Vector3>& in,
-                         std::vector<Eigen::Vector3d>* out) {
-  if (static_cast<std::size_t>(in.size()) > kMaxObjectivePoints) {
-    return Invalid(field, "holds " + std::to_string(in.size()) + " points, more than " +
-                              std::to_string(kMaxObjectivePoints));
+                         const google::protobuf::RepeatedPtrField<v1::Vector3>& points,
+                         const google::protobuf::RepeatedPtrField<v1::Vector3>& normals,
+                         std::vector<Eigen::Vector3d>* out_points,
+                         std::vector<Eigen::Vector3d>* out_normals) {
+  if (static_cast<std::size_t>(points.size()) > kMaxObjectivePoints) {  // before copying them
+    return CheckObjectivePoints(
+        field + ".points", std::vector<Eigen::Vector3d>(static_cast<std::size_t>(points.size())));
   }
-  for (int k = 0; k < in.size(); ++k) {
-    const Eigen::Vector3d q = FromProto(in.Get(k));
-    if (!q.allFinite()) {
-      return Invalid(field + "[" + std::to_string(k) + "]", "coordinates must be finite");
+  for (const v1::Vector3& q : points) out_points->push_back(FromProto(q));
+  for (const v1::Vector3& n : normals) out_normals->push_back(FromProto(n));
+  return CheckObjectivePoints(field + ".points", *out_points, field + ".normals", *out_normals);
+}
+
+// PlanRequest.user_objectives with user_objective_points beside them (empty, or one set each).
+Status UserObjectivesFromProto(const v1::PlanRequest& in, std::vector<ObjectivePoints>* out) {
+  const int n = in.user_objectives_size(), sets = in.user_objective_points_size();
+  if (sets != 0 && sets != n) {
+    return Invalid("user_objective_points", "has " + std::to_string(sets) + " sets for " +
+                                                std::to_string(n) +
+                                                " user_objectives (empty or one each)");
+  }
+  for (int i = 0; i < n; ++i) {
+    ObjectivePoints o{FromProto(in.user_objectives(i)), {}, {}};
+    if (sets != 0) {
+      const v1::ObjectivePointSet& set = in.user_objective_points(i);
+      AQUAVIS_RETURN_IF_ERROR(PointSetFromProto("user_objective_points[" + std::to_string(i) + "]",
+                                                set.points(), set.normals(), &o.points,
+                                                &o.normals));
     }
-    out->push_back(q);
+    out->push_back(std::move(o));
   }
   return Status::Ok();
 }
@@ -278,8 +298,8 @@ Status MemoryFromProto(const v1::ObjectiveMemory& in, const ObjectiveMemoryOptio
     o.position = FromProto(in.objectives(i).position());
     o.stamp = in.objectives(i).stamp();
     if (!o.position.allFinite()) return Invalid(field + ".position", "coordinates must be finite");
-    AQUAVIS_RETURN_IF_ERROR(
-        PointSetFromProto(field + ".points", in.objectives(i).points(), &o.points));
+    AQUAVIS_RETURN_IF_ERROR(PointSetFromProto(field, in.objectives(i).points(),
+                                              in.objectives(i).normals(), &o.points, &o.normals));
     if (!stamps.insert(o.stamp).second) {
       return Invalid(field + ".stamp", "duplicate stamp " + std::to_string(o.stamp));
     }
@@ -294,6 +314,7 @@ void MemoryToProto(const std::vector<StoredObjective>& memory, v1::ObjectiveMemo
     *p->mutable_position() = ToProto(o.position);
     p->set_stamp(o.stamp);
     for (const Eigen::Vector3d& q : o.points) *p->add_points() = ToProto(q);
+    for (const Eigen::Vector3d& q : o.normals) *p->add_normals() = ToProto(q);
   }
 }
 
@@ -421,7 +442,7 @@ StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits)
   AQUAVIS_RETURN_IF_ERROR(SceneFromProto(in.scene(), &r.scene));
   AQUAVIS_RETURN_IF_ERROR(ExtractionFromProto(in.extraction(), &r.extraction, &r.memory_options));
   AQUAVIS_RETURN_IF_ERROR(MemoryFromProto(in.memory(), r.memory_options, &r.memory));
-  for (const v1::Vector3& v : in.user_objectives()) r.user_objectives.push_back(FromProto(v));
+  AQUAVIS_RETURN_IF_ERROR(UserObjectivesFromProto(in, &r.user_objectives));
 
   const v1::Weights& w = in.weights();
   if (w.has_t_w()) r.weights.t_w = w.t_w();
@@ -512,7 +533,7 @@ StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const 
   unlimited.capacity = static_cast<std::size_t>(in.memory().objectives_size()) + 1;
   std::vector<StoredObjective> memory;
   AQUAVIS_RETURN_IF_ERROR(MemoryFromProto(in.memory(), unlimited, &memory));
-  for (const StoredObjective& o : memory) c.objectives.push_back({o.position, o.points});
+  for (const StoredObjective& o : memory) c.objectives.push_back({o.position, o.points, o.normals});
   if (in.objective_points_size() != 0 && in.objective_points_size() != in.objectives_size()) {
     return Invalid("objective_points", "has " + std::to_string(in.objective_points_size()) +
                                            " sets for " + std::to_string(in.objectives_size()) +
@@ -523,10 +544,12 @@ StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const 
     if (!v.allFinite()) {
       return Invalid("objectives[" + std::to_string(i) + "]", "coordinates must be finite");
     }
-    ObjectivePoints o{v, {}};
+    ObjectivePoints o{v, {}, {}};
     if (in.objective_points_size() != 0) {
+      const v1::ObjectivePointSet& set = in.objective_points(i);
       AQUAVIS_RETURN_IF_ERROR(PointSetFromProto("objective_points[" + std::to_string(i) + "]",
-                                                in.objective_points(i).points(), &o.points));
+                                                set.points(), set.normals(), &o.points,
+                                                &o.normals));
     }
     c.objectives.push_back(std::move(o));
   }
@@ -739,6 +762,7 @@ void PointSetsToProto(const std::vector<ObjectivePoints>& objectives,
   for (const ObjectivePoints& o : objectives) {
     v1::ObjectivePointSet* p = out->Add();
     for (const Eigen::Vector3d& q : o.points) *p->add_points() = ToProto(q);
+    for (const Eigen::Vector3d& q : o.normals) *p->add_normals() = ToProto(q);
   }
 }
 

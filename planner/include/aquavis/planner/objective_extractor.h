@@ -45,18 +45,23 @@ StatusOr<ExtractionResult> ExtractObjectives(const PointCloud& features,
 std::vector<Eigen::Vector3d> ClusterCentroids(const PointCloud& points, const DbscanResult& result,
                                               std::vector<int>* sizes = nullptr);
 
-/// Each cluster's centroid and up to `max_points` representative points (the farthest-point
-/// subsample of ExtractionOptions::objective_points), in cluster-id order.
+/// Each cluster's centroid, up to `max_points` representative points (the farthest-point
+/// subsample of ExtractionOptions::objective_points) and their normals (SurfaceNormals over the
+/// cluster's points within `normal_radius`; ExtractObjectives passes DBSCAN's eps, the scale the
+/// cluster was found at), in cluster-id order.
 std::vector<ObjectivePoints> ClusterObjectives(const PointCloud& points, const DbscanResult& result,
-                                               int max_points);
+                                               int max_points, double normal_radius);
 /// The objectives the planner uses: memory positions followed by the user-defined ones.
 /// User objectives must be finite (error names "user_objectives[i]").
 StatusOr<std::vector<Eigen::Vector3d>> CombineObjectives(
     const ObjectiveMemory& memory, const std::vector<Eigen::Vector3d>& user_objectives);
 
-/// The same with the memory's representative points (a user objective: its centre alone).
+/// The same with the memory's representative points and normals, then the user objectives with
+/// theirs (a user objective without points: its centre alone). Errors name
+/// "user_objectives[i]" (the centre, "coordinates must be finite") and
+/// "user_objectives[i].points" / ".normals" (CheckObjectivePoints).
 StatusOr<std::vector<ObjectivePoints>> CombineObjectivePoints(
-    const ObjectiveMemory& memory, const std::vector<Eigen::Vector3d>& user_objectives);
+    const ObjectiveMemory& memory, const std::vector<ObjectivePoints>& user_objectives);
 /// PCL VoxelGrid filter (centroid per occupied voxel). Points must be finite and the cloud's box
 /// at most 2^31 - 1 cells of edge `voxel` (ExtractObjectives checks both).
 PointCloud VoxelFilter(const PointCloud& points, double voxel);

@@ -34,6 +34,8 @@ struct StoredObjective {
   /// The cluster's representative points (visibility.h), at most kMaxObjectivePoints; empty:
   /// the position alone (an old client's memory).
   std::vector<Eigen::Vector3d> points;
+  /// Their surface normals (ObjectivePoints::normals): empty, or one per point.
+  std::vector<Eigen::Vector3d> normals;
 };
 
 struct MemoryUpdateReport {

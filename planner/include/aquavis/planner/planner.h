@@ -87,7 +87,9 @@ struct PlanRequest {
   std::vector<StoredObjective> memory;
   ObjectiveMemoryOptions memory_options;
   ExtractionOptions extraction;
-  std::vector<Eigen::Vector3d> user_objectives;
+  /// Objectives the user names, planned against after the remembered ones: a centre and, if
+  /// given, representative points and their normals (ObjectivePoints; FromCentres for centres).
+  std::vector<ObjectivePoints> user_objectives;
   CostWeights weights;
   OptimizerOptions optimizer;
   PlannerOptions planner;

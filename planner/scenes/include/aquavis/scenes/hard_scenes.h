@@ -34,6 +34,13 @@ BuiltinScene WallGapScene();
 /// features on half of them.
 BuiltinScene DenseClutterScene(std::uint64_t seed);
 
+/// "occluders:N" (issue 27): six stations along the route, alternately left and right of it at 1.6
+/// to 2.4 m, each one of six kinds in a seeded order: an open feature patch on a block; the same
+/// covered by a 1 cm plate 0.25 m in front of it; a grate of 4 cm slats 0.3 m in front of one; a
+/// patch field on the far face of a 0.2 m wall; a pillar (radius 0.4 m) with features all round;
+/// three thin columns before a patch. Features 1 cm off their surfaces, 4 cm apart.
+BuiltinScene OccluderScene(std::uint64_t seed);
+
 /// The names above with seed 1 ("column_forest:1", "dense_clutter:1"), in order.
 std::vector<std::string> HardSceneNames();
 
