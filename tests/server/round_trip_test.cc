@@ -60,6 +60,20 @@ TEST(ServerTest, PlanRoundTripKeepsTheOptimizersGuarantees) {
   ASSERT_TRUE(Plan(stub.get(), req, &again).ok());
   EXPECT_EQ(again.memory_update().added(), 0);
   EXPECT_EQ(again.memory_update().merged(), first.extracted_size());
+  // Objectives' points and normals travel both ways: extracted ones carry a normal per point, and
+  // a user objective given by points is judged by them (the response returns them last).
+  const v1::StoredObjective& stored = first.memory().objectives(0);
+  EXPECT_GT(stored.points_size(), 0);
+  EXPECT_EQ(stored.normals_size(), stored.points_size());
+  ASSERT_GT(first.objective_points_size(), 0);
+  EXPECT_EQ(first.objective_points(0).normals_size(), first.objective_points(0).points_size());
+  req.clear_memory();
+  *req.add_user_objectives() = first.objectives(0);
+  *req.add_user_objective_points() = first.objective_points(0);
+  ASSERT_TRUE(Plan(stub.get(), req, &again).ok());
+  const v1::ObjectivePointSet& mine = again.objective_points(again.objective_points_size() - 1);
+  ASSERT_EQ(mine.points_size(), first.objective_points(0).points_size());
+  EXPECT_EQ(mine.normals(0).x(), first.objective_points(0).normals(0).x());
 }
 
 TEST(ServerTest, ExtractAndEvaluateRoundTrips) {

@@ -264,8 +264,8 @@ BuiltinScene OccluderScene(std::uint64_t seed) {
 }
 
 std::vector<std::string> HardSceneNames() {
-  return {"seabed_pillars",  "seabed_hull", "ledge",
-          "column_forest:1", "wall_gap",    "dense_clutter:1"};
+  return {"seabed_pillars", "seabed_hull",     "ledge",      "column_forest:1",
+          "wall_gap",       "dense_clutter:1", "occluders:1"};
 }
 
 PointCloud SampleSurface(const Obstacle& o, double spacing) {

@@ -41,7 +41,7 @@ BuiltinScene DenseClutterScene(std::uint64_t seed);
 /// three thin columns before a patch. Features 1 cm off their surfaces, 4 cm apart.
 BuiltinScene OccluderScene(std::uint64_t seed);
 
-/// The names above with seed 1 ("column_forest:1", "dense_clutter:1"), in order.
+/// The names above with seed 1 ("column_forest:1", "dense_clutter:1", "occluders:1"), in order.
 std::vector<std::string> HardSceneNames();
 
 /// Points every `spacing` metres (at most) on the surface of a primitive (box, sphere, cylinder;
