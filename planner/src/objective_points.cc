@@ -76,7 +76,7 @@ std::vector<Eigen::Vector3d> SurfaceNormals(const std::vector<Eigen::Vector3d>& 
     const Eigen::Matrix3d cov = outer / double(n) - mean * mean.transpose();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
     if (eig.info() != Eigen::Success) continue;
-    const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
+    const Eigen::Vector3d& lambda = eig.eigenvalues();  // ascending
     if (!(lambda[1] > 0) || lambda[0] > kMaxNormalFlatness * lambda[1]) continue;
     Eigen::Vector3d normal = eig.eigenvectors().col(0).normalized();
     Eigen::Index largest = 0;

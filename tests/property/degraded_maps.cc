@@ -254,8 +254,8 @@ void RunOne(const aquavis::BuiltinScene& truth, const aquavis::BuiltinScene& map
 bool PrintOcclusionGain(const Args& args, const std::map<std::string, Row>& rows) {
   bool every = true;
   for (const std::string& m : args.maps) {
-    const Row& aware = rows.at(m + " aquavis");
-    const Row& blind = rows.at(m + " aquavis-blind");
+    const Row& aware = rows.at(m + std::string(" aquavis"));
+    const Row& blind = rows.at(m + std::string(" aquavis-blind"));
     std::vector<double> d;
     for (const auto& [name, ma] : aware.m_true) {
       const auto b = blind.m_true.find(name);

@@ -182,7 +182,7 @@ enum class Station { kOpen, kPlate, kGrate, kWallFar, kPillarRing, kColumns };
 // patch 1 cm off that face; returns the patch centre.
 Eigen::Vector3d BlockWithPatch(Scene* s, Rng* rng, double x, double side, double d) {
   s->obstacles.push_back(Obstacle::Box(At(x, side * (d + 0.3), 0.5), {1.2, 0.6, 3.0}));
-  const Eigen::Vector3d c(x, side * (d - 0.01), 0.2);
+  Eigen::Vector3d c(x, side * (d - 0.01), 0.2);
   Features(s, rng, c, Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ(), 0.3, 0.3);
   return c;
 }
