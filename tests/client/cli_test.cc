@@ -502,6 +502,7 @@ TEST_F(CliTest, APillarsRingIsSeenAndAPlateCoveredPatchIsNot) {
   // never seen.
   v1::ObjectiveMemory centres = ex.memory();
   centres.mutable_objectives(0)->clear_points();
+  centres.mutable_objectives(0)->clear_normals();
   v1::EvaluateTrajectoryResponse old;
   evaluate(pillar, centres, path, &old);
   EXPECT_EQ(old.metrics().m(), 0.0);
