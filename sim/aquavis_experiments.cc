@@ -256,7 +256,7 @@ void LoopDeviations(std::ostream& md) {
         "pass); the legs (descent from 2.5 m above the pass, ascent after it) are ours, the "
         "paper shows them only in its figure. Feature M is given over the whole run and over the "
         "pass alone, the paper's \"excluding ascent and descent\".\n"
-        "- The alignment term is squared; the paper's Eq. spec_align is the unsquared norm, "
+        "- The alignment term is squared; the paper's Eq. spec_align (7) is the unsquared norm, "
         "available as `PlanOptions.alignment = NORM`. Measured on Table I in the sensitivity "
         "section below; the closed loop uses the squared term.\n"
         "- Plans keep d_safe plus a 0.15 m tracking margin (0.75 m), and a plan whose predicted "
@@ -539,7 +539,7 @@ std::string SensitivitySection(const SensitivityResult& res, const Args& args,
 // the coefficients side by side, and the verdict counts of each.
 std::string AlignmentSection(const SensitivityResult& squared, const SensitivityResult& norm) {
   std::ostringstream md;
-  md << "### The paper's alignment term (Eq. spec_align unsquared)\n\nThe same weight sets and "
+  md << "### The paper's alignment term (Eq. spec_align (7) unsquared)\n\nThe same weight sets and "
         "seed, every plan with `PlanOptions.alignment = NORM` (a_w sum |r_i|, smoothed by 1 cm "
         "at 0) instead of our squared default. "
      << norm.used << " of " << norm.runs.size() << " plans safe. Coefficients, squared / norm:\n\n"

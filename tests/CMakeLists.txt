@@ -42,8 +42,9 @@ set_tests_properties(programs.conventions PROPERTIES LABELS consumer TIMEOUT 300
 # on a debootstrap base, run on loopback, a plan through it, SIGTERM with a plan in flight.
 add_test(NAME deploy.container
   COMMAND ${CMAKE_SOURCE_DIR}/deploy/container/test.sh --prebuilt ${CMAKE_BINARY_DIR})
+# Skipped (77, with the reason) where podman cannot run at all; passes only on "PASSED".
 set_tests_properties(deploy.container PROPERTIES LABELS deploy TIMEOUT 900
-  PASS_REGULAR_EXPRESSION "container: (PASSED|SKIPPED)")
+  SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "container: PASSED")
 
 # The compose and swarm stacks (deploy/compose/test.sh, deploy/swarm/test.sh) are run by hand:
 # with them, CI would pass its 20 minutes on 2 cores (figures: docs/benchmarks.md).

@@ -9,8 +9,8 @@
 #      /metrics, runs the image's own HEALTHCHECK;
 #   5. stops it with SIGTERM (`podman stop`) while a plan is in flight: the plan must complete
 #      with an answer, the server must drain and exit 0.
-# Prints "container: PASSED ..." or fails; "container: SKIPPED: <reason>" only where podman cannot
-# run at all.
+# Prints "container: PASSED ..." and exits 0, or fails (1); where podman cannot run at all it
+# prints "container: SKIPPED: <reason>" and exits 77, which ctest reports as skipped.
 # Usage: deploy/container/test.sh [--prebuilt BUILD_DIR] [--tools BUILD_DIR]
 #   --tools: where the host's aquavis, aquavis-scene and aquavis-probe come from (default: the
 #   --prebuilt tree, else build/release).
@@ -35,13 +35,13 @@ for tool in podman:podman runc:runc debootstrap:debootstrap; do
   command -v "${tool%%:*}" >/dev/null || missing+=("${tool##*:}")
 done
 if [ ${#missing[@]} -gt 0 ]; then
-  if [ "$(id -u)" != 0 ]; then echo "container: SKIPPED: ${missing[*]} missing and not root"; exit 0; fi
+  if [ "$(id -u)" != 0 ]; then echo "container: SKIPPED: ${missing[*]} missing and not root"; exit 77; fi
   DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
     "${missing[@]}" uidmap >/dev/null
 fi
 if ! podman "${podman_flags[@]}" info >/dev/null 2>&1; then
   echo "container: SKIPPED: podman cannot run here: $(podman info 2>&1 | tail -1)"
-  exit 0
+  exit 77
 fi
 
 work=$(mktemp -d /tmp/aquavis-container.XXXXXX)

@@ -22,7 +22,7 @@ struct Candidate {
   bool converged = false;      ///< its last solve converged (or was acceptable)
   bool refined = false;        ///< from the visibility phase (false: the AquaNav phase)
   double cost = 0;             ///< the request's cost (AquaVis weights) at the trajectory
-  double m = 0;                ///< its M (Eq. eq_M_exec)
+  double m = 0;                ///< its M (Eq. eq_M_exec (1))
 };
 
 /// Index of the answer in `safe` (every entry passed the safety check), nullopt when empty.

@@ -20,7 +20,7 @@ const Eigen::Matrix3d kEye = Eigen::Matrix3d::Identity();
 
 void AddWeighted(const Mat& j, double w, Block12* h) { *h += w * j.transpose() * j; }
 
-// t_w sum_i |p_{i+1} - p_i|^2 (Eq. trajopt_obj).
+// t_w sum_i |p_{i+1} - p_i|^2 (Eq. trajopt_obj (2)).
 class TranslationTerm : public CostTerm {
  public:
   explicit TranslationTerm(double w) : w_(w) {}
@@ -111,7 +111,7 @@ class UniformityTerm : public CostTerm {
   double w_;
 };
 
-// a_w sum_{i<n-1} f(|p_i + (av(S) - eps) R_i e_x - p_{i+1}|) (Eq. spec_align): f(x) = x^2
+// a_w sum_{i<n-1} f(|p_i + (av(S) - eps) R_i e_x - p_{i+1}|) (Eq. spec_align (7)): f(x) = x^2
 // (squared) or sqrt(x^2 + delta^2) (the paper's norm, smoothed). Both are phi(|r|^2), so the
 // gradient is 2 w phi'(|r|^2) r: phi' = 1 squared, 1 / (2 sqrt(|r|^2 + delta^2)) for the norm.
 class AlignmentTerm : public CostTerm {
@@ -165,8 +165,8 @@ class AlignmentTerm : public CostTerm {
   bool norm_;
 };
 
-// v_w sum_{i>=1} smin_tau { |p_i + R_i q_c - v| : c in C, v in V } (Eqs. gen_vis, spec_vis), with
-// pseudo-Huber distances; Gauss-Newton by iteratively reweighted least squares.
+// v_w sum_{i>=1} smin_tau { |p_i + R_i q_c - v| : c in C, v in V } (Eqs. gen_vis (5), spec_vis
+// (6)), with pseudo-Huber distances; Gauss-Newton by iteratively reweighted least squares.
 class VisibilityTerm : public CostTerm {
  public:
   VisibilityTerm(double w, VisibilityInputs in) : w_(w), in_(std::move(in)) {}
@@ -200,7 +200,7 @@ class VisibilityTerm : public CostTerm {
   }
 
  private:
-  // Every camera's projected point (Eq. spec_vis) against every objective at state i.
+  // Every camera's projected point (Eq. spec_vis (6)) against every objective at state i.
   struct Pairs {
     std::vector<Eigen::Vector3d> diff;  // projected point minus objective
     std::vector<double> dist;           // pseudo-Huber distance

@@ -22,7 +22,7 @@ struct PathGeometry {
   std::vector<Eigen::Vector3d> d;  ///< p_{i+1} - p_i
   std::vector<Eigen::Vector3d> u;  ///< d_i / l_i
   std::vector<double> len;         ///< l_i
-  double av = 0;                   ///< av(S) = mean l_i (Eq. ave_length)
+  double av = 0;                   ///< av(S) = mean l_i (Eq. ave_length (8))
 
   static PathGeometry Of(const TrajectoryStates& s);
 };

@@ -1,4 +1,4 @@
-// The soft minimum -tau log sum_j exp(-d_j / tau) of the visibility cost (Eq. gen_vis) and the
+// The soft minimum -tau log sum_j exp(-d_j / tau) of the visibility cost (Eq. gen_vis (5)) and the
 // clearance constraints: below min d_j by at most tau log(count), smooth where the minimum changes.
 #pragma once
 

@@ -59,7 +59,7 @@ StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
   for (std::size_t i = 0; i + 1 < n; ++i) {
     m.path_length += (traj[i + 1].position - traj[i].position).norm();
   }
-  const double av = m.path_length / double(n - 1);  // Eq. ave_length
+  const double av = m.path_length / double(n - 1);  // Eq. ave_length (8)
 
   double sum_obj = 0, sum_align = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -69,7 +69,7 @@ StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
     s.visible_objectives = VisibleObjectives(traj[i], objectives, &s.points_seen);
     if (!s.visible_objectives.empty()) ++m.states_seeing;
 
-    // Eq. gen_vis with the single projected point per camera of Eq. spec_vis.
+    // Eq. gen_vis (5) with the single projected point per camera of Eq. spec_vis (6).
     if (!objectives.empty() && !robot_.cameras.empty()) {
       double best = std::numeric_limits<double>::infinity();
       for (const Camera& cam : robot_.cameras) {
@@ -80,7 +80,7 @@ StatusOr<TrajectoryMetrics> TrajectoryEvaluator::Evaluate(
       s.d_obj = best;
       sum_obj += best;
     }
-    // Eq. spec_align.
+    // Eq. spec_align (7).
     if (i + 1 < n) {
       const Eigen::Vector3d ahead =
           traj[i].ToWorld(Eigen::Vector3d(av - options_.align_epsilon, 0, 0));

@@ -80,7 +80,7 @@ TEST(PlannerTest, EveryBuiltinSceneIsSafeInBothModes) {
   }
 }
 
-// The paper's unsquared alignment term (Eq. spec_align) plans as safely, and still sees.
+// The paper's unsquared alignment term (Eq. spec_align (7)) plans as safely, and still sees.
 TEST(PlannerTest, ThePapersUnsquaredAlignmentPlansSafely) {
   PlanRequest req = RequestFor(PillarsScene());
   req.optimizer.alignment = AlignmentForm::kNorm;

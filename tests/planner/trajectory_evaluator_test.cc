@@ -142,7 +142,7 @@ TEST(TrajectoryEvaluatorTest, DObjIsDistanceFromProjectedPointToNearestObjective
   RobotModel r = SimpleRobot();
   r.cameras[0].extrinsic.translation() = V(0.3, 0, 0);
   TrajectoryEvaluator e(r, w);
-  // Projected point (Eq. spec_vis) at body (1.3, 0, 0); nearest objective 0.4 m to its side.
+  // Projected point (Eq. spec_vis (6)) at body (1.3, 0, 0); nearest objective 0.4 m to its side.
   auto m = e.Evaluate(Line({V(0, 0, 0), V(1, 0, 0)}), {V(1.3, 0.4, 0), V(5, 5, 5)});
   EXPECT_NEAR(m->states[0].d_obj, 0.4, 1e-12);
   EXPECT_NEAR(m->states[1].d_obj, std::hypot(1.0, 0.4), 1e-12);

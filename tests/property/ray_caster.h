@@ -55,7 +55,7 @@ bool CasterSees(const std::vector<Obstacle>& prims, const VoxelSet& voxels, doub
                 const CasterFrustum& frustum = {},
                 const Eigen::Vector3d& normal = Eigen::Vector3d::Zero());
 
-/// M (the paper's Eq. eq_M_exec): the fraction of `states` at which some camera sees some point
+/// M (the paper's Eq. eq_M_exec (1)): the fraction of `states` at which some camera sees some point
 /// of some objective (each objective a list of world points), against `prims` alone.
 double CasterM(const std::vector<Obstacle>& prims, const std::vector<CasterCamera>& cameras,
                const std::vector<Pose>& states,

@@ -1,6 +1,6 @@
 // Collision index of a Scene (FCL underneath): signed distances from the robot body at a pose, and
-// from the convex hull of the body at two consecutive poses (the swept volume L of Eq. HH_s), to
-// the scene's obstacles, with witness points and normal for gradients.
+// from the convex hull of the body at two consecutive poses (the swept volume L of Eq. HH_s (4)),
+// to the scene's obstacles, with witness points and normal for gradients.
 //
 // Broadphase: obstacles sit in an FCL dynamic AABB tree. A query with reach r examines only the
 // obstacles whose bounding boxes come within r of the query volume's bounding box, so cost grows
@@ -152,7 +152,7 @@ class CollisionWorld {
   /// The same, stopping early (status kCancelled, naming the stage) when `stop` fires: checked
   /// after voxelization and every kStopCheckEvery collision objects, so a large index gives up
   /// within milliseconds of a deadline. (FCL's tree build over all objects is one call; its cost
-  /// is bounded by the request cost limits, request_cost.h.)
+  /// is bounded by the service's request cost limits: convert::Limits, scene_cost.h.)
   static StatusOr<CollisionWorld> Create(const Scene& scene, const CollisionWorldOptions& options,
                                          const StopCondition& stop);
   static constexpr std::size_t kStopCheckEvery = 1024;
@@ -181,7 +181,7 @@ class CollisionWorld {
   /// Signed distance from the body box (extents `body_size`) at `pose` to the scene.
   DistanceResult BodyDistance(const Eigen::Vector3d& body_size, const Pose& pose,
                               const DistanceQuery& query = {}) const;
-  /// Signed distance from the convex hull of the body at `a` and at `b` (Eq. HH_s's L) to the
+  /// Signed distance from the convex hull of the body at `a` and at `b` (Eq. HH_s (4)'s L) to the
   /// scene.
   DistanceResult SweptDistance(const Eigen::Vector3d& body_size, const Pose& a, const Pose& b,
                                const DistanceQuery& query = {}) const;

@@ -10,24 +10,27 @@ namespace aquavis {
 
 /// The six weights of the sensitivity analysis (Table I). All >= 0. v_w = 0 is AquaNav mode.
 struct CostWeights {
-  double t_w = 1.0;   ///< translation change: sum |p_{i+1} - p_i|^2 (Eq. trajopt_obj)
+  double t_w = 1.0;   ///< translation change: sum |p_{i+1} - p_i|^2 (Eq. trajopt_obj (2))
   double r_w = 1.0;   ///< rotation change: sum |R_{i+1} - R_i|_F^2 (chordal; = 8 sin^2(theta/2))
   double o_w = 20.0;  ///< obstacle: l1 penalty weight on clearance violations (penalty form only)
   double d_w = 1.0;   ///< waypoint uniformity: sum (l_i - av(S))^2, l_i segment lengths
-  double a_w = 1.0;   ///< alignment: sum A(s_i)^2 (Eq. spec_align with av(S) of Eq. ave_length)
-  double v_w = 1.0;   ///< visibility: sum Vis(s_i) (Eq. gen_vis over the points of Eq. spec_vis)
+  double a_w =
+      1.0;  ///< alignment: sum A(s_i)^2 (Eq. spec_align (7) with av(S) of Eq. ave_length (8))
+  double v_w =
+      1.0;  ///< visibility: sum Vis(s_i) (Eq. gen_vis (5) over the points of Eq. spec_vis (6))
 
   Status Validate(const std::string& prefix = "") const;
 };
 
-/// How the swept-hull clearance (Eq. HH_s) enters the NLP.
+/// How the swept-hull clearance (Eq. HH_s (4)) enters the NLP.
 enum class CollisionForm {
   kConstraint,  ///< sd(L_k) >= d_safe as Ipopt inequality constraints (default; measured better)
   kPenalty,     ///< TrajOpt's l1 penalty o_w * sum max(0, d_safe - sd(L_k)), via slack variables
 };
 const char* ToString(CollisionForm form);
 
-/// How the alignment term (Eq. spec_align) measures r_i = p_i + (av(S) - eps) R_i e_x - p_{i+1}.
+/// How the alignment term (Eq. spec_align (7)) measures r_i = p_i + (av(S) - eps) R_i e_x -
+/// p_{i+1}.
 enum class AlignmentForm {
   /// a_w sum |r_i|^2 (default): smooth, its Gauss-Newton block exact; what the measured
   /// defaults and benchmarks use.

@@ -53,7 +53,7 @@ struct PlannerOptions {
   bool sample_first_when_blocked = true;
   /// The AquaVis refinement pulls state i's cameras only towards the objectives some point of
   /// which has a free sight line (visibility.h) from that state of the AquaNav answer it starts
-  /// from, whatever the body's orientation; the others add nothing to its cost (Eqs. gen_vis,
+  /// from, whatever the body's orientation; the others add nothing to its cost (Eqs. gen_vis (5),
   /// spec_vis over the visible pairs). Chosen by measurement (docs/benchmarks.md, "Occlusion in
   /// the optimizer"). false: every pair, as the paper.
   bool occlusion_aware_visibility = true;
@@ -64,8 +64,8 @@ struct PlannerOptions {
   /// goal) and |v - (p_start + t a)| <= |a| (no farther from the straight path than its length,
   /// so a vehicle approaching the goal from the side is not sent to a far objective); the
   /// others stay in the memory. For receding-horizon replanning: without it the greedy visibility
-  /// cost (Eq. gen_vis) keeps pulling the vehicle back to an objective it has passed (or past the
-  /// goal to one beyond it), and a plan near the end of a mission lingers there.
+  /// cost (Eq. gen_vis (5)) keeps pulling the vehicle back to an objective it has passed (or past
+  /// the goal to one beyond it), and a plan near the end of a mission lingers there.
   bool objectives_ahead_only = false;
   RrtOptions rrt;
   /// Reported-safe trajectories clear every obstacle by at least d_safe - this, metres, >= 0.

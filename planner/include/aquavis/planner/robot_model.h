@@ -33,8 +33,8 @@ struct RobotModel {
   Eigen::Vector3d body_size{0.65, 0.45, 0.13};
   std::vector<Camera> cameras;
   double clearance = 0.6;  ///< d_safe: required distance body-to-obstacle, metres, >= 0
-  double d_vis = 1.0;      ///< desired viewing distance of an objective (Eq. spec_vis), metres, > 0
-  double speed = 0.4;      ///< cruise speed of the waypoint follower, m/s, > 0
+  double d_vis = 1.0;  ///< desired viewing distance of an objective (Eq. spec_vis (6)), metres, > 0
+  double speed = 0.4;  ///< cruise speed of the waypoint follower, m/s, > 0
 
   /// Checks every field; the error names the field, e.g. "cameras[1].hfov: must be in (0, pi),
   /// got 4.2". `prefix` is prepended to field names ("robot." gives "robot.cameras[1].hfov").

@@ -1,16 +1,17 @@
 // Scores a trajectory (sequence of poses) against a robot, a scene and a set of objectives: the
 // metrics every comparison in the paper is made with.
 //
-//   M       (Eq. eq_M_exec) = |{ s_i : F_{s_i} ∩ V != ∅ }| / n, where an objective v is in F_s when
+//   M       (Eq. eq_M_exec (1)) = |{ s_i : F_{s_i} ∩ V != ∅ }| / n, where an objective v is in F_s
+//   when
 //           some camera sees one of its points (visibility.h: in the frustum and, with
 //           check_occlusion, the sight line free but for the world's sight tolerance).
-//   d_obj(s)   (Eq. gen_vis with Eq. spec_vis) = min over cameras c and objectives v of
+//   d_obj(s)   (Eq. gen_vis (5) with Eq. spec_vis (6)) = min over cameras c and objectives v of
 //              | T_w^s T_r^c [d_vis 0 0 1]^T - v |.
-//   d_align(s_i) (Eq. spec_align, i = 1..n-1) = | T_w^{s_i} [av(S) - eps 0 0 1]^T - p_{i+1} |,
-//              av(S) = path length / (n - 1) (Eq. ave_length).
+//   d_align(s_i) (Eq. spec_align (7), i = 1..n-1) = | T_w^{s_i} [av(S) - eps 0 0 1]^T - p_{i+1} |,
+//              av(S) = path length / (n - 1) (Eq. ave_length (8)).
 //   clearance: signed distance body-to-scene at every state, and for every segment a lower bound
 //              on the clearance of the follower's continuous motion (position linear, orientation
-//              slerp): the swept hull of Eq. HH_s, subdivided and reduced by the rotation sweep
+//              slerp): the swept hull of Eq. HH_s (4), subdivided and reduced by the rotation sweep
 //              bound where the orientation changes (motion_clearance.h). collision_free = min
 //              segment clearance >= d_safe - tolerance.
 #pragma once

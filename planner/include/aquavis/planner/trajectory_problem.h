@@ -14,14 +14,14 @@
 // 90-degree rolls included); increments are bounded to |w| components <= 2 rad.
 //
 // Cost (weights in CostWeights; l_i = sqrt(|p_{i+1} - p_i|^2 + delta^2), av(S) = mean l_i):
-//   t_w sum_i |p_{i+1} - p_i|^2                                   translation (Eq. trajopt_obj)
+//   t_w sum_i |p_{i+1} - p_i|^2                                   translation (Eq. trajopt_obj (2))
 //   r_w sum_i |R_{i+1} - R_i|_F^2                                  rotation
 //   d_w sum_i (l_i - av(S))^2                                       waypoint uniformity
-//   a_w sum_{i<n-1} |p_i + (av(S) - eps) R_i e_x - p_{i+1}|^2        alignment (Eq. spec_align)
-//   v_w sum_{i>=1} smin_tau { |p_i + R_i q_c - v| : c in C, v in V }  visibility (Eqs. gen_vis,
+//   a_w sum_{i<n-1} |p_i + (av(S) - eps) R_i e_x - p_{i+1}|^2        alignment (Eq. spec_align (7))
+//   v_w sum_{i>=1} smin_tau { |p_i + R_i q_c - v| : c in C, v in V }  visibility (Eqs. gen_vis (5),
 //        spec_vis), q_c = T_r^c [d_vis 0 0 1]^T, smin_tau = -tau log sum exp(-d / tau)
 //   o_w sum_k t_k                                                   obstacle (penalty form)
-// Constraints, one per segment k (the swept hull L_k of states k and k+1, Eq. HH_s, less the
+// Constraints, one per segment k (the swept hull L_k of states k and k+1, Eq. HH_s (4), less the
 // rotation sweep bound delta_k of motion_clearance.h, so that the follower's continuous motion
 // clears d_safe and not only the hull; r = half the body diagonal):
 //   delta_k = r (1 - sqrt(1 - |R_{k+1} - R_k|_F^2 / 8)) = r (1 - cos(theta_k / 2))
