@@ -1,6 +1,6 @@
 // Service benchmarks against the real aquavis-server on loopback (results: docs/benchmarks.md).
 //
-//   service_bench [--sections overhead,stop,throughput] [--calls N]
+//   service_bench [--sections overhead,stop,throughput,frontend] [--calls N]
 //
 // overhead:   ExtractObjectives and Plan with 10k, 100k and 1M-point feature clouds: the time the
 //             client observes against the time the worker reports, so the difference is the cost
@@ -10,11 +10,13 @@
 // throughput: the same mix of plans (Pillars, Shipwreck, clutter seeds) from 4 client threads
 //             against a server with 1 and then 2 solver workers, side by side in one run.
 #include <grpcpp/grpcpp.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 #include <string>
@@ -22,6 +24,7 @@
 #include <vector>
 
 #include "aquavis/convert/convert.h"
+#include "aquavis/planner/rng.h"
 #include "aquavis/program/flag_table.h"
 #include "server_process.h"
 
@@ -188,6 +191,53 @@ void Throughput(int calls) {
   std::printf("| 2 | %.1f | %.2f |\n", two, two / one);
 }
 
+// The front end's cost on one request of `points` obstacle points (uniform in a 20 m cube): the
+// parse alone (what a front end that checked only byte lengths, the point limit and the budget
+// would pay: those read sizes, not points) against the parse and the full conversion
+// (FromProto, which the front end runs). Medians of `runs`, in one process, side by side.
+void FrontEnd(int runs) {
+  // As the server's main() does: cloud-sized buffers stay in the heap and are reused.
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  std::printf(
+      "\n## The front end's cost per Plan request (medians of %d)\n\n"
+      "| points | request MB | parse ms | parse + full conversion ms |\n"
+      "|---:|---:|---:|---:|\n",
+      runs);
+  for (const std::size_t points : {std::size_t(100000), std::size_t(1000000)}) {
+    aquavis::Scene scene;
+    aquavis::Rng rng(7);
+    for (std::size_t i = 0; i < points; ++i) {
+      scene.obstacle_cloud.emplace_back(float(rng.Uniform(-10, 10)), float(rng.Uniform(5, 25)),
+                                        float(rng.Uniform(-10, 10)));
+    }
+    const std::string bytes =
+        aquavis::convert::ToPlanRequest(aquavis::Pose(), {5, 0, 0}, scene).SerializeAsString();
+    std::vector<double> parse, full;
+    for (int r = 0; r < runs; ++r) {
+      for (int k = 0; k < 2; ++k) {
+        const int mode = (k + r) % 2;  // each first in turn
+        const auto t0 = std::chrono::steady_clock::now();
+        v1::PlanRequest msg;
+        if (!msg.ParseFromString(bytes)) std::abort();
+        bool ok = true;
+        if (mode == 1) ok = aquavis::convert::FromProto(msg, {}).ok();
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                .count();
+        if (!ok) std::abort();
+        (mode == 0 ? parse : full).push_back(ms);
+      }
+    }
+    const auto median = [](std::vector<double> v) {
+      std::sort(v.begin(), v.end());
+      return v[v.size() / 2];
+    };
+    std::printf("| %zu | %.1f | %.2f | %.2f |\n", points, double(bytes.size()) / 1e6, median(parse),
+                median(full));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -197,7 +247,8 @@ int main(int argc, char** argv) {
       "service_bench",
       "The service end to end against real servers on loopback: "
       "overhead per call, stop latency, throughput with 1 and 2 workers.");
-  t.List("--sections", &sections, {"overhead", "stop", "throughput"}, "LIST", "what to measure");
+  t.List("--sections", &sections, {"overhead", "stop", "throughput", "frontend"}, "LIST",
+         "what to measure (frontend: the front end's parse and checks, not in the default)");
   t.Int("--calls", &calls, 0, 1000000, "N",
         "calls per measurement (0: 5 for overhead and stop, 100 for throughput)");
   t.ExitCode(0, "the tables were printed");
@@ -208,5 +259,6 @@ int main(int argc, char** argv) {
   if (has("overhead")) Overhead(calls > 0 ? calls : 5);
   if (has("stop")) StopLatency(calls > 0 ? calls : 5);
   if (has("throughput")) Throughput(calls > 0 ? calls : 100);
+  if (has("frontend")) FrontEnd(calls > 0 ? calls : 9);
   return 0;
 }

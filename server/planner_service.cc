@@ -97,7 +97,9 @@ grpc::Status Check(const std::string& bytes, const Limits& limits, std::size_t* 
   *points = RequestPoints(msg);
   auto call = FromProto(msg, limits);
   if (!call.ok()) return ToGrpc(call.status());
-  if constexpr (std::is_same_v<Proto, v1::PlanRequest>) *budget = call->planner.time_budget;
+  if constexpr (std::is_same_v<Proto, v1::PlanRequest>) {
+    *budget = call->request().planner.time_budget;
+  }
   return grpc::Status::OK;
 }
 

@@ -50,14 +50,15 @@ void Plan(const worker::WorkerRequest& job, const std::atomic<bool>* cancel,
               reply);
     return;
   }
+  // The front end settled the budget (FromProto against the server's limits) and sent it in the
+  // job; converted here with it as both default and cap, the request carries exactly it.
   const double budget = job.time_budget() > 0 ? job.time_budget() : convert::kDefaultBudget;
-  StatusOr<PlanRequest> req = FromProto(in, Limits::Unlimited(budget));
+  const StatusOr<ValidatedPlanRequest> req = FromProto(in, Limits::Unlimited(budget));
   reply->set_points(RequestPoints(in));
   if (!req.ok()) {
     SetStatus(ToGrpc(req.status()), reply);
     return;
   }
-  req->planner.time_budget = budget;
   const Clock::time_point t0 = Clock::now();
   // The deadline first: when it has passed, gRPC cancels the call too, and the deadline is the
   // reason to report.
@@ -88,7 +89,7 @@ void Plan(const worker::WorkerRequest& job, const std::atomic<bool>* cancel,
   if (!status.ok()) return;
   v1::PlanResponse out;
   ToProto(res, budget, &out);
-  ToProto(req->robot, out.mutable_robot());
+  ToProto(req->request().robot, out.mutable_robot());
   out.SerializeToString(reply->mutable_response());
 }
 

@@ -729,7 +729,15 @@ Status CollisionWorld::Impl::BuildObjects(const StopCondition& stop) {
 StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
                                                 const CollisionWorldOptions& options,
                                                 const StopCondition& stop) {
-  if (Status s = scene.Validate("scene."); !s.ok()) return s;
+  StatusOr<ValidatedScene> valid = ValidatedScene::Check(scene, "scene.");
+  if (!valid.ok()) return valid.status();
+  return Create(*valid, options, stop);
+}
+
+StatusOr<CollisionWorld> CollisionWorld::Create(const ValidatedScene& valid,
+                                                const CollisionWorldOptions& options,
+                                                const StopCondition& stop) {
+  const Scene& scene = valid.get();
   auto impl = std::make_unique<Impl>();
   impl->options = options;
   impl->obstacles = scene.obstacles;

@@ -243,19 +243,28 @@ const char* ToString(NeighborIndex index) {
   return "unknown";
 }
 
+Status DbscanOptions::Validate(const std::string& prefix) const {
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckPositive(prefix + "eps", eps));
+  if (min_points < 1) {
+    return Status::InvalidArgument(prefix + "min_points",
+                                   "must be >= 1, got " + std::to_string(min_points));
+  }
+  return Status::Ok();
+}
+
 StatusOr<DbscanResult> Dbscan(const PointCloud& points, const DbscanOptions& params,
                               NeighborIndex index) {
-  if (!(std::isfinite(params.eps) && params.eps > 0)) {
-    return Status::InvalidArgument("eps", "must be finite and > 0, got " + checks::Num(params.eps));
-  }
-  if (params.min_points < 1) {
-    return Status::InvalidArgument("min_points",
-                                   "must be >= 1, got " + std::to_string(params.min_points));
-  }
+  AQUAVIS_RETURN_IF_ERROR(params.Validate());
   if (const long bad = FirstNonFinitePoint(points); bad >= 0) {
     return Status::InvalidArgument("points[" + std::to_string(bad) + "]",
                                    "coordinates must be finite");
   }
+  return internal::DbscanOnCheckedPoints(points, params, index);
+}
+
+StatusOr<DbscanResult> internal::DbscanOnCheckedPoints(const PointCloud& points,
+                                                       const DbscanOptions& params,
+                                                       NeighborIndex index) {
   if (points.size() >= std::numeric_limits<std::uint32_t>::max()) {
     return Status::ResourceExhausted("points: more than 2^32 - 1 points");
   }

@@ -11,6 +11,11 @@
 
 namespace aquavis::internal {
 
+/// Dbscan for points and options already checked (finite points, DbscanOptions::Validate): a
+/// validated request's feature cloud is not scanned again (ValidatedPlanRequest).
+StatusOr<DbscanResult> DbscanOnCheckedPoints(const PointCloud& points, const DbscanOptions& params,
+                                             NeighborIndex index);
+
 /// Union-find over point positions with path halving; the root is the smallest position.
 class UnionFind {
  public:

@@ -1,6 +1,8 @@
 #include "aquavis/planner/objective_extractor.h"
 
 #include "aquavis/planner/field_checks.h"
+#include "dbscan_core.h"
+#include "extraction.h"
 
 #include <algorithm>
 #include <limits>
@@ -51,23 +53,27 @@ std::vector<ObjectivePoints> ClusterObjectives(const PointCloud& points, const D
   return out;
 }
 
+Status ExtractionOptions::Validate(const std::string& prefix) const {
+  AQUAVIS_RETURN_IF_ERROR(dbscan.Validate(prefix));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckNonNegative(prefix + "prefilter_voxel", prefilter_voxel));
+  return checks::CheckIntRange(prefix + "objective_points", objective_points, 1,
+                               static_cast<int>(kMaxObjectivePoints));
+}
+
 StatusOr<ExtractionResult> ExtractObjectives(const PointCloud& features,
                                              const ExtractionOptions& options,
                                              ObjectiveMemory* memory) {
-  if (!(options.prefilter_voxel >= 0 && std::isfinite(options.prefilter_voxel))) {
-    return Status::InvalidArgument(
-        "prefilter_voxel", "must be finite and >= 0, got " + checks::Num(options.prefilter_voxel));
-  }
-  if (options.objective_points < 1 ||
-      options.objective_points > static_cast<int>(kMaxObjectivePoints)) {
-    return Status::InvalidArgument(
-        "objective_points", "must be in [1, " + std::to_string(kMaxObjectivePoints) + "], got " +
-                                std::to_string(options.objective_points));
-  }
+  AQUAVIS_RETURN_IF_ERROR(options.Validate());
   if (const long bad = FirstNonFinitePoint(features); bad >= 0) {
     return Status::InvalidArgument("feature_cloud[" + std::to_string(bad) + "]",
                                    "coordinates must be finite");
   }
+  return internal::ExtractFromCheckedInput(features, options, memory);
+}
+
+StatusOr<ExtractionResult> internal::ExtractFromCheckedInput(const PointCloud& features,
+                                                             const ExtractionOptions& options,
+                                                             ObjectiveMemory* memory) {
   if (options.prefilter_voxel > 0 && !features.empty()) {
     // PCL's VoxelGrid gives up past 2^31 - 1 cells and then hands back a copy made inside the
     // library, whose allocation our build frees differently (ASan: heap-buffer-overflow in
@@ -90,7 +96,8 @@ StatusOr<ExtractionResult> ExtractObjectives(const PointCloud& features,
   const PointCloud filtered =
       options.prefilter_voxel > 0 ? VoxelFilter(features, options.prefilter_voxel) : PointCloud{};
   const PointCloud& pts = options.prefilter_voxel > 0 ? filtered : features;
-  StatusOr<DbscanResult> labels = Dbscan(pts, options.dbscan, options.index);
+  StatusOr<DbscanResult> labels =
+      internal::DbscanOnCheckedPoints(pts, options.dbscan, options.index);
   if (!labels.ok()) return labels.status();
   ExtractionResult r;
   r.points_used = pts.size();

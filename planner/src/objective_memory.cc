@@ -8,7 +8,10 @@
 namespace aquavis {
 
 Status ObjectiveMemoryOptions::Validate(const std::string& prefix) const {
-  if (capacity < 1) return Status::InvalidArgument(prefix + "capacity", "must be >= 1, got 0");
+  if (capacity < 1) {
+    return Status::InvalidArgument(prefix + "capacity",
+                                   "must be >= 1, got " + std::to_string(capacity));
+  }
   return checks::CheckNonNegative(prefix + "merge_radius", merge_radius);
 }
 

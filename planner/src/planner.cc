@@ -1,6 +1,7 @@
 #include "aquavis/planner/planner.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -14,6 +15,7 @@
 #include "aquavis/planner/visibility.h"
 #include "aquavis/planner/warm_starts.h"
 #include "attempt_runner.h"
+#include "extraction.h"
 
 namespace aquavis {
 namespace {
@@ -68,11 +70,18 @@ Status PlannerOptions::Validate(const std::string& prefix) const {
   return Status::Ok();
 }
 
-Status PlanRequest::Validate() const {
+RequestFieldNames RequestFieldNames::ProtoNames() {
+  RequestFieldNames n;
+  n.optimizer = n.planner = "options.";
+  n.memory_options = "extraction.";
+  return n;
+}
+
+Status PlanRequest::Validate(const RequestFieldNames& names) const {
   for (const Status& s :
-       {checks::CheckPose("start", start), robot.Validate("robot."), weights.Validate("weights."),
-        optimizer.Validate("optimizer."), planner.Validate("planner."),
-        memory_options.Validate("memory_options.")}) {
+       {checks::CheckPose("start", start), robot.Validate(names.robot),
+        weights.Validate(names.weights), optimizer.Validate(names.optimizer),
+        planner.Validate(names.planner), memory_options.Validate(names.memory_options)}) {
     if (!s.ok()) return s;
   }
   AQUAVIS_RETURN_IF_ERROR(checks::CheckPosition("goal", goal));
@@ -80,23 +89,10 @@ Status PlanRequest::Validate() const {
     return Status::InvalidArgument("goal", "must differ from start.position (by >= 1 mm)");
   }
   if (!aquanav_mode && weights.v_w > 0 && robot.cameras.empty()) {
-    return Status::InvalidArgument("robot.cameras", "v_w > 0 needs at least one camera");
+    return Status::InvalidArgument(names.robot + "cameras", "v_w > 0 needs at least one camera");
   }
-  AQUAVIS_RETURN_IF_ERROR(scene.Validate("scene."));
-  if (!(extraction.prefilter_voxel >= 0 && std::isfinite(extraction.prefilter_voxel))) {
-    return Status::InvalidArgument(
-        "extraction.prefilter_voxel",
-        "must be finite and >= 0, got " + checks::Num(extraction.prefilter_voxel));
-  }
-  if (!(extraction.dbscan.eps > 0 && std::isfinite(extraction.dbscan.eps))) {
-    return Status::InvalidArgument(
-        "extraction.eps", "must be finite and > 0, got " + checks::Num(extraction.dbscan.eps));
-  }
-  if (extraction.dbscan.min_points < 1) {
-    return Status::InvalidArgument(
-        "extraction.min_points",
-        "must be >= 1, got " + std::to_string(extraction.dbscan.min_points));
-  }
+  AQUAVIS_RETURN_IF_ERROR(scene.Validate(names.scene));
+  AQUAVIS_RETURN_IF_ERROR(extraction.Validate(names.extraction));
   for (std::size_t i = 0; i < user_objectives.size(); ++i) {
     const std::string field = "user_objectives[" + std::to_string(i) + "]";
     const ObjectivePoints& u = user_objectives[i];
@@ -108,6 +104,21 @@ Status PlanRequest::Validate() const {
 }
 
 namespace {
+std::atomic<std::uint64_t> checks_made{0};
+}  // namespace
+
+StatusOr<ValidatedPlanRequest> ValidatedPlanRequest::Check(PlanRequest request,
+                                                           const RequestFieldNames& names) {
+  checks_made.fetch_add(1, std::memory_order_relaxed);
+  AQUAVIS_RETURN_IF_ERROR(request.Validate(names));
+  return ValidatedPlanRequest(std::make_shared<const PlanRequest>(std::move(request)));
+}
+
+std::uint64_t ValidatedPlanRequest::ChecksMade() {
+  return checks_made.load(std::memory_order_relaxed);
+}
+
+namespace {
 
 // Share of the remaining budget one attempt may use when other initializations follow it, so that
 // one stalled solve cannot eat the whole budget.
@@ -116,9 +127,10 @@ constexpr double kAttemptShare = 0.5;
 // One plan in progress: the shape of OMPL's Planner::solve(ptc), in small steps.
 class PlanRun {
  public:
-  PlanRun(const PlanRequest& req, const StopCondition& user_stop) : req_(req), t0_(Clock::now()) {
+  PlanRun(const ValidatedPlanRequest& valid, const StopCondition& user_stop)
+      : valid_(valid), req_(valid.request()), t0_(Clock::now()) {
     deadline_ = t0_ + std::chrono::duration_cast<Clock::duration>(
-                          std::chrono::duration<double>(req.planner.time_budget));
+                          std::chrono::duration<double>(req_.planner.time_budget));
     stop_ = user_stop || StopCondition::Deadline(deadline_);
   }
 
@@ -132,14 +144,14 @@ class PlanRun {
   }
 
  private:
-  // Validation, the collision index, objectives. False when the plan ends here.
+  // The collision index, objectives (the request was validated once, by its type). False when
+  // the plan ends here.
   bool Prepare() {
-    if (Status s = req_.Validate(); !s.ok()) return Invalid(s);
     CollisionWorldOptions world_options;
     world_options.candidates = req_.planner.candidates;
     world_options.interpretation = ResolveMapInterpretation(req_.scene.interpretation, req_.robot,
                                                             {req_.start.position, req_.goal});
-    StatusOr<CollisionWorld> world = CollisionWorld::Create(req_.scene, world_options, stop_);
+    StatusOr<CollisionWorld> world = CollisionWorld::Create(valid_.scene(), world_options, stop_);
     if (!world.ok() && world.status().code() == StatusCode::kCancelled) {
       if (!StoppedEarly("while building the collision index")) Invalid(world.status());
       return false;
@@ -152,7 +164,7 @@ class PlanRun {
         ObjectiveMemory::FromStored(req_.memory, req_.memory_options);
     if (!memory.ok()) return Invalid(memory.status());
     StatusOr<ExtractionResult> extracted =
-        ExtractObjectives(req_.scene.feature_cloud, req_.extraction, &*memory);
+        internal::ExtractFromCheckedInput(req_.scene.feature_cloud, req_.extraction, &*memory);
     if (!extracted.ok()) {
       return Invalid(Status::InvalidArgument("extraction", extracted.status().message()));
     }
@@ -404,6 +416,7 @@ class PlanRun {
   }
 
   using Candidate = internal::Candidate;
+  const ValidatedPlanRequest& valid_;  // checked once, by its type
   const PlanRequest& req_;
   Clock::time_point t0_, deadline_;
   StopCondition stop_;
@@ -461,8 +474,23 @@ void PlanRun::Answer() {
 
 }  // namespace
 
-PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& stop) {
+PlanResult Planner::Plan(const ValidatedPlanRequest& req, const StopCondition& stop) {
   return PlanRun(req, stop).Run();
+}
+
+PlanResult Planner::Plan(const PlanRequest& req, const StopCondition& stop) {
+  checks_made.fetch_add(1, std::memory_order_relaxed);
+  if (Status s = req.Validate(); !s.ok()) {
+    PlanResult out;
+    out.outcome = PlanOutcome::kInvalidInput;
+    out.status = s;
+    out.reason = s.message();
+    return out;
+  }
+  // A view of the caller's request (no copy of its clouds): it outlives this call.
+  const ValidatedPlanRequest view(
+      std::shared_ptr<const PlanRequest>(std::shared_ptr<void>(), &req));
+  return Plan(view, stop);
 }
 
 PlanOutcome Planner::WarmUp() {

@@ -1,10 +1,18 @@
 #include "aquavis/planner/scene.h"
 
+#include <atomic>
+
 #include "aquavis/planner/field_checks.h"
 
 namespace aquavis {
+namespace {
+std::atomic<std::uint64_t> scans_made{0};
+}  // namespace
+
+std::uint64_t ValidatedScene::ScansMade() { return scans_made.load(std::memory_order_relaxed); }
 
 Status Scene::Validate(const std::string& prefix) const {
+  scans_made.fetch_add(1, std::memory_order_relaxed);
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
     if (obstacles[i].type == ShapeType::kVoxel) {
       return Status::InvalidArgument(prefix + "obstacles[" + std::to_string(i) + "].type",
@@ -20,6 +28,11 @@ Status Scene::Validate(const std::string& prefix) const {
   }
   AQUAVIS_RETURN_IF_ERROR(interpretation.Validate(prefix + "interpretation."));
   return observations.Validate(prefix + "observations.", obstacle_cloud);
+}
+
+StatusOr<ValidatedScene> ValidatedScene::Check(const Scene& scene, const std::string& prefix) {
+  AQUAVIS_RETURN_IF_ERROR(scene.Validate(prefix));
+  return ValidatedScene(scene);
 }
 
 }  // namespace aquavis

@@ -59,7 +59,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (!in.ParseFromString(bytes)) return 0;
       const auto req = aquavis::convert::FromProto(in, FuzzLimits());
       CheckError(req.status());
-      if (req.ok()) CheckError(req->Validate());
+      if (req.ok()) CheckError(req->request().Validate());
       break;
     }
     case 1: {

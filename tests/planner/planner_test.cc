@@ -547,5 +547,35 @@ TEST(PlannerTest, AUserObjectivesPointsAreWhatItIsSeenBy) {
             "2");
 }
 
+// Validate once, by type: a checked request is planned without a second check of its fields or
+// a second scan of its clouds (the collision index and the extraction take them as checked); an
+// unchecked one is checked exactly once; a bad one never reaches the planner's stages.
+TEST(PlannerTest, ARequestIsValidatedOncePerPlan) {
+  const PlanRequest req = RequestFor(PillarsScene());
+  const std::uint64_t checks = ValidatedPlanRequest::ChecksMade();
+  const std::uint64_t scans = ValidatedScene::ScansMade();
+  const StatusOr<ValidatedPlanRequest> valid = ValidatedPlanRequest::Check(req);
+  ASSERT_TRUE(valid.ok()) << valid.status().message();
+  EXPECT_EQ(ValidatedPlanRequest::ChecksMade(), checks + 1);
+  EXPECT_EQ(ValidatedScene::ScansMade(), scans + 1);
+  const PlanResult a = Planner::Plan(*valid);
+  ASSERT_TRUE(IsSafe(a.outcome)) << a.reason;
+  EXPECT_EQ(ValidatedPlanRequest::ChecksMade(), checks + 1)
+      << "the checked request was checked again";
+  EXPECT_EQ(ValidatedScene::ScansMade(), scans + 1) << "its scene was scanned again";
+  const PlanResult b = Planner::Plan(req);
+  EXPECT_EQ(ValidatedPlanRequest::ChecksMade(), checks + 2);
+  EXPECT_EQ(ValidatedScene::ScansMade(), scans + 2);
+  EXPECT_EQ(b.trajectory.size(), a.trajectory.size());
+  EXPECT_EQ(b.metrics.path_length, a.metrics.path_length);  // the same plan either way
+  PlanRequest bad = req;
+  bad.optimizer.states = 2;
+  EXPECT_EQ(ValidatedPlanRequest::Check(bad).status().message(),
+            "optimizer.states: must be in [3, 500], got 2");
+  EXPECT_EQ(ValidatedPlanRequest::Check(bad, RequestFieldNames::ProtoNames()).status().message(),
+            "options.states: must be in [3, 500], got 2");
+  EXPECT_EQ(Planner::Plan(bad).outcome, PlanOutcome::kInvalidInput);
+}
+
 }  // namespace
 }  // namespace aquavis

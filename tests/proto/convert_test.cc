@@ -41,22 +41,22 @@ TEST(ConvertTest, AbsentFieldsTakeTheDocumentedDefaults) {
   auto r = FromProto(Minimal(), limits);
   ASSERT_TRUE(r.ok()) << r.status().message();
   const RobotModel aqua2 = RobotModel::Aqua2();
-  EXPECT_EQ(r->robot.name, aqua2.name);
-  EXPECT_EQ(r->robot.cameras.size(), 1u);
-  EXPECT_EQ(r->robot.clearance, 0.6);
-  EXPECT_EQ(r->optimizer.states, 30);
-  EXPECT_EQ(r->planner.time_budget, 1.5);
-  EXPECT_EQ(r->planner.seed, 1u);
-  EXPECT_TRUE(r->planner.sampling_warm_start);
-  EXPECT_TRUE(r->planner.sample_first_when_blocked);
-  EXPECT_EQ(r->weights.v_w, 1.0);
-  EXPECT_EQ(r->weights.o_w, 20.0);
-  EXPECT_EQ(r->extraction.dbscan.eps, 0.2);
-  EXPECT_EQ(r->extraction.dbscan.min_points, 5);
-  EXPECT_EQ(r->memory_options.capacity, 15u);
-  EXPECT_EQ(r->memory_options.merge_radius, 0.5);
-  EXPECT_EQ(r->scene.voxel_size, 0.1);
-  EXPECT_TRUE(r->start.orientation.isApprox(Eigen::Quaterniond::Identity()));
+  EXPECT_EQ(r->request().robot.name, aqua2.name);
+  EXPECT_EQ(r->request().robot.cameras.size(), 1u);
+  EXPECT_EQ(r->request().robot.clearance, 0.6);
+  EXPECT_EQ(r->request().optimizer.states, 30);
+  EXPECT_EQ(r->request().planner.time_budget, 1.5);
+  EXPECT_EQ(r->request().planner.seed, 1u);
+  EXPECT_TRUE(r->request().planner.sampling_warm_start);
+  EXPECT_TRUE(r->request().planner.sample_first_when_blocked);
+  EXPECT_EQ(r->request().weights.v_w, 1.0);
+  EXPECT_EQ(r->request().weights.o_w, 20.0);
+  EXPECT_EQ(r->request().extraction.dbscan.eps, 0.2);
+  EXPECT_EQ(r->request().extraction.dbscan.min_points, 5);
+  EXPECT_EQ(r->request().memory_options.capacity, 15u);
+  EXPECT_EQ(r->request().memory_options.merge_radius, 0.5);
+  EXPECT_EQ(r->request().scene.voxel_size, 0.1);
+  EXPECT_TRUE(r->request().start.orientation.isApprox(Eigen::Quaterniond::Identity()));
 }
 
 // PlanOptions.alignment: absent is the squared term, NORM the paper's, anything else refused by
@@ -67,16 +67,16 @@ TEST(ConvertTest, TheWarmStartChoicesMap) {
   req.mutable_options()->set_detours(false);
   const auto r = FromProto(req, Limits());
   ASSERT_TRUE(r.ok()) << r.status().message();
-  EXPECT_FALSE(r->planner.sample_first_when_blocked);
-  EXPECT_FALSE(r->planner.detours);
-  EXPECT_TRUE(r->planner.sampling_warm_start);
+  EXPECT_FALSE(r->request().planner.sample_first_when_blocked);
+  EXPECT_FALSE(r->request().planner.detours);
+  EXPECT_TRUE(r->request().planner.sampling_warm_start);
 }
 
 TEST(ConvertTest, TheAlignmentFormMapsAndAnUnknownOneIsRefused) {
-  EXPECT_EQ(FromProto(Minimal(), Limits())->optimizer.alignment, AlignmentForm::kSquared);
+  EXPECT_EQ(FromProto(Minimal(), Limits())->request().optimizer.alignment, AlignmentForm::kSquared);
   v1::PlanRequest req = Minimal();
   req.mutable_options()->set_alignment(v1::PlanOptions::NORM);
-  EXPECT_EQ(FromProto(req, Limits())->optimizer.alignment, AlignmentForm::kNorm);
+  EXPECT_EQ(FromProto(req, Limits())->request().optimizer.alignment, AlignmentForm::kNorm);
   req.mutable_options()->set_alignment(static_cast<v1::PlanOptions::AlignmentForm>(7));
   const auto bad = FromProto(req, Limits());
   ASSERT_FALSE(bad.ok());
@@ -89,10 +89,11 @@ TEST(ConvertTest, TheMapInterpretationMapsAndItsReportGoesOut) {
   const auto plain = FromProto(Minimal(), Limits());
   ASSERT_TRUE(plain.ok());
   const MapInterpretationOptions defaults;
-  EXPECT_TRUE(plain->scene.interpretation.enabled);
-  EXPECT_EQ(plain->scene.interpretation.isolated_min_points, defaults.isolated_min_points);
-  EXPECT_FALSE(plain->scene.interpretation.hole_span.has_value());
-  EXPECT_EQ(plain->scene.interpretation.noise_k, defaults.noise_k);
+  EXPECT_TRUE(plain->request().scene.interpretation.enabled);
+  EXPECT_EQ(plain->request().scene.interpretation.isolated_min_points,
+            defaults.isolated_min_points);
+  EXPECT_FALSE(plain->request().scene.interpretation.hole_span.has_value());
+  EXPECT_EQ(plain->request().scene.interpretation.noise_k, defaults.noise_k);
   v1::PlanRequest req = Minimal();
   v1::MapInterpretation* m = req.mutable_scene()->mutable_interpretation();
   m->set_enabled(false);
@@ -106,7 +107,7 @@ TEST(ConvertTest, TheMapInterpretationMapsAndItsReportGoesOut) {
   m->set_close_surfaces(false);
   const auto got = FromProto(req, Limits());
   ASSERT_TRUE(got.ok()) << got.status().ToString();
-  const MapInterpretationOptions& o = got->scene.interpretation;
+  const MapInterpretationOptions& o = got->request().scene.interpretation;
   EXPECT_FALSE(o.enabled);
   EXPECT_EQ(o.isolated_min_points, 5);
   EXPECT_EQ(o.isolated_radius, 0.4);
@@ -118,7 +119,7 @@ TEST(ConvertTest, TheMapInterpretationMapsAndItsReportGoesOut) {
   EXPECT_FALSE(o.close_surfaces);
   // Back to the wire and again: the same options.
   v1::Scene back;
-  ToProto(got->scene, &back);
+  ToProto(got->request().scene, &back);
   EXPECT_EQ(back.interpretation().SerializeAsString(), m->SerializeAsString());
   m->set_noise_sigma(-1);
   const auto bad = FromProto(req, Limits());
@@ -173,7 +174,7 @@ TEST(ConvertTest, ObservationsMapBothWaysAndTheirRangesAreThePlanners) {
   EXPECT_EQ(req.scene().observations().scans(1).first_point(), 2u);
   const auto got = FromProto(req, Limits());
   ASSERT_TRUE(got.ok()) << got.status().ToString();
-  const Observations& o = got->scene.observations;
+  const Observations& o = got->request().scene.observations;
   ASSERT_EQ(o.scans.size(), 2u);
   EXPECT_EQ(o.scans[1].origin, Eigen::Vector3d(1, 0, 0));
   EXPECT_EQ(o.scans[1].first, 2u);
@@ -226,12 +227,12 @@ TEST(ConvertTest, FeatureCloudDefaultsToTheObstacleCloud) {
   in.mutable_scene()->mutable_obstacle_cloud()->set_xyz(EncodeCloud({{3, 3, 3}, {3, 3, 3.05f}}));
   auto a = FromProto(in, {});
   ASSERT_TRUE(a.ok());
-  EXPECT_EQ(a->scene.feature_cloud.size(), 2u);
+  EXPECT_EQ(a->request().scene.feature_cloud.size(), 2u);
   in.mutable_scene()->mutable_feature_cloud();  // present and empty: no features
   auto b = FromProto(in, {});
   ASSERT_TRUE(b.ok());
-  EXPECT_TRUE(b->scene.feature_cloud.empty());
-  EXPECT_EQ(b->scene.obstacle_cloud.size(), 2u);
+  EXPECT_TRUE(b->request().scene.feature_cloud.empty());
+  EXPECT_EQ(b->request().scene.obstacle_cloud.size(), 2u);
 }
 
 TEST(ConvertTest, PresetsTakeOverridesAndCustomRobotsTakeExactlyTheirCameras) {
@@ -240,9 +241,9 @@ TEST(ConvertTest, PresetsTakeOverridesAndCustomRobotsTakeExactlyTheirCameras) {
   in.mutable_robot()->set_clearance(0.8);
   auto dual = FromProto(in, {});
   ASSERT_TRUE(dual.ok());
-  EXPECT_EQ(dual->robot.cameras.size(), 2u);
-  EXPECT_EQ(dual->robot.clearance, 0.8);
-  EXPECT_EQ(dual->robot.d_vis, 1.0);
+  EXPECT_EQ(dual->request().robot.cameras.size(), 2u);
+  EXPECT_EQ(dual->request().robot.clearance, 0.8);
+  EXPECT_EQ(dual->request().robot.d_vis, 1.0);
 
   v1::PlanRequest custom = Minimal();
   v1::Camera* c = custom.mutable_robot()->add_cameras();
@@ -252,11 +253,12 @@ TEST(ConvertTest, PresetsTakeOverridesAndCustomRobotsTakeExactlyTheirCameras) {
   c->mutable_extrinsic()->mutable_orientation()->set_y(std::sqrt(0.5));
   auto r = FromProto(custom, {});
   ASSERT_TRUE(r.ok()) << r.status().message();
-  ASSERT_EQ(r->robot.cameras.size(), 1u);
-  EXPECT_EQ(r->robot.cameras[0].name, "down");
-  EXPECT_EQ(r->robot.cameras[0].hfov, 1.2);
-  EXPECT_NEAR(r->robot.cameras[0].vfov, 1.5707963267948966, 1e-12);  // default
-  EXPECT_NEAR((r->robot.cameras[0].extrinsic.linear() * Eigen::Vector3d::UnitX()).z(), -1, 1e-9);
+  ASSERT_EQ(r->request().robot.cameras.size(), 1u);
+  EXPECT_EQ(r->request().robot.cameras[0].name, "down");
+  EXPECT_EQ(r->request().robot.cameras[0].hfov, 1.2);
+  EXPECT_NEAR(r->request().robot.cameras[0].vfov, 1.5707963267948966, 1e-12);  // default
+  EXPECT_NEAR((r->request().robot.cameras[0].extrinsic.linear() * Eigen::Vector3d::UnitX()).z(), -1,
+              1e-9);
 
   // AquaNav mode needs no camera.
   v1::PlanRequest nav = Minimal();
@@ -273,7 +275,7 @@ TEST(ConvertTest, BudgetsAreCappedAndPointsLimited) {
   in.mutable_options()->set_time_budget(100);
   auto r = FromProto(in, limits);
   ASSERT_TRUE(r.ok());
-  EXPECT_EQ(r->planner.time_budget, 5);
+  EXPECT_EQ(r->request().planner.time_budget, 5);
   in.mutable_scene()->mutable_obstacle_cloud()->set_xyz(EncodeCloud({{9, 9, 9}, {9, 9, 9}}));
   in.mutable_scene()->mutable_feature_cloud()->set_xyz(EncodeCloud({{1, 1, 1}, {1, 1, 1}}));
   auto big = FromProto(in, limits);
@@ -381,18 +383,19 @@ TEST(ConvertTest, ObjectivePointsAndNormalsTravelWithTheirObjectives) {
   stored->add_normals()->set_y(-1);
   const auto r = FromProto(in, Limits());
   ASSERT_TRUE(r.ok()) << r.status().message();
-  ASSERT_EQ(r->user_objectives.size(), 2u);
-  EXPECT_EQ(r->user_objectives[0].centre, Eigen::Vector3d(1, 0, 0));
-  ASSERT_EQ(r->user_objectives[0].points.size(), 2u);
-  EXPECT_EQ(r->user_objectives[0].normals[0], Eigen::Vector3d::UnitZ());
-  EXPECT_TRUE(r->user_objectives[0].normals[1].isZero(0));
-  EXPECT_TRUE(r->user_objectives[1].points.empty());
-  ASSERT_EQ(r->memory.size(), 1u);
-  EXPECT_EQ(r->memory[0].normals, std::vector<Eigen::Vector3d>{-Eigen::Vector3d::UnitY()});
+  ASSERT_EQ(r->request().user_objectives.size(), 2u);
+  EXPECT_EQ(r->request().user_objectives[0].centre, Eigen::Vector3d(1, 0, 0));
+  ASSERT_EQ(r->request().user_objectives[0].points.size(), 2u);
+  EXPECT_EQ(r->request().user_objectives[0].normals[0], Eigen::Vector3d::UnitZ());
+  EXPECT_TRUE(r->request().user_objectives[0].normals[1].isZero(0));
+  EXPECT_TRUE(r->request().user_objectives[1].points.empty());
+  ASSERT_EQ(r->request().memory.size(), 1u);
+  EXPECT_EQ(r->request().memory[0].normals,
+            std::vector<Eigen::Vector3d>{-Eigen::Vector3d::UnitY()});
   // Out again: the memory's normals and the response's point sets.
   PlanResult res;
-  res.memory = r->memory;
-  res.objective_points = r->user_objectives;
+  res.memory = r->request().memory;
+  res.objective_points = r->request().user_objectives;
   v1::PlanResponse out;
   ToProto(res, 1.0, &out);
   EXPECT_EQ(out.memory().objectives(0).normals(0).y(), -1);
@@ -420,6 +423,23 @@ TEST(ConvertTest, ObjectivePointsAndNormalsTravelWithTheirObjectives) {
   bad.mutable_memory()->mutable_objectives(0)->add_normals();
   EXPECT_EQ(FromProto(bad, Limits()).status().message(),
             "memory.objectives[0].normals: has 2 normals for 1 points (empty or one each)");
+}
+
+// The proto's one conversion is the one check: FromProto validates once (the request's fields and
+// its clouds), and what it returns is planned as it is.
+TEST(ConvertTest, APlanRequestIsValidatedOnceByItsConversion) {
+  Scene scene;
+  for (int i = 0; i < 200; ++i) scene.obstacle_cloud.emplace_back(0.05f * float(i), 3.0f, 0.0f);
+  const v1::PlanRequest in = ToPlanRequest(Pose(), Eigen::Vector3d(5, 0, 0), scene);
+  const std::uint64_t checks = ValidatedPlanRequest::ChecksMade();
+  const std::uint64_t scans = ValidatedScene::ScansMade();
+  const auto r = FromProto(in, Limits());
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_EQ(ValidatedPlanRequest::ChecksMade(), checks + 1);
+  EXPECT_EQ(ValidatedScene::ScansMade(), scans + 1);
+  EXPECT_TRUE(IsSafe(Planner::Plan(*r).outcome));
+  EXPECT_EQ(ValidatedPlanRequest::ChecksMade(), checks + 1);
+  EXPECT_EQ(ValidatedScene::ScansMade(), scans + 1);
 }
 
 // The service's outcome names (metric labels, logs) are the response enum's for every answer.

@@ -135,8 +135,9 @@ bool Expected(const Call& c) {
 
 // A reported-safe plan keeps d_safe - acceptance_tolerance along its whole motion.
 void ExpectSafe(const Call& c) {
-  const auto req = convert::FromProto(c.plan, convert::Limits::Unlimited(60));
-  ASSERT_TRUE(req.ok()) << req.status().message();
+  const auto valid = convert::FromProto(c.plan, convert::Limits::Unlimited(60));
+  ASSERT_TRUE(valid.ok()) << valid.status().message();
+  const PlanRequest& req = valid->request();
   std::vector<Pose> traj;
   for (const v1::TimedPose& p : c.response.trajectory()) {
     Pose q;
@@ -144,9 +145,9 @@ void ExpectSafe(const Call& c) {
     traj.push_back(q);
   }
   ASSERT_GE(traj.size(), 2u);
-  const double required = req->robot.clearance - req->planner.acceptance_tolerance - 1e-6;
-  const property::MotionCheck check = property::CheckMotion(traj, req->robot.body_size, required,
-                                                            property::Pieces(req->scene), 0.02);
+  const double required = req.robot.clearance - req.planner.acceptance_tolerance - 1e-6;
+  const property::MotionCheck check =
+      property::CheckMotion(traj, req.robot.body_size, required, property::Pieces(req.scene), 0.02);
   EXPECT_FALSE(check.violated) << "a reported-safe plan came within " << check.min_clearance
                                << " m of an obstacle (required " << required << ")";
 }

@@ -19,10 +19,6 @@ Status Invalid(const std::string& field, const std::string& reason) {
   return Status::InvalidArgument(field, reason);
 }
 
-Status CheckOptionalPositive(const std::string& field, bool has, double v) {
-  return has ? checks::CheckPositive(field, v) : Status::Ok();
-}
-
 Status CheckOptionalNonNegative(const std::string& field, bool has, double v) {
   return has ? checks::CheckNonNegative(field, v) : Status::Ok();
 }
@@ -217,33 +213,21 @@ Status SceneFromProto(const v1::Scene& in, Scene* out) {
   return ObservationsFromProto(in.observations(), &out->observations);
 }
 
+// The fields as sent; their ranges are ExtractionOptions::Validate's and
+// ObjectiveMemoryOptions::Validate's (run by the caller under "extraction."). The capacity's sign
+// is checked here because an unsigned count cannot hold a negative one.
 Status ExtractionFromProto(const v1::ExtractionOptions& in, ExtractionOptions* ex,
                            ObjectiveMemoryOptions* mem) {
-  AQUAVIS_RETURN_IF_ERROR(CheckOptionalPositive("extraction.eps", in.has_eps(), in.eps()));
-  if (in.has_min_points() && in.min_points() < 1) {
-    return Invalid("extraction.min_points", "must be >= 1, got " + std::to_string(in.min_points()));
-  }
-  AQUAVIS_RETURN_IF_ERROR(CheckOptionalNonNegative("extraction.prefilter_voxel",
-                                                   in.has_prefilter_voxel(), in.prefilter_voxel()));
   if (in.has_memory_capacity() && in.memory_capacity() < 1) {
-    return Invalid("extraction.memory_capacity", "must be >= 1, got 0");
+    return Invalid("extraction.memory_capacity",
+                   "must be >= 1, got " + std::to_string(in.memory_capacity()));
   }
-  AQUAVIS_RETURN_IF_ERROR(CheckOptionalNonNegative("extraction.merge_radius", in.has_merge_radius(),
-                                                   in.merge_radius()));
   if (in.has_eps()) ex->dbscan.eps = in.eps();
   if (in.has_min_points()) ex->dbscan.min_points = in.min_points();
   if (in.has_prefilter_voxel()) ex->prefilter_voxel = in.prefilter_voxel();
-  if (in.has_memory_capacity()) mem->capacity = in.memory_capacity();
+  if (in.has_memory_capacity()) mem->capacity = static_cast<std::size_t>(in.memory_capacity());
   if (in.has_merge_radius()) mem->merge_radius = in.merge_radius();
-  if (in.has_objective_points()) {
-    if (in.objective_points() < 1 ||
-        in.objective_points() > static_cast<int>(kMaxObjectivePoints)) {
-      return Invalid("extraction.objective_points",
-                     "must be in [1, " + std::to_string(kMaxObjectivePoints) + "], got " +
-                         std::to_string(in.objective_points()));
-    }
-    ex->objective_points = in.objective_points();
-  }
+  if (in.has_objective_points()) ex->objective_points = in.objective_points();
   return Status::Ok();
 }
 
@@ -427,7 +411,7 @@ Status FormsFromProto(const v1::PlanOptions& o, OptimizerOptions* opt) {
   return Status::Ok();
 }
 
-StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits) {
+StatusOr<ValidatedPlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits) {
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.obstacle_cloud", in.scene().obstacle_cloud()));
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.feature_cloud", in.scene().feature_cloud()));
   AQUAVIS_RETURN_IF_ERROR(
@@ -453,10 +437,9 @@ StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits)
   if (w.has_v_w()) r.weights.v_w = w.v_w();
 
   const v1::PlanOptions& o = in.options();
-  if (o.has_states()) {
-    AQUAVIS_RETURN_IF_ERROR(checks::CheckStates("options.states", o.states()));
-    r.optimizer.states = o.states();
-  }
+  if (o.has_states()) r.optimizer.states = o.states();
+  // The budget asked for is held to PlannerOptions' range before the cap: a request for more
+  // than the range is refused, not capped.
   if (o.has_time_budget()) {
     AQUAVIS_RETURN_IF_ERROR(checks::CheckTimeBudget("options.time_budget", o.time_budget()));
   }
@@ -474,17 +457,16 @@ StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits)
   }
   if (o.has_objectives_ahead_only()) r.planner.objectives_ahead_only = o.objectives_ahead_only();
   AQUAVIS_RETURN_IF_ERROR(FormsFromProto(o, &r.optimizer));
-  if (o.has_max_iterations()) {
-    AQUAVIS_RETURN_IF_ERROR(
-        checks::CheckIterationCount("options.max_iterations", o.max_iterations()));
-    r.optimizer.max_iterations = o.max_iterations();
-  }
-  AQUAVIS_RETURN_IF_ERROR(r.Validate());
-  AQUAVIS_RETURN_IF_ERROR(CheckSceneCost(r.scene, limits));
+  if (o.has_max_iterations()) r.optimizer.max_iterations = o.max_iterations();
+  StatusOr<ValidatedPlanRequest> valid =
+      ValidatedPlanRequest::Check(std::move(r), RequestFieldNames::ProtoNames());
+  if (!valid.ok()) return valid.status();
+  const PlanRequest& v = valid->request();
+  AQUAVIS_RETURN_IF_ERROR(CheckSceneCost(v.scene, limits));
   AQUAVIS_RETURN_IF_ERROR(CheckObjectiveCount("memory_capacity + user_objectives",
-                                              r.memory_options.capacity + r.user_objectives.size(),
+                                              v.memory_options.capacity + v.user_objectives.size(),
                                               limits));
-  return r;
+  return valid;
 }
 
 StatusOr<ExtractCall> FromProto(const v1::ExtractObjectivesRequest& in, const Limits& limits) {
@@ -496,6 +478,8 @@ StatusOr<ExtractCall> FromProto(const v1::ExtractObjectivesRequest& in, const Li
     return Invalid("features[" + std::to_string(bad) + "]", "coordinates must be finite");
   }
   AQUAVIS_RETURN_IF_ERROR(ExtractionFromProto(in.extraction(), &c.extraction, &c.memory_options));
+  AQUAVIS_RETURN_IF_ERROR(c.extraction.Validate("extraction."));
+  AQUAVIS_RETURN_IF_ERROR(c.memory_options.Validate("extraction."));
   AQUAVIS_RETURN_IF_ERROR(MemoryFromProto(in.memory(), c.memory_options, &c.memory));
   return c;
 }

@@ -155,6 +155,10 @@ class CollisionWorld {
   /// is bounded by the service's request cost limits: convert::Limits, scene_cost.h.)
   static StatusOr<CollisionWorld> Create(const Scene& scene, const CollisionWorldOptions& options,
                                          const StopCondition& stop);
+  /// The same for a scene already validated: its clouds are not scanned again.
+  static StatusOr<CollisionWorld> Create(const ValidatedScene& scene,
+                                         const CollisionWorldOptions& options,
+                                         const StopCondition& stop);
   static constexpr std::size_t kStopCheckEvery = 1024;
 
   CollisionWorld(CollisionWorld&&) noexcept;

@@ -19,6 +19,9 @@ namespace aquavis {
 struct DbscanOptions {
   double eps = 0.2;    ///< neighbourhood radius, metres, > 0 (paper: 0.2 m)
   int min_points = 5;  ///< |N(p)| threshold for a core point, >= 1 (paper: 5)
+
+  /// The ranges above; errors name `prefix` + "eps" / "min_points".
+  Status Validate(const std::string& prefix = "") const;
 };
 
 /// Neighbour structures. Both give identical labels; kGrid is the default because it is faster

@@ -25,6 +25,11 @@ struct ExtractionOptions {
   /// farthest from its centroid, ties by index). Default 16: a patch of 0.4 m keeps points about
   /// 0.1 m apart, a ring round a pillar keeps one every 22 degrees.
   int objective_points = 16;
+
+  /// The ranges of these options, named as the proto's ExtractionOptions names them under
+  /// `prefix`: prefix + "eps", "min_points" (dbscan), "prefilter_voxel" (finite, >= 0),
+  /// "objective_points" ([1, kMaxObjectivePoints]).
+  Status Validate(const std::string& prefix = "") const;
 };
 
 struct ExtractionResult {

@@ -8,6 +8,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -78,6 +80,23 @@ struct PlannerOptions {
   Status Validate(const std::string& prefix = "") const;
 };
 
+/// The prefix each part of a PlanRequest's errors is named under. The defaults are the
+/// struct's member names; the service passes the proto's (ProtoNames: the optimizer's and
+/// planner's options are `options.`, the memory's `extraction.`), so that one Validate names
+/// the field the caller wrote.
+struct RequestFieldNames {
+  std::string robot = "robot.";
+  std::string weights = "weights.";
+  std::string optimizer = "optimizer.";
+  std::string planner = "planner.";
+  std::string memory_options = "memory_options.";
+  std::string extraction = "extraction.";
+  std::string scene = "scene.";
+
+  /// The names of planner_service.proto's PlanRequest.
+  static RequestFieldNames ProtoNames();
+};
+
 struct PlanRequest {
   Pose start;
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();
@@ -96,10 +115,34 @@ struct PlanRequest {
   bool aquanav_mode = false;  ///< v_w = 0: path length, clearance and kinematics only
 
   /// Every check that needs no collision geometry or clustering (fields, finiteness, ranges,
-  /// camera count against v_w, the scene's shapes and points, memory and objectives), the error
-  /// naming the field as Planner::Plan reports it. Plan() runs it first; a front end can run it
-  /// before queueing work.
-  Status Validate() const;
+  /// camera count against v_w, the scene's shapes and points, memory and objectives), each range
+  /// in the Validate of the options struct that owns it, the error naming the field under
+  /// `names`. ValidatedPlanRequest::Check runs it, once per plan.
+  Status Validate(const RequestFieldNames& names = {}) const;
+};
+
+/// A PlanRequest that passed PlanRequest::Validate: what Planner::Plan takes. Only Check makes
+/// one, and the request it holds cannot be changed, so a checked request is never checked again
+/// (the collision index and the extraction take its scene and features as checked).
+class ValidatedPlanRequest {
+ public:
+  /// Validates `request` (PlanRequest::Validate(names)) and keeps it.
+  static StatusOr<ValidatedPlanRequest> Check(PlanRequest request,
+                                              const RequestFieldNames& names = {});
+
+  const PlanRequest& request() const { return *request_; }
+  const PlanRequest* operator->() const { return request_.get(); }
+  /// The request's scene, as checked (CollisionWorld::Create takes it without a second scan).
+  ValidatedScene scene() const { return ValidatedScene(request_->scene); }
+
+  /// How many requests Check has validated in this process (tests: a plan validates once).
+  static std::uint64_t ChecksMade();
+
+ private:
+  explicit ValidatedPlanRequest(std::shared_ptr<const PlanRequest> r) : request_(std::move(r)) {}
+  friend class Planner;
+  // Shared, never changed: copies of a checked request share one.
+  std::shared_ptr<const PlanRequest> request_;
 };
 
 /// What the AquaNav path follower takes: a position and the constant roll to hold towards it.
@@ -153,7 +196,10 @@ struct PlanResult {
 class Planner {
  public:
   /// Never throws; every outcome is a PlanResult. Deterministic for the same request unless the
-  /// stop condition or the time budget cuts it short.
+  /// stop condition or the time budget cuts it short. The request is not checked again.
+  static PlanResult Plan(const ValidatedPlanRequest& request, const StopCondition& stop = {});
+  /// The same for an unchecked request: ValidatedPlanRequest::Check first (an invalid one gives
+  /// kInvalidInput naming the field), without copying it.
   static PlanResult Plan(const PlanRequest& request, const StopCondition& stop = {});
 
   /// Plans one small problem (open water, 10 states, three feature blobs beside a 12 m line) so

@@ -3,6 +3,7 @@
 // from it is CollisionWorld (collision_world.h).
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,27 @@ struct Scene {
   /// `prefix` (e.g. "scene.obstacle_cloud[17]: coordinates must be finite"), and the
   /// interpretation's ranges.
   Status Validate(const std::string& prefix = "") const;
+};
+
+class ValidatedPlanRequest;
+
+/// A scene that passed Scene::Validate, so that CollisionWorld::Create does not scan its clouds
+/// again. It refers to the scene, which must outlive it unchanged: ValidatedPlanRequest::scene()
+/// gives one for the request it owns (immutable), Check() for a caller's scene.
+class ValidatedScene {
+ public:
+  /// Scene::Validate(prefix); on success a view of `scene`.
+  static StatusOr<ValidatedScene> Check(const Scene& scene, const std::string& prefix = "");
+  const Scene& get() const { return *scene_; }
+
+  /// How many times Scene::Validate has run in this process (tests: its clouds are scanned once
+  /// per plan).
+  static std::uint64_t ScansMade();
+
+ private:
+  explicit ValidatedScene(const Scene& scene) : scene_(&scene) {}
+  friend class ValidatedPlanRequest;
+  const Scene* scene_;
 };
 
 }  // namespace aquavis

@@ -58,8 +58,11 @@ std::string EncodeCloud(const PointCloud& cloud);
 /// Points in a packed cloud (bytes / 12), without decoding.
 inline std::size_t CloudPoints(const v1::PointCloud& c) { return c.xyz().size() / 12; }
 
-/// The plan request; `time_budget` is set to the effective budget (request or default, capped).
-StatusOr<PlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits);
+/// The plan request, translated and validated once (ValidatedPlanRequest::Check, errors named as
+/// the proto names the fields; then the limits): the one place a PlanRequest is checked, so
+/// Planner::Plan takes it as it is. `time_budget` is the effective budget (request or default,
+/// capped at the limit; a request outside PlannerOptions' range is refused, not capped).
+StatusOr<ValidatedPlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits);
 
 struct ExtractCall {
   PointCloud features;

@@ -1,0 +1,16 @@
+// Objective extraction for input already checked: a ValidatedPlanRequest's feature cloud is
+// finite and its ExtractionOptions valid, so the plan does not scan the cloud again.
+#pragma once
+
+#include "aquavis/planner/objective_extractor.h"
+
+namespace aquavis::internal {
+
+/// ExtractObjectives without its checks of `options` (ExtractionOptions::Validate) and of the
+/// features' finiteness, which the caller guarantees. The data-dependent checks stay (the
+/// prefilter's cell count against the cloud's extent, DBSCAN's grid size).
+StatusOr<ExtractionResult> ExtractFromCheckedInput(const PointCloud& features,
+                                                   const ExtractionOptions& options,
+                                                   ObjectiveMemory* memory);
+
+}  // namespace aquavis::internal
