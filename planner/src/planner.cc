@@ -230,10 +230,7 @@ class PlanRun {
   // safely: the straight line, then RRT-Connect, then the detours. Identical in both modes, so the
   // AquaVis answer starts from exactly the AquaNav answer.
   void BaselinePhase() {
-    CostWeights w = req_.weights;
-    w.v_w = 0;
-    TrajectoryProblem problem(req_.robot, *world_, objectives_, w, req_.optimizer, req_.start,
-                              req_.goal);
+    TrajectoryProblem problem(Spec().AquaNav(), *world_);
     std::vector<WarmStart> inits = {
         {"straight", StraightWarmStart(req_.start, req_.goal, req_.optimizer.states)}};
     // Later initializations are made only when needed (RRT-Connect costs time).
@@ -284,10 +281,14 @@ class PlanRun {
     out_.timings.warm_start += Seconds(w0, Clock::now());
   }
 
+  // The problem both phases pose (the AquaNav phase with v_w = 0).
+  ProblemSpec Spec() const {
+    return {req_.robot, objectives_, req_.weights, req_.optimizer, req_.start, req_.goal};
+  }
+
   // The AquaVis problem from the baseline answer, for visibility.
   void RefinePhase() {
-    TrajectoryProblem problem(req_.robot, *world_, objectives_, req_.weights, req_.optimizer,
-                              req_.start, req_.goal);
+    TrajectoryProblem problem(Spec(), *world_);
     // A copy: Attempt() appends to safe_. The baseline keeps its AquaNav cost, which ranks it
     // among the AquaNav candidates only (answer_choice.h).
     const Candidate base = safe_[*Baseline(safe_)];

@@ -20,9 +20,7 @@ using internal::TrajectoryStates;
 using internal::Vector12;
 
 struct TrajectoryProblem::Impl {
-  Impl(const RobotModel& robot, const CollisionWorld& world,
-       std::vector<Eigen::Vector3d> objectives, const CostWeights& weights,
-       const OptimizerOptions& options, const Pose& start, const Eigen::Vector3d& goal);
+  Impl(const ProblemSpec& spec, const CollisionWorld& world);
 
   VariableLayout layout;
   Pose start;
@@ -52,26 +50,23 @@ struct TrajectoryProblem::Impl {
   void BuildHessianStructure();
 };
 
-TrajectoryProblem::Impl::Impl(const RobotModel& robot, const CollisionWorld& world,
-                              std::vector<Eigen::Vector3d> objectives, const CostWeights& weights,
-                              const OptimizerOptions& options, const Pose& start_pose,
-                              const Eigen::Vector3d& goal_position)
-    : layout{options.states, options.collision == CollisionForm::kPenalty},
-      start(start_pose),
-      goal(goal_position),
-      d_safe(robot.clearance),
-      w(weights),
-      align_epsilon(options.align_epsilon),
-      alignment(options.alignment),
-      clearance(world, robot.body_size,
-                {robot.clearance, options.collision_margin, options.collision_temperature,
-                 options.collision_band}) {
-  for (const Camera& c : robot.cameras) {
-    vis.camera_points.push_back(c.extrinsic * Eigen::Vector3d(robot.d_vis, 0, 0));
+TrajectoryProblem::Impl::Impl(const ProblemSpec& spec, const CollisionWorld& world)
+    : layout{spec.options.states, spec.options.collision == CollisionForm::kPenalty},
+      start(spec.start),
+      goal(spec.goal),
+      d_safe(spec.robot.clearance),
+      w(spec.weights),
+      align_epsilon(spec.options.align_epsilon),
+      alignment(spec.options.alignment),
+      clearance(world, spec.robot.body_size,
+                {spec.robot.clearance, spec.options.collision_margin,
+                 spec.options.collision_temperature, spec.options.collision_band}) {
+  for (const Camera& c : spec.robot.cameras) {
+    vis.camera_points.push_back(c.extrinsic * Eigen::Vector3d(spec.robot.d_vis, 0, 0));
   }
-  vis.objectives = std::move(objectives);
-  vis.temperature = options.visibility_temperature;
-  terms = internal::MakeCostTerms(weights, align_epsilon, vis, alignment);
+  vis.objectives = spec.objectives;
+  vis.temperature = spec.options.visibility_temperature;
+  terms = internal::MakeCostTerms(w, align_epsilon, vis, alignment);
   BuildJacobianStructure();
   BuildHessianStructure();
 }
@@ -123,17 +118,13 @@ void TrajectoryProblem::SetVisibilityMask(std::vector<std::vector<char>> usable)
       internal::MakeCostTerms(impl_->w, impl_->align_epsilon, impl_->vis, impl_->alignment);
 }
 
-TrajectoryProblem::TrajectoryProblem(const RobotModel& robot, const CollisionWorld& world,
-                                     std::vector<Eigen::Vector3d> objectives,
-                                     const CostWeights& weights, const OptimizerOptions& options,
-                                     const Pose& start, const Eigen::Vector3d& goal)
-    : impl_(std::make_unique<Impl>(robot, world, std::move(objectives), weights, options, start,
-                                   goal)),
-      n_(options.states) {
+TrajectoryProblem::TrajectoryProblem(const ProblemSpec& spec, const CollisionWorld& world)
+    : impl_(std::make_unique<Impl>(spec, world)), n_(spec.options.states) {
   Trajectory t;
   for (int i = 0; i < n_; ++i) {
     const double s = double(i) / double(n_ - 1);
-    t.push_back(Pose(start.position + s * (goal - start.position), start.orientation));
+    t.push_back(
+        Pose(spec.start.position + s * (spec.goal - spec.start.position), spec.start.orientation));
   }
   SetReference(t);
 }

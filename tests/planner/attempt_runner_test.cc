@@ -22,8 +22,8 @@ TEST(AttemptRunnerTest, EveryHessianModeSolvesOpenWaterFromTheStraightLine) {
     SCOPED_TRACE(ToString(h));
     OptimizerOptions o;
     o.hessian = h;
-    TrajectoryProblem problem(RobotModel::Aqua2(), *world, memory.Positions(), CostWeights{}, o,
-                              s.start, s.goal);
+    TrajectoryProblem problem(
+        {RobotModel::Aqua2(), memory.Positions(), CostWeights{}, o, s.start, s.goal}, *world);
     const Trajectory init = StraightWarmStart(s.start, s.goal, o.states);
     const AttemptResult r = RunAttempt(&problem, init, o, true, {});
     EXPECT_TRUE(r.solved()) << ToString(r.solve.status);
@@ -43,7 +43,7 @@ TEST(AttemptRunnerTest, AStopConditionThatHoldsEndsTheAttemptAtOnce) {
   const auto world = CollisionWorld::Create(s.scene);
   ASSERT_TRUE(world.ok());
   OptimizerOptions o;
-  TrajectoryProblem problem(RobotModel::Aqua2(), *world, {}, CostWeights{}, o, s.start, s.goal);
+  TrajectoryProblem problem({RobotModel::Aqua2(), {}, CostWeights{}, o, s.start, s.goal}, *world);
   const AttemptResult r = RunAttempt(&problem, StraightWarmStart(s.start, s.goal, o.states), o,
                                      true, StopCondition::Predicate([] { return true; }));
   EXPECT_EQ(r.solve.stop, StopReason::kCancelled);

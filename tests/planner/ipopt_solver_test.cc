@@ -24,8 +24,9 @@ struct Fixture {
     o.states = states;
     CostWeights w;
     if (objectives.empty()) w.v_w = 0;
-    problem.emplace(RobotModel::Aqua2(), world, std::move(objectives), w, o, scene.start,
-                    scene.goal);
+    problem.emplace(
+        ProblemSpec{RobotModel::Aqua2(), std::move(objectives), w, o, scene.start, scene.goal},
+        world);
     problem->SetReference(StraightWarmStart(scene.start, scene.goal, states));
   }
   SolveResult Solve(const IpoptSolverOptions& o, const StopCondition& stop = {}) {

@@ -112,8 +112,8 @@ TEST(TrajectoryProblemTest, IpoptDerivativeCheckerFindsNoErrorInAnyTerm) {
       opt.states = 12;
       opt.collision = form;
       opt.collision_margin = 1.5;  // so that many segments have active contacts
-      TrajectoryProblem p(RobotModel::Aqua2DualCamera(), *world, objectives, w, opt, scene->start,
-                          scene->goal);
+      TrajectoryProblem p(
+          {RobotModel::Aqua2DualCamera(), objectives, w, opt, scene->start, scene->goal}, *world);
       p.SetReference(wavy);
       const std::string report = DerivativeReport(p, name + "_" + ToString(form));
       ASSERT_NE(report.find("Starting derivative checker"), std::string::npos) << report;
@@ -162,7 +162,7 @@ TEST(TrajectoryProblemTest, ConstraintCurvatureIsTheSoftMinimumsConcavity) {
   opt.collision_margin = 1.5;
   opt.collision_temperature = 0.2;  // several contacts share the weight
   const RobotModel robot = RobotModel::Aqua2();
-  TrajectoryProblem p(robot, *world, {}, CostWeights{}, opt, scene.start, scene.goal);
+  TrajectoryProblem p({robot, {}, CostWeights{}, opt, scene.start, scene.goal}, *world);
   p.SetReference(wavy);
   const Eigen::VectorXd x = p.ReferencePoint();
   const Eigen::MatrixXd base = DenseHessian(p, x, 1.0, nullptr);

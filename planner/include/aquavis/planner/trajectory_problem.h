@@ -49,13 +49,29 @@
 
 namespace aquavis {
 
+/// What a TrajectoryProblem is posed over, apart from the collision world: the robot, the
+/// objectives' centres (Eq. gen_vis (5)), the weights and options, and the two ends. Assumed
+/// validated (ValidatedPlanRequest).
+struct ProblemSpec {
+  RobotModel robot;
+  std::vector<Eigen::Vector3d> objectives;
+  CostWeights weights;
+  OptimizerOptions options;
+  Pose start;
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+
+  /// The same problem in AquaNav mode: v_w = 0 (length, clearance and kinematics only).
+  ProblemSpec AquaNav() const {
+    ProblemSpec s = *this;
+    s.weights.v_w = 0;
+    return s;
+  }
+};
+
 class TrajectoryProblem {
  public:
-  /// `world` must outlive the problem. Inputs are assumed validated (the planner does it).
-  TrajectoryProblem(const RobotModel& robot, const CollisionWorld& world,
-                    std::vector<Eigen::Vector3d> objectives, const CostWeights& weights,
-                    const OptimizerOptions& options, const Pose& start,
-                    const Eigen::Vector3d& goal);
+  /// `world` must outlive the problem.
+  TrajectoryProblem(const ProblemSpec& spec, const CollisionWorld& world);
   ~TrajectoryProblem();
   TrajectoryProblem(const TrajectoryProblem&) = delete;
   TrajectoryProblem& operator=(const TrajectoryProblem&) = delete;
