@@ -83,6 +83,7 @@ if(NOT AQUAVIS_BUILD_ROS STREQUAL "OFF")
   endif()
 endif()
 
+add_subdirectory(support)
 add_subdirectory(planner)
 add_subdirectory(proto)
 add_subdirectory(client)
@@ -105,7 +106,8 @@ endif()
 
 # Who links whom, for the include and link rules test (tests/include_rules_test.sh).
 include(cmake/link_graph.cmake)
-set(_aquavis_graph_dirs planner planner/scenes proto client server sim bench/load)
+set(_aquavis_graph_dirs support support/program planner planner/scenes proto client server sim
+  bench/load)
 if(AQUAVIS_BUILD_BENCH)
   list(APPEND _aquavis_graph_dirs bench)
 endif()

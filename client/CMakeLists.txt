@@ -1,6 +1,3 @@
-# The conventions every program shares (flag tables, --help, --version): aquavis::program.
-add_subdirectory(program)
-
 # aquavis::client — the thin client: gRPC stubs (aquavis::proto), a small C++ API, the replanning
 # session. The `aquavis` CLI and the follower bridge are built on it (cli/).
 add_library(aquavis_client SHARED
@@ -23,14 +20,6 @@ install(TARGETS aquavis_client EXPORT AquaVisclientTargets
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT AquaVisclientTargets NAMESPACE AquaVis::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/AquaVis)
-
-# aquavis::plot — readable SVG figures (axes, ticks, legend, title, scale bar); the CLI's pictures
-# and the experiments' figures share it. Strings and doubles only.
-add_library(aquavis_plot STATIC plot/src/figure.cc)
-add_library(aquavis::plot ALIAS aquavis_plot)
-target_include_directories(aquavis_plot PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plot/include>)
-target_link_libraries(aquavis_plot PRIVATE aquavis_warnings)
-set_target_properties(aquavis_plot PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The `aquavis` CLI. PCL's readers (PCD, PLY) stay in cloud_files.cc, the one PCL translation unit.
 find_package(PCL 1.12 REQUIRED COMPONENTS io)

@@ -1,6 +1,6 @@
 # Writes OUT (a C++ source defining aquavis::program::kRevision) from the git checkout at SOURCE_DIR,
 # touching it only when the revision changed, so that a build without a new commit rebuilds
-# nothing. Run at every build by the aquavis_revision target (client/program/CMakeLists.txt).
+# nothing. Run at every build by the aquavis_revision target (support/program/CMakeLists.txt).
 #   cmake -DSOURCE_DIR=... -DOUT=... -P revision.cmake
 set(revision "unknown")
 find_package(Git QUIET)

@@ -12,7 +12,7 @@ build=${1:-$root/build/release}
 # clang-tidy one file per process, as many at once as there are cores.
 out=$(git ls-files 'planner/src/*.cc' 'planner/scenes/src/*.cc' 'proto/src/*.cc' \
         'proto/convert/src/*.cc' 'server/*.cc' 'client/src/*.cc' 'client/cli/*.cc' \
-        'client/program/src/*.cc' 'sim/*.cc' 'sim/src/*.cc' 'bench/*.cc' 'bench/load/*.cc' \
+        'support/program/src/*.cc' 'support/plot/src/*.cc' 'sim/*.cc' 'sim/src/*.cc' 'bench/*.cc' 'bench/load/*.cc' \
         'bench/load/src/*.cc' |
       xargs -P "$(nproc)" -n 1 clang-tidy -p "$build" --quiet 2>/dev/null |
       grep -E '^/.*(warning|error):' | grep -v '^/usr/' | sort -u || true)

@@ -6,6 +6,7 @@ if(AQUAVIS_TEST_CXX_FLAGS)
   add_compile_options(${_aquavis_test_flags})
 endif()
 
+add_subdirectory(support)
 add_subdirectory(planner)
 add_subdirectory(proto)
 

@@ -8,7 +8,10 @@
 #      conversion header;
 #   4. no target of sim/ or bench/ links the server library (aquavis_service), and the planner
 #      links none of gRPC, protobuf, prometheus;
-#   5. the conversion library does not link the server library.
+#   5. the conversion library does not link the server library;
+#   6. the support floor (support/) includes and links no other AquaVis module: every program may
+#      stand on it;
+#   7. the server includes no client header (server and client are siblings on the floor).
 # Usage: include_rules_test.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 src=$1 build=$2
@@ -26,6 +29,10 @@ bad=$(includes planner/src planner/include | grep -E 'aquavis/scenes/' || true)
 [[ -z $bad ]] || violation "the planner core includes a built-in scene:"$'\n'"$bad"
 bad=$(includes client/src client/include | grep -E 'aquavis/(planner|scenes|convert)/' || true)
 [[ -z $bad ]] || violation "the client library includes planner code:"$'\n'"$bad"
+bad=$(includes support | grep -E 'aquavis/' | grep -vE 'aquavis/(program|plot)/' || true)
+[[ -z $bad ]] || violation "the support floor includes another module:"$'\n'"$bad"
+bad=$(includes server | grep -E 'aquavis/client/' || true)
+[[ -z $bad ]] || violation "the server includes client code:"$'\n'"$bad"
 
 [[ -s $graph ]] || { echo "include rules: no link graph at $graph" >&2; exit 1; }
 n=0
@@ -41,9 +48,13 @@ while IFS= read -r line; do
       fi ;;
     proto/aquavis_proto_convert)
       [[ $deps != *" aquavis_service "* ]] || violation "$target links the server library" ;;
+    support/*)
+      others=$(tr ' ' '\n' <<<"$deps" | grep -E '^aquavis_' | grep -vE '^aquavis_(program|plot|warnings|revision)$' || true)
+      [[ -z $others ]] || violation "$target links $(echo $others)" ;;
   esac
 done <"$graph"
 grep -q '^planner/aquavis_planner:' "$graph" || violation "the graph has no planner target"
 grep -q '^sim/' "$graph" || violation "the graph has no sim target"
+grep -q '^support/' "$graph" || violation "the graph has no support target"
 [[ $fail -eq 0 ]] || exit 1
 echo "include rules: hold ($n targets)"

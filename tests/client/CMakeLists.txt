@@ -1,11 +1,9 @@
 # The client library, the CLI and the follower bridge against real servers on loopback (tests/server's
-# helper starts them), and the flag table every program shares (client/program). One binary; each
-# test starts its own servers with one worker, so they may run beside one another (ctest -j2).
+# helper starts them). One binary; each test starts its own servers with one worker, so they may
+# run beside one another (ctest -j2).
 include(GoogleTest)
-add_executable(client_tests client_test.cc cli_test.cc follow_test.cc flag_table_test.cc
-               plot_test.cc)
-target_link_libraries(client_tests PRIVATE aquavis::client aquavis::program aquavis::plot
-                      aquavis_server_testing
+add_executable(client_tests client_test.cc cli_test.cc follow_test.cc)
+target_link_libraries(client_tests PRIVATE aquavis::client aquavis::program aquavis_server_testing
                       GTest::gtest_main aquavis_warnings)
 target_compile_definitions(client_tests PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>"
   AQUAVIS_RECEIVER_BINARY="$<TARGET_FILE:aquavis-follower-receiver>")

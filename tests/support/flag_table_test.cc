@@ -1,4 +1,4 @@
-// The flag table every program shares (client/program/include/aquavis/program/flag_table.h).
+// The flag table every program shares (support/program/include/aquavis/program/flag_table.h).
 #include "aquavis/program/flag_table.h"
 
 #include <gtest/gtest.h>

@@ -1,6 +1,7 @@
 # aquavis::program — the command-line conventions every AquaVis program shares (flag tables,
 # --help, --version, build info). Plain C++ with no dependency, so that the server, the client,
-# the simulator and the benchmarks all link it; linked statically, not installed as a library.
+# the simulator, the benchmarks and the tools all link it; linked statically, not installed as a
+# library.
 set(AQUAVIS_GRPC_VERSION "${gRPC_VERSION}")
 set(AQUAVIS_PROTOBUF_VERSION "${Protobuf_VERSION}")
 set(AQUAVIS_IPOPT_VERSION "${IPOPT_VERSION}")
