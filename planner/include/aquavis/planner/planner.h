@@ -135,7 +135,8 @@ class ValidatedPlanRequest {
   /// The request's scene, as checked (CollisionWorld::Create takes it without a second scan).
   ValidatedScene scene() const { return ValidatedScene(request_->scene); }
 
-  /// How many requests Check has validated in this process (tests: a plan validates once).
+  /// How many times a PlanRequest was validated for planning in this process: by Check, or by
+  /// Planner::Plan of an unchecked request (tests: a plan validates once).
   static std::uint64_t ChecksMade();
 
  private:
