@@ -90,7 +90,7 @@ add_subdirectory(client)
 add_subdirectory(server)
 add_subdirectory(sim)
 # The load tool is an installed program (not a benchmark): built with or without the benchmarks.
-add_subdirectory(bench/load)
+add_subdirectory(tools/load)
 include(cmake/man_pages.cmake)
 
 if(AQUAVIS_BUILD_BENCH)
@@ -107,7 +107,7 @@ endif()
 # Who links whom, for the include and link rules test (tests/include_rules_test.sh).
 include(cmake/link_graph.cmake)
 set(_aquavis_graph_dirs support support/program planner planner/scenes proto client server sim
-  bench/load)
+  tools/load)
 if(AQUAVIS_BUILD_BENCH)
   list(APPEND _aquavis_graph_dirs bench)
 endif()

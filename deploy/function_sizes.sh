@@ -8,7 +8,7 @@ cd "$root"
 build=${1:?usage: function_sizes.sh BUILD_DIR [THRESHOLD]}
 limit=${2:-80}
 git ls-files 'planner/src/*.cc' 'planner/scenes/src/*.cc' 'proto/src/*.cc' 'proto/convert/src/*.cc' 'server/*.cc' 'client/src/*.cc' 'client/cli/*.cc' \
-    'support/program/src/*.cc' 'support/plot/src/*.cc' 'sim/*.cc' 'sim/src/*.cc' 'bench/*.cc' 'bench/load/*.cc' 'bench/load/src/*.cc' |
+    'support/program/src/*.cc' 'support/plot/src/*.cc' 'sim/*.cc' 'sim/src/*.cc' 'bench/*.cc' 'tools/load/*.cc' 'tools/load/src/*.cc' |
   xargs -P "$(nproc)" -n 1 clang-tidy -p "$build" --quiet \
     --checks='-*,readability-function-size' \
     --config="{CheckOptions: [{key: readability-function-size.LineThreshold, value: $limit}]}" \

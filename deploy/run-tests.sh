@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Quick start 2: install dependencies, build everything with warnings and ASan/UBSan, run the whole
-# test suite with ctest (including the find_package consumer project against an installed tree).
+# test suite with ctest (including the find_package consumer project against an installed tree)
+# and the lint (clang-format and clang-tidy, deploy/lint.sh) beside it.
 # Usage: deploy/run-tests.sh            AQUAVIS_SANITIZE= deploy/run-tests.sh  (no sanitizers)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -22,6 +23,27 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DAQUAVIS_TEST_CXX_FLAGS="${AQUAVIS_TEST_CXX_FLAGS--Og}" \
   -DAQUAVIS_SANITIZE="$sanitize" -DAQUAVIS_BUILD_BENCH="${AQUAVIS_BUILD_BENCH:-OFF}" >/dev/null
 cmake --build "$build" -j "$(nproc)"
+# clang-tidy beside the tests, at the lowest priority: it takes the cores the tests leave idle
+# (their servers wait, their sockets sleep) and gives them back at once when a test needs them,
+# so a test's timing is as without it. Its findings are cached (deploy/tidy_cached.py): on a
+# machine that has checked the tree before it takes seconds. AQUAVIS_LINT=0: no lint.
+lint_log="$build/lint.log"
+lint_pid=
+if [ "${AQUAVIS_LINT:-1}" != 0 ]; then
+  nice -n 19 "$root/deploy/lint.sh" "$build" >"$lint_log" 2>&1 &
+  lint_pid=$!
+fi
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-ctest --test-dir "$build" --output-on-failure -j "$(nproc)"
+status=0
+ctest --test-dir "$build" --output-on-failure -j "$(nproc)" || status=$?
+if [ -n "$lint_pid" ]; then
+  if wait "$lint_pid"; then
+    tail -n 2 "$lint_log"
+  else
+    echo "run-tests: the lint failed (deploy/lint.sh $build):" >&2
+    cat "$lint_log" >&2
+    status=1
+  fi
+fi
+exit "$status"

@@ -1,39 +1,47 @@
 # aquavis::planner — the pure planning library: Eigen, FCL, PCL, Ipopt only. It must never link
 # gRPC, protobuf or prometheus; the link line below is the enforcement.
+# The sources by wing (docs/architecture.md): core types at the root; collision/ (the map's
+# interpretation, the collision index, motion clearance, observed space); objectives/ (extraction,
+# memory, visibility); optimization/ (the trajectory program, its costs and constraints, Ipopt);
+# planning/ (the Plan call, its attempts, the baselines, the evaluator).
 add_library(aquavis_planner SHARED
-  src/aabb_grid.cc
-  src/attempt_runner.cc
-  src/answer_choice.cc
-  src/clearance_constraints.cc
-  src/collision_world.cc
-  src/cost_terms.cc
-  src/dbscan.cc
-  src/ipopt_solver.cc
-  src/map_interpretation.cc
-  src/objective_extractor.cc
-  src/objective_memory.cc
-  src/objective_points.cc
-  src/observed_space.cc
   src/obstacle.cc
-  src/optimizer_options.cc
-  src/pcl_backend.cc
-  src/planner.cc
   src/point_cloud.cc
   src/pose.cc
-  src/motion_clearance.cc
   src/robot_model.cc
-  src/rrt_connect.cc
   src/scene.cc
-  src/scene_cost.cc
-  src/status.cc
-  src/surface_closing.cc
   src/stop_condition.cc
-  src/trajectory_evaluator.cc
-  src/trajectory_problem.cc
-  src/trajectory_states.cc
-  src/visibility.cc
-  src/voxel_boxes.cc
-  src/warm_starts.cc
+  src/collision/aabb_grid.cc
+  src/collision/fcl_shapes.cc
+  src/collision/segment_tests.cc
+  src/collision/sight_lines.cc
+  src/collision/swept_witness.cc
+  src/collision/world_build.cc
+  src/collision/world_query.cc
+  src/collision/map_interpretation.cc
+  src/collision/motion_clearance.cc
+  src/collision/observed_space.cc
+  src/collision/scene_cost.cc
+  src/collision/surface_closing.cc
+  src/collision/voxel_boxes.cc
+  src/objectives/dbscan.cc
+  src/objectives/objective_extractor.cc
+  src/objectives/objective_memory.cc
+  src/objectives/objective_points.cc
+  src/objectives/pcl_backend.cc
+  src/objectives/visibility.cc
+  src/optimization/clearance_constraints.cc
+  src/optimization/cost_terms.cc
+  src/optimization/ipopt_solver.cc
+  src/optimization/optimizer_options.cc
+  src/optimization/trajectory_problem.cc
+  src/optimization/trajectory_states.cc
+  src/planning/answer_choice.cc
+  src/planning/attempt_runner.cc
+  src/planning/planner.cc
+  src/planning/rrt_connect.cc
+  src/planning/trajectory_evaluator.cc
+  src/planning/warm_starts.cc
 )
 add_library(aquavis::planner ALIAS aquavis_planner)
 set_target_properties(aquavis_planner PROPERTIES
@@ -48,9 +56,10 @@ target_include_directories(aquavis_planner
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE src)
 target_compile_features(aquavis_planner PUBLIC cxx_std_17)
-# Public headers expose Eigen only; FCL, PCL and Ipopt stay behind the implementation.
+# Public headers expose Eigen and the support floor's Status only; FCL, PCL and Ipopt stay behind
+# the implementation.
 target_link_libraries(aquavis_planner
-  PUBLIC Eigen3::Eigen
+  PUBLIC Eigen3::Eigen aquavis::status
   PRIVATE fcl ${PCL_LIBRARIES} PkgConfig::IPOPT aquavis_warnings)
 target_include_directories(aquavis_planner SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(aquavis_planner PRIVATE ${PCL_DEFINITIONS})

@@ -27,7 +27,7 @@ add_library(aquavis_service STATIC
 add_library(aquavis::service ALIAS aquavis_service)
 target_include_directories(aquavis_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${WGEN})
 target_link_libraries(aquavis_service
-  PUBLIC aquavis::proto_convert aquavis::planner aquavis::proto aquavis::program gRPC::grpc++ protobuf::libprotobuf
+  PUBLIC aquavis::proto_convert aquavis::planner aquavis::status aquavis::proto aquavis::program gRPC::grpc++ protobuf::libprotobuf
          prometheus-cpp::pull
   PRIVATE aquavis_warnings)
 set_source_files_properties(${WGEN}/worker.pb.cc PROPERTIES COMPILE_OPTIONS "-w")

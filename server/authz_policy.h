@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "aquavis/planner/status.h"
+#include "aquavis/status/status.h"
 
 namespace aquavis::service {
 

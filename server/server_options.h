@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "aquavis/convert/convert.h"
-#include "aquavis/planner/status.h"
 #include "aquavis/program/flag_table.h"
+#include "aquavis/status/status.h"
 
 namespace aquavis::service {
 

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "aquavis/planner/planner.h"
-#include "aquavis/planner/status.h"
+#include "aquavis/status/status.h"
 #include "aquavis/v1/status_names.h"
 
 namespace aquavis::service {

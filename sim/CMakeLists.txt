@@ -25,9 +25,25 @@ add_library(aquavis::sim_loop ALIAS aquavis_sim_loop)
 target_link_libraries(aquavis_sim_loop PUBLIC aquavis::sim aquavis::client PRIVATE aquavis::proto_convert
                       aquavis_warnings)
 
+# aquavis::experiments — the experiments as parts (experiments/): the runner, the statistics, the
+# report rendered from options and results, the writers and the figures. A library so that the
+# report's rendering is tested alone (tests/sim/experiment_report_test.cc).
+add_library(aquavis_experiments STATIC
+  experiments/figures.cc
+  experiments/report_loop.cc
+  experiments/report_sensitivity.cc
+  experiments/report_sweep.cc
+  experiments/runner.cc
+  experiments/statistics.cc
+  experiments/writers.cc)
+add_library(aquavis::experiments ALIAS aquavis_experiments)
+target_include_directories(aquavis_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/experiments)
+target_link_libraries(aquavis_experiments PUBLIC aquavis::sim_loop
+                      PRIVATE aquavis::plot aquavis_warnings)
+
 # aquavis-experiments: the paper's experiments end to end; deploy/experiments.sh runs it against a
 # server it starts and writes docs/experiments.md and its pictures.
-add_executable(aquavis-experiments aquavis_experiments.cc experiment_report.cc)
-target_link_libraries(aquavis-experiments PRIVATE aquavis::sim_loop aquavis::program aquavis::plot
+add_executable(aquavis-experiments experiments/main.cc)
+target_link_libraries(aquavis-experiments PRIVATE aquavis::experiments aquavis::program
                       aquavis_warnings)
 install(TARGETS aquavis-experiments RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

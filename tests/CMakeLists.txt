@@ -37,7 +37,7 @@ add_test(NAME programs.conventions
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/programs_test.sh ${CMAKE_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/programs ${_uninstalled_programs})
 set_tests_properties(programs.conventions PROPERTIES LABELS consumer TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "programs: conventions hold")
+  PASS_REGULAR_EXPRESSION "programs: conventions hold" COST 22)
 
 # The container image (deploy/container/test.sh) around this build's binaries: built with podman
 # on a debootstrap base, run on loopback, a plan through it, SIGTERM with a plan in flight.
@@ -46,6 +46,9 @@ add_test(NAME deploy.container
 # Skipped (77, with the reason) where podman cannot run at all; passes only on "PASSED".
 set_tests_properties(deploy.container PROPERTIES LABELS deploy TIMEOUT 900
   SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "container: PASSED")
+# COST (here and beside the other long tests): seconds under the sanitizers on 2 cores, so that
+# ctest starts the long tests first (tests/property/CMakeLists.txt says why).
+set_tests_properties(deploy.container PROPERTIES COST 100)
 
 # The compose and swarm stacks (deploy/compose/test.sh, deploy/swarm/test.sh) are run by hand:
 # with them, CI would pass its 20 minutes on 2 cores (figures: docs/benchmarks.md).
@@ -62,7 +65,7 @@ set_tests_properties(deploy.prometheus_rules PROPERTIES LABELS deploy TIMEOUT 12
 add_test(NAME deploy.k8s
   COMMAND ${CMAKE_SOURCE_DIR}/deploy/k8s/validate/validate.sh ${CMAKE_CURRENT_BINARY_DIR}/k8s)
 set_tests_properties(deploy.k8s PROPERTIES LABELS deploy TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "k8s: PASSED")
+  PASS_REGULAR_EXPRESSION "k8s: PASSED" COST 17)
 
 # The main job of Quick start 1 on this build: server on loopback, AquaVis and AquaNav plans of
 # Pillars through the CLI, the side-by-side table, the pictures.
@@ -82,10 +85,15 @@ add_test(NAME architecture.include_rules
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/include_rules_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(architecture.include_rules PROPERTIES LABELS lint TIMEOUT 60
   PASS_REGULAR_EXPRESSION "include rules: hold")
+# ... and it bites: every rule broken once on a copy of the tree must fail it.
+add_test(NAME architecture.include_rules_bite
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/include_rules_bite_test.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(architecture.include_rules_bite PROPERTIES LABELS lint TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "include rules bite: [0-9]+ of [0-9]+ planted violations caught")
 
-# .clang-format is used, not just committed: the tree must be formatted. clang-tidy over every
-# module takes ~6.5 minutes of this 2-core machine, a third of CI's 20-minute budget, so it runs
-# from deploy/lint.sh (without --format-only) before a submission rather than in every ctest.
+# .clang-format is used, not just committed: the tree must be formatted. clang-tidy runs beside
+# ctest in deploy/run-tests.sh (deploy/lint.sh with the build's compile commands, its findings
+# cached), not as a ctest: it would hold both cores for minutes on a machine without its cache.
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME lint.clang_format
@@ -97,6 +105,6 @@ endif()
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(sim)
-add_subdirectory(bench/load)
+add_subdirectory(tools/load)
 add_subdirectory(fuzz)
 add_subdirectory(property)

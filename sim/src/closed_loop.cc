@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 
 #include <google/protobuf/util/json_util.h>
 
@@ -85,10 +86,10 @@ v1::PlanRequest BaseRequest(const SimWorld& world, const ClosedLoopOptions& opti
   r.mutable_robot()->set_preset("aqua2");
   r.mutable_robot()->set_clearance(options.clearance + options.tracking_margin);
   v1::ExtractionOptions* e = r.mutable_extraction();
-  e->set_eps(0.2);
-  e->set_min_points(5);
-  e->set_memory_capacity(15);
-  e->set_merge_radius(0.5);
+  e->set_eps(options.extraction.eps);
+  e->set_min_points(options.extraction.min_points);
+  e->set_memory_capacity(static_cast<std::uint32_t>(options.extraction.memory_capacity));
+  e->set_merge_radius(options.extraction.merge_radius);
   r.mutable_options()->set_aquanav_mode(options.aquanav);
   if (options.plan_budget > 0) r.mutable_options()->set_time_budget(options.plan_budget);
   r.mutable_options()->set_objectives_ahead_only(options.objectives_ahead_only);

@@ -70,8 +70,8 @@ const char* ToString(SignVerdict verdict) {
 }
 
 SignVerdict CompareSign(double q, double se, double reference) {
-  // |t| >= 2: the sign is determined at about the 5 % level; otherwise it says nothing.
-  if (!(std::abs(q) >= 2.0 * se)) return SignVerdict::kUndetermined;
+  // |t| >= kSignT: the sign is determined at about the 5 % level; otherwise it says nothing.
+  if (!(std::abs(q) >= kSignT * se)) return SignVerdict::kUndetermined;
   return (q > 0) == (reference > 0) ? SignVerdict::kAgrees : SignVerdict::kDisagrees;
 }
 

@@ -38,18 +38,17 @@ target_link_libraries(degraded_maps PRIVATE aquavis_convex_distance aquavis::pla
 # a surface with no map point within half the default spot size (a column the spots took whole:
 # no interpretation can know it; docs/benchmarks.md) is counted apart and does not fail it.
 set(_degraded_common --budget 2 --step 0.02 --seeds 1)
-add_test(NAME property.degraded_maps.surfaces
-  COMMAND degraded_maps --maps dense,sparse,strays ${_degraded_common})
-add_test(NAME property.degraded_maps.noise COMMAND degraded_maps --maps noise ${_degraded_common})
-add_test(NAME property.degraded_maps.holes COMMAND degraded_maps --maps holes ${_degraded_common})
+set(_degraded_safe dense sparse strays noise holes)
+foreach(map ${_degraded_safe})
+  add_test(NAME property.degraded_maps.${map} COMMAND degraded_maps --maps ${map} ${_degraded_common})
+  set_tests_properties(property.degraded_maps.${map} PROPERTIES
+    PASS_REGULAR_EXPRESSION "interpretation on, 0 plans below d_safe - 5 mm")
+endforeach()
 add_test(NAME property.degraded_maps.combined
   COMMAND degraded_maps --maps combined ${_degraded_common})
-set_tests_properties(property.degraded_maps.surfaces property.degraded_maps.noise
-  property.degraded_maps.holes property.degraded_maps.combined PROPERTIES LABELS property
-  TIMEOUT 900)
-set_tests_properties(property.degraded_maps.surfaces property.degraded_maps.noise
-  property.degraded_maps.holes PROPERTIES
-  PASS_REGULAR_EXPRESSION "interpretation on, 0 plans below d_safe - 5 mm")
+set_tests_properties(property.degraded_maps.dense property.degraded_maps.sparse
+  property.degraded_maps.strays property.degraded_maps.noise property.degraded_maps.holes
+  property.degraded_maps.combined PROPERTIES LABELS property TIMEOUT 900)
 set_tests_properties(property.degraded_maps.combined PROPERTIES
   PASS_REGULAR_EXPRESSION "interpretation on, [0-9]+ plans below d_safe - 5 mm against the true surfaces, 0 by seen surfaces")
 
@@ -62,3 +61,12 @@ add_test(NAME property.occluders
           --maps primitives,dense --modes aquavis,aquavis-blind --budget 2 --step 0.02)
 set_tests_properties(property.occluders PROPERTIES LABELS property TIMEOUT 600
   FAIL_REGULAR_EXPRESSION "beats blind on every map: no")
+
+# COST: seconds on a 2-core machine under the sanitizers (the CI run of 2026-12-23), so that
+# ctest starts the long tests first and the short ones fill in around them, instead of a long
+# one starting last with one core idle beside it.
+set_tests_properties(property.degraded_maps.noise property.degraded_maps.combined
+  property.degraded_maps.holes property.occluders PROPERTIES COST 35)
+set_tests_properties(property.degraded_maps.dense property.degraded_maps.sparse
+  property.degraded_maps.strays PROPERTIES COST 26)
+set_tests_properties(property.safety.0 property.safety.1 PROPERTIES COST 17)

@@ -4,6 +4,12 @@ add_executable(sim_tests feature_map_test.cc lidar_test.cc vehicle_test.cc regre
 target_link_libraries(sim_tests PRIVATE aquavis::sim GTest::gtest_main aquavis_warnings)
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 120 PROPERTIES LABELS sim)
 
+# The experiments' report rendered from options and results alone (no server).
+add_executable(experiment_report_test experiment_report_test.cc)
+target_link_libraries(experiment_report_test PRIVATE aquavis::experiments GTest::gtest_main
+                      aquavis_warnings)
+gtest_discover_tests(experiment_report_test DISCOVERY_TIMEOUT 120 PROPERTIES LABELS sim)
+
 # The closed loop and the sensitivity runs against the real aquavis-server on loopback. The
 # closed-loop tests start one server with one worker and plan one call at a time (one core; they
 # fix the planning latency where they compare runs); the sensitivity fan-out starts two.
@@ -29,5 +35,5 @@ foreach(part closed-loop sensitivity)
   set_tests_properties(sim.experiments.${part} PROPERTIES LABELS sim TIMEOUT 600
     PASS_REGULAR_EXPRESSION "experiments test: ok")
 endforeach()
-set_tests_properties(sim.experiments.closed-loop PROPERTIES PROCESSORS 1)
-set_tests_properties(sim.experiments.sensitivity PROPERTIES PROCESSORS 2)
+set_tests_properties(sim.experiments.closed-loop PROPERTIES PROCESSORS 1 COST 72)
+set_tests_properties(sim.experiments.sensitivity PROPERTIES PROCESSORS 2 COST 27)

@@ -26,8 +26,8 @@
 #include "aquavis/planner/pose.h"
 #include "aquavis/planner/robot_model.h"
 #include "aquavis/planner/scene.h"
-#include "aquavis/planner/status.h"
 #include "aquavis/planner/stop_condition.h"
+#include "aquavis/status/status.h"
 
 namespace aquavis {
 

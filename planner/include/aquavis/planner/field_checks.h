@@ -12,7 +12,7 @@
 
 #include "aquavis/planner/point_cloud.h"
 #include "aquavis/planner/pose.h"
-#include "aquavis/planner/status.h"
+#include "aquavis/status/status.h"
 
 namespace aquavis::checks {
 

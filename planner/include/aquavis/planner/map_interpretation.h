@@ -85,7 +85,7 @@
 #include "aquavis/planner/obstacle.h"
 #include "aquavis/planner/point_cloud.h"
 #include "aquavis/planner/robot_model.h"
-#include "aquavis/planner/status.h"
+#include "aquavis/status/status.h"
 
 namespace aquavis {
 

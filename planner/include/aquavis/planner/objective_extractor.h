@@ -10,7 +10,7 @@
 #include "aquavis/planner/objective_memory.h"
 #include "aquavis/planner/objective_points.h"
 #include "aquavis/planner/point_cloud.h"
-#include "aquavis/planner/status.h"
+#include "aquavis/status/status.h"
 
 namespace aquavis {
 

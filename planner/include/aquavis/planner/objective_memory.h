@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "aquavis/planner/objective_points.h"
-#include "aquavis/planner/status.h"
+#include "aquavis/status/status.h"
 
 namespace aquavis {
 

@@ -5,7 +5,7 @@
 #include <Eigen/Geometry>
 #include <vector>
 
-#include "aquavis/planner/status.h"
+#include "aquavis/status/status.h"
 
 namespace aquavis {
 

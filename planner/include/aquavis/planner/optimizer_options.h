@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "aquavis/planner/status.h"
+#include "aquavis/status/status.h"
 
 namespace aquavis {
 

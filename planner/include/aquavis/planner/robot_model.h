@@ -8,7 +8,7 @@
 #include <string_view>
 #include <vector>
 
-#include "aquavis/planner/status.h"
+#include "aquavis/status/status.h"
 
 namespace aquavis {
 

@@ -11,7 +11,7 @@
 #include "aquavis/planner/observed_space.h"
 #include "aquavis/planner/obstacle.h"
 #include "aquavis/planner/point_cloud.h"
-#include "aquavis/planner/status.h"
+#include "aquavis/status/status.h"
 
 namespace aquavis {
 

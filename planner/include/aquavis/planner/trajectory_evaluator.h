@@ -23,8 +23,8 @@
 #include "aquavis/planner/collision_world.h"
 #include "aquavis/planner/pose.h"
 #include "aquavis/planner/robot_model.h"
-#include "aquavis/planner/status.h"
 #include "aquavis/planner/visibility.h"
+#include "aquavis/status/status.h"
 
 namespace aquavis {
 

@@ -1,8 +1,8 @@
 // The AquaVis trajectory optimization problem: variables, cost terms and collision constraints.
 // Solver-independent: IpoptSolver (ipopt_solver.h) hands it to Ipopt. Each cost term is an object
-// owning its value, gradient and Gauss-Newton block (planner/src/cost_terms.h), the constraints
-// another (planner/src/clearance_constraints.h), as TrajOpt's ifopt terms; this class lays them
-// over the variables and applies the rotation chain rule once.
+// owning its value, gradient and Gauss-Newton block (planner/src/optimization/cost_terms.h), the
+// constraints another (planner/src/optimization/clearance_constraints.h), as TrajOpt's ifopt terms;
+// this class lays them over the variables and applies the rotation chain rule once.
 //
 // Variables (variable_layout.h; the start pose and the goal position are fixed, the goal
 // orientation is free):

@@ -26,6 +26,7 @@
 // end against the ground truth (SimWorld::Truth).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,15 @@
 #include "aquavis/sim/worlds.h"
 
 namespace aquavis::sim {
+
+/// The objective extraction every closed-loop plan asks the server for (the request's
+/// ExtractionOptions; the service's ranges apply). The defaults are the experiments' settings.
+struct LoopExtraction {
+  double eps = 0.2;                  ///< DBSCAN neighbourhood radius, metres
+  int min_points = 5;                ///< DBSCAN core-point threshold
+  std::size_t memory_capacity = 15;  ///< objectives the memory keeps
+  double merge_radius = 0.5;         ///< metres: a new objective this near a remembered one merges
+};
 
 struct ClosedLoopOptions {
   bool aquanav = false;  ///< plan in AquaNav mode (v_w = 0)
@@ -89,6 +99,7 @@ struct ClosedLoopOptions {
   /// When set, every plan request is written there as plan_NNN.json (protobuf's JSON mapping),
   /// replayable with `aquavis plan --request FILE`.
   std::string dump_dir;
+  LoopExtraction extraction;
   VehicleOptions vehicle;
   LidarOptions lidar;
 };
@@ -157,9 +168,8 @@ struct ClosedLoopResult {
 };
 
 /// The fixed part of the plan requests for `world`: robot preset aqua2 with clearance d_safe +
-/// tracking margin, v_w, objectives_ahead_only, the paper's extraction (DBSCAN 0.2 m / 5 points,
-/// 15 objectives, 0.5 m merge), AquaNav mode when asked; the scene empty but for the cloud's
-/// voxel size (the prior map's primitives with known_obstacles).
+/// tracking margin, v_w, objectives_ahead_only, options.extraction, AquaNav mode when asked; the
+/// scene empty but for the cloud's voxel size (the prior map's primitives with known_obstacles).
 v1::PlanRequest BaseRequest(const SimWorld& world, const ClosedLoopOptions& options);
 
 /// The follower's path for `waypoints` from `vehicle`'s current state: the pose every `step`

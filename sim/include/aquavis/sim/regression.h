@@ -32,7 +32,9 @@ LinearFit FitLinear(const Eigen::MatrixXd& w, const Eigen::VectorXd& k);
 LinearFit FitLinear(const Eigen::MatrixXd& w, const Eigen::VectorXd& k,
                     const std::vector<int>& group, int groups);
 
-/// A coefficient's sign against a reference's: determined only where |t| >= 2.
+/// |t| at and above which a coefficient's sign is determined (about the 5 % level).
+inline constexpr double kSignT = 2.0;
+/// A coefficient's sign against a reference's: determined only where |t| >= kSignT.
 enum class SignVerdict { kAgrees, kDisagrees, kUndetermined };
 /// "agrees", "disagrees", "undetermined".
 const char* ToString(SignVerdict verdict);
