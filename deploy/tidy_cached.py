@@ -64,10 +64,12 @@ def key_of(root, version, config, entry):
 
 
 def tidy(build, path):
+    """The findings in our own files: not the system's, not the code generated into the build."""
     run = subprocess.run(["clang-tidy", "-p", build, "--quiet", path], capture_output=True,
                          text=True)
     return "\n".join(l for l in run.stdout.splitlines()
-                     if FINDING.match(l) and not l.startswith("/usr/"))
+                     if FINDING.match(l) and not l.startswith("/usr/") and
+                     not l.startswith(build + os.sep))
 
 
 def check(root, build, cache, version, config, entries, path):

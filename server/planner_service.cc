@@ -17,7 +17,6 @@ namespace aquavis::service {
 using convert::FromProto;
 using convert::Limits;
 using convert::RequestPoints;
-using convert::ToProto;
 namespace {
 
 using Clock = std::chrono::steady_clock;

@@ -98,7 +98,7 @@ long Receive(int fd, bool udp, long count, std::chrono::steady_clock::time_point
       buffer.erase(0, nl + 1);
       std::string why;
       if (!Valid(line, &seq, &why)) {
-        Fail("malformed message: " + why + ": " + line);
+        Fail(std::string("malformed message: ").append(why).append(": ").append(line));
         return -1;
       }
       std::printf("%s\n", line.c_str());

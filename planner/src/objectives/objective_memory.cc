@@ -7,9 +7,10 @@
 
 namespace aquavis {
 
-Status ObjectiveMemoryOptions::Validate(const std::string& prefix) const {
+Status ObjectiveMemoryOptions::Validate(const std::string& prefix,
+                                        const std::string& capacity_field) const {
   if (capacity < 1) {
-    return Status::InvalidArgument(prefix + "capacity",
+    return Status::InvalidArgument(prefix + capacity_field,
                                    "must be >= 1, got " + std::to_string(capacity));
   }
   return checks::CheckNonNegative(prefix + "merge_radius", merge_radius);

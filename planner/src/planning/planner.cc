@@ -74,14 +74,15 @@ RequestFieldNames RequestFieldNames::ProtoNames() {
   RequestFieldNames n;
   n.optimizer = n.planner = "options.";
   n.memory_options = "extraction.";
+  n.memory_capacity = "memory_capacity";
   return n;
 }
 
 Status PlanRequest::Validate(const RequestFieldNames& names) const {
-  for (const Status& s :
-       {checks::CheckPose("start", start), robot.Validate(names.robot),
-        weights.Validate(names.weights), optimizer.Validate(names.optimizer),
-        planner.Validate(names.planner), memory_options.Validate(names.memory_options)}) {
+  for (const Status& s : {checks::CheckPose("start", start), robot.Validate(names.robot),
+                          weights.Validate(names.weights), optimizer.Validate(names.optimizer),
+                          planner.Validate(names.planner),
+                          memory_options.Validate(names.memory_options, names.memory_capacity)}) {
     if (!s.ok()) return s;
   }
   AQUAVIS_RETURN_IF_ERROR(checks::CheckPosition("goal", goal));

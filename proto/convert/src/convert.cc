@@ -214,14 +214,10 @@ Status SceneFromProto(const v1::Scene& in, Scene* out) {
 }
 
 // The fields as sent; their ranges are ExtractionOptions::Validate's and
-// ObjectiveMemoryOptions::Validate's (run by the caller under "extraction."). The capacity's sign
-// is checked here because an unsigned count cannot hold a negative one.
+// ObjectiveMemoryOptions::Validate's (run by the caller under "extraction.", the capacity as
+// "memory_capacity": RequestFieldNames::ProtoNames).
 Status ExtractionFromProto(const v1::ExtractionOptions& in, ExtractionOptions* ex,
                            ObjectiveMemoryOptions* mem) {
-  if (in.has_memory_capacity() && in.memory_capacity() < 1) {
-    return Invalid("extraction.memory_capacity",
-                   "must be >= 1, got " + std::to_string(in.memory_capacity()));
-  }
   if (in.has_eps()) ex->dbscan.eps = in.eps();
   if (in.has_min_points()) ex->dbscan.min_points = in.min_points();
   if (in.has_prefilter_voxel()) ex->prefilter_voxel = in.prefilter_voxel();
@@ -479,7 +475,7 @@ StatusOr<ExtractCall> FromProto(const v1::ExtractObjectivesRequest& in, const Li
   }
   AQUAVIS_RETURN_IF_ERROR(ExtractionFromProto(in.extraction(), &c.extraction, &c.memory_options));
   AQUAVIS_RETURN_IF_ERROR(c.extraction.Validate("extraction."));
-  AQUAVIS_RETURN_IF_ERROR(c.memory_options.Validate("extraction."));
+  AQUAVIS_RETURN_IF_ERROR(c.memory_options.Validate("extraction.", "memory_capacity"));
   AQUAVIS_RETURN_IF_ERROR(MemoryFromProto(in.memory(), c.memory_options, &c.memory));
   return c;
 }

@@ -25,7 +25,11 @@ std::vector<double> Ticks(double lo, double hi, int target, bool integer) {
   std::vector<double> t;
   if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return t;
   const double step = integer ? std::max(1.0, Step(lo, hi, target)) : Step(lo, hi, target);
-  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + 1e-9 * step; v += step) {
+  // An integer counter: a floating one accumulates rounding with every step.
+  const double first = std::ceil(lo / step - 1e-9);
+  for (long k = 0;; ++k) {
+    const double v = (first + double(k)) * step;
+    if (v > hi + 1e-9 * step) break;
     t.push_back(std::abs(v) < 1e-9 * step ? 0.0 : v);
   }
   return t;

@@ -204,7 +204,7 @@ Flag& FlagTable::List(const std::string& name, std::vector<std::string>* out,
     while (std::getline(ss, item, ',')) {
       if (item.empty()) return "empty item in '" + v + "'";
       if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), item) == allowed.end()) {
-        return "'" + item + "' is not one of " + choices;
+        return std::string("'").append(item).append("' is not one of ").append(choices);
       }
       items.push_back(item);
     }
@@ -230,7 +230,7 @@ Flag& FlagTable::Int(const std::string& name, int* out, long lo, long hi,
                      const std::string& value_name, const std::string& help) {
   Flag& f = Custom(name, value_name, IntRange(lo, hi), help, [out, lo, hi](const std::string& v) {
     long x = 0;
-    const std::string e = CheckLong(v, lo, hi, &x);
+    std::string e = CheckLong(v, lo, hi, &x);
     if (e.empty()) *out = static_cast<int>(x);
     return e;
   });
@@ -242,7 +242,7 @@ Flag& FlagTable::Int(const std::string& name, std::optional<long>* out, long lo,
                      const std::string& value_name, const std::string& help) {
   return Custom(name, value_name, IntRange(lo, hi), help, [out, lo, hi](const std::string& v) {
     long x = 0;
-    const std::string e = CheckLong(v, lo, hi, &x);
+    std::string e = CheckLong(v, lo, hi, &x);
     if (e.empty()) *out = x;
     return e;
   });
@@ -260,7 +260,7 @@ Flag& FlagTable::Number(const std::string& name, std::optional<double>* out, dou
                         bool lo_open, const std::string& value_name, const std::string& help) {
   return Custom(name, value_name, NumberRange(lo, hi, lo_open), help, [=](const std::string& v) {
     double x = 0;
-    const std::string e = CheckDouble(v, lo, hi, lo_open, &x);
+    std::string e = CheckDouble(v, lo, hi, lo_open, &x);
     if (e.empty()) *out = x;
     return e;
   });
@@ -372,9 +372,12 @@ FlagTable::Result FlagTable::Scan(const std::vector<std::string>& args, Scanned*
       std::string names;
       for (const auto& c : commands_) {
         known = known || c.first == a;
-        names += (names.empty() ? "" : ", ") + c.first;
+        names += names.empty() ? "" : ", ";
+        names += c.first;
       }
-      if (!known) return Error("'" + a + "': unknown command (" + names + ")");
+      if (!known) {
+        return Error(std::string("'").append(a).append("': unknown command (").append(names) + ")");
+      }
       *command_ = a;
       command_rest_->assign(args.begin() + static_cast<long>(i) + 1, args.end());
       break;

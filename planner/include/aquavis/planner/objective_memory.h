@@ -25,7 +25,9 @@ struct ObjectiveMemoryOptions {
   std::size_t capacity = 15;  ///< m, maximum stored objectives, >= 1 (paper: 15)
   double merge_radius = 0.5;  ///< metres, >= 0 (paper: 0.5 m)
 
-  Status Validate(const std::string& prefix = "") const;
+  /// Errors name prefix + capacity_field and prefix + "merge_radius".
+  Status Validate(const std::string& prefix = "",
+                  const std::string& capacity_field = "capacity") const;
 };
 
 struct StoredObjective {

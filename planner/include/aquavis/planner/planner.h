@@ -90,6 +90,8 @@ struct RequestFieldNames {
   std::string optimizer = "optimizer.";
   std::string planner = "planner.";
   std::string memory_options = "memory_options.";
+  /// The capacity's own name under memory_options (the proto calls it memory_capacity).
+  std::string memory_capacity = "capacity";
   std::string extraction = "extraction.";
   std::string scene = "scene.";
 
