@@ -41,24 +41,4 @@ GeometryPtr MakeGeometry(const Obstacle& o) {
   return nullptr;
 }
 
-// The eight corners of a centred box of full extents `size`.
-std::array<Eigen::Vector3d, 8> BoxCorners(const Eigen::Vector3d& size) {
-  std::array<Eigen::Vector3d, 8> c;
-  const Eigen::Vector3d h = 0.5 * size;
-  for (int i = 0; i < 8; ++i) {
-    c[i] = Eigen::Vector3d((i & 1) ? h.x() : -h.x(), (i & 2) ? h.y() : -h.y(),
-                           (i & 4) ? h.z() : -h.z());
-  }
-  return c;
-}
-
-Eigen::Vector3d BoxSupport(const Eigen::Vector3d& size, const Pose& pose,
-                           const Eigen::Vector3d& dir) {
-  const Eigen::Vector3d d_body = pose.orientation.conjugate() * dir;
-  const Eigen::Vector3d h = 0.5 * size;
-  const Eigen::Vector3d corner(d_body.x() >= 0 ? h.x() : -h.x(), d_body.y() >= 0 ? h.y() : -h.y(),
-                               d_body.z() >= 0 ? h.z() : -h.z());
-  return pose.ToWorld(corner);
-}
-
 }  // namespace aquavis::internal
