@@ -5,7 +5,8 @@ A file's findings depend only on clang-tidy itself, the check configuration (.cl
 compile flags and the text the compiler sees. The key is the SHA-256 of those four: clang-tidy's
 version, .clang-tidy, the compile command with the checkout's path replaced, and the file
 preprocessed (-E -P: every header it includes, without line markers, so a clone elsewhere on the
-machine hits the same entries). A hit replays the stored findings; a miss runs clang-tidy and
+machine hits the same entries; the checkout's path, which __FILE__ spells into the text, is
+replaced too). A hit replays the stored findings; a miss runs clang-tidy and
 stores them. Preprocessing costs about a tenth of a clang-tidy run, so a tree this machine has
 checked before is checked again in seconds, and any change that can change a finding (an edited
 header included anywhere, a new flag, a new check) misses.
@@ -59,7 +60,8 @@ def key_of(root, version, config, entry):
     pre = subprocess.run(preprocess_args(entry), cwd=entry["directory"], capture_output=True)
     if pre.returncode != 0:
         return None  # cannot preprocess: no caching, clang-tidy will say why
-    h.update(pre.stdout)
+    # __FILE__ in our own inline code (and in the generated headers' checks) spells the checkout.
+    h.update(pre.stdout.replace(root.encode(), b"@ROOT@"))
     return h.hexdigest()
 
 
