@@ -94,6 +94,13 @@ set_tests_properties(architecture.include_rules_bite PROPERTIES LABELS lint TIME
 # .clang-format is used, not just committed: the tree must be formatted. clang-tidy runs beside
 # ctest in deploy/run-tests.sh (deploy/lint.sh with the build's compile commands, its findings
 # cached), not as a ctest: it would hold both cores for minutes on a machine without its cache.
+# The lint's cache key (deploy/tidy_cached.py): the same in every checkout, new when a header, a
+# flag or the checks change.
+add_test(NAME lint.tidy_cache
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/tidy_cache_test.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(lint.tidy_cache PROPERTIES LABELS lint TIMEOUT 60
+  PASS_REGULAR_EXPRESSION "tidy cache: keys hold")
+
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
   add_test(NAME lint.clang_format
