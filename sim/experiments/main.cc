@@ -74,7 +74,7 @@ int Run(const Args& args) {
   ::mkdir(args.out.c_str(), 0755);
   ::mkdir(pics.c_str(), 0755);
   bool ok = true, v_w = true;
-  std::string md = Preamble(LoopOptions(args, "", false, false));
+  std::string md = Preamble(LoopSettings(args));
   if (args.part == "all" || args.part == "closed-loop") {
     const std::vector<LoopRun> runs = RunLoops(client.get(), args);
     const std::vector<VariantRun> variants =

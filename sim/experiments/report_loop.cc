@@ -311,7 +311,7 @@ std::string LoopDeviations(const std::vector<LoopRun>& runs, const ClosedLoopOpt
 std::string ClosedLoopSection(const std::vector<LoopRun>& runs,
                               const std::vector<VariantRun>& variants, const Args& args,
                               const std::string& pics, bool* ok) {
-  const ClosedLoopOptions base = LoopOptions(Args{}, "", false, false);
+  const ClosedLoopOptions base = LoopSettings(args);
   std::ostringstream md;
   md << LoopIntroduction(runs, base);
   LoopTable(runs, false, md, ok);

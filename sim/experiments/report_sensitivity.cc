@@ -21,6 +21,11 @@ std::string Cell(const LinearFit& fit, int j) {
 
 std::string SignWord(double x) { return x < 0 ? "negative" : "positive"; }
 
+// The environments' straight line, metres (all share it: sensitivity.h).
+double LineLength(const std::vector<BuiltinScene>& envs) {
+  return envs.empty() ? 0 : (envs.front().goal - envs.front().start.position).norm();
+}
+
 // Why a coefficient of ours may disagree in sign with Table I, by weight; printed for each
 // disagreement next to its statistics. Numbers from the paper's table and the environments.
 std::string Explanation(int j, double line_length) {
@@ -56,9 +61,9 @@ std::string Explanation(int j, double line_length) {
   }
 }
 
-void SensitivityIntroduction(const Args& args, const SensitivityResult& res, std::ostream& md) {
-  const std::vector<BuiltinScene> envs = SensitivityEnvironments();
-  const double length = envs.empty() ? 0 : (envs.front().goal - envs.front().start.position).norm();
+void SensitivityIntroduction(const Args& args, const SensitivityResult& res,
+                             const std::vector<BuiltinScene>& envs, std::ostream& md) {
+  const double length = LineLength(envs);
   md << "## Sensitivity analysis (Table I)\n\n" << envs.size() << " environments (";
   for (std::size_t i = 0; i < envs.size(); ++i) {
     md << (i ? "; " : "") << "`" << envs[i].name << "`: " << envs[i].description;
@@ -118,10 +123,9 @@ std::string SensitivitySection(const SensitivityResult& res, const Args& args,
                                const std::string& pics, bool* ok) {
   if (!WriteRunsCsv(res.runs, pics + "/sensitivity_runs.csv")) *ok = false;
   const std::vector<BuiltinScene> envs = SensitivityEnvironments();
-  const double length = envs.empty() ? 0 : (envs.front().goal - envs.front().start.position).norm();
   std::ostringstream md, notes;
-  SensitivityIntroduction(args, res, md);
-  SensitivityTable(res, length, md, notes, ok);
+  SensitivityIntroduction(args, res, envs, md);
+  SensitivityTable(res, LineLength(envs), md, notes, ok);
   md << "\n± is one standard error, t the coefficient over it. A sign is counted only where "
         "|t| >= "
      << Fixed(kSignT, 0)

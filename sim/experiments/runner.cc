@@ -11,14 +11,19 @@
 
 namespace aquavis::sim::experiments {
 
-ClosedLoopOptions LoopOptions(const Args& args, const std::string& world, bool aquanav,
-                              bool all_objectives) {
+ClosedLoopOptions LoopSettings(const Args& args) {
   ClosedLoopOptions o;
-  o.aquanav = aquanav;
   o.v_w = args.v_w;
-  o.objectives_ahead_only = !all_objectives;
   o.timeout = args.timeout;
   o.observation_voxel = args.observation_voxel;
+  return o;
+}
+
+ClosedLoopOptions LoopOptions(const Args& args, const std::string& world, bool aquanav,
+                              bool all_objectives) {
+  ClosedLoopOptions o = LoopSettings(args);
+  o.aquanav = aquanav;
+  o.objectives_ahead_only = !all_objectives;
   if (!args.dump.empty()) {
     o.dump_dir = args.dump + "/" + world + (aquanav ? "_aquanav" : "_aquavis") +
                  (all_objectives ? "_all" : "");
@@ -55,17 +60,19 @@ std::vector<LoopRun> RunLoops(client::Client* client, const Args& args) {
 
 std::vector<VariantRun> RunVariants(client::Client* client, const Args& args) {
   struct Variant {
-    const char* name;
+    std::string name;
     std::function<void(ClosedLoopOptions*)> apply;
   };
+  const ClosedLoopOptions base = LoopSettings(args);
+  std::ostringstream faster;
+  faster << "replanning every " << 0.5 * base.replan_period << " s";
   const std::vector<Variant> variants = {
       {"as above", [](ClosedLoopOptions*) {}},
       {"no tracking margin (plans at d_safe)",
        [](ClosedLoopOptions* o) { o->tracking_margin = 0; }},
       {"no tracking check", [](ClosedLoopOptions* o) { o->check_tracking = false; }},
       {"no waypoint merging", [](ClosedLoopOptions* o) { o->waypoint_spacing = 0; }},
-      {"replanning at half the period",  // renamed below with the period it ran at
-       [](ClosedLoopOptions* o) { o->replan_period = 0.5 * o->replan_period; }},
+      {faster.str(), [](ClosedLoopOptions* o) { o->replan_period = 0.5 * o->replan_period; }},
       {"obstacles known (the prior map)", [](ClosedLoopOptions* o) { o->known_obstacles = true; }},
   };
   std::vector<std::string> worlds;
@@ -78,14 +85,8 @@ std::vector<VariantRun> RunVariants(client::Client* client, const Args& args) {
     SimWorld w;
     MakeWorld(world, &w);
     for (const Variant& v : variants) {
-      VariantRun run{world, v.name, LoopOptions(args, world, false, false), {}};
-      run.options.dump_dir.clear();
+      VariantRun run{world, v.name, base, {}};
       v.apply(&run.options);
-      if (run.options.replan_period != LoopOptions(args, world, false, false).replan_period) {
-        std::ostringstream name;
-        name << "replanning every " << run.options.replan_period << " s";
-        run.variant = name.str();
-      }
       run.result = RunClosedLoop(client, w, run.options);
       bar.Tick(world + " " + v.name);
       out.push_back(std::move(run));

@@ -15,7 +15,11 @@
 
 namespace aquavis::sim::experiments {
 
-/// The closed loop's options of one run: the defaults with the flags' overrides; `aquanav`: plan
+/// The closed loop's settings the flags give (v_w, the timeout, the observation voxel) over the
+/// defaults: what every run shares. Creates nothing.
+ClosedLoopOptions LoopSettings(const Args& args);
+
+/// The closed loop's options of one run: LoopSettings; `aquanav`: plan
 /// in AquaNav mode; `all_objectives`: the paper's formulation as written (no
 /// objectives_ahead_only). With --dump, the run's requests go under DUMP/<world>_<mode>[_all].
 ClosedLoopOptions LoopOptions(const Args& args, const std::string& world, bool aquanav,

@@ -4,6 +4,7 @@
 #include "report.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <string>
 
@@ -133,6 +134,18 @@ TEST(ExperimentReportTest, TheDeviationsStateTheMarginsAndTheWorldsGeometry) {
   ASSERT_TRUE(g.found);
   EXPECT_GT(g.features_min, 0.3);
   EXPECT_TRUE(Has(md, "Pillars' feature regions lie")) << md;
+}
+
+TEST(ExperimentReportTest, RenderingTheReportCreatesNoDumpDirectory) {
+  Args args;
+  args.worlds = {};
+  args.dump = ::testing::TempDir() + "/experiment_report_dump";
+  args.timeout = 77;
+  bool ok = true;
+  const std::string md = ClosedLoopSection({}, {}, args, ::testing::TempDir(), &ok);
+  EXPECT_EQ(LoopSettings(args).timeout, 77);
+  EXPECT_NE(::access(args.dump.c_str(), F_OK), 0) << args.dump << " was created";
+  EXPECT_TRUE(Has(md, "Closed loop in unknown environments")) << md;
 }
 
 TEST(ExperimentReportTest, APreambleStatesTheClearanceItGuarantees) {
