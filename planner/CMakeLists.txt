@@ -8,6 +8,7 @@ add_library(aquavis_planner SHARED
   src/obstacle.cc
   src/point_cloud.cc
   src/pose.cc
+  src/prepared_cloud.cc
   src/robot_model.cc
   src/scene.cc
   src/stop_condition.cc

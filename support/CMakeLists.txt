@@ -24,3 +24,10 @@ add_library(aquavis::plot ALIAS aquavis_plot)
 target_include_directories(aquavis_plot PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plot/include>)
 target_link_libraries(aquavis_plot PRIVATE aquavis_warnings)
 set_target_properties(aquavis_plot PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# aquavis::digest — SHA-256, the content digest that names a cached map (server, clients).
+add_library(aquavis_digest STATIC digest/src/sha256.cc)
+add_library(aquavis::digest ALIAS aquavis_digest)
+target_include_directories(aquavis_digest PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/digest/include>)
+target_link_libraries(aquavis_digest PRIVATE aquavis_warnings)
+set_target_properties(aquavis_digest PROPERTIES POSITION_INDEPENDENT_CODE ON)

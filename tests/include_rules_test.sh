@@ -36,7 +36,7 @@ bad=$(includes planner/src planner/include | grep -E 'aquavis/scenes/' || true)
 [[ -z $bad ]] || violation "the planner core includes a built-in scene:"$'\n'"$bad"
 bad=$(includes client/src client/include | grep -E 'aquavis/(planner|scenes|convert)/' || true)
 [[ -z $bad ]] || violation "the client library includes planner code:"$'\n'"$bad"
-bad=$(includes support | grep -E 'aquavis/' | grep -vE 'aquavis/(program|plot|status)/' || true)
+bad=$(includes support | grep -E 'aquavis/' | grep -vE 'aquavis/(program|plot|status|digest)/' || true)
 [[ -z $bad ]] || violation "the support floor includes another module:"$'\n'"$bad"
 bad=$(includes server | grep -E 'aquavis/client/' || true)
 [[ -z $bad ]] || violation "the server includes client code:"$'\n'"$bad"
@@ -79,7 +79,7 @@ while IFS= read -r line; do
     proto/aquavis_proto_convert)
       [[ $deps != *" aquavis_service "* ]] || violation "$target links the server library" ;;
     support/*)
-      others=$(tr ' ' '\n' <<<"$deps" | grep -E '^aquavis_' | grep -vE '^aquavis_(program|plot|status|warnings|revision)$' || true)
+      others=$(tr ' ' '\n' <<<"$deps" | grep -E '^aquavis_' | grep -vE '^aquavis_(program|plot|status|digest|warnings|revision)$' || true)
       [[ -z $others ]] || violation "$target links $(echo $others)" ;;
   esac
 done <"$graph"

@@ -21,13 +21,21 @@ Status Scene::Validate(const std::string& prefix) const {
     AQUAVIS_RETURN_IF_ERROR(
         obstacles[i].Validate(prefix + "obstacles[" + std::to_string(i) + "]."));
   }
+  if (prepared_obstacles && !obstacle_cloud.empty()) {
+    return Status::InvalidArgument(prefix + "obstacle_cloud",
+                                   "given both as points and as a prepared cloud");
+  }
+  if (prepared_features && !feature_cloud.empty()) {
+    return Status::InvalidArgument(prefix + "feature_cloud",
+                                   "given both as points and as a prepared cloud");
+  }
   AQUAVIS_RETURN_IF_ERROR(checks::CheckCloud(prefix + "obstacle_cloud", obstacle_cloud));
   AQUAVIS_RETURN_IF_ERROR(checks::CheckCloud(prefix + "feature_cloud", feature_cloud));
-  if (!obstacle_cloud.empty()) {
+  if (!obstacle_points().empty()) {
     AQUAVIS_RETURN_IF_ERROR(checks::CheckDimension(prefix + "voxel_size", voxel_size));
   }
   AQUAVIS_RETURN_IF_ERROR(interpretation.Validate(prefix + "interpretation."));
-  return observations.Validate(prefix + "observations.", obstacle_cloud);
+  return observations.Validate(prefix + "observations.", obstacle_points());
 }
 
 StatusOr<ValidatedScene> ValidatedScene::Check(const Scene& scene, const std::string& prefix) {

@@ -5,7 +5,7 @@
 # headers under planner/src.
 include(GoogleTest)
 set(_planner_tests
-  pose robot_model stop_condition
+  pose prepared_cloud robot_model stop_condition
   collision/aabb_grid collision/collision_world collision/map_interpretation
   collision/motion_clearance collision/observed_space collision/scene_cost
   collision/segment_tests collision/surface_closing collision/swept_witness collision/voxel_boxes

@@ -183,60 +183,57 @@ void InterpretPoints(std::vector<Key>* voxels, std::vector<std::uint32_t>* count
   report->points_isolated = removed.points;
 }
 
-// Occupied voxels, distinct, in (z, y, x) lexicographic order, interpreted by `map` (steps 1 and
-// 2; step 3 follows in VoxelizeCloud); with `close`, single-voxel gaps closed (*filled).
-StatusOr<std::vector<Key>> SortedVoxels(const PointCloud& cloud, double v, bool close,
-                                        const MapInterpretation& map, MapReport* report,
-                                        std::size_t* filled) {
-  Key lo, hi;
-  StatusOr<std::vector<Key>> points = PointVoxels(cloud, v, &lo, &hi);
-  if (!points.ok()) return points.status();
-  std::vector<Key> raw = std::move(points).value();
-  std::vector<std::uint32_t> counts;
-  std::vector<std::uint32_t>* want = map.enabled ? &counts : nullptr;
+// The packing of a voxel range into 64-bit keys whose order is (z, y, x) order; `ok` false when
+// the range needs more than 63 bits (an absurdly sparse cloud: the general path then sorts keys).
+struct Packing {
   std::array<int, 3> bits{};
-  for (int a = 0; a < 3; ++a) {
-    // hi - lo < 2^63 since |index| <= 4e18.
-    bits[a] = BitsFor(static_cast<std::uint64_t>(hi[a] - lo[a]));
+  Key lo{};
+  bool ok = false;
+  explicit Packing(const Key& lo_in, const Key& hi) : lo(lo_in) {
+    for (int a = 0; a < 3; ++a) {
+      // hi - lo < 2^63 since |index| <= 4e18.
+      bits[a] = BitsFor(static_cast<std::uint64_t>(hi[a] - lo[a]));
+    }
+    ok = bits[0] + bits[1] + bits[2] <= 63;
   }
-  if (bits[0] + bits[1] + bits[2] > 63) {  // an absurdly sparse cloud: the general path
-    std::sort(raw.begin(), raw.end(), VoxelBefore);
-    UniqueCounted(&raw, want);
-    if (map.enabled) InterpretPoints(&raw, &counts, v, map, report);
-    if (close) raw = CloseSingleGaps(std::move(raw), filled);
-    return raw;
-  }
-  const std::uint64_t mx = (std::uint64_t{1} << bits[0]) - 1,
-                      my = (std::uint64_t{1} << bits[1]) - 1;
-  const auto pack = [&](const Key& k) {
+  std::uint64_t Pack(const Key& k) const {
     const auto u = [&](int a) { return static_cast<std::uint64_t>(k[a] - lo[a]); };
     return (((u(2) << bits[1]) | u(1)) << bits[0]) | u(0);
-  };
-  const auto unpack = [&](std::uint64_t k) {
+  }
+  Key Unpack(std::uint64_t k) const {
+    const std::uint64_t mx = (std::uint64_t{1} << bits[0]) - 1,
+                        my = (std::uint64_t{1} << bits[1]) - 1;
     return Key{lo[0] + static_cast<std::int64_t>(k & mx),
                lo[1] + static_cast<std::int64_t>((k >> bits[0]) & my),
                lo[2] + static_cast<std::int64_t>(k >> (bits[0] + bits[1]))};
-  };
-  std::vector<std::uint64_t> packed(raw.size());
-  for (std::size_t i = 0; i < raw.size(); ++i) packed[i] = pack(raw[i]);
-  RadixSort(&packed, bits[0] + bits[1] + bits[2]);
-  UniqueCounted(&packed, want);
-  if (map.enabled) {  // packed order is (z, y, x) order
-    std::vector<Key> keys(packed.size());
-    for (std::size_t i = 0; i < packed.size(); ++i) keys[i] = unpack(packed[i]);
+  }
+};
+
+// The occupied voxels interpreted by `map` (steps 1 and 2; step 3 follows in VoxelizeCloud);
+// with `close`, single-voxel gaps closed (*filled). Distinct, in (z, y, x) order.
+std::vector<Key> SortedVoxels(const Occupancy& occupancy, double v, bool close,
+                              const MapInterpretation& map, MapReport* report,
+                              std::size_t* filled) {
+  std::vector<Key> keys = occupancy.keys;
+  std::vector<std::uint32_t> counts;
+  if (map.enabled) {
+    counts = occupancy.counts;
     InterpretPoints(&keys, &counts, v, map, report);
-    packed.resize(keys.size());
-    for (std::size_t i = 0; i < keys.size(); ++i) packed[i] = pack(keys[i]);
   }
-  if (close) {
-    const std::array<std::uint64_t, 3> span = {static_cast<std::uint64_t>(hi[0] - lo[0]),
-                                               static_cast<std::uint64_t>(hi[1] - lo[1]),
-                                               static_cast<std::uint64_t>(hi[2] - lo[2])};
-    ClosePackedGaps(&packed, bits, span, filled);
-  }
-  std::vector<Key> out(packed.size());
-  for (std::size_t i = 0; i < packed.size(); ++i) out[i] = unpack(packed[i]);
-  return out;
+  if (!close) return keys;
+  const Packing packing(occupancy.lo, occupancy.hi);
+  if (!packing.ok) return CloseSingleGaps(std::move(keys), filled);
+  std::vector<std::uint64_t> packed(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i) packed[i] = packing.Pack(keys[i]);
+  const Key& lo = occupancy.lo;
+  const Key& hi = occupancy.hi;
+  const std::array<std::uint64_t, 3> span = {static_cast<std::uint64_t>(hi[0] - lo[0]),
+                                             static_cast<std::uint64_t>(hi[1] - lo[1]),
+                                             static_cast<std::uint64_t>(hi[2] - lo[2])};
+  ClosePackedGaps(&packed, packing.bits, span, filled);
+  keys.resize(packed.size());
+  for (std::size_t i = 0; i < packed.size(); ++i) keys[i] = packing.Unpack(packed[i]);
+  return keys;
 }
 
 struct Rect {
@@ -327,15 +324,48 @@ std::vector<VoxelBox> MergeVoxels(const std::vector<Key>& voxels) {
 
 }  // namespace
 
+StatusOr<Occupancy> CountVoxels(const PointCloud& cloud, double voxel_size) {
+  Occupancy out;
+  out.points = cloud.size();
+  StatusOr<std::vector<Key>> points = PointVoxels(cloud, voxel_size, &out.lo, &out.hi);
+  if (!points.ok()) return points.status();
+  std::vector<Key> raw = std::move(points).value();
+  const Packing packing(out.lo, out.hi);
+  if (!packing.ok) {
+    std::sort(raw.begin(), raw.end(), VoxelBefore);
+    UniqueCounted(&raw, &out.counts);
+    out.keys = std::move(raw);
+    return out;
+  }
+  std::vector<std::uint64_t> packed(raw.size());
+  for (std::size_t i = 0; i < raw.size(); ++i) packed[i] = packing.Pack(raw[i]);
+  raw = {};
+  RadixSort(&packed, packing.bits[0] + packing.bits[1] + packing.bits[2]);
+  UniqueCounted(&packed, &out.counts);
+  out.keys.resize(packed.size());
+  for (std::size_t i = 0; i < packed.size(); ++i) out.keys[i] = packing.Unpack(packed[i]);
+  return out;
+}
+
+std::size_t Occupancy::bytes() const {
+  return keys.capacity() * sizeof(Key) + counts.capacity() * sizeof(std::uint32_t);
+}
+
 StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, bool merge,
                                    bool close_gaps, const MapInterpretation& map) {
+  StatusOr<Occupancy> occupancy = CountVoxels(cloud, voxel_size);
+  if (!occupancy.ok()) return occupancy.status();
+  return VoxelizeOccupancy(*occupancy, voxel_size, merge, close_gaps, map);
+}
+
+StatusOr<VoxelBoxes> VoxelizeOccupancy(const Occupancy& occupancy, double voxel_size, bool merge,
+                                       bool close_gaps, const MapInterpretation& map) {
   VoxelBoxes out;
-  out.report.points_in = cloud.size();
+  out.report.points_in = occupancy.points;
   // Closing the surfaces (step 2b) fills every single-voxel gap too, so that pass is skipped.
   const bool single_gaps = close_gaps && !(map.enabled && map.close_surfaces);
-  StatusOr<std::vector<Key>> voxels =
-      SortedVoxels(cloud, voxel_size, single_gaps, map, &out.report, &out.filled);
-  if (!voxels.ok()) return voxels.status();
+  std::vector<Key> voxels =
+      SortedVoxels(occupancy, voxel_size, single_gaps, map, &out.report, &out.filled);
   out.report.voxels_single_gaps = out.filled;
   if (map.enabled) {
     const int slack =
@@ -346,37 +376,37 @@ StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, b
     out.report.edge_margin = std::min(map.edge_margin, kMaxEdgeVoxels * voxel_size);
     out.report.margin = map.margin;
     if (map.close_surfaces) {
-      if (const std::optional<std::size_t> closed = CloseSurfaces(&*voxels)) {
+      if (const std::optional<std::size_t> closed = CloseSurfaces(&voxels)) {
         out.report.voxels_surface_closed = *closed;
       } else if (close_gaps) {  // too scattered for the bounded grid: the single gaps instead
-        *voxels = CloseSingleGaps(std::move(*voxels), &out.filled);
+        voxels = CloseSingleGaps(std::move(voxels), &out.filled);
         out.report.voxels_single_gaps = out.filled;
       }
     }
     std::vector<Key> surface;
-    if (out.report.edge_margin > 0) surface = *voxels;
+    if (out.report.edge_margin > 0) surface = voxels;
     out.report.voxels_closed =
-        CloseHoles(&*voxels, voxel_size, out.report.hole_span, map.margin, slack);
-    out.report.voxels_edges = DilateEdges(&*voxels, surface, voxel_size, out.report.edge_margin,
+        CloseHoles(&voxels, voxel_size, out.report.hole_span, map.margin, slack);
+    out.report.voxels_edges = DilateEdges(&voxels, surface, voxel_size, out.report.edge_margin,
                                           map.keep_clear, map.keep_clear_radius);
   }
-  out.num_voxels = voxels->size();
-  out.report.voxels_out = voxels->size();
+  out.num_voxels = voxels.size();
+  out.report.voxels_out = voxels.size();
   std::vector<Key> rims;
   if (map.enabled && (map.rim_margin > 0 || map.line_end_margin > 0)) {
     out.report.rim_margin = map.rim_margin;
     out.report.line_end_margin = std::min(map.line_end_margin, kMaxHoleVoxels * voxel_size);
-    RimSplit split = SplitRims(&*voxels, voxel_size, map.rim_margin, out.report.line_end_margin,
+    RimSplit split = SplitRims(&voxels, voxel_size, map.rim_margin, out.report.line_end_margin,
                                map.keep_clear, map.keep_clear_radius);
     out.report.voxels_line_ends = split.line_end_voxels;
     out.report.voxels_rims = split.rims.size();
     if (map.rim_margin > 0) {
       rims = std::move(split.rims);
     } else {
-      voxels->insert(voxels->end(), split.rims.begin(), split.rims.end());
-      std::sort(voxels->begin(), voxels->end(), VoxelBefore);
+      voxels.insert(voxels.end(), split.rims.begin(), split.rims.end());
+      std::sort(voxels.begin(), voxels.end(), VoxelBefore);
     }
-    out.num_voxels = voxels->size() + rims.size();
+    out.num_voxels = voxels.size() + rims.size();
     out.report.voxels_out = out.num_voxels;
   }
   const auto boxes = [merge](const std::vector<Key>& keys) {
@@ -386,7 +416,7 @@ StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, b
     for (const Key& k : keys) each.push_back({k, k});
     return each;
   };
-  out.boxes = boxes(*voxels);
+  out.boxes = boxes(voxels);
   out.rim_boxes = boxes(rims);
   return out;
 }

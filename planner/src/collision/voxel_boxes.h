@@ -39,6 +39,25 @@ struct VoxelBoxes {
   MapReport report;  ///< the interpretation's counts (interpreted = false when `map` is off)
 };
 
+/// The part of voxelization that depends only on the points and the voxel size (memoized per
+/// PreparedCloud): the occupied voxels, distinct, in (z, y, x) order, with each one's point count.
+struct Occupancy {
+  std::vector<VoxelKey> keys;
+  std::vector<std::uint32_t> counts;  ///< points in keys[i] (saturating at 2^32 - 1)
+  VoxelKey lo{}, hi{};                ///< the points' voxel range, inclusive
+  std::size_t points = 0;
+  std::size_t bytes() const;
+};
+
+/// Every point's voxel of edge `voxel_size` (> 0), counted. Errors (field "scene.voxel_size")
+/// when the grid index overflows.
+StatusOr<Occupancy> CountVoxels(const PointCloud& cloud, double voxel_size);
+
+/// VoxelizeCloud from counted voxels: VoxelizeCloud(c, v, ...) is
+/// VoxelizeOccupancy(CountVoxels(c, v), v, ...), the same boxes and report.
+StatusOr<VoxelBoxes> VoxelizeOccupancy(const Occupancy& occupancy, double voxel_size, bool merge,
+                                       bool close_gaps, const MapInterpretation& map = {});
+
 /// Voxelizes `cloud` at edge `voxel_size` (> 0, validated by the caller). With `close_gaps`, every
 /// free voxel whose two neighbours along x, y or z are both occupied becomes occupied too (two
 /// passes, for holes skipped along two axes): surfaces sampled about as densely as the voxels

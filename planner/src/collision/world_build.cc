@@ -1,6 +1,8 @@
 #include <fcl/geometry/shape/convex.h>
 
+#include <array>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <string>
 #include <tuple>
@@ -45,17 +47,35 @@ StatusOr<CollisionWorld> CollisionWorld::Create(const Scene& scene,
 }
 
 namespace {
+std::string HexDouble(double v) {
+  std::array<char, 40> text{};
+  std::snprintf(text.data(), text.size(), "%a", v);
+  return text.data();
+}
+
 Status Stopped(StopReason reason, const char* stage) {
   return Status::Cancelled(std::string("stopped (") + ToString(reason) + ") " + stage);
 }
 }  // namespace
 
 Status CollisionWorld::Impl::AddCloudBoxes(const Scene& scene, const StopCondition& stop) {
-  if (scene.obstacle_cloud.empty()) return Status::Ok();
+  if (scene.obstacle_points().empty()) return Status::Ok();
   const double v = scene.voxel_size;
-  StatusOr<internal::VoxelBoxes> cells = internal::VoxelizeCloud(
-      scene.obstacle_cloud, v, options.cloud == CloudRepresentation::kMergedBoxes,
-      options.close_single_voxel_gaps, options.interpretation);
+  const bool merge = options.cloud == CloudRepresentation::kMergedBoxes;
+  StatusOr<internal::VoxelBoxes> cells = Status::Ok();
+  if (scene.prepared_obstacles) {
+    // The occupancy depends only on the points and v: counted once per prepared cloud.
+    const auto occupancy = scene.prepared_obstacles->Memo<StatusOr<internal::Occupancy>>(
+        "occupancy " + HexDouble(v),
+        [&] { return internal::CountVoxels(scene.prepared_obstacles->points(), v); },
+        [](const StatusOr<internal::Occupancy>& o) { return o.ok() ? o->bytes() : 0; });
+    if (!occupancy->ok()) return occupancy->status();
+    cells = internal::VoxelizeOccupancy(**occupancy, v, merge, options.close_single_voxel_gaps,
+                                        options.interpretation);
+  } else {
+    cells = internal::VoxelizeCloud(scene.obstacle_cloud, v, merge, options.close_single_voxel_gaps,
+                                    options.interpretation);
+  }
   if (!cells.ok()) return cells.status();
   if (const StopReason r = stop.Check(); r != StopReason::kNone) {
     return Stopped(r, "after voxelizing the obstacle cloud");

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "aquavis/planner/objective_extractor.h"
+#include "aquavis/planner/prepared_cloud.h"
 
 namespace aquavis::internal {
 
@@ -12,5 +13,11 @@ namespace aquavis::internal {
 StatusOr<ExtractionResult> ExtractFromCheckedInput(const PointCloud& features,
                                                    const ExtractionOptions& options,
                                                    ObjectiveMemory* memory);
+
+/// ExtractFromCheckedInput on a prepared cloud's points, the clusters memoized per option set
+/// (the memory update runs every time): the same result.
+StatusOr<ExtractionResult> ExtractFromPrepared(const PreparedCloud& features,
+                                               const ExtractionOptions& options,
+                                               ObjectiveMemory* memory);
 
 }  // namespace aquavis::internal

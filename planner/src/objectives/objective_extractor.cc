@@ -5,6 +5,8 @@
 #include "objectives/extraction.h"
 
 #include <algorithm>
+#include <array>
+#include <cstdio>
 #include <limits>
 
 namespace aquavis {
@@ -71,9 +73,10 @@ StatusOr<ExtractionResult> ExtractObjectives(const PointCloud& features,
   return internal::ExtractFromCheckedInput(features, options, memory);
 }
 
-StatusOr<ExtractionResult> internal::ExtractFromCheckedInput(const PointCloud& features,
-                                                             const ExtractionOptions& options,
-                                                             ObjectiveMemory* memory) {
+namespace {
+
+// DBSCAN and the clusters' objectives: everything of the extraction but the memory update.
+StatusOr<ExtractionResult> Clusters(const PointCloud& features, const ExtractionOptions& options) {
   if (options.prefilter_voxel > 0 && !features.empty()) {
     // PCL's VoxelGrid gives up past 2^31 - 1 cells and then hands back a copy made inside the
     // library, whose allocation our build frees differently (ASan: heap-buffer-overflow in
@@ -103,12 +106,50 @@ StatusOr<ExtractionResult> internal::ExtractFromCheckedInput(const PointCloud& f
   r.points_used = pts.size();
   r.centroids = ClusterCentroids(pts, *labels, &r.cluster_sizes);
   r.objectives = ClusterObjectives(pts, *labels, options.objective_points, options.dbscan.eps);
-  if (memory) {
-    StatusOr<MemoryUpdateReport> rep = memory->Update(r.objectives);
-    if (!rep.ok()) return rep.status();
-    r.memory_report = *rep;
-  }
   return r;
+}
+
+std::size_t ResultBytes(const StatusOr<ExtractionResult>& r) {
+  if (!r.ok()) return 0;
+  std::size_t n =
+      r->centroids.capacity() * sizeof(Eigen::Vector3d) + r->cluster_sizes.capacity() * sizeof(int);
+  for (const ObjectivePoints& o : r->objectives) {
+    n += sizeof(o) + (o.points.capacity() + o.normals.capacity()) * sizeof(Eigen::Vector3d);
+  }
+  return n;
+}
+
+// The memo's key: every option the clusters depend on, exactly (hex floats).
+std::string ClustersKey(const ExtractionOptions& o) {
+  std::array<char, 160> text{};
+  std::snprintf(text.data(), text.size(), "clusters eps %a min %d index %d prefilter %a points %d",
+                o.dbscan.eps, o.dbscan.min_points, static_cast<int>(o.index), o.prefilter_voxel,
+                o.objective_points);
+  return text.data();
+}
+
+StatusOr<ExtractionResult> Remember(StatusOr<ExtractionResult> r, ObjectiveMemory* memory) {
+  if (!r.ok() || memory == nullptr) return r;
+  StatusOr<MemoryUpdateReport> rep = memory->Update(r->objectives);
+  if (!rep.ok()) return rep.status();
+  r->memory_report = *rep;
+  return r;
+}
+
+}  // namespace
+
+StatusOr<ExtractionResult> internal::ExtractFromCheckedInput(const PointCloud& features,
+                                                             const ExtractionOptions& options,
+                                                             ObjectiveMemory* memory) {
+  return Remember(Clusters(features, options), memory);
+}
+
+StatusOr<ExtractionResult> internal::ExtractFromPrepared(const PreparedCloud& features,
+                                                         const ExtractionOptions& options,
+                                                         ObjectiveMemory* memory) {
+  const auto clusters = features.Memo<StatusOr<ExtractionResult>>(
+      ClustersKey(options), [&] { return Clusters(features.points(), options); }, ResultBytes);
+  return Remember(*clusters, memory);
 }
 
 StatusOr<std::vector<Eigen::Vector3d>> CombineObjectives(

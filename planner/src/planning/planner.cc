@@ -165,7 +165,10 @@ class PlanRun {
         ObjectiveMemory::FromStored(req_.memory, req_.memory_options);
     if (!memory.ok()) return Invalid(memory.status());
     StatusOr<ExtractionResult> extracted =
-        internal::ExtractFromCheckedInput(req_.scene.feature_cloud, req_.extraction, &*memory);
+        req_.scene.prepared_features ? internal::ExtractFromPrepared(*req_.scene.prepared_features,
+                                                                     req_.extraction, &*memory)
+                                     : internal::ExtractFromCheckedInput(req_.scene.feature_cloud,
+                                                                         req_.extraction, &*memory);
     if (!extracted.ok()) {
       return Invalid(Status::InvalidArgument("extraction", extracted.status().message()));
     }
@@ -215,7 +218,8 @@ class PlanRun {
        << ToString(world_->obstacles()[hit].type) << "), less than the clearance "
        << robot.clearance << " m";
     if (world_->obstacles()[hit].type == ShapeType::kVoxel) {
-      os << "; " << DescribeCloudBox(req_.scene.obstacle_cloud, world_->obstacles()[hit], out_.map);
+      os << "; "
+         << DescribeCloudBox(req_.scene.obstacle_points(), world_->obstacles()[hit], out_.map);
     }
     out_.outcome = outcome;
     out_.reason = os.str();
@@ -392,7 +396,7 @@ class PlanRun {
   // How much of the answer lies where no sensor looked (observed_space.h), when the caller said.
   void MeasureUnknown() {
     if (out_.trajectory.empty()) return;
-    out_.unknown = MeasureUnknownSpace(req_.scene.observations, req_.scene.obstacle_cloud,
+    out_.unknown = MeasureUnknownSpace(req_.scene.observations, req_.scene.obstacle_points(),
                                        out_.trajectory, req_.robot.body_size);
     out_.timings.evaluation += out_.unknown.seconds;
   }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,6 +12,7 @@
 #include "aquavis/planner/observed_space.h"
 #include "aquavis/planner/obstacle.h"
 #include "aquavis/planner/point_cloud.h"
+#include "aquavis/planner/prepared_cloud.h"
 #include "aquavis/status/status.h"
 
 namespace aquavis {
@@ -30,10 +32,25 @@ struct Scene {
   /// Where the sensor looked (observed_space.h); empty: no statement about unknown space. Plans
   /// are not changed by it; PlanResult::unknown reports how much of the answer lies outside.
   Observations observations;
+  /// Instead of obstacle_cloud / feature_cloud (which must then be empty): clouds validated once
+  /// and shared between plans, their memoized work reused (prepared_cloud.h). A plan answers the
+  /// same whichever form carries the points.
+  std::shared_ptr<const PreparedCloud> prepared_obstacles;
+  std::shared_ptr<const PreparedCloud> prepared_features;
+
+  /// The obstacle points, from whichever form carries them.
+  const PointCloud& obstacle_points() const {
+    return prepared_obstacles ? prepared_obstacles->points() : obstacle_cloud;
+  }
+  /// The feature points, from whichever form carries them.
+  const PointCloud& feature_points() const {
+    return prepared_features ? prepared_features->points() : feature_cloud;
+  }
 
   /// Checks every obstacle, every point (finite) and voxel_size; errors name the field under
   /// `prefix` (e.g. "scene.obstacle_cloud[17]: coordinates must be finite"), and the
-  /// interpretation's ranges.
+  /// interpretation's ranges. A prepared cloud was checked when it was made; a scene with both
+  /// forms of one cloud is refused (field "obstacle_cloud" or "feature_cloud").
   Status Validate(const std::string& prefix = "") const;
 };
 
