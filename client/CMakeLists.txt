@@ -12,7 +12,7 @@ set_target_properties(aquavis_client PROPERTIES
 target_include_directories(aquavis_client PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(aquavis_client PUBLIC aquavis::proto gRPC::grpc++ PRIVATE aquavis_warnings)
+target_link_libraries(aquavis_client PUBLIC aquavis::proto gRPC::grpc++ PRIVATE aquavis::digest aquavis_warnings)
 
 install(TARGETS aquavis_client EXPORT AquaVisclientTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

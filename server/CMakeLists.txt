@@ -14,7 +14,9 @@ add_custom_command(
 # Everything but main(), so that tests can link the service directly.
 add_library(aquavis_service STATIC
   authz_policy.cc
+  cloud_resolver.cc
   framing.cc
+  map_cache.cc
   metrics.cc
   planner_service.cc
   request_log.cc
@@ -29,7 +31,7 @@ target_include_directories(aquavis_service PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${
 target_link_libraries(aquavis_service
   PUBLIC aquavis::proto_convert aquavis::planner aquavis::status aquavis::proto aquavis::program gRPC::grpc++ protobuf::libprotobuf
          prometheus-cpp::pull
-  PRIVATE aquavis_warnings)
+  PRIVATE aquavis::digest aquavis_warnings)
 set_source_files_properties(${WGEN}/worker.pb.cc PROPERTIES COMPILE_OPTIONS "-w")
 
 add_executable(aquavis-server main.cc)

@@ -141,13 +141,15 @@ void StopExposer(std::unique_ptr<prometheus::Exposer> exposer, const std::string
 
 namespace {
 
-// The same binary as a solver worker: `--worker FRONT_END_PID MEMORY_LIMIT`. The front end has
-// closed our pipe: exit at once (frames are written unbuffered), so that a draining server is
-// not kept waiting by static destructors or a sanitizer's exit checks.
+// The same binary as a solver worker: `--worker FRONT_END_PID MEMORY_LIMIT CACHE_BYTES`. The front
+// end has closed our pipe: exit at once (frames are written unbuffered), so that a draining server
+// is not kept waiting by static destructors or a sanitizer's exit checks.
 [[noreturn]] void RunAsWorker(const std::vector<std::string>& args) {
   const long front_end = args.size() > 1 ? std::strtol(args[1].c_str(), nullptr, 10) : 0;
   const long memory = args.size() > 2 ? std::strtol(args[2].c_str(), nullptr, 10) : 0;
-  std::_Exit(aquavis::service::RunWorker(0, 1, front_end, memory));
+  const long cache = args.size() > 3 ? std::strtol(args[3].c_str(), nullptr, 10) : 0;
+  std::_Exit(aquavis::service::RunWorker(0, 1, front_end, memory,
+                                         static_cast<std::size_t>(std::max(0L, cache))));
 }
 
 void LogStart() {
@@ -183,9 +185,10 @@ aquavis::service::PoolOptions PoolOptionsOf(const aquavis::service::ServerOption
   p.queue = opt.queue;
   p.hang_margin = opt.worker_hang_margin;
   p.unbudgeted_limit = opt.max_budget;
+  p.max_points = static_cast<std::size_t>(opt.max_points);
   p.executable = "/proc/self/exe";
   p.args = {"aquavis-server", "--worker", std::to_string(::getpid()),
-            std::to_string(opt.worker_memory_limit)};
+            std::to_string(opt.worker_memory_limit), std::to_string(opt.map_cache_bytes)};
   return p;
 }
 

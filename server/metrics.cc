@@ -81,6 +81,33 @@ void Metrics::RegisterWorkerMetrics(prometheus::Registry& r) {
                        "them")
                   .Add({});
   workers_ = &Gauges(r, "aquavis_workers", "Configured solver worker processes").Add({});
+  auto& lookups = Counters(r, "aquavis_map_cache_lookups_total",
+                           "Clouds named by digest, by result: hit (a worker held it), miss "
+                           "(answered NOT_FOUND; the client sends the cloud)");
+  map_hits_ = &lookups.Add({{"result", "hit"}});
+  map_misses_ = &lookups.Add({{"result", "miss"}});
+  map_insertions_ = &Counters(r, "aquavis_map_cache_insertions_total",
+                              "Clouds sent with their digest and kept by a worker's map cache")
+                         .Add({});
+  map_evictions_ = &Counters(r, "aquavis_map_cache_evictions_total",
+                             "Clouds dropped from a worker's map cache to stay within "
+                             "--map-cache-bytes")
+                        .Add({});
+  map_bytes_ = &Gauges(r, "aquavis_map_cache_bytes",
+                       "Bytes held over every solver worker's map cache (points and memos)")
+                    .Add({});
+}
+
+void Metrics::MapMisses(int clouds) { map_misses_->Increment(clouds); }
+
+void Metrics::SetCacheBytes(int slot, double bytes) {
+  std::lock_guard<std::mutex> lock(cache_mu_);
+  if (slot < 0) return;
+  if (cache_bytes_.size() <= static_cast<std::size_t>(slot)) cache_bytes_.resize(slot + 1, 0);
+  cache_bytes_[slot] = bytes;
+  double total = 0;
+  for (double b : cache_bytes_) total += b;
+  map_bytes_->Set(total);
 }
 
 void Metrics::Answered(const std::string& method, const char* code, double seconds) {
@@ -91,6 +118,10 @@ void Metrics::Answered(const std::string& method, const char* code, double secon
 void Metrics::Worked(const std::string& method, const worker::WorkerReply& reply, double queued_s) {
   queue_wait_->Observe(queued_s);
   objectives_->Increment(reply.objectives());
+  map_hits_->Increment(reply.map_hits());
+  map_misses_->Increment(reply.map_misses());
+  map_insertions_->Increment(reply.cached_size());
+  map_evictions_->Increment(reply.evicted_size());
   if (reply.has_m()) m_->Observe(reply.m());
   if (method == "Plan") {
     if (!reply.outcome().empty()) outcomes_->Add({{"outcome", reply.outcome()}}).Increment();

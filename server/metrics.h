@@ -26,6 +26,11 @@
 //   aquavis_worker_retries_total                     calls re-sent because their worker died
 //                                                    before accepting them
 //   aquavis_workers                                  gauge, configured solver workers
+//   aquavis_map_cache_lookups_total{result}          clouds named by digest: hit (a worker held
+//                                                    it), miss (NOT_FOUND: sent again)
+//   aquavis_map_cache_insertions_total               clouds kept by a worker's map cache
+//   aquavis_map_cache_evictions_total                clouds dropped to stay within the bound
+//   aquavis_map_cache_bytes                          gauge, bytes held over every worker's cache
 //   aquavis_build_info{version,revision,grpc,ipopt}  always 1 (Prometheus's build-info idiom)
 #pragma once
 
@@ -36,7 +41,9 @@
 #include <prometheus/registry.h>
 
 #include <memory>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "worker.pb.h"
 
@@ -58,6 +65,10 @@ class Metrics {
   void WorkerRestarted(const char* reason);  ///< died_running, died_idle or hung
   void WorkerRetry();
   void SetWorkers(int n);
+  /// A call answered NOT_FOUND before reaching a worker: `clouds` named and held by none.
+  void MapMisses(int clouds);
+  /// Slot `slot`'s cache holds `bytes` now (the gauge is the sum over slots).
+  void SetCacheBytes(int slot, double bytes);
 
  private:
   void RegisterWorkerMetrics(prometheus::Registry& r);
@@ -80,6 +91,13 @@ class Metrics {
   prometheus::Family<prometheus::Counter>* authz_;
   prometheus::Counter* retries_;
   prometheus::Gauge* workers_;
+  prometheus::Counter* map_hits_;
+  prometheus::Counter* map_misses_;
+  prometheus::Counter* map_insertions_;
+  prometheus::Counter* map_evictions_;
+  prometheus::Gauge* map_bytes_;
+  std::mutex cache_mu_;
+  std::vector<double> cache_bytes_;  // per slot
 };
 
 }  // namespace aquavis::service

@@ -84,22 +84,65 @@ std::string Join(const std::vector<std::string>& v) {
   return out;
 }
 
-// Translation and validation only: the request is checked here, planned in a worker.
+// What the front end learns from a request besides its validity.
+struct Checked {
+  std::size_t points = 0;
+  double budget = 0;
+  /// Clouds named by digest without their bytes: (field, digest), for the pool's routing.
+  std::vector<std::pair<std::string, std::string>> needs;
+};
+
+// The clouds a scene names by reference: the worker must hold them (a delta needs its base).
+std::vector<std::pair<std::string, std::string>> Needs(const v1::Scene& scene) {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (scene.has_obstacle_cloud_delta()) {
+    out.emplace_back("obstacle_cloud", scene.obstacle_cloud_delta().base_digest());
+  } else if (convert::ObstaclesByReference(scene)) {
+    out.emplace_back("obstacle_cloud", scene.obstacle_cloud_digest());
+  }
+  if (convert::FeaturesByReference(scene)) {
+    out.emplace_back("feature_cloud", scene.feature_cloud_digest());
+  }
+  return out;
+}
+
+// Translation and validation only: the request is checked here, planned in a worker. A cloud
+// named by reference is checked when the worker resolves it (convert.h, ResolvedClouds).
 template <typename Proto>
-grpc::Status Check(const std::string& bytes, const Limits& limits, std::size_t* points,
-                   double* budget) {
+grpc::Status Check(const std::string& bytes, const Limits& limits, Checked* out) {
   Proto msg;
   if (!msg.ParseFromString(bytes)) {
     return {grpc::StatusCode::INVALID_ARGUMENT,
             "request: the bytes do not parse as " + msg.GetTypeName()};
   }
-  *points = RequestPoints(msg);
+  out->points = RequestPoints(msg);
   auto call = FromProto(msg, limits);
   if (!call.ok()) return ToGrpc(call.status());
   if constexpr (std::is_same_v<Proto, v1::PlanRequest>) {
-    *budget = call->request().planner.time_budget;
+    out->budget = call->request().planner.time_budget;
+  }
+  if constexpr (!std::is_same_v<Proto, v1::ExtractObjectivesRequest>) {
+    out->needs = Needs(msg.scene());
   }
   return grpc::Status::OK;
+}
+
+std::string JoinFields(const std::vector<std::string>& fields) {
+  std::string out;
+  for (const std::string& f : fields) out += (out.empty() ? "" : ",") + f;
+  return out;
+}
+
+// NOT_FOUND for clouds no worker holds, answered by the front end.
+grpc::Status NotHeld(const std::vector<std::string>& fields) {
+  const std::string& first = fields.front();
+  const std::string field =
+      first == "feature_cloud" ? "scene.feature_cloud_digest" : "scene.obstacle_cloud_digest";
+  return {grpc::StatusCode::NOT_FOUND,
+          field +
+              " (or obstacle_cloud_delta.base_digest): this server does not hold the cloud; "
+              "send scene." +
+              first + " with its digest"};
 }
 
 }  // namespace
@@ -135,14 +178,14 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::EvaluateTrajectory(
 namespace {
 
 grpc::Status CheckRequest(worker::WorkerRequest::Method method, const std::string& bytes,
-                          const Limits& limits, std::size_t* points, double* budget) {
+                          const Limits& limits, Checked* out) {
   switch (method) {
     case worker::WorkerRequest::PLAN:
-      return Check<v1::PlanRequest>(bytes, limits, points, budget);
+      return Check<v1::PlanRequest>(bytes, limits, out);
     case worker::WorkerRequest::EXTRACT_OBJECTIVES:
-      return Check<v1::ExtractObjectivesRequest>(bytes, limits, points, budget);
+      return Check<v1::ExtractObjectivesRequest>(bytes, limits, out);
     default:
-      return Check<v1::EvaluateTrajectoryRequest>(bytes, limits, points, budget);
+      return Check<v1::EvaluateTrajectoryRequest>(bytes, limits, out);
   }
 }
 
@@ -161,7 +204,7 @@ std::optional<Clock::time_point> StopAt(const grpc::CallbackServerContext* conte
 // The worker's reply as the call's answer: logged, counted, and for Plan the queue time added.
 void Deliver(const worker::WorkerReply& reply, double queued_s, const std::string& name,
              Clock::time_point t0, RequestLog entry, Metrics* metrics, CallReactor* reactor,
-             grpc::ByteBuffer* response) {
+             grpc::CallbackServerContext* context, grpc::ByteBuffer* response) {
   const auto code = static_cast<grpc::StatusCode>(reply.code());
   entry.code = CodeName(code);
   entry.message = code == grpc::StatusCode::OK ? "" : reply.message();
@@ -178,6 +221,10 @@ void Deliver(const worker::WorkerReply& reply, double queued_s, const std::strin
   metrics->Answered(name, entry.code.c_str(), entry.total_s);
   LogRequest(entry);
   if (code != grpc::StatusCode::OK) {
+    if (reply.missing_size() > 0) {
+      context->AddTrailingMetadata(v1::kMissingCloudsTrailer,
+                                   JoinFields({reply.missing().begin(), reply.missing().end()}));
+    }
     reactor->Finish(grpc::Status(code, reply.message()));
     return;
   }
@@ -264,21 +311,21 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Meth
     return finish_now(refused, reason);
   }
   std::string bytes = Flatten(*request);
-  std::size_t points = 0;
-  double budget = 0;
-  const grpc::Status checked = CheckRequest(method, bytes, limits_, &points, &budget);
-  entry.points = points;
-  entry.budget_s = budget;
+  Checked request_facts;
+  const grpc::Status checked = CheckRequest(method, bytes, limits_, &request_facts);
+  entry.points = request_facts.points;
+  entry.budget_s = request_facts.budget;
   if (!checked.ok()) {
     const bool too_large = checked.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED;
     return finish_now(checked, too_large ? "too_large" : "invalid");
   }
-  metrics_->Points(points);
+  metrics_->Points(request_facts.points);
   auto job = std::make_unique<Job>();
   job->id = id;
   job->method = method;
   job->request = std::move(bytes);
-  job->time_budget = budget;
+  job->time_budget = request_facts.budget;
+  job->needs = std::move(request_facts.needs);
   job->cancelled = reactor->cancelled();
   job->stop_at = StopAt(context, t0);
   if (job->stop_at && *job->stop_at <= Clock::now()) {
@@ -286,11 +333,12 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Meth
                        "the call's deadline leaves no time to work (margin 20 ms)"},
                       nullptr);
   }
-  job->done = [reactor, response, entry, name, t0, metrics = metrics_](
+  job->done = [reactor, context, response, entry, name, t0, metrics = metrics_](
                   const worker::WorkerReply& reply, double queued_s) {
-    Deliver(reply, queued_s, name, t0, entry, metrics, reactor, response);
+    Deliver(reply, queued_s, name, t0, entry, metrics, reactor, context, response);
   };
-  switch (pool_->Submit(std::move(job))) {
+  std::vector<std::string> missing;
+  switch (pool_->Submit(std::move(job), &missing)) {
     case WorkerPool::Admit::kAccepted:
       break;
     case WorkerPool::Admit::kFull:
@@ -298,6 +346,10 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Meth
     case WorkerPool::Admit::kStopped:
       return finish_now({grpc::StatusCode::UNAVAILABLE, "the server is shutting down"},
                         "shutting_down");
+    case WorkerPool::Admit::kMissing:
+      metrics_->MapMisses(static_cast<int>(missing.size()));
+      context->AddTrailingMetadata(v1::kMissingCloudsTrailer, JoinFields(missing));
+      return finish_now(NotHeld(missing), nullptr);
   }
   return reactor;  // the job may already be answered: neither it nor the context is touched here
 }

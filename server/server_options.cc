@@ -70,6 +70,10 @@ void AddLimitFlags(FlagTable& t, ServerOptions* o) {
       "data bytes (heap, private mappings) each solver worker may hold, by setrlimit(RLIMIT_DATA); "
       "a request that needs more fails alone with RESOURCE_EXHAUSTED (0: no limit; not "
       "enforced in AddressSanitizer builds)");
+  t.Int("--map-cache-bytes", &o->map_cache_bytes, 0, 1L << 40, "BYTES",
+        "bytes of maps sent with their digests that each solver worker keeps, so that later "
+        "requests may name them by digest (0: none kept; a request by digest is then answered "
+        "NOT_FOUND and the client sends the map)");
   t.Number("--default-budget", &o->default_budget, 0, 3600, true, "SECONDS",
            "planning time of a request that sets no time_budget (at most --max-budget)");
   t.Number("--max-budget", &o->max_budget, 0, 3600, true, "SECONDS",

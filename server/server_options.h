@@ -30,6 +30,8 @@ struct ServerOptions {
   long max_trajectory_states = convert::kDefaultMaxTrajectoryStates;
   /// --worker-memory-limit: bytes of data (heap and private mappings) per worker; 0 = none
   long worker_memory_limit = 0;
+  /// --map-cache-bytes: bytes of clouds sent with digests each worker keeps (map_cache.h); 0 = none
+  long map_cache_bytes = 256L << 20;
   /// --default-budget: seconds, when a request sets none
   double default_budget = convert::kDefaultBudget;
   /// --max-budget: seconds, caps every request's budget

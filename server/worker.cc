@@ -16,7 +16,9 @@
 #include <new>
 #include <thread>
 
+#include "aquavis/digest/sha256.h"
 #include "aquavis/planner/collision_world.h"
+#include "cloud_resolver.h"
 #include "framing.h"
 #include "request_log.h"
 #include "status_mapping.h"
@@ -42,7 +44,63 @@ void SetStatus(const grpc::Status& s, worker::WorkerReply* r) {
   r->set_message(s.error_message());
 }
 
-void Plan(const worker::WorkerRequest& job, const std::atomic<bool>* cancel,
+// NOT_FOUND for clouds named by digest that this worker does not hold: the message names the
+// first field, `missing` lists every field to send (the front end puts it in the trailers).
+void Missing(const v1::Scene& scene, const std::vector<std::string>& missing,
+             worker::WorkerReply* reply) {
+  const std::string& first = missing.front();
+  std::string field, digest;
+  if (first == "feature_cloud") {
+    field = "scene.feature_cloud_digest";
+    digest = scene.feature_cloud_digest();
+  } else if (scene.has_obstacle_cloud_delta()) {
+    field = "scene.obstacle_cloud_delta.base_digest";
+    digest = scene.obstacle_cloud_delta().base_digest();
+  } else {
+    field = "scene.obstacle_cloud_digest";
+    digest = scene.obstacle_cloud_digest();
+  }
+  SetStatus({grpc::StatusCode::NOT_FOUND, field + ": this server does not hold the cloud " +
+                                              digest::Hex(digest) + "; send scene." + first +
+                                              " with its digest"},
+            reply);
+  reply->set_map_misses(static_cast<int>(missing.size()));
+  for (const std::string& m : missing) reply->add_missing(m);
+}
+
+// The scene's clouds named by digest or delta, from the cache. False when the job is answered
+// here (an error, or clouds to send).
+bool Resolve(const v1::Scene& scene, const worker::WorkerRequest& job, MapCache* cache,
+             CloudResolution* out, worker::WorkerReply* reply) {
+  if (!NamesClouds(scene)) return true;
+  if (const Status s = convert::CheckCloudReferences(scene); !s.ok()) {
+    SetStatus(ToGrpc(s), reply);
+    return false;
+  }
+  StatusOr<CloudResolution> r = ResolveClouds(scene, job.max_points(), cache);
+  if (!r.ok()) {
+    SetStatus(ToGrpc(r.status()), reply);
+    return false;
+  }
+  reply->set_map_hits(r->hits);
+  if (!r->missing.empty()) {
+    Missing(scene, r->missing, reply);
+    return false;
+  }
+  *out = std::move(r).value();
+  return true;
+}
+
+std::size_t ResolvedPoints(const CloudResolution& r) {
+  std::size_t n = 0;
+  if (r.clouds.obstacles) n += r.clouds.obstacles->points().size();
+  if (r.clouds.features && r.clouds.features != r.clouds.obstacles) {
+    n += r.clouds.features->points().size();
+  }
+  return n;
+}
+
+void Plan(const worker::WorkerRequest& job, const std::atomic<bool>* cancel, MapCache* cache,
           worker::WorkerReply* reply) {
   v1::PlanRequest in;
   if (!in.ParseFromString(job.request())) {
@@ -50,11 +108,14 @@ void Plan(const worker::WorkerRequest& job, const std::atomic<bool>* cancel,
               reply);
     return;
   }
+  CloudResolution clouds;
+  if (!Resolve(in.scene(), job, cache, &clouds, reply)) return;
   // The front end settled the budget (FromProto against the server's limits) and sent it in the
   // job; converted here with it as both default and cap, the request carries exactly it.
   const double budget = job.time_budget() > 0 ? job.time_budget() : convert::kDefaultBudget;
-  const StatusOr<ValidatedPlanRequest> req = FromProto(in, Limits::Unlimited(budget));
-  reply->set_points(RequestPoints(in));
+  const StatusOr<ValidatedPlanRequest> req =
+      FromProto(in, Limits::Unlimited(budget), clouds.clouds);
+  reply->set_points(RequestPoints(in) + ResolvedPoints(clouds));
   if (!req.ok()) {
     SetStatus(ToGrpc(req.status()), reply);
     return;
@@ -90,6 +151,9 @@ void Plan(const worker::WorkerRequest& job, const std::atomic<bool>* cancel,
   v1::PlanResponse out;
   ToProto(res, budget, &out);
   ToProto(req->request().robot, out.mutable_robot());
+  if (!clouds.obstacle_digest.empty()) {
+    out.mutable_map()->set_obstacle_cloud_digest(clouds.obstacle_digest);
+  }
   out.SerializeToString(reply->mutable_response());
 }
 
@@ -128,7 +192,7 @@ void Extract(const worker::WorkerRequest& job, worker::WorkerReply* reply) {
   out.SerializeToString(reply->mutable_response());
 }
 
-void Evaluate(const worker::WorkerRequest& job, worker::WorkerReply* reply) {
+void Evaluate(const worker::WorkerRequest& job, MapCache* cache, worker::WorkerReply* reply) {
   v1::EvaluateTrajectoryRequest in;
   if (!in.ParseFromString(job.request())) {
     SetStatus({grpc::StatusCode::INVALID_ARGUMENT,
@@ -137,8 +201,10 @@ void Evaluate(const worker::WorkerRequest& job, worker::WorkerReply* reply) {
     return;
   }
   const Clock::time_point t0 = Clock::now();
-  reply->set_points(RequestPoints(in));
-  StatusOr<EvaluateCall> call = FromProto(in, Limits::Unlimited(1));
+  CloudResolution clouds;
+  if (!Resolve(in.scene(), job, cache, &clouds, reply)) return;
+  reply->set_points(RequestPoints(in) + ResolvedPoints(clouds));
+  StatusOr<EvaluateCall> call = FromProto(in, Limits::Unlimited(1), clouds.clouds);
   if (!call.ok()) {
     SetStatus(ToGrpc(call.status()), reply);
     return;
@@ -165,7 +231,7 @@ void Evaluate(const worker::WorkerRequest& job, worker::WorkerReply* reply) {
   for (const ObjectivePoints& o : call->objectives) *out.add_objectives() = ToProto(o.centre);
   convert::PointSetsToProto(call->objectives, out.mutable_objective_points());
   const UnknownSpaceReport unknown =
-      MeasureUnknownSpace(call->scene.observations, call->scene.obstacle_cloud, call->trajectory,
+      MeasureUnknownSpace(call->scene.observations, call->scene.obstacle_points(), call->trajectory,
                           call->robot.body_size);
   if (unknown.measured) ToProto(unknown, out.mutable_unknown());
   out.set_seconds(Since(t0));
@@ -180,19 +246,22 @@ void Evaluate(const worker::WorkerRequest& job, worker::WorkerReply* reply) {
 
 }  // namespace
 
-worker::WorkerReply HandleJob(const worker::WorkerRequest& job, const std::atomic<bool>* cancel) {
+worker::WorkerReply HandleJob(const worker::WorkerRequest& job, const std::atomic<bool>* cancel,
+                              MapCache* cache) {
   worker::WorkerReply reply;
   reply.set_id(job.id());
+  MapCache none(0);
+  if (cache == nullptr) cache = &none;
   try {
     switch (job.method()) {
       case worker::WorkerRequest::PLAN:
-        Plan(job, cancel, &reply);
+        Plan(job, cancel, cache, &reply);
         break;
       case worker::WorkerRequest::EXTRACT_OBJECTIVES:
         Extract(job, &reply);
         break;
       case worker::WorkerRequest::EVALUATE_TRAJECTORY:
-        Evaluate(job, &reply);
+        Evaluate(job, cache, &reply);
         break;
       default:
         SetStatus({grpc::StatusCode::INTERNAL, "worker: unknown method"}, &reply);
@@ -207,6 +276,11 @@ worker::WorkerReply HandleJob(const worker::WorkerRequest& job, const std::atomi
     reply.clear_response();
     SetStatus({grpc::StatusCode::INTERNAL, std::string("worker: ") + e.what()}, &reply);
   }
+  // The memos this job added count now: trimmed, and what changed told to the front end.
+  cache->Trim();
+  for (std::string& d : cache->TakeInserted()) reply.add_cached(std::move(d));
+  for (std::string& d : cache->TakeEvicted()) reply.add_evicted(std::move(d));
+  reply.set_cache_bytes(cache->bytes());
   return reply;
 }
 
@@ -238,7 +312,8 @@ void LimitMemory(long bytes) {
 
 }  // namespace
 
-int RunWorker(int in_fd, int out_fd, long front_end_pid, long memory_limit) {
+int RunWorker(int in_fd, int out_fd, long front_end_pid, long memory_limit,
+              std::size_t cache_bytes) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   // The front end died before the death signal was armed: we were re-parented. (Comparing with
   // the pid it gave us, not with 1: in a container the front end itself is pid 1.)
@@ -260,6 +335,7 @@ int RunWorker(int in_fd, int out_fd, long front_end_pid, long memory_limit) {
   std::uint64_t cancelled = 0;  // the last id a cancel named (it may arrive before its job starts)
   bool running = false;
   std::atomic<bool> cancel{false};
+  MapCache cache(cache_bytes);
   std::thread reader([&] {
     while (true) {
       worker::WorkerRequest msg;
@@ -299,7 +375,7 @@ int RunWorker(int in_fd, int out_fd, long front_end_pid, long memory_limit) {
       running = true;
       cancel = job.id() == cancelled;
     }
-    const worker::WorkerReply reply = HandleJob(job, &cancel);
+    const worker::WorkerReply reply = HandleJob(job, &cancel, &cache);
     {
       std::lock_guard<std::mutex> lock(mu);
       running = false;

@@ -7,14 +7,18 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 
 #include "aquavis/convert/convert.h"
+#include "map_cache.h"
 #include "worker.pb.h"
 
 namespace aquavis::service {
 
-/// Runs one job in this process. `cancel` (may be null) stops a running plan.
-worker::WorkerReply HandleJob(const worker::WorkerRequest& job, const std::atomic<bool>* cancel);
+/// Runs one job in this process. `cancel` (may be null) stops a running plan. `cache` (may be
+/// null: none) holds the clouds sent with digests; the reply says what it gained and lost.
+worker::WorkerReply HandleJob(const worker::WorkerRequest& job, const std::atomic<bool>* cancel,
+                              MapCache* cache = nullptr);
 
 /// The worker process main loop; returns the process exit code. `front_end_pid`: the process that
 /// spawned this worker (`aquavis-server --worker PID`); if we are no longer its child, it died
@@ -22,7 +26,9 @@ worker::WorkerReply HandleJob(const worker::WorkerRequest& job, const std::atomi
 /// private writable mappings) this process may hold, set with setrlimit(RLIMIT_DATA) before the
 /// warm-up; an allocation past it fails, and the job is answered RESOURCE_EXHAUSTED (or, if the
 /// failure is in code that cannot report it, the worker dies and only its job fails). Not applied
-/// under AddressSanitizer, whose shadow memory counts as data.
-int RunWorker(int in_fd, int out_fd, long front_end_pid = 0, long memory_limit = 0);
+/// under AddressSanitizer, whose shadow memory counts as data. `cache_bytes`: the map cache's
+/// bound (map_cache.h; --map-cache-bytes).
+int RunWorker(int in_fd, int out_fd, long front_end_pid = 0, long memory_limit = 0,
+              std::size_t cache_bytes = 0);
 
 }  // namespace aquavis::service

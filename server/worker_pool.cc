@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include <grpcpp/support/status.h>
@@ -190,10 +191,80 @@ void WorkerPool::UpdateGauges() {
   metrics_->SetQueued(static_cast<int>(queue_.size()));
 }
 
-WorkerPool::Admit WorkerPool::Submit(std::unique_ptr<Job> job) {
+bool WorkerPool::Holds(const Slot& slot, const Job& job) const {
+  for (const auto& [field, digest] : job.needs) {
+    if (slot.held.count(digest) == 0) return false;
+  }
+  return true;
+}
+
+std::vector<std::string> WorkerPool::MissingFor(const Job& job) const {
+  if (job.needs.empty()) return {};
+  const Slot* best = nullptr;
+  std::size_t best_count = 0;
+  for (const auto& s : slots_) {
+    std::size_t count = 0;
+    for (const auto& need : job.needs) count += s->held.count(need.second);
+    if (count == job.needs.size()) return {};
+    if (best == nullptr || count > best_count) {
+      best = s.get();
+      best_count = count;
+    }
+  }
+  std::vector<std::string> fields;
+  for (const auto& [field, digest] : job.needs) {
+    if (best == nullptr || best->held.count(digest) == 0) fields.push_back(field);
+  }
+  return fields;
+}
+
+std::vector<std::unique_ptr<Job>> WorkerPool::TakeOrphans() {
+  std::vector<std::unique_ptr<Job>> out;
+  for (auto it = queue_.begin(); it != queue_.end();) {
+    if (!MissingFor(**it).empty()) {
+      out.push_back(std::move(*it));
+      it = queue_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  if (!out.empty()) UpdateGauges();
+  return out;
+}
+
+void WorkerPool::AnswerOrphans(std::vector<std::unique_ptr<Job>> orphans) {
+  for (auto& job : orphans) {
+    worker::WorkerReply r;
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      for (const std::string& f : MissingFor(*job)) r.add_missing(f);
+    }
+    if (r.missing_size() == 0) r.add_missing(job->needs.front().first);
+    r.set_id(job->id);
+    r.set_code(static_cast<int>(grpc::StatusCode::NOT_FOUND));
+    r.set_message("scene." + r.missing(0) +
+                  "_digest: the solver worker that held this cloud dropped it while the call "
+                  "waited; send scene." +
+                  r.missing(0) + " with its digest");
+    r.set_map_misses(r.missing_size());
+    job->done(r, Since(job->enqueued));
+  }
+}
+
+void WorkerPool::Record(Slot* slot, const worker::WorkerReply& reply) {
+  for (const std::string& d : reply.cached()) slot->held.insert(d);
+  for (const std::string& d : reply.evicted()) slot->held.erase(d);
+  if (metrics_) metrics_->SetCacheBytes(slot->index, static_cast<double>(reply.cache_bytes()));
+}
+
+WorkerPool::Admit WorkerPool::Submit(std::unique_ptr<Job> job, std::vector<std::string>* missing) {
   std::lock_guard<std::mutex> lock(mu_);
   if (stopping_ || !started_) return Admit::kStopped;
   if (running_ + static_cast<int>(queue_.size()) >= capacity()) return Admit::kFull;
+  if (std::vector<std::string> fields = MissingFor(*job); !fields.empty()) {
+    if (missing != nullptr) *missing = std::move(fields);
+    return Admit::kMissing;
+  }
   job->enqueued = Job::Clock::now();
   queue_.push_back(std::move(job));
   UpdateGauges();
@@ -238,6 +309,14 @@ void WorkerPool::Cancel(std::uint64_t id) {
 void WorkerPool::Replace(Slot* slot, const char* reason, std::string* how) {
   const pid_t pid = slot->pid;
   Reap(slot, how);
+  std::vector<std::unique_ptr<Job>> orphans;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    slot->held.clear();  // the new worker's cache starts empty
+    orphans = TakeOrphans();
+  }
+  if (metrics_) metrics_->SetCacheBytes(slot->index, 0);
+  AnswerOrphans(std::move(orphans));
   Log(LogLevel::kWarn, "worker " + std::to_string(slot->index) + " (pid " + std::to_string(pid) +
                            ") " + *how + "; restarting it");
   if (metrics_) metrics_->WorkerRestarted(reason);
@@ -256,8 +335,14 @@ bool WorkerPool::IdleWorkerAlive(const Slot& slot) const {
 
 std::unique_ptr<Job> WorkerPool::NextJob(Slot* slot) {
   std::unique_lock<std::mutex> lock(mu_);
-  while (!stopping_ && queue_.empty()) {
-    if (cv_.wait_for(lock, kIdleCheckInterval, [&] { return stopping_ || !queue_.empty(); })) {
+  // The first queued job this worker can take: one naming no cloud, or clouds it holds.
+  const auto eligible = [&] {
+    return std::find_if(queue_.begin(), queue_.end(),
+                        [&](const std::unique_ptr<Job>& j) { return Holds(*slot, *j); });
+  };
+  while (!stopping_ && eligible() == queue_.end()) {
+    if (cv_.wait_for(lock, kIdleCheckInterval,
+                     [&] { return stopping_ || eligible() != queue_.end(); })) {
       break;
     }
     if (slot->pid > 0 && !IdleWorkerAlive(*slot)) {
@@ -267,9 +352,10 @@ std::unique_ptr<Job> WorkerPool::NextJob(Slot* slot) {
       lock.lock();
     }
   }
-  if (queue_.empty()) return nullptr;  // stopping
-  std::unique_ptr<Job> job = std::move(queue_.front());
-  queue_.pop_front();
+  const auto it = eligible();
+  if (stopping_ || it == queue_.end()) return nullptr;  // stopping
+  std::unique_ptr<Job> job = std::move(*it);
+  queue_.erase(it);
   slot->current = job->id;
   ++running_;
   UpdateGauges();
@@ -316,6 +402,7 @@ worker::WorkerReply WorkerPool::Dispatch(Slot* slot, Job* job) {
   req.set_method(job->method);
   req.set_request(std::move(job->request));
   req.set_time_budget(job->time_budget);
+  req.set_max_points(options_.max_points);
   if (job->stop_at) req.set_stop_at_ns(job->stop_at->time_since_epoch().count());
   const double budget = job->time_budget > 0 ? job->time_budget : options_.unbudgeted_limit;
   for (int attempt = 0;; ++attempt) {
@@ -362,13 +449,18 @@ void WorkerPool::Run(Slot* slot) {
   while (std::unique_ptr<Job> job = NextJob(slot)) {
     const double queued_s = Since(job->enqueued);
     const worker::WorkerReply reply = Dispatch(slot, job.get());
+    std::vector<std::unique_ptr<Job>> orphans;
     {
       std::lock_guard<std::mutex> lock(mu_);
       slot->current = 0;
       --running_;
+      Record(slot, reply);
+      orphans = TakeOrphans();
       UpdateGauges();
+      cv_.notify_all();  // a job waiting for a cloud this worker now holds
     }
     job->done(reply, queued_s);
+    AnswerOrphans(std::move(orphans));
   }
 }
 

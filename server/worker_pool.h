@@ -15,6 +15,12 @@
 //    stop condition) is killed once its job has run its budget (the time budget, or
 //    PoolOptions::unbudgeted_limit for methods without one; the call's deadline when earlier)
 //    plus PoolOptions::hang_margin, and the job is answered INTERNAL.
+//
+// Maps by digest (map_cache.h): each worker keeps the clouds it was sent with their digests and
+// says in every reply what it gained and dropped; the pool keeps that directory. A job that names
+// clouds by digest (Job::needs) goes only to a worker holding all of them, waiting for it when
+// it is busy; one that no worker can serve is refused at once (kMissing), and a queued one whose
+// holder dropped the cloud or died is answered NOT_FOUND, so that the client sends the cloud.
 #pragma once
 
 #include <sys/types.h>
@@ -28,6 +34,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -49,6 +56,8 @@ struct PoolOptions {
   double hang_margin = 10.0;
   /// Seconds of budget for jobs that carry none (ExtractObjectives, EvaluateTrajectory), > 0.
   double unbudgeted_limit = convert::kDefaultMaxBudget;
+  /// --max-points, sent with each job for a delta's result (0: no limit).
+  std::size_t max_points = 0;
 };
 
 /// How often an idle worker is checked for life.
@@ -64,13 +73,16 @@ struct Job {
   Clock::time_point enqueued = Clock::now();
   /// Set when the call is cancelled (possibly before Submit): checked when a worker picks it up.
   std::shared_ptr<std::atomic<bool>> cancelled = std::make_shared<std::atomic<bool>>(false);
+  /// Clouds the job names by digest without their bytes: (the field, e.g. "obstacle_cloud", and
+  /// its 32-byte digest). Only a worker holding every one of them takes the job.
+  std::vector<std::pair<std::string, std::string>> needs;
   /// Called exactly once, from a pool thread, with the reply and the seconds spent queued.
   std::function<void(const worker::WorkerReply& reply, double queued_s)> done;
 };
 
 class WorkerPool {
  public:
-  enum class Admit { kAccepted, kFull, kStopped };
+  enum class Admit { kAccepted, kFull, kStopped, kMissing };
 
   WorkerPool(PoolOptions options, Metrics* metrics);
   ~WorkerPool();
@@ -80,7 +92,8 @@ class WorkerPool {
   /// Spawns every worker and waits for their ready handshakes. kInternal with the first worker's
   /// failure (none left running) otherwise.
   Status Start();
-  Admit Submit(std::unique_ptr<Job> job);
+  /// kMissing: the job names clouds no worker holds; `missing` (when given) gets their fields.
+  Admit Submit(std::unique_ptr<Job> job, std::vector<std::string>* missing = nullptr);
   /// The call behind job `id` is gone: a queued job is answered CANCELLED now, a running one
   /// gets a cancel message (its solve stops within one Ipopt iteration). Unknown ids: no-op.
   void Cancel(std::uint64_t id);
@@ -102,8 +115,9 @@ class WorkerPool {
     std::atomic<pid_t> pid{-1};
     int to_worker = -1;
     int from_worker = -1;
-    std::mutex write_mu;        // cancel messages come from other threads
-    std::uint64_t current = 0;  // running job id, 0 when idle (guarded by the pool's mu_)
+    std::mutex write_mu;         // cancel messages come from other threads
+    std::uint64_t current = 0;   // running job id, 0 when idle (guarded by the pool's mu_)
+    std::set<std::string> held;  // digests its worker's map cache holds (guarded by mu_)
     std::thread thread;
   };
   /// What became of one job sent to a worker.
@@ -117,6 +131,16 @@ class WorkerPool {
   /// True when the slot's idle worker is still there (nothing on its stdout, no hang-up).
   bool IdleWorkerAlive(const Slot& slot) const;
   std::unique_ptr<Job> NextJob(Slot* slot);  // nullptr: stopping
+  /// With mu_ held: the fields of `job`'s needs that no single worker holds together with the
+  /// rest (empty: some worker can take it).
+  std::vector<std::string> MissingFor(const Job& job) const;
+  bool Holds(const Slot& slot, const Job& job) const;  // with mu_ held
+  /// With mu_ held: queued jobs no worker can take any more (their clouds were dropped).
+  std::vector<std::unique_ptr<Job>> TakeOrphans();
+  /// Answers orphans NOT_FOUND (without mu_).
+  void AnswerOrphans(std::vector<std::unique_ptr<Job>> orphans);
+  /// The slot's directory entry from its worker's reply.
+  void Record(Slot* slot, const worker::WorkerReply& reply);
   Exchange Send(Slot* slot, const worker::WorkerRequest& req, Job::Clock::time_point hang_at,
                 worker::WorkerReply* reply);
   worker::WorkerReply Dispatch(Slot* slot, Job* job);

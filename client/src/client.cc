@@ -4,9 +4,11 @@
 #include <grpcpp/security/credentials.h>
 
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
+#include "aquavis/digest/sha256.h"
 #include "aquavis/v1/eigen_conversions.h"
 #include "aquavis/v1/metadata.h"
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -138,6 +140,81 @@ grpc::Status Client::Plan(const v1::PlanRequest& request, v1::PlanResponse* resp
   SetDeadline(&ctx, deadline);
   grpc::Status st = stub_->Plan(&ctx, request, response);
   Fill(ctx, info);
+  return st;
+}
+
+DigestedCloud::DigestedCloud(std::string xyz)
+    : xyz_(std::move(xyz)), digest_(digest::Sha256Bytes(xyz_)) {}
+
+std::shared_ptr<const DigestedCloud> DigestedCloud::FromPoints(
+    const std::vector<Eigen::Vector3f>& points) {
+  return std::make_shared<const DigestedCloud>(v1::PackCloud(points));
+}
+
+bool DigestedCloud::Same(const std::vector<Eigen::Vector3f>& points) const {
+  static_assert(sizeof(Eigen::Vector3f) == 12, "a point is three packed floats");
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the wire's floats are little-endian");
+  return points.size() * 12 == xyz_.size() &&
+         (points.empty() || std::memcmp(points.data(), xyz_.data(), xyz_.size()) == 0);
+}
+
+namespace {
+
+// The fields a NOT_FOUND answer asks for (aquavis/v1/metadata.h), or none.
+std::vector<std::string> MissingClouds(const grpc::ClientContext& ctx, const grpc::Status& st) {
+  std::vector<std::string> out;
+  if (st.error_code() != grpc::StatusCode::NOT_FOUND) return out;
+  const auto& trailers = ctx.GetServerTrailingMetadata();
+  const auto it = trailers.find(v1::kMissingCloudsTrailer);
+  if (it == trailers.end()) return out;
+  std::stringstream list(std::string(it->second.data(), it->second.size()));
+  for (std::string f; std::getline(list, f, ',');) out.push_back(f);
+  return out;
+}
+
+}  // namespace
+
+grpc::Status Client::Plan(const v1::PlanRequest& request, const CloudsByDigest& clouds,
+                          v1::PlanResponse* response, std::optional<double> deadline,
+                          CallInfo* info) {
+  const auto until = std::chrono::system_clock::now() +
+                     std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                         std::chrono::duration<double>(deadline.value_or(options_.deadline)));
+  if (info != nullptr) info->resent.clear();
+  v1::PlanRequest req = request;
+  v1::Scene* scene = req.mutable_scene();
+  if (clouds.obstacles) scene->set_obstacle_cloud_digest(clouds.obstacles->digest());
+  if (clouds.features) {
+    scene->set_feature_cloud_digest(clouds.features->digest());
+    scene->clear_feature_cloud();
+  }
+  grpc::Status st;
+  std::vector<std::string> missing;
+  {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(until);
+    st = stub_->Plan(&ctx, req, response);
+    Fill(ctx, info);
+    missing = MissingClouds(ctx, st);
+  }
+  if (missing.empty()) return st;
+  std::string resent;
+  for (const std::string& field : missing) {
+    if (field == "obstacle_cloud" && clouds.obstacles) {
+      scene->clear_obstacle_cloud_delta();
+      scene->mutable_obstacle_cloud()->set_xyz(clouds.obstacles->xyz());
+    } else if (field == "feature_cloud" && clouds.features) {
+      scene->mutable_feature_cloud()->set_xyz(clouds.features->xyz());
+    } else {
+      return st;  // a cloud this call cannot send: the server's answer stands
+    }
+    resent += (resent.empty() ? "" : ",") + field;
+  }
+  grpc::ClientContext ctx;
+  ctx.set_deadline(until);
+  st = stub_->Plan(&ctx, req, response);
+  Fill(ctx, info);
+  if (info != nullptr) info->resent = resent;
   return st;
 }
 

@@ -36,8 +36,24 @@ grpc::Status ReplanningSession::Plan(const Eigen::Vector3d& position,
                                      const std::vector<Eigen::Vector3f>& obstacles,
                                      const std::vector<Eigen::Vector3f>* features,
                                      v1::PlanResponse* response, CallInfo* info) {
-  const v1::PlanRequest req = Request(position, orientation, goal, obstacles, features);
-  grpc::Status st = client_->Plan(req, response, std::nullopt, info);
+  grpc::Status st;
+  if (maps_by_digest_) {
+    // The bytes are compared before hashing: an unchanged map costs a memcmp, not a SHA-256.
+    if (!obstacles_ || !obstacles_->Same(obstacles))
+      obstacles_ = DigestedCloud::FromPoints(obstacles);
+    if (features == nullptr) {
+      features_.reset();
+    } else if (!features_ || !features_->Same(*features)) {
+      features_ = DigestedCloud::FromPoints(*features);
+    }
+    const std::vector<Eigen::Vector3f> none;
+    v1::PlanRequest req = Request(position, orientation, goal, none, nullptr);
+    req.mutable_scene()->clear_obstacle_cloud();
+    st = client_->Plan(req, {obstacles_, features_}, response, std::nullopt, info);
+  } else {
+    const v1::PlanRequest req = Request(position, orientation, goal, obstacles, features);
+    st = client_->Plan(req, response, std::nullopt, info);
+  }
   ++plans_;
   if (st.ok()) memory_ = response->memory();
   return st;

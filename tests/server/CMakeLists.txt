@@ -17,11 +17,11 @@ add_executable(fake_worker fake_worker.cc)
 target_link_libraries(fake_worker PRIVATE aquavis::service aquavis_warnings)
 set(_server_tests
   server round_trip bad_input admission observability server_options shutdown tls status_mapping
-  framing worker_pool worker_faults limits connection_limits authz_policy fault_traffic)
+  framing worker_pool worker_faults limits connection_limits authz_policy fault_traffic map_cache)
 list(TRANSFORM _server_tests APPEND _test.cc)
 add_executable(server_tests ${_server_tests})
 target_link_libraries(server_tests PRIVATE aquavis::service aquavis::client aquavis_server_testing
-                      aquavis_convex_distance GTest::gtest_main aquavis_warnings)
+                      aquavis_convex_distance aquavis::digest GTest::gtest_main aquavis_warnings)
 target_compile_definitions(server_tests PRIVATE AQUAVIS_CLI_BINARY="$<TARGET_FILE:aquavis>"
   AQUAVIS_FAKE_WORKER="$<TARGET_FILE:fake_worker>")
 target_precompile_headers(server_tests PRIVATE <gtest/gtest.h> <grpcpp/grpcpp.h>

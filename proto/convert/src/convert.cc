@@ -159,6 +159,34 @@ Status CheckObjectiveCount(const std::string& what, std::size_t n, const Limits&
 }
 
 // Byte lengths first (no decoding), so that an oversized or malformed request costs nothing.
+}  // namespace
+
+const std::string& EmptyCloudDigest() {
+  // SHA-256 of no bytes (FIPS 180-4; tests/support/sha256_test.cc checks the same value).
+  static const std::string digest = [] {
+    const char* hex = "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855";
+    std::string out;
+    for (int i = 0; i < 64; i += 2) {
+      out.push_back(static_cast<char>(std::stoi(std::string(hex + i, 2), nullptr, 16)));
+    }
+    return out;
+  }();
+  return digest;
+}
+
+bool ObstaclesByReference(const v1::Scene& in) {
+  return in.has_obstacle_cloud_delta() ||
+         (!in.obstacle_cloud_digest().empty() && in.obstacle_cloud().xyz().empty() &&
+          in.obstacle_cloud_digest() != EmptyCloudDigest());
+}
+
+bool FeaturesByReference(const v1::Scene& in) {
+  return !in.feature_cloud_digest().empty() && in.feature_cloud().xyz().empty() &&
+         in.feature_cloud_digest() != EmptyCloudDigest();
+}
+
+namespace {
+
 Status CheckCloudBytes(const std::string& field, const v1::PointCloud& c) {
   if (c.xyz().size() % 12 != 0) {
     return Invalid(field + ".xyz", "byte length " + std::to_string(c.xyz().size()) +
@@ -193,23 +221,56 @@ Status ObservationsFromProto(const v1::Observations& in, Observations* out) {
   return Status::Ok();
 }
 
-Status SceneFromProto(const v1::Scene& in, Scene* out) {
+Status CheckDigest(const std::string& field, const std::string& digest) {
+  if (digest.size() != kDigestBytes) {
+    return Invalid(field, "must be a SHA-256 digest of 32 bytes, got " +
+                              std::to_string(digest.size()) + " bytes");
+  }
+  return Status::Ok();
+}
+
+Status CheckDeltaBox(const std::string& field, const v1::Box& b) {
+  const Eigen::Vector3d lo = FromProto(b.min()), hi = FromProto(b.max());
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckPosition(field + ".min", lo));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckPosition(field + ".max", hi));
+  for (int a = 0; a < 3; ++a) {
+    if (hi[a] < lo[a]) {
+      return Invalid(field + ".max", std::string("must be >= min on every axis (") + "xyz"[a] +
+                                         ": " + checks::Num(hi[a]) + " < " + checks::Num(lo[a]) +
+                                         ")");
+    }
+  }
+  return Status::Ok();
+}
+
+Status SceneFromProto(const v1::Scene& in, const ResolvedClouds& clouds, Scene* out) {
+  AQUAVIS_RETURN_IF_ERROR(CheckCloudReferences(in));
   for (int i = 0; i < in.obstacles_size(); ++i) {
     Obstacle o;
     AQUAVIS_RETURN_IF_ERROR(
         ObstacleFromProto("scene.obstacles[" + std::to_string(i) + "]", in.obstacles(i), &o));
     out->obstacles.push_back(std::move(o));
   }
-  AQUAVIS_RETURN_IF_ERROR(
-      DecodeCloud("scene.obstacle_cloud.xyz", in.obstacle_cloud().xyz(), &out->obstacle_cloud));
+  const bool unresolved = ObstaclesByReference(in) && !clouds.obstacles;
+  if (clouds.obstacles) {
+    out->prepared_obstacles = clouds.obstacles;
+  } else {
+    AQUAVIS_RETURN_IF_ERROR(
+        DecodeCloud("scene.obstacle_cloud.xyz", in.obstacle_cloud().xyz(), &out->obstacle_cloud));
+  }
   if (in.has_voxel_size()) out->voxel_size = in.voxel_size();
-  if (in.has_feature_cloud()) {
+  if (clouds.features) {
+    out->prepared_features = clouds.features;
+  } else if (in.has_feature_cloud() || FeaturesByReference(in)) {
     AQUAVIS_RETURN_IF_ERROR(
         DecodeCloud("scene.feature_cloud.xyz", in.feature_cloud().xyz(), &out->feature_cloud));
+  } else if (out->prepared_obstacles) {
+    out->prepared_features = out->prepared_obstacles;  // the paper's setting: one map for both
   } else {
     out->feature_cloud = out->obstacle_cloud;  // the paper's setting: one map for both
   }
   InterpretationFromProto(in.interpretation(), &out->interpretation);
+  if (unresolved) return Status::Ok();  // observations index the cloud: checked with it
   return ObservationsFromProto(in.observations(), &out->observations);
 }
 
@@ -354,16 +415,45 @@ Status FromProto(const std::string& field, const v1::Pose& in, Pose* out) {
   return checks::CheckPose(field, *out);
 }
 
+Status CheckCloudReferences(const v1::Scene& in) {
+  if (!in.obstacle_cloud_digest().empty()) {
+    AQUAVIS_RETURN_IF_ERROR(CheckDigest("scene.obstacle_cloud_digest", in.obstacle_cloud_digest()));
+  }
+  if (!in.feature_cloud_digest().empty()) {
+    AQUAVIS_RETURN_IF_ERROR(CheckDigest("scene.feature_cloud_digest", in.feature_cloud_digest()));
+  }
+  if (!in.has_obstacle_cloud_delta()) return Status::Ok();
+  const v1::CloudDelta& d = in.obstacle_cloud_delta();
+  const std::string field = "scene.obstacle_cloud_delta";
+  if (!in.obstacle_cloud().xyz().empty()) {
+    return Invalid("scene.obstacle_cloud",
+                   "must be empty beside obstacle_cloud_delta (the delta "
+                   "describes the cloud)");
+  }
+  AQUAVIS_RETURN_IF_ERROR(CheckDigest(field + ".base_digest", d.base_digest()));
+  if (d.removed_size() > kMaxDeltaBoxes) {
+    return Invalid(field + ".removed", "at most " + std::to_string(kMaxDeltaBoxes) +
+                                           " boxes, got " + std::to_string(d.removed_size()));
+  }
+  for (int i = 0; i < d.removed_size(); ++i) {
+    AQUAVIS_RETURN_IF_ERROR(
+        CheckDeltaBox(field + ".removed[" + std::to_string(i) + "]", d.removed(i)));
+  }
+  return CheckCloudBytes(field + ".added", d.added());
+}
+
 std::size_t RequestPoints(const v1::PlanRequest& in) {
   return CloudPoints(in.scene().obstacle_cloud()) + CloudPoints(in.scene().feature_cloud()) +
-         CloudPoints(in.scene().observations().free_points());
+         CloudPoints(in.scene().observations().free_points()) +
+         CloudPoints(in.scene().obstacle_cloud_delta().added());
 }
 std::size_t RequestPoints(const v1::ExtractObjectivesRequest& in) {
   return CloudPoints(in.features());
 }
 std::size_t RequestPoints(const v1::EvaluateTrajectoryRequest& in) {
   return CloudPoints(in.scene().obstacle_cloud()) + CloudPoints(in.scene().feature_cloud()) +
-         CloudPoints(in.scene().observations().free_points());
+         CloudPoints(in.scene().observations().free_points()) +
+         CloudPoints(in.scene().obstacle_cloud_delta().added());
 }
 
 // The optimizer's forms: collision, alignment, Hessian (UNSPECIFIED: each one's default).
@@ -407,7 +497,8 @@ Status FormsFromProto(const v1::PlanOptions& o, OptimizerOptions* opt) {
   return Status::Ok();
 }
 
-StatusOr<ValidatedPlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits) {
+StatusOr<ValidatedPlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits,
+                                         const ResolvedClouds& clouds) {
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.obstacle_cloud", in.scene().obstacle_cloud()));
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.feature_cloud", in.scene().feature_cloud()));
   AQUAVIS_RETURN_IF_ERROR(
@@ -419,7 +510,7 @@ StatusOr<ValidatedPlanRequest> FromProto(const v1::PlanRequest& in, const Limits
   AQUAVIS_RETURN_IF_ERROR(FromProto("start", in.start(), &r.start));
   r.goal = FromProto(in.goal());
   AQUAVIS_RETURN_IF_ERROR(RobotFromProto(in.has_robot(), in.robot(), &r.robot));
-  AQUAVIS_RETURN_IF_ERROR(SceneFromProto(in.scene(), &r.scene));
+  AQUAVIS_RETURN_IF_ERROR(SceneFromProto(in.scene(), clouds, &r.scene));
   AQUAVIS_RETURN_IF_ERROR(ExtractionFromProto(in.extraction(), &r.extraction, &r.memory_options));
   AQUAVIS_RETURN_IF_ERROR(MemoryFromProto(in.memory(), r.memory_options, &r.memory));
   AQUAVIS_RETURN_IF_ERROR(UserObjectivesFromProto(in, &r.user_objectives));
@@ -480,7 +571,8 @@ StatusOr<ExtractCall> FromProto(const v1::ExtractObjectivesRequest& in, const Li
   return c;
 }
 
-StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const Limits& limits) {
+StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const Limits& limits,
+                                 const ResolvedClouds& clouds) {
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.obstacle_cloud", in.scene().obstacle_cloud()));
   AQUAVIS_RETURN_IF_ERROR(CheckCloudBytes("scene.feature_cloud", in.scene().feature_cloud()));
   AQUAVIS_RETURN_IF_ERROR(
@@ -488,7 +580,7 @@ StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const 
   AQUAVIS_RETURN_IF_ERROR(CheckPointLimit("scene", RequestPoints(in), limits));
   EvaluateCall c;
   AQUAVIS_RETURN_IF_ERROR(RobotFromProto(in.has_robot(), in.robot(), &c.robot));
-  AQUAVIS_RETURN_IF_ERROR(SceneFromProto(in.scene(), &c.scene));
+  AQUAVIS_RETURN_IF_ERROR(SceneFromProto(in.scene(), clouds, &c.scene));
   AQUAVIS_RETURN_IF_ERROR(c.scene.Validate("scene."));
   AQUAVIS_RETURN_IF_ERROR(CheckSceneCost(c.scene, limits));
   if (in.trajectory_size() < 2) {

@@ -54,12 +54,38 @@ struct Plan {
   v1::PlanResponse raw;
 };
 
+/// A cloud and its SHA-256 (types.proto, Scene: "a map sent once"), computed once, so that
+/// replans over an unchanged map send 32 bytes instead of the map.
+class DigestedCloud {
+ public:
+  /// `xyz`: packed little-endian float32 triples (PointCloud.xyz).
+  explicit DigestedCloud(std::string xyz);
+  static std::shared_ptr<const DigestedCloud> FromPoints(
+      const std::vector<Eigen::Vector3f>& points);
+  const std::string& xyz() const { return xyz_; }
+  const std::string& digest() const { return digest_; }  ///< 32 raw bytes
+  /// True when `points` pack to exactly these bytes (a cheap test before hashing again).
+  bool Same(const std::vector<Eigen::Vector3f>& points) const;
+
+ private:
+  std::string xyz_, digest_;
+};
+
+/// The clouds of a call named by digest (null: as the request carries them).
+struct CloudsByDigest {
+  std::shared_ptr<const DigestedCloud> obstacles;
+  std::shared_ptr<const DigestedCloud> features;
+};
+
 /// What a call learnt besides its response: which server answered it.
 struct CallInfo {
   /// The server's "aquavis-server-version" header (aquavis/v1/metadata.h), e.g.
   /// "0.1.0+054e5ea1b2c3"; "" when the call never reached a server (or an older one).
   std::string server_version;
   std::string peer;  ///< the address that answered, e.g. "ipv4:127.0.0.1:50051"; "" if none
+  /// Plan with CloudsByDigest: the fields the server asked for and the client sent again ("" when
+  /// the server held every cloud), e.g. "obstacle_cloud".
+  std::string resent;
 };
 
 class Client {
@@ -71,6 +97,14 @@ class Client {
   /// `info`, when given, is filled in whatever the status.
   grpc::Status Plan(const v1::PlanRequest& request, v1::PlanResponse* response,
                     std::optional<double> deadline = std::nullopt, CallInfo* info = nullptr);
+  /// Plan with clouds by digest: the request's scene gets the clouds' digests without their bytes
+  /// (a delta in the request is kept, checked against clouds.obstacles' digest). A server that
+  /// does not hold a cloud answers NOT_FOUND naming it; the client then sends the request again,
+  /// once, with those clouds' bytes and digests (a delta replaced by the full cloud), within the
+  /// same deadline. The answer is the one the request with the clouds would get.
+  grpc::Status Plan(const v1::PlanRequest& request, const CloudsByDigest& clouds,
+                    v1::PlanResponse* response, std::optional<double> deadline = std::nullopt,
+                    CallInfo* info = nullptr);
   grpc::Status ExtractObjectives(const v1::ExtractObjectivesRequest& request,
                                  v1::ExtractObjectivesResponse* response,
                                  std::optional<double> deadline = std::nullopt,

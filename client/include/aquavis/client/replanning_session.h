@@ -20,6 +20,8 @@ class ReplanningSession {
   /// Plans from the current pose to `goal` with the latest clouds (features: nullptr means "the
   /// obstacle cloud", the paper's setting). On OK the returned memory replaces the session's;
   /// on an error the memory is kept unchanged. `info`, when given, says which server answered.
+  /// With maps_by_digest (the default) the clouds go by digest (Client::Plan with
+  /// CloudsByDigest): hashed only when they change, sent only when the server asks.
   grpc::Status Plan(const Eigen::Vector3d& position, const Eigen::Quaterniond& orientation,
                     const Eigen::Vector3d& goal, const std::vector<Eigen::Vector3f>& obstacles,
                     const std::vector<Eigen::Vector3f>* features, v1::PlanResponse* response,
@@ -38,6 +40,10 @@ class ReplanningSession {
   void set_observations(v1::Observations observations) { observations_ = std::move(observations); }
   const v1::Observations& observations() const { return observations_; }
 
+  /// Send clouds by digest (default true); false: every plan carries its clouds.
+  void set_maps_by_digest(bool on) { maps_by_digest_ = on; }
+  bool maps_by_digest() const { return maps_by_digest_; }
+
   const v1::ObjectiveMemory& memory() const { return memory_; }
   int plans() const { return plans_; }
 
@@ -47,6 +53,8 @@ class ReplanningSession {
   v1::ObjectiveMemory memory_;
   v1::Observations observations_;
   int plans_ = 0;
+  bool maps_by_digest_ = true;
+  std::shared_ptr<const DigestedCloud> obstacles_, features_;  // the last clouds sent
 };
 
 }  // namespace aquavis::client

@@ -8,4 +8,9 @@ namespace aquavis::v1 {
 /// which build planned. Set before any work, so errors carry it too.
 inline constexpr char kServerVersionHeader[] = "aquavis-server-version";
 
+/// Trailing-metadata key on a NOT_FOUND answer: the request named a cloud by digest that this
+/// server does not hold. The value lists the fields to send again with their digests,
+/// comma-separated: "obstacle_cloud", "feature_cloud" (types.proto, Scene).
+inline constexpr char kMissingCloudsTrailer[] = "aquavis-missing-clouds";
+
 }  // namespace aquavis::v1

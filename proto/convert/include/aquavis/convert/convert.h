@@ -10,11 +10,13 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "aquavis/planner/objective_extractor.h"
 #include "aquavis/planner/planner.h"
+#include "aquavis/planner/prepared_cloud.h"
 #include "aquavis/planner/trajectory_evaluator.h"
 #include "aquavis/v1/planner_service.pb.h"
 
@@ -58,11 +60,39 @@ std::string EncodeCloud(const PointCloud& cloud);
 /// Points in a packed cloud (bytes / 12), without decoding.
 inline std::size_t CloudPoints(const v1::PointCloud& c) { return c.xyz().size() / 12; }
 
+/// Clouds a server resolved for a request's digests and delta (server/cloud_resolver.h), taken
+/// instead of the request's own cloud bytes; null: the request's own. A scene that names a cloud
+/// by reference (a digest without its bytes, or a delta) converted without the cloud is checked
+/// without it, and its observations, which index that cloud's points, are left out: that is the
+/// front end's check; the worker converts the request again with the cloud resolved.
+struct ResolvedClouds {
+  std::shared_ptr<const PreparedCloud> obstacles;
+  std::shared_ptr<const PreparedCloud> features;
+};
+
+/// Boxes a CloudDelta may remove (types.proto).
+inline constexpr int kMaxDeltaBoxes = 1000;
+/// The length of a SHA-256 digest in a request, bytes.
+inline constexpr std::size_t kDigestBytes = 32;
+
+/// The scene's digest and delta fields: each digest 32 bytes; a delta with a 32-byte base, at
+/// most kMaxDeltaBoxes finite boxes with min <= max, an added cloud of whole points, and no
+/// obstacle_cloud beside it. Errors name the field ("scene.obstacle_cloud_delta.removed[2].max").
+Status CheckCloudReferences(const v1::Scene& in);
+/// The SHA-256 of no bytes, 32 raw bytes: names the empty cloud, which is never by reference.
+const std::string& EmptyCloudDigest();
+/// The obstacle cloud comes by reference: a digest (not the empty cloud's) without the bytes,
+/// or a delta.
+bool ObstaclesByReference(const v1::Scene& in);
+/// The feature cloud comes by reference: its digest (not the empty cloud's) without the bytes.
+bool FeaturesByReference(const v1::Scene& in);
+
 /// The plan request, translated and validated once (ValidatedPlanRequest::Check, errors named as
 /// the proto names the fields; then the limits): the one place a PlanRequest is checked, so
 /// Planner::Plan takes it as it is. `time_budget` is the effective budget (request or default,
 /// capped at the limit; a request outside PlannerOptions' range is refused, not capped).
-StatusOr<ValidatedPlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits);
+StatusOr<ValidatedPlanRequest> FromProto(const v1::PlanRequest& in, const Limits& limits,
+                                         const ResolvedClouds& clouds = {});
 
 struct ExtractCall {
   PointCloud features;
@@ -79,7 +109,8 @@ struct EvaluateCall {
   std::vector<ObjectivePoints> objectives;  ///< memory's, then the request's list, with points
   EvaluatorOptions options;
 };
-StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const Limits& limits);
+StatusOr<EvaluateCall> FromProto(const v1::EvaluateTrajectoryRequest& in, const Limits& limits,
+                                 const ResolvedClouds& clouds = {});
 
 /// Points over all clouds of a request (for the limit, metrics and logs).
 std::size_t RequestPoints(const v1::PlanRequest& in);

@@ -1,0 +1,153 @@
+#include "cloud_resolver.h"
+
+#include <utility>
+
+#include "aquavis/digest/sha256.h"
+#include "aquavis/planner/field_checks.h"
+
+namespace aquavis::service {
+namespace {
+
+static_assert(sizeof(Eigen::Vector3f) == 12, "a point is three packed floats");
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the wire's floats are little-endian");
+
+using Prepared = std::shared_ptr<const PreparedCloud>;
+
+// The empty cloud's digest names a known content: never missing, never cached.
+bool EmptyCloud(const std::string& digest) { return digest == convert::EmptyCloudDigest(); }
+
+// A cloud sent with its digest: checked, then taken from the cache when held (its memos then
+// serve this plan too) or prepared and kept.
+StatusOr<Prepared> Sent(const std::string& field, const std::string& xyz, const std::string& digest,
+                        MapCache* cache) {
+  const std::string actual = digest::Sha256Bytes(xyz);
+  if (actual != digest) {
+    return Status::InvalidArgument(field + "_digest", "is not the SHA-256 of " + field + ".xyz (" +
+                                                          digest::Hex(digest) + " given, " +
+                                                          digest::Hex(actual) + " computed)");
+  }
+  if (Prepared held = cache->Find(digest)) return held;
+  PointCloud points;
+  AQUAVIS_RETURN_IF_ERROR(convert::DecodeCloud(field + ".xyz", xyz, &points));
+  StatusOr<Prepared> made = PreparedCloud::Create(std::move(points), field);
+  if (!made.ok()) return made.status();
+  cache->Insert(digest, *made);
+  return made;
+}
+
+bool Inside(const Eigen::Vector3f& p, const std::vector<Eigen::AlignedBox3d>& boxes) {
+  const Eigen::Vector3d q = p.cast<double>();
+  for (const Eigen::AlignedBox3d& b : boxes) {
+    if (b.contains(q)) return true;
+  }
+  return false;
+}
+
+// The cloud a delta describes, prepared and kept under its digest.
+StatusOr<Prepared> Applied(const v1::Scene& scene, const PreparedCloud& base,
+                           std::size_t max_points, MapCache* cache, std::string* digest_out) {
+  const v1::CloudDelta& d = scene.obstacle_cloud_delta();
+  const std::string field = "scene.obstacle_cloud_delta";
+  PointCloud added;
+  AQUAVIS_RETURN_IF_ERROR(convert::DecodeCloud(field + ".added.xyz", d.added().xyz(), &added));
+  AQUAVIS_RETURN_IF_ERROR(checks::CheckCloud(field + ".added", added));
+  std::vector<Eigen::AlignedBox3d> boxes;
+  for (const v1::Box& b : d.removed()) {
+    boxes.emplace_back(convert::FromProto(b.min()), convert::FromProto(b.max()));
+  }
+  PointCloud points;
+  points.reserve(base.points().size() + added.size());
+  for (const Eigen::Vector3f& p : base.points()) {
+    if (!Inside(p, boxes)) points.push_back(p);
+  }
+  points.insert(points.end(), added.begin(), added.end());
+  if (max_points > 0 && points.size() > max_points) {
+    return Status::ResourceExhausted(field + ": the cloud it describes has " +
+                                     std::to_string(points.size()) +
+                                     " points, more than the server's limit of " +
+                                     std::to_string(max_points) + " (--max-points)");
+  }
+  *digest_out = PointsDigest(points);
+  if (!scene.obstacle_cloud_digest().empty() && scene.obstacle_cloud_digest() != *digest_out) {
+    return Status::InvalidArgument(
+        "scene.obstacle_cloud_digest",
+        "is not the SHA-256 of the cloud obstacle_cloud_delta describes (" +
+            digest::Hex(scene.obstacle_cloud_digest()) + " given, " + digest::Hex(*digest_out) +
+            " computed)");
+  }
+  if (Prepared held = cache->Find(*digest_out)) return held;
+  StatusOr<Prepared> made = PreparedCloud::Create(std::move(points), "scene.obstacle_cloud");
+  if (!made.ok()) return made.status();
+  cache->Insert(*digest_out, *made);
+  return made;
+}
+
+// The obstacle cloud: null when it comes plainly (no digest), or missing.
+StatusOr<Prepared> Obstacles(const v1::Scene& scene, std::size_t max_points, MapCache* cache,
+                             CloudResolution* out) {
+  if (scene.has_obstacle_cloud_delta()) {
+    const Prepared base = cache->Find(scene.obstacle_cloud_delta().base_digest());
+    if (!base) {
+      out->missing.push_back("obstacle_cloud");
+      return Prepared();
+    }
+    ++out->hits;
+    return Applied(scene, *base, max_points, cache, &out->obstacle_digest);
+  }
+  const std::string& digest = scene.obstacle_cloud_digest();
+  if (digest.empty()) return Prepared();
+  out->obstacle_digest = digest;
+  if (EmptyCloud(digest) && scene.obstacle_cloud().xyz().empty()) return Prepared();
+  if (!scene.obstacle_cloud().xyz().empty()) {
+    return Sent("scene.obstacle_cloud", scene.obstacle_cloud().xyz(), digest, cache);
+  }
+  Prepared held = cache->Find(digest);
+  if (held) {
+    ++out->hits;
+  } else {
+    out->missing.push_back("obstacle_cloud");
+  }
+  return held;
+}
+
+StatusOr<Prepared> Features(const v1::Scene& scene, MapCache* cache, CloudResolution* out) {
+  const std::string& digest = scene.feature_cloud_digest();
+  if (digest.empty()) return Prepared();
+  if (EmptyCloud(digest) && scene.feature_cloud().xyz().empty()) return Prepared();
+  if (!scene.feature_cloud().xyz().empty()) {
+    return Sent("scene.feature_cloud", scene.feature_cloud().xyz(), digest, cache);
+  }
+  Prepared held = cache->Find(digest);
+  if (held) {
+    ++out->hits;
+  } else {
+    out->missing.push_back("feature_cloud");
+  }
+  return held;
+}
+
+}  // namespace
+
+bool NamesClouds(const v1::Scene& scene) {
+  return !scene.obstacle_cloud_digest().empty() || !scene.feature_cloud_digest().empty() ||
+         scene.has_obstacle_cloud_delta();
+}
+
+std::string PointsDigest(const PointCloud& points) {
+  return digest::Sha256Bytes(
+      {reinterpret_cast<const char*>(points.data()), points.size() * sizeof(Eigen::Vector3f)});
+}
+
+StatusOr<CloudResolution> ResolveClouds(const v1::Scene& scene, std::size_t max_points,
+                                        MapCache* cache) {
+  CloudResolution out;
+  StatusOr<Prepared> obstacles = Obstacles(scene, max_points, cache, &out);
+  if (!obstacles.ok()) return obstacles.status();
+  StatusOr<Prepared> features = Features(scene, cache, &out);
+  if (!features.ok()) return features.status();
+  out.clouds.obstacles = *obstacles;
+  out.clouds.features = *features;
+  return out;
+}
+
+}  // namespace aquavis::service
