@@ -90,6 +90,7 @@ struct Checked {
   double budget = 0;
   /// Clouds named by digest without their bytes: (field, digest), for the pool's routing.
   std::vector<std::pair<std::string, std::string>> needs;
+  bool delta = false;  ///< the obstacle cloud is named as a delta of its base
 };
 
 // The clouds a scene names by reference: the worker must hold them (a delta needs its base).
@@ -123,6 +124,7 @@ grpc::Status Check(const std::string& bytes, const Limits& limits, Checked* out)
   }
   if constexpr (!std::is_same_v<Proto, v1::ExtractObjectivesRequest>) {
     out->needs = Needs(msg.scene());
+    out->delta = msg.scene().has_obstacle_cloud_delta();
   }
   return grpc::Status::OK;
 }
@@ -133,16 +135,16 @@ std::string JoinFields(const std::vector<std::string>& fields) {
   return out;
 }
 
-// NOT_FOUND for clouds no worker holds, answered by the front end.
-grpc::Status NotHeld(const std::vector<std::string>& fields) {
+// NOT_FOUND for clouds no worker holds, answered by the front end (the worker's message when
+// its cache dropped one meanwhile reads the same: worker.cc, Missing).
+grpc::Status NotHeld(const std::vector<std::string>& fields, bool delta) {
   const std::string& first = fields.front();
-  const std::string field =
-      first == "feature_cloud" ? "scene.feature_cloud_digest" : "scene.obstacle_cloud_digest";
-  return {grpc::StatusCode::NOT_FOUND,
-          field +
-              " (or obstacle_cloud_delta.base_digest): this server does not hold the cloud; "
-              "send scene." +
-              first + " with its digest"};
+  const std::string field = first == "feature_cloud" ? "scene.feature_cloud_digest"
+                            : delta                  ? "scene.obstacle_cloud_delta.base_digest"
+                                                     : "scene.obstacle_cloud_digest";
+  return {
+      grpc::StatusCode::NOT_FOUND,
+      field + ": this server does not hold the cloud; send scene." + first + " with its digest"};
 }
 
 }  // namespace
@@ -325,7 +327,7 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Meth
   job->method = method;
   job->request = std::move(bytes);
   job->time_budget = request_facts.budget;
-  job->needs = std::move(request_facts.needs);
+  job->needs = request_facts.needs;
   job->cancelled = reactor->cancelled();
   job->stop_at = StopAt(context, t0);
   if (job->stop_at && *job->stop_at <= Clock::now()) {
@@ -349,7 +351,7 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Meth
     case WorkerPool::Admit::kMissing:
       metrics_->MapMisses(static_cast<int>(missing.size()));
       context->AddTrailingMetadata(v1::kMissingCloudsTrailer, JoinFields(missing));
-      return finish_now(NotHeld(missing), nullptr);
+      return finish_now(NotHeld(missing, request_facts.delta), nullptr);
   }
   return reactor;  // the job may already be answered: neither it nor the context is touched here
 }

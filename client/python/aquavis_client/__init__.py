@@ -11,11 +11,15 @@ the server named ("options.states: must be in [3, 500], got 2" -> field "options
     plan.positions        # (n, 3)
     plan.waypoints        # (m, 4): x, y, z, roll
 
+Maps are sent once: `ReplanningSession` names its clouds by SHA-256 and sends their bytes only
+when the server asks (NOT_FOUND), as `Client.plan_request(req, by_digest=True)` does for one call.
+
 The stubs are generated from the checkout's proto/ when the package is built (setup.py).
 """
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 from typing import Optional, Sequence
 
 import grpc
@@ -27,7 +31,7 @@ from aquavis.v1 import types_pb2 as types
 
 __all__ = [
     "AquavisError", "InvalidArgumentError", "FailedPreconditionError", "ResourceExhaustedError",
-    "DeadlineExceededError", "UnavailableError", "Client", "Plan", "ReplanningSession",
+    "DeadlineExceededError", "UnavailableError", "NotFoundError", "Client", "Plan", "ReplanningSession",
     "pack_cloud", "unpack_cloud", "pb", "types",
 ]
 
@@ -68,6 +72,17 @@ class UnavailableError(AquavisError):
     """No server could be reached."""
 
 
+class NotFoundError(AquavisError):
+    """A cloud named by digest that the server does not hold; `missing` lists the fields to
+    send ("obstacle_cloud", "feature_cloud"). The client's by-digest calls resend them once."""
+
+    def __init__(self, code: grpc.StatusCode, message: str, missing: Sequence[str] = ()):
+        super().__init__(code, message)
+        self.missing = list(missing)
+
+MISSING_CLOUDS_TRAILER = "aquavis-missing-clouds"
+
+
 _ERRORS = {
     grpc.StatusCode.INVALID_ARGUMENT: InvalidArgumentError,
     grpc.StatusCode.FAILED_PRECONDITION: FailedPreconditionError,
@@ -77,9 +92,25 @@ _ERRORS = {
 }
 
 
+def _missing(e: grpc.RpcError) -> list:
+    if e.code() != grpc.StatusCode.NOT_FOUND:
+        return []
+    for key, value in (e.trailing_metadata() or ()):
+        if key == MISSING_CLOUDS_TRAILER:
+            return [f for f in value.split(",") if f]
+    return []
+
+
 def _raise(e: grpc.RpcError):
     code = e.code()
+    if code == grpc.StatusCode.NOT_FOUND:
+        raise NotFoundError(code, e.details() or "", _missing(e)) from None
     raise _ERRORS.get(code, AquavisError)(code, e.details() or "") from None
+
+
+def cloud_digest(xyz: bytes) -> bytes:
+    """The SHA-256 that names a cloud's packed bytes (Scene.obstacle_cloud_digest), 32 bytes."""
+    return hashlib.sha256(xyz).digest()
 
 
 # ---------------------------------------------------------------------------------- clouds
@@ -137,6 +168,7 @@ class Plan:
     min_clearance: float         # metres, the swept motion's lower bound
     reason: str
     response: pb.PlanResponse    # everything else (metrics per state, timings, attempts)
+    resent: str = ""             # by digest: the clouds the server asked for, e.g. "obstacle_cloud"
 
 
 _SAFE = {"CONVERGED", "CONVERGED_AFTER_RETRY", "ITERATION_LIMIT_SAFE", "TIME_LIMIT_SAFE"}
@@ -215,11 +247,43 @@ class Client:
         Plan with safe False (outcome NO_SAFE_TRAJECTORY), not an error."""
         return self.plan_request(self.request(start, goal, obstacles, features, **kwargs))
 
-    def plan_request(self, req: pb.PlanRequest) -> Plan:
+    def plan_request(self, req: pb.PlanRequest, by_digest: bool = False,
+                     digests: Optional[dict] = None) -> Plan:
+        """Sends `req`. With `by_digest`, its clouds go as their SHA-256 digests (`digests`
+        may carry them already, keyed "obstacle_cloud" / "feature_cloud") and their bytes only
+        if the server asks (NOT_FOUND), once; the answer is the one `req` itself gets."""
+        if not by_digest:
+            try:
+                return _plan(self._stub.Plan(req, timeout=self.deadline))
+            except grpc.RpcError as e:
+                _raise(e)
+        digests = dict(digests or {})
+        light = pb.PlanRequest()
+        light.CopyFrom(req)
+        sent = {}
+        for field in ("obstacle_cloud", "feature_cloud"):
+            if not light.scene.HasField(field) or not getattr(light.scene, field).xyz:
+                continue
+            xyz = getattr(light.scene, field).xyz
+            setattr(light.scene, field + "_digest", digests.get(field) or cloud_digest(xyz))
+            sent[field] = xyz
+            getattr(light.scene, field).xyz = b""
+            if field == "feature_cloud":
+                light.scene.ClearField("feature_cloud")
         try:
-            return _plan(self._stub.Plan(req, timeout=self.deadline))
+            return _plan(self._stub.Plan(light, timeout=self.deadline))
+        except grpc.RpcError as e:
+            missing = _missing(e)
+            if not missing or any(f not in sent for f in missing):
+                _raise(e)
+        for field in missing:
+            getattr(light.scene, field).xyz = sent[field]
+        try:
+            result = _plan(self._stub.Plan(light, timeout=self.deadline))
         except grpc.RpcError as e:
             _raise(e)
+        result.resent = ",".join(missing)
+        return result
 
     def evaluate(self, positions, orientations=None, obstacles=None, objectives=None,
                  clearance: Optional[float] = None) -> pb.EvaluateTrajectoryResponse:
@@ -247,16 +311,38 @@ class ReplanningSession:
     objective memory of each answer goes into the next request (the server is stateless). On an
     error the memory is kept as it was. Keyword arguments are fixed PlanOptions fields."""
 
-    def __init__(self, client: Client, **fixed):
+    def __init__(self, client: Client, maps_by_digest: bool = True, **fixed):
+        """`maps_by_digest`: name the clouds by SHA-256 (hashed only when they change), their
+        bytes sent only when the server asks; False: every plan carries its clouds."""
         self._client = client
         self._fixed = fixed
+        self.maps_by_digest = maps_by_digest
+        self._last = {}  # field -> (bytes, digest) of the last cloud sent
         self.memory = types.ObjectiveMemory()
         self.plans = 0
 
+    def _digests(self, req: pb.PlanRequest) -> dict:
+        out = {}
+        for field in ("obstacle_cloud", "feature_cloud"):
+            if not req.scene.HasField(field):
+                continue
+            xyz = getattr(req.scene, field).xyz
+            last = self._last.get(field)
+            if last is None or last[0] != xyz:  # equal bytes: no hashing again
+                last = (xyz, cloud_digest(xyz))
+                self._last[field] = last
+            out[field] = last[1]
+        return out
+
     def plan(self, start, goal, obstacles=None, features=None, orientation=None) -> Plan:
+        """Plans from the current pose (`start`, `orientation` w, x, y, z) to `goal` with the
+        latest clouds (N x 3; features None: the obstacle cloud); the memory of the answer is
+        kept for the next plan."""
         req = self._client.request(start, goal, obstacles, features, orientation=orientation,
                                    memory=self.memory, **self._fixed)
-        result = self._client.plan_request(req)
+        result = self._client.plan_request(req, by_digest=self.maps_by_digest,
+                                           digests=self._digests(req) if self.maps_by_digest
+                                           else None)
         self.memory = types.ObjectiveMemory()
         self.memory.CopyFrom(result.response.memory)
         self.plans += 1

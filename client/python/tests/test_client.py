@@ -78,6 +78,32 @@ class ServerCase(unittest.TestCase):
         self.assertGreaterEqual(len(second.objectives), 1)
         self.assertEqual(s.plans, 2)
 
+    def test_a_map_goes_once_by_digest_and_answers_as_by_value(self):
+        cloud = pillar(4, 1.6) + [0, 0, 0.001 * 7]  # a map no other test sent
+        req = self.client.request([0, 0, 0], [12, 0, 0], obstacles=cloud, states=15)
+        by_value = self.client.plan_request(req)
+        first = self.client.plan_request(req, by_digest=True)
+        self.assertEqual(first.resent, "obstacle_cloud")  # the server had not seen it
+        again = self.client.plan_request(req, by_digest=True)
+        self.assertEqual(again.resent, "")
+        for r in (first, again):
+            np.testing.assert_array_equal(r.positions, by_value.positions)
+            self.assertEqual(r.response.map.obstacle_cloud_digest,
+                             av.cloud_digest(av.pack_cloud(cloud)))
+        # A bare reference to a map nobody sent: NOT_FOUND naming the field to send.
+        bare = av.pb.PlanRequest()
+        bare.CopyFrom(req)
+        bare.scene.ClearField("obstacle_cloud")
+        bare.scene.obstacle_cloud_digest = av.cloud_digest(b"no such map")
+        with self.assertRaises(av.NotFoundError) as e:
+            self.client.plan_request(bare)
+        self.assertEqual(e.exception.missing, ["obstacle_cloud"])
+        self.assertEqual(e.exception.field, "scene.obstacle_cloud_digest")
+        # The session sends by digest by default and hashes only a changed map.
+        s = av.ReplanningSession(self.client, states=15)
+        s.plan([0, 0, 0], [12, 0, 0], obstacles=cloud)
+        self.assertEqual(s.plan([0, 0, 0], [12, 0, 0], obstacles=cloud).resent, "")
+
     def test_errors_are_typed_and_name_the_field(self):
         with self.assertRaises(av.InvalidArgumentError) as e:
             self.client.plan([0, 0, 0], [12, 0, 0], states=2)
