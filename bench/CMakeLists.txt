@@ -18,6 +18,11 @@ if(AQUAVIS_BUILD_TESTS)
   add_executable(service_bench service_bench.cc)
   target_link_libraries(service_bench PRIVATE aquavis_server_testing aquavis::program aquavis_warnings)
   add_dependencies(service_bench aquavis-server)
+  # Replanning over one map (issue 29): by value, by digest, by delta; the round trip's stages.
+  add_executable(replan_bench replan_bench.cc)
+  target_link_libraries(replan_bench PRIVATE aquavis_server_testing aquavis::client
+                        aquavis::digest aquavis::program aquavis_warnings)
+  add_dependencies(replan_bench aquavis-server)
 endif()
 
 # Clouds at real scale (issue 10): the hard scenes as primitives and as dense surface clouds.

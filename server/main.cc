@@ -186,6 +186,7 @@ aquavis::service::PoolOptions PoolOptionsOf(const aquavis::service::ServerOption
   p.hang_margin = opt.worker_hang_margin;
   p.unbudgeted_limit = opt.max_budget;
   p.max_points = static_cast<std::size_t>(opt.max_points);
+  p.max_voxels = static_cast<std::size_t>(opt.max_voxels);
   p.executable = "/proc/self/exe";
   p.args = {"aquavis-server", "--worker", std::to_string(::getpid()),
             std::to_string(opt.worker_memory_limit), std::to_string(opt.map_cache_bytes)};

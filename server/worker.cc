@@ -91,6 +91,15 @@ bool Resolve(const v1::Scene& scene, const worker::WorkerRequest& job, MapCache*
   return true;
 }
 
+// The worker runs what the front end checked; a cloud resolved here (by digest or delta) it did
+// not see, and is held to the server's voxel bound (a finer voxel_size than the upload's, a
+// delta that grew the map).
+Limits ResolvedLimits(const worker::WorkerRequest& job, double budget) {
+  Limits l = Limits::Unlimited(budget);
+  if (job.max_voxels() > 0) l.max_voxels = job.max_voxels();
+  return l;
+}
+
 std::size_t ResolvedPoints(const CloudResolution& r) {
   std::size_t n = 0;
   if (r.clouds.obstacles) n += r.clouds.obstacles->points().size();
@@ -114,7 +123,7 @@ void Plan(const worker::WorkerRequest& job, const std::atomic<bool>* cancel, Map
   // job; converted here with it as both default and cap, the request carries exactly it.
   const double budget = job.time_budget() > 0 ? job.time_budget() : convert::kDefaultBudget;
   const StatusOr<ValidatedPlanRequest> req =
-      FromProto(in, Limits::Unlimited(budget), clouds.clouds);
+      FromProto(in, ResolvedLimits(job, budget), clouds.clouds);
   reply->set_points(RequestPoints(in) + ResolvedPoints(clouds));
   if (!req.ok()) {
     SetStatus(ToGrpc(req.status()), reply);
@@ -204,7 +213,7 @@ void Evaluate(const worker::WorkerRequest& job, MapCache* cache, worker::WorkerR
   CloudResolution clouds;
   if (!Resolve(in.scene(), job, cache, &clouds, reply)) return;
   reply->set_points(RequestPoints(in) + ResolvedPoints(clouds));
-  StatusOr<EvaluateCall> call = FromProto(in, Limits::Unlimited(1), clouds.clouds);
+  StatusOr<EvaluateCall> call = FromProto(in, ResolvedLimits(job, 1), clouds.clouds);
   if (!call.ok()) {
     SetStatus(ToGrpc(call.status()), reply);
     return;

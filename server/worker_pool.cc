@@ -403,6 +403,7 @@ worker::WorkerReply WorkerPool::Dispatch(Slot* slot, Job* job) {
   req.set_request(std::move(job->request));
   req.set_time_budget(job->time_budget);
   req.set_max_points(options_.max_points);
+  req.set_max_voxels(options_.max_voxels);
   if (job->stop_at) req.set_stop_at_ns(job->stop_at->time_since_epoch().count());
   const double budget = job->time_budget > 0 ? job->time_budget : options_.unbudgeted_limit;
   for (int attempt = 0;; ++attempt) {

@@ -58,6 +58,8 @@ struct PoolOptions {
   double unbudgeted_limit = convert::kDefaultMaxBudget;
   /// --max-points, sent with each job for a delta's result (0: no limit).
   std::size_t max_points = 0;
+  /// --max-voxels, sent with each job for clouds resolved by digest or delta (0: no limit).
+  std::size_t max_voxels = 0;
 };
 
 /// How often an idle worker is checked for life.

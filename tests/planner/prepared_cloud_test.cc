@@ -63,7 +63,7 @@ TEST(PreparedCloudTest, APlanFromAPreparedCloudIsThePlanFromItsPointsAndReusesIt
   EXPECT_EQ((*prepared)->memo_hits(), 0u);
   EXPECT_GT((*prepared)->bytes(), bytes_before);  // the occupancy and clusters are counted
   ExpectSamePlan(Planner::Plan(by_ref), expected);
-  EXPECT_EQ((*prepared)->memo_hits(), 2u);  // the voxel count and the clusters
+  EXPECT_EQ((*prepared)->memo_hits(), 3u);  // the voxel count, the interpretation, the clusters
 }
 
 TEST(PreparedCloudTest, AnUnfitPointIsRefusedByItsIndexAndBothFormsAtOnceAreRefused) {

@@ -279,6 +279,26 @@ TEST(MapCacheTest, HostileReferencesGetAClearErrorNamingTheField) {
     EXPECT_EQ(r.status.error_message().rfind(c.field, 0), 0u)
         << c.what << ": " << r.status.error_message();
   }
+  // A cloud named by digest is held to --max-voxels at the voxel size of the call that names it
+  // (the front end never saw its points): a finer voxel_size than the upload's is refused.
+  ServerProcess strict({"--workers", "1", "--max-voxels", "1000"});
+  auto strict_stub = strict.Stub();
+  std::vector<Eigen::Vector3f> rock;
+  for (int i = 0; i < 5000; ++i) {
+    rock.emplace_back(6.0f + 0.01f * (i % 50), 3.0f + 0.01f * ((i / 50) % 10), 0.1f * (i / 500));
+  }
+  v1::PlanRequest upload = PlanRequestFor(*MakeBuiltinScene("open_water"));
+  upload.mutable_scene()->mutable_obstacle_cloud()->set_xyz(v1::PackCloud(rock));
+  upload.mutable_scene()->set_obstacle_cloud_digest(digest::Sha256Bytes(v1::PackCloud(rock)));
+  const Call up = PlanCall(strict_stub.get(), upload);
+  ASSERT_TRUE(up.status.ok()) << up.status.error_message();
+  v1::PlanRequest finer = upload;
+  finer.mutable_scene()->clear_obstacle_cloud();
+  finer.mutable_scene()->set_voxel_size(0.001);
+  const Call f = PlanCall(strict_stub.get(), finer);
+  EXPECT_EQ(f.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED)
+      << f.status.error_message();
+  EXPECT_NE(f.status.error_message().find("--max-voxels"), std::string::npos);
   // The empty cloud's digest names no cloud to fetch: it plans with no cloud.
   v1::PlanRequest empty = PlanRequestFor(*MakeBuiltinScene("pillars"));
   empty.mutable_scene()->clear_obstacle_cloud();

@@ -639,58 +639,106 @@ Eigen::Vector3d LineEnd(const BlockShape& b) {
 
 }  // namespace
 
+RimClasses ClassifyRims(const std::vector<VoxelKey>& sorted) {
+  RimClasses out;
+  if (sorted.empty()) return out;
+  const VoxelOccupancy occ(sorted, kEdgeBlock);
+  const double threshold = kEdgeShare * MedianBlockCount(sorted, occ);
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    const VoxelKey& k = sorted[i];
+    if (!SparseBlock(k, occ, threshold) || Footprint(RowsAt(k, occ)) >= kRimFootprint) continue;
+    const BlockShape shape = ShapeAt(k, occ);
+    out.low.push_back(static_cast<std::uint32_t>(i));
+    out.line.push_back(IsLine(shape));
+    out.end.push_back(IsLine(shape) ? LineEnd(shape) : Eigen::Vector3d::Zero());
+  }
+  return out;
+}
+
+std::size_t RimClasses::bytes() const {
+  return low.capacity() * sizeof(std::uint32_t) + line.capacity() / 8 +
+         end.capacity() * sizeof(Eigen::Vector3d);
+}
+
+namespace {
+
+// The voxels a thin structure's end at `k` continues to along `end` (SplitRims).
+void ContinueLineEnd(const VoxelKey& k, const Eigen::Vector3d& end, const VoxelOccupancy& occ,
+                     std::int64_t reach, std::int64_t bridge, double voxel,
+                     const std::vector<Eigen::Vector3d>& keep_clear, double keep_radius,
+                     std::vector<VoxelKey>* fills) {
+  const auto at = [&](std::int64_t j) {
+    const Eigen::Vector3d c = double(j) * end;
+    return VoxelKey{k[0] + std::lround(c.x()), k[1] + std::lround(c.y()),
+                    k[2] + std::lround(c.z())};
+  };
+  // Past the structure's own voxels (the end may be a voxel or two short of its last), then
+  // `reach` voxels on, stopping at anything occupied.
+  std::int64_t t = 1, added = 0;
+  while (t <= kEdgeBlock && occ.Has(at(t))) ++t;
+  // A thin structure stands on something: where occupancy lies within kLineBridge along the
+  // axis (a column's foot on the seabed below a stretch no sample saw), the end continues to
+  // it; else by `reach`.
+  std::int64_t run = reach;
+  if (reach > 0) {
+    for (std::int64_t j = 0; j < bridge; ++j) {
+      if (occ.Has(at(t + j))) {
+        run = std::max(reach, j);
+        break;
+      }
+    }
+  }
+  for (; added < run; ++t, ++added) {
+    const VoxelKey g = at(t);
+    if (occ.Has(g) || NearAny(g, voxel, keep_clear, keep_radius)) break;
+    fills->push_back(g);
+  }
+}
+
+}  // namespace
+
 RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double rim_margin,
                    double line_end_margin, const std::vector<Eigen::Vector3d>& keep_clear,
-                   double keep_radius) {
+                   double keep_radius, const RimClasses* classes) {
   RimSplit out;
   if (sorted->empty()) return out;
-  const VoxelOccupancy occ(*sorted, kEdgeBlock);
-  const double threshold = kEdgeShare * MedianBlockCount(*sorted, occ);
+  RimClasses computed;
+  if (classes == nullptr) {
+    computed = ClassifyRims(*sorted);
+    classes = &computed;
+  }
   const auto reach = static_cast<std::int64_t>(std::floor(line_end_margin / voxel + 1e-9));
   const auto bridge = static_cast<std::int64_t>(std::floor(kLineBridge / voxel + 1e-9));
-  std::vector<VoxelKey> fills;
-  std::size_t kept = 0;
   const double keep_rim = keep_radius + std::sqrt(3.0) * rim_margin;  // a grown box's corner
+  // Which low voxels are rims and which ends continue: those not near the start or the goal.
+  std::vector<bool> rim(classes->low.size(), false);
+  std::vector<std::size_t> ends;
+  for (std::size_t li = 0; li < classes->low.size(); ++li) {
+    const VoxelKey& k = (*sorted)[classes->low[li]];
+    if (NearAny(k, voxel, keep_clear, keep_rim)) continue;
+    if (!classes->line[li]) {
+      rim[li] = true;
+    } else if (!classes->end[li].isZero()) {
+      ends.push_back(li);
+    }
+  }
+  std::vector<VoxelKey> fills;
+  if (!ends.empty()) {  // the walks read the occupancy before the rims leave the list
+    const VoxelOccupancy occ(*sorted, kEdgeBlock);
+    for (const std::size_t li : ends) {
+      ContinueLineEnd((*sorted)[classes->low[li]], classes->end[li], occ, reach, bridge, voxel,
+                      keep_clear, keep_radius, &fills);
+    }
+  }
+  std::size_t kept = 0, li = 0;
   for (std::size_t i = 0; i < sorted->size(); ++i) {
     const VoxelKey k = (*sorted)[i];
-    const bool low = SparseBlock(k, occ, threshold) && Footprint(RowsAt(k, occ)) < kRimFootprint &&
-                     !NearAny(k, voxel, keep_clear, keep_rim);
-    Eigen::Vector3d end = Eigen::Vector3d::Zero();
-    if (low) {
-      const BlockShape shape = ShapeAt(k, occ);
-      if (!IsLine(shape)) {
-        out.rims.push_back(k);  // a surface's rim: grown by the rim margin
-        continue;
-      }
-      end = LineEnd(shape);
+    const bool low = li < classes->low.size() && classes->low[li] == i;
+    if (low && rim[li++]) {
+      out.rims.push_back(k);  // a surface's rim: grown by the rim margin
+      continue;
     }
     (*sorted)[kept++] = k;
-    // Past the structure's own voxels (the end may be a voxel or two short of its last), then
-    // `reach` voxels on, stopping at anything occupied.
-    std::int64_t t = 1, added = 0;
-    const auto at = [&](std::int64_t j) {
-      const Eigen::Vector3d c = double(j) * end;
-      return VoxelKey{k[0] + std::lround(c.x()), k[1] + std::lround(c.y()),
-                      k[2] + std::lround(c.z())};
-    };
-    while (!end.isZero() && t <= kEdgeBlock && occ.Has(at(t))) ++t;
-    // A thin structure stands on something: where occupancy lies within kLineBridge along the
-    // axis (a column's foot on the seabed below a stretch no sample saw), the end continues to
-    // it; else by `reach`.
-    std::int64_t run = reach;
-    if (!end.isZero() && reach > 0) {
-      for (std::int64_t j = 0; j < bridge; ++j) {
-        if (occ.Has(at(t + j))) {
-          run = std::max(reach, j);
-          break;
-        }
-      }
-    }
-    for (; !end.isZero() && added < run; ++t, ++added) {
-      const VoxelKey g = at(t);
-      if (occ.Has(g) || NearAny(g, voxel, keep_clear, keep_radius)) break;
-      fills.push_back(g);
-    }
   }
   sorted->resize(kept);
   out.line_end_voxels = AddVoxels(sorted, std::move(fills));

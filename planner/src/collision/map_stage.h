@@ -144,8 +144,19 @@ struct RimSplit {
   std::vector<VoxelKey> rims;       ///< sorted
   std::size_t line_end_voxels = 0;  ///< added to *sorted
 };
+/// The part of SplitRims that does not depend on keep_clear: the low voxels (sparse block,
+/// small footprint) by index into the sorted list, whether each lies on a line, and its end's
+/// direction (zero: no clear end). Memoized with the interpreted voxels (voxel_boxes.h).
+struct RimClasses {
+  std::vector<std::uint32_t> low;  ///< ascending
+  std::vector<bool> line;
+  std::vector<Eigen::Vector3d> end;
+  std::size_t bytes() const;
+};
+RimClasses ClassifyRims(const std::vector<VoxelKey>& sorted);
+/// `classes`: ClassifyRims(*sorted), when the caller has it (null: computed here).
 RimSplit SplitRims(std::vector<VoxelKey>* sorted, double voxel, double rim_margin,
                    double line_end_margin, const std::vector<Eigen::Vector3d>& keep_clear = {},
-                   double keep_radius = 0);
+                   double keep_radius = 0, const RimClasses* classes = nullptr);
 
 }  // namespace aquavis::internal

@@ -358,35 +358,59 @@ StatusOr<VoxelBoxes> VoxelizeCloud(const PointCloud& cloud, double voxel_size, b
   return VoxelizeOccupancy(*occupancy, voxel_size, merge, close_gaps, map);
 }
 
-StatusOr<VoxelBoxes> VoxelizeOccupancy(const Occupancy& occupancy, double voxel_size, bool merge,
-                                       bool close_gaps, const MapInterpretation& map) {
-  VoxelBoxes out;
+InterpretedVoxels InterpretOccupancy(const Occupancy& occupancy, double voxel_size, bool close_gaps,
+                                     const MapInterpretation& map) {
+  InterpretedVoxels out;
   out.report.points_in = occupancy.points;
   // Closing the surfaces (step 2b) fills every single-voxel gap too, so that pass is skipped.
   const bool single_gaps = close_gaps && !(map.enabled && map.close_surfaces);
-  std::vector<Key> voxels =
-      SortedVoxels(occupancy, voxel_size, single_gaps, map, &out.report, &out.filled);
+  out.voxels = SortedVoxels(occupancy, voxel_size, single_gaps, map, &out.report, &out.filled);
   out.report.voxels_single_gaps = out.filled;
-  if (map.enabled) {
-    const int slack =
-        std::max(1, static_cast<int>(std::ceil(out.report.spacing / voxel_size - 1e-9)));
-    // The walks and the growth ball are bounded in voxels, so that a fine voxel size cannot make
-    // the stage's cost explode; the report gives the values applied.
-    out.report.hole_span = std::min(map.hole_span, kMaxHoleVoxels * voxel_size);
-    out.report.edge_margin = std::min(map.edge_margin, kMaxEdgeVoxels * voxel_size);
-    out.report.margin = map.margin;
-    if (map.close_surfaces) {
-      if (const std::optional<std::size_t> closed = CloseSurfaces(&voxels)) {
-        out.report.voxels_surface_closed = *closed;
-      } else if (close_gaps) {  // too scattered for the bounded grid: the single gaps instead
-        voxels = CloseSingleGaps(std::move(voxels), &out.filled);
-        out.report.voxels_single_gaps = out.filled;
-      }
+  if (!map.enabled) return out;
+  const int slack =
+      std::max(1, static_cast<int>(std::ceil(out.report.spacing / voxel_size - 1e-9)));
+  // The walks and the growth ball are bounded in voxels, so that a fine voxel size cannot make
+  // the stage's cost explode; the report gives the values applied.
+  out.report.hole_span = std::min(map.hole_span, kMaxHoleVoxels * voxel_size);
+  out.report.edge_margin = std::min(map.edge_margin, kMaxEdgeVoxels * voxel_size);
+  out.report.margin = map.margin;
+  if (map.close_surfaces) {
+    if (const std::optional<std::size_t> closed = CloseSurfaces(&out.voxels)) {
+      out.report.voxels_surface_closed = *closed;
+    } else if (close_gaps) {  // too scattered for the bounded grid: the single gaps instead
+      out.voxels = CloseSingleGaps(std::move(out.voxels), &out.filled);
+      out.report.voxels_single_gaps = out.filled;
     }
-    std::vector<Key> surface;
-    if (out.report.edge_margin > 0) surface = voxels;
-    out.report.voxels_closed =
-        CloseHoles(&voxels, voxel_size, out.report.hole_span, map.margin, slack);
+  }
+  if (out.report.edge_margin > 0) out.surface = out.voxels;
+  out.report.voxels_closed =
+      CloseHoles(&out.voxels, voxel_size, out.report.hole_span, map.margin, slack);
+  // The rims' classification holds for these voxels unless edges grow them first.
+  if ((map.rim_margin > 0 || map.line_end_margin > 0) && out.report.edge_margin == 0) {
+    out.rims = ClassifyRims(out.voxels);
+  }
+  return out;
+}
+
+std::size_t InterpretedVoxels::bytes() const {
+  return (voxels.capacity() + surface.capacity()) * sizeof(Key) + sizeof(*this) +
+         (rims ? rims->bytes() : 0);
+}
+
+StatusOr<VoxelBoxes> VoxelizeOccupancy(const Occupancy& occupancy, double voxel_size, bool merge,
+                                       bool close_gaps, const MapInterpretation& map) {
+  return FinishVoxels(InterpretOccupancy(occupancy, voxel_size, close_gaps, map), voxel_size, merge,
+                      map);
+}
+
+StatusOr<VoxelBoxes> FinishVoxels(InterpretedVoxels in, double voxel_size, bool merge,
+                                  const MapInterpretation& map) {
+  VoxelBoxes out;
+  out.report = in.report;
+  out.filled = in.filled;
+  std::vector<Key> voxels = std::move(in.voxels);
+  if (map.enabled) {
+    const std::vector<Key>& surface = in.surface;
     out.report.voxels_edges = DilateEdges(&voxels, surface, voxel_size, out.report.edge_margin,
                                           map.keep_clear, map.keep_clear_radius);
   }
@@ -396,8 +420,9 @@ StatusOr<VoxelBoxes> VoxelizeOccupancy(const Occupancy& occupancy, double voxel_
   if (map.enabled && (map.rim_margin > 0 || map.line_end_margin > 0)) {
     out.report.rim_margin = map.rim_margin;
     out.report.line_end_margin = std::min(map.line_end_margin, kMaxHoleVoxels * voxel_size);
-    RimSplit split = SplitRims(&voxels, voxel_size, map.rim_margin, out.report.line_end_margin,
-                               map.keep_clear, map.keep_clear_radius);
+    RimSplit split =
+        SplitRims(&voxels, voxel_size, map.rim_margin, out.report.line_end_margin, map.keep_clear,
+                  map.keep_clear_radius, in.rims ? &*in.rims : nullptr);
     out.report.voxels_line_ends = split.line_end_voxels;
     out.report.voxels_rims = split.rims.size();
     if (map.rim_margin > 0) {

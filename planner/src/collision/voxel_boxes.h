@@ -17,6 +17,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "aquavis/planner/map_interpretation.h"
@@ -52,6 +53,22 @@ struct Occupancy {
 /// Every point's voxel of edge `voxel_size` (> 0), counted. Errors (field "scene.voxel_size")
 /// when the grid index overflows.
 StatusOr<Occupancy> CountVoxels(const PointCloud& cloud, double voxel_size);
+
+/// The interpretation's steps that do not depend on the request's start and goal (steps 1, 2,
+/// 2b and 3: isolated points, single gaps, surfaces, holes), memoized per PreparedCloud; edges
+/// and rims (which keep clear of the start and the goal) follow in FinishVoxels.
+struct InterpretedVoxels {
+  std::vector<VoxelKey> voxels;    ///< distinct, in (z, y, x) order
+  std::vector<VoxelKey> surface;   ///< before hole closing, when map.edge_margin > 0
+  std::optional<RimClasses> rims;  ///< ClassifyRims(voxels), when rims apply and edges do not
+  MapReport report;
+  std::size_t filled = 0;
+  std::size_t bytes() const;
+};
+InterpretedVoxels InterpretOccupancy(const Occupancy& occupancy, double voxel_size, bool close_gaps,
+                                     const MapInterpretation& map);
+StatusOr<VoxelBoxes> FinishVoxels(InterpretedVoxels in, double voxel_size, bool merge,
+                                  const MapInterpretation& map);
 
 /// VoxelizeCloud from counted voxels: VoxelizeCloud(c, v, ...) is
 /// VoxelizeOccupancy(CountVoxels(c, v), v, ...), the same boxes and report.

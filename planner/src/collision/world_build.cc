@@ -64,14 +64,27 @@ Status CollisionWorld::Impl::AddCloudBoxes(const Scene& scene, const StopConditi
   const bool merge = options.cloud == CloudRepresentation::kMergedBoxes;
   StatusOr<internal::VoxelBoxes> cells = Status::Ok();
   if (scene.prepared_obstacles) {
-    // The occupancy depends only on the points and v: counted once per prepared cloud.
-    const auto occupancy = scene.prepared_obstacles->Memo<StatusOr<internal::Occupancy>>(
-        "occupancy " + HexDouble(v),
-        [&] { return internal::CountVoxels(scene.prepared_obstacles->points(), v); },
+    // What depends only on the points and the options (not on the start and the goal) is
+    // computed once per prepared cloud: the voxel count per voxel size, then the interpretation
+    // up to hole closing per option set (voxel_boxes.h, InterpretedVoxels).
+    const PreparedCloud& prepared = *scene.prepared_obstacles;
+    const auto occupancy = prepared.Memo<StatusOr<internal::Occupancy>>(
+        "occupancy " + HexDouble(v), [&] { return internal::CountVoxels(prepared.points(), v); },
         [](const StatusOr<internal::Occupancy>& o) { return o.ok() ? o->bytes() : 0; });
     if (!occupancy->ok()) return occupancy->status();
-    cells = internal::VoxelizeOccupancy(**occupancy, v, merge, options.close_single_voxel_gaps,
-                                        options.interpretation);
+    const MapInterpretation& m = options.interpretation;
+    const auto interpreted = prepared.Memo<internal::InterpretedVoxels>(
+        "interpreted " + HexDouble(v) + " gaps " + std::to_string(options.close_single_voxel_gaps) +
+            " on " + std::to_string(m.enabled) + " min " + std::to_string(m.isolated_min_points) +
+            " radius " + HexDouble(m.isolated_radius) + " surfaces " +
+            std::to_string(m.close_surfaces) + " span " + HexDouble(m.hole_span) + " edge " +
+            HexDouble(m.edge_margin) + " margin " + HexDouble(m.margin) + " rims " +
+            std::to_string(m.rim_margin > 0 || m.line_end_margin > 0),
+        [&] {
+          return internal::InterpretOccupancy(**occupancy, v, options.close_single_voxel_gaps, m);
+        },
+        [](const internal::InterpretedVoxels& i) { return i.bytes(); });
+    cells = internal::FinishVoxels(*interpreted, v, merge, m);
   } else {
     cells = internal::VoxelizeCloud(scene.obstacle_cloud, v, merge, options.close_single_voxel_gaps,
                                     options.interpretation);
