@@ -13,6 +13,7 @@ add_library(aquavis_planner SHARED
   src/scene.cc
   src/stop_condition.cc
   src/collision/aabb_grid.cc
+  src/collision/cloud_delta.cc
   src/collision/fcl_shapes.cc
   src/collision/segment_tests.cc
   src/collision/sight_lines.cc

@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "aquavis/digest/sha256.h"
+#include "aquavis/planner/cloud_delta.h"
 #include "aquavis/planner/field_checks.h"
 
 namespace aquavis::service {
@@ -35,32 +36,23 @@ StatusOr<Prepared> Sent(const std::string& field, const std::string& xyz, const 
   return made;
 }
 
-bool Inside(const Eigen::Vector3f& p, const std::vector<Eigen::AlignedBox3d>& boxes) {
-  const Eigen::Vector3d q = p.cast<double>();
-  for (const Eigen::AlignedBox3d& b : boxes) {
-    if (b.contains(q)) return true;
-  }
-  return false;
-}
-
 // The cloud a delta describes, prepared and kept under its digest.
 StatusOr<Prepared> Applied(const v1::Scene& scene, const PreparedCloud& base,
                            std::size_t max_points, MapCache* cache, std::string* digest_out) {
   const v1::CloudDelta& d = scene.obstacle_cloud_delta();
   const std::string field = "scene.obstacle_cloud_delta";
-  PointCloud added;
-  AQUAVIS_RETURN_IF_ERROR(convert::DecodeCloud(field + ".added.xyz", d.added().xyz(), &added));
-  AQUAVIS_RETURN_IF_ERROR(checks::CheckCloud(field + ".added", added));
-  std::vector<Eigen::AlignedBox3d> boxes;
+  CloudChange change;
+  AQUAVIS_RETURN_IF_ERROR(
+      convert::DecodeCloud(field + ".added.xyz", d.added().xyz(), &change.added));
   for (const v1::Box& b : d.removed()) {
-    boxes.emplace_back(convert::FromProto(b.min()), convert::FromProto(b.max()));
+    change.removed.emplace_back(convert::FromProto(b.min()), convert::FromProto(b.max()));
   }
-  PointCloud points;
-  points.reserve(base.points().size() + added.size());
-  for (const Eigen::Vector3f& p : base.points()) {
-    if (!Inside(p, boxes)) points.push_back(p);
-  }
-  points.insert(points.end(), added.begin(), added.end());
+  // The base's voxel counts carry over to the result (cloud_delta.h). Base and added points are
+  // each within --max-points (held, and checked by the front end): the result is bounded before
+  // its own check.
+  StatusOr<Prepared> made = ApplyChange(base, change, field);
+  if (!made.ok()) return made.status();
+  const PointCloud& points = (*made)->points();
   if (max_points > 0 && points.size() > max_points) {
     return Status::ResourceExhausted(field + ": the cloud it describes has " +
                                      std::to_string(points.size()) +
@@ -76,8 +68,6 @@ StatusOr<Prepared> Applied(const v1::Scene& scene, const PreparedCloud& base,
             " computed)");
   }
   if (Prepared held = cache->Find(*digest_out)) return held;
-  StatusOr<Prepared> made = PreparedCloud::Create(std::move(points), "scene.obstacle_cloud");
-  if (!made.ok()) return made.status();
   cache->Insert(*digest_out, *made);
   return made;
 }

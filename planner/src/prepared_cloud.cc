@@ -17,6 +17,13 @@ std::size_t PreparedCloud::bytes() const {
   return total;
 }
 
+std::vector<std::string> PreparedCloud::memo_keys() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::vector<std::string> out;
+  for (const auto& [key, entry] : memo_) out.push_back(key);
+  return out;
+}
+
 std::size_t PreparedCloud::memo_hits() const {
   std::lock_guard<std::mutex> lock(mu_);
   return hits_;

@@ -6,7 +6,7 @@
 include(GoogleTest)
 set(_planner_tests
   pose prepared_cloud robot_model stop_condition
-  collision/aabb_grid collision/collision_world collision/map_interpretation
+  collision/aabb_grid collision/cloud_delta collision/collision_world collision/map_interpretation
   collision/motion_clearance collision/observed_space collision/scene_cost
   collision/segment_tests collision/surface_closing collision/swept_witness collision/voxel_boxes
   objectives/dbscan objectives/objective_extractor objectives/objective_memory

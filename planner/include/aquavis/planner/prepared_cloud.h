@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "aquavis/planner/point_cloud.h"
 #include "aquavis/status/status.h"
@@ -46,6 +47,22 @@ class PreparedCloud {
   }
   /// Memo() calls answered from the memo (tests: the second plan reuses the first's work).
   std::size_t memo_hits() const;
+  /// The memo's keys, in order (for carrying memos over to a changed cloud: cloud_delta.h).
+  std::vector<std::string> memo_keys() const;
+  /// The memoized value for `key`, or null when none was computed.
+  template <typename T>
+  std::shared_ptr<const T> Peek(const std::string& key) const {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = memo_.find(key);
+    return it == memo_.end() ? nullptr : std::static_pointer_cast<const T>(it->second.value);
+  }
+  /// Sets the memo for `key` to a value computed elsewhere, which must equal what Memo()'s
+  /// `make` would compute (cloud_delta.h derives it incrementally). Ignored when already set.
+  template <typename T>
+  void Seed(const std::string& key, std::shared_ptr<const T> value, std::size_t bytes) const {
+    std::lock_guard<std::mutex> lock(mu_);
+    memo_.emplace(key, Entry{std::move(value), bytes});
+  }
 
  private:
   explicit PreparedCloud(PointCloud points) : points_(std::move(points)) {}
