@@ -60,11 +60,12 @@ std::vector<Eigen::Vector3f> Seabed(int nx, int ny, float x0) {
   return out;
 }
 
-v1::PlanRequest Base(float length, float width) {
+// A plan along the reef at height z (the series: -1.5, within a metre of the mound's top).
+v1::PlanRequest Base(float length, float width, double z = -1.5) {
   v1::PlanRequest req;
   *req.mutable_start() =
-      v1::ToProto(Eigen::Vector3d(1, width / 2, -1.5), Eigen::Quaterniond::Identity());
-  *req.mutable_goal() = v1::ToProto(Eigen::Vector3d(std::min(12.0f, length - 1), width / 2, -1.5));
+      v1::ToProto(Eigen::Vector3d(1, width / 2, z), Eigen::Quaterniond::Identity());
+  *req.mutable_goal() = v1::ToProto(Eigen::Vector3d(std::min(12.0f, length - 1), width / 2, z));
   req.mutable_options()->set_states(20);
   req.mutable_options()->set_time_budget(5);
   return req;
@@ -161,7 +162,7 @@ void Series(int side, int calls, int workers) {
   }
 }
 
-void Stages(int side, int calls) {
+void Stages(int side, int calls, double z, bool aquanav) {
   const std::vector<Eigen::Vector3f> map = Seabed(side, side, 0);
   ServerProcess server({"--workers", "1", "--max-points", "8000000", "--max-voxels", "8000000",
                         "--max-message-bytes", "268435456"});
@@ -170,7 +171,8 @@ void Stages(int side, int calls) {
   o.servers = {server.address()};
   o.max_message_bytes = 256 << 20;
   auto client = aquavis::client::Client::Create(o, &st);
-  const v1::PlanRequest base = Base(0.05f * side, 0.05f * side);
+  v1::PlanRequest base = Base(0.05f * side, 0.05f * side, z);
+  base.mutable_options()->set_aquanav_mode(aquanav);
   std::vector<double> pack, serialize, hash, value_wall, value_worker, digest_wall, digest_worker;
   std::vector<double> index, warm_start, optimization, evaluation;
   const auto cloud = aquavis::client::DigestedCloud::FromPoints(map);
@@ -203,9 +205,9 @@ void Stages(int side, int calls) {
     evaluation.push_back(resp.timings().evaluation() * 1e3);
   }
   std::printf(
-      "\n## Round-trip stages: %zu points (%.1f MB), 1 worker, medians of %d calls\n\n"
-      "| stage | ms |\n|---|---:|\n",
-      map.size(), map.size() * 12 / 1e6, calls);
+      "\n## Round-trip stages: %zu points (%.1f MB), 1 worker, medians of %d calls; %s plan at "
+      "z = %.1f m\n\n| stage | ms |\n|---|---:|\n",
+      map.size(), map.size() * 12 / 1e6, calls, aquanav ? "an AquaNav" : "an AquaVis", z);
   std::printf("| client: pack the points | %.1f |\n", Median(pack));
   std::printf("| client: SHA-256 of the bytes (once per map change) | %.1f |\n", Median(hash));
   std::printf("| client: serialize the request | %.1f |\n", Median(serialize));
@@ -240,6 +242,9 @@ int main(int argc, char** argv) {
     return std::find(sections.begin(), sections.end(), s) != sections.end();
   };
   if (has("series")) Series(side, calls, workers);
-  if (has("stages")) Stages(side, std::max(3, calls / 4));
+  if (has("stages")) {
+    Stages(side, std::max(3, calls / 4), -1.5, false);  // the series' plan
+    Stages(side, std::max(3, calls / 4), 0.0, true);    // a transit 2 m above the reef's top
+  }
   return 0;
 }
