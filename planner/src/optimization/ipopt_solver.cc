@@ -97,8 +97,13 @@ class Nlp : public Ipopt::TNLP {
   bool StuckInfeasible(double viol) {
     const int w = o_.stall.infeasible_iterations;
     viol_.push_back(std::isfinite(viol) ? viol : 1e300);
-    if (w <= 0) return false;
     const int k = static_cast<int>(viol_.size());
+    never_feasible_ = never_feasible_ && viol > o_.stall.feasibility;
+    if (o_.stall.infeasible_limit > 0 && k >= o_.stall.infeasible_limit && never_feasible_) {
+      stuck_ = true;  // never feasible in the limit (StallOptions::infeasible_limit)
+      return true;
+    }
+    if (w <= 0) return false;
     if (k <= w || viol <= o_.stall.feasibility) return false;
     const double before = *std::min_element(viol_.begin(), viol_.end() - w);
     const double recent = *std::min_element(viol_.end() - w, viol_.end());
@@ -108,6 +113,7 @@ class Nlp : public Ipopt::TNLP {
     return stuck_;
   }
   bool stuck() const { return stuck_; }
+  bool never_feasible_ = true;
   const std::vector<double>& violations() const { return viol_; }
   // The stall test (StallOptions): the best feasible cost has not improved by the
   // fraction over the window, and the current iterate is feasible and about as good.

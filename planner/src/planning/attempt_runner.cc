@@ -18,7 +18,10 @@ IpoptSolverOptions BaseOptions(const OptimizerOptions& o, bool last) {
   s.tolerance = o.tolerance;
   s.hessian = o.hessian;
   s.stall = o.stall;
-  if (last) s.stall.infeasible_iterations = 0;  // the last attempt is never given up
+  if (last) {  // the last attempt is never given up
+    s.stall.infeasible_iterations = 0;
+    s.stall.infeasible_limit = 0;
+  }
   return s;
 }
 
