@@ -227,12 +227,15 @@ TEST(ConvertTest, FeatureCloudDefaultsToTheObstacleCloud) {
   in.mutable_scene()->mutable_obstacle_cloud()->set_xyz(EncodeCloud({{3, 3, 3}, {3, 3, 3.05f}}));
   auto a = FromProto(in, {});
   ASSERT_TRUE(a.ok());
-  EXPECT_EQ(a->request().scene.feature_cloud.size(), 2u);
+  EXPECT_EQ(a->request().scene.feature_points().size(), 2u);
+  // One map for both, shared rather than copied.
+  EXPECT_EQ(a->request().scene.prepared_features, a->request().scene.prepared_obstacles);
+  EXPECT_NE(a->request().scene.prepared_features, nullptr);
   in.mutable_scene()->mutable_feature_cloud();  // present and empty: no features
   auto b = FromProto(in, {});
   ASSERT_TRUE(b.ok());
-  EXPECT_TRUE(b->request().scene.feature_cloud.empty());
-  EXPECT_EQ(b->request().scene.obstacle_cloud.size(), 2u);
+  EXPECT_TRUE(b->request().scene.feature_points().empty());
+  EXPECT_EQ(b->request().scene.obstacle_points().size(), 2u);
 }
 
 TEST(ConvertTest, PresetsTakeOverridesAndCustomRobotsTakeExactlyTheirCameras) {

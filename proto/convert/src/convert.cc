@@ -266,8 +266,14 @@ Status SceneFromProto(const v1::Scene& in, const ResolvedClouds& clouds, Scene* 
         DecodeCloud("scene.feature_cloud.xyz", in.feature_cloud().xyz(), &out->feature_cloud));
   } else if (out->prepared_obstacles) {
     out->prepared_features = out->prepared_obstacles;  // the paper's setting: one map for both
-  } else {
-    out->feature_cloud = out->obstacle_cloud;  // the paper's setting: one map for both
+  } else if (!out->obstacle_cloud.empty()) {
+    // The paper's setting, one map for both: shared as one prepared cloud (validated once,
+    // never copied) rather than copied into the feature cloud; the same plan either way.
+    StatusOr<std::shared_ptr<const PreparedCloud>> shared =
+        PreparedCloud::Create(std::move(out->obstacle_cloud), "scene.obstacle_cloud");
+    out->obstacle_cloud.clear();
+    if (!shared.ok()) return shared.status();
+    out->prepared_obstacles = out->prepared_features = *shared;
   }
   InterpretationFromProto(in.interpretation(), &out->interpretation);
   if (unresolved) return Status::Ok();  // observations index the cloud: checked with it
