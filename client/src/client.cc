@@ -183,10 +183,17 @@ grpc::Status Client::Plan(const v1::PlanRequest& request, const CloudsByDigest& 
   if (info != nullptr) info->resent.clear();
   v1::PlanRequest req = request;
   v1::Scene* scene = req.mutable_scene();
-  if (clouds.obstacles) scene->set_obstacle_cloud_digest(clouds.obstacles->digest());
+  if (clouds.obstacles) {
+    scene->set_obstacle_cloud_digest(clouds.obstacles->digest());
+    if (clouds.with_bytes) {
+      scene->clear_obstacle_cloud_delta();
+      scene->mutable_obstacle_cloud()->set_xyz(clouds.obstacles->xyz());
+    }
+  }
   if (clouds.features) {
     scene->set_feature_cloud_digest(clouds.features->digest());
     scene->clear_feature_cloud();
+    if (clouds.with_bytes) scene->mutable_feature_cloud()->set_xyz(clouds.features->xyz());
   }
   grpc::Status st;
   std::vector<std::string> missing;

@@ -39,17 +39,22 @@ grpc::Status ReplanningSession::Plan(const Eigen::Vector3d& position,
   grpc::Status st;
   if (maps_by_digest_) {
     // The bytes are compared before hashing: an unchanged map costs a memcmp, not a SHA-256.
-    if (!obstacles_ || !obstacles_->Same(obstacles))
+    // A changed one goes with its bytes at once (no server can hold it yet).
+    bool changed = false;
+    if (!obstacles_ || !obstacles_->Same(obstacles)) {
       obstacles_ = DigestedCloud::FromPoints(obstacles);
+      changed = true;
+    }
     if (features == nullptr) {
       features_.reset();
     } else if (!features_ || !features_->Same(*features)) {
       features_ = DigestedCloud::FromPoints(*features);
+      changed = true;
     }
     const std::vector<Eigen::Vector3f> none;
     v1::PlanRequest req = Request(position, orientation, goal, none, nullptr);
     req.mutable_scene()->clear_obstacle_cloud();
-    st = client_->Plan(req, {obstacles_, features_}, response, std::nullopt, info);
+    st = client_->Plan(req, {obstacles_, features_, changed}, response, std::nullopt, info);
   } else {
     const v1::PlanRequest req = Request(position, orientation, goal, obstacles, features);
     st = client_->Plan(req, response, std::nullopt, info);

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "aquavis/client/client.h"
+#include "aquavis/client/replanning_session.h"
 #include "aquavis/digest/sha256.h"
 #include "aquavis/scenes/hard_scenes.h"
 #include "aquavis/v1/eigen_conversions.h"
@@ -122,6 +123,37 @@ TEST(MapCacheTest, AMissIsAnsweredNotFoundNamingTheCloudsAndTheClientsResendSucc
 }
 
 // The bound is per worker (one worker here, so that both maps meet in one cache).
+// The session: a map it has not sent goes with its bytes and digest at once (no NOT_FOUND round
+// trip), an unchanged one by digest alone (the metrics count one hit per plan after the first).
+TEST(MapCacheTest, ASessionSendsANewMapWithItsBytesAndAnUnchangedOneByDigest) {
+  ServerProcess server({"--workers", "1"});
+  grpc::Status st;
+  client::ClientOptions options;
+  options.servers = {server.address()};
+  auto c = client::Client::Create(options, &st);
+  ASSERT_TRUE(st.ok());
+  const v1::PlanRequest full = CloudRequest();
+  std::vector<Eigen::Vector3f> map;
+  ASSERT_TRUE(v1::UnpackCloud(full.scene().obstacle_cloud().xyz(), &map));
+  v1::PlanRequest base = full;
+  base.mutable_scene()->clear_obstacle_cloud();
+  base.mutable_scene()->clear_feature_cloud();
+  client::ReplanningSession session(c.get(), base);
+  const Eigen::Vector3d start = v1::ToEigen(full.start().position());
+  const Eigen::Vector3d goal = v1::ToEigen(full.goal());
+  for (int i = 0; i < 3; ++i) {
+    v1::PlanResponse resp;
+    client::CallInfo info;
+    ASSERT_TRUE(
+        session.Plan(start, Eigen::Quaterniond::Identity(), goal, map, nullptr, &resp, &info).ok());
+    EXPECT_EQ(info.resent, "") << i;
+    EXPECT_GT(resp.trajectory_size(), 0);
+  }
+  EXPECT_EQ(CacheMetric(server, "aquavis_map_cache_lookups_total{result=\"miss\"}"), 0);
+  EXPECT_EQ(CacheMetric(server, "aquavis_map_cache_lookups_total{result=\"hit\"}"), 2);
+  EXPECT_EQ(CacheMetric(server, "aquavis_map_cache_insertions_total"), 1);
+}
+
 TEST(MapCacheTest, EvictionKeepsEachWorkersCacheWithinItsByteBound) {
   const v1::PlanRequest a = CloudRequest();
   v1::PlanRequest b = a;  // another map: the same points, one more far away

@@ -248,10 +248,11 @@ class Client:
         return self.plan_request(self.request(start, goal, obstacles, features, **kwargs))
 
     def plan_request(self, req: pb.PlanRequest, by_digest: bool = False,
-                     digests: Optional[dict] = None) -> Plan:
+                     digests: Optional[dict] = None, with_bytes: bool = False) -> Plan:
         """Sends `req`. With `by_digest`, its clouds go as their SHA-256 digests (`digests`
         may carry them already, keyed "obstacle_cloud" / "feature_cloud") and their bytes only
-        if the server asks (NOT_FOUND), once; the answer is the one `req` itself gets."""
+        if the server asks (NOT_FOUND), once; `with_bytes`: with their bytes at once (a map that
+        just changed, which no server holds yet). The answer is the one `req` itself gets."""
         if not by_digest:
             try:
                 return _plan(self._stub.Plan(req, timeout=self.deadline))
@@ -267,6 +268,8 @@ class Client:
             xyz = getattr(light.scene, field).xyz
             setattr(light.scene, field + "_digest", digests.get(field) or cloud_digest(xyz))
             sent[field] = xyz
+            if with_bytes:
+                continue
             getattr(light.scene, field).xyz = b""
             if field == "feature_cloud":
                 light.scene.ClearField("feature_cloud")
@@ -318,10 +321,12 @@ class ReplanningSession:
         self._fixed = fixed
         self.maps_by_digest = maps_by_digest
         self._last = {}  # field -> (bytes, digest) of the last cloud sent
+        self._changed = False
         self.memory = types.ObjectiveMemory()
         self.plans = 0
 
     def _digests(self, req: pb.PlanRequest) -> dict:
+        self._changed = False
         out = {}
         for field in ("obstacle_cloud", "feature_cloud"):
             if not req.scene.HasField(field):
@@ -331,6 +336,7 @@ class ReplanningSession:
             if last is None or last[0] != xyz:  # equal bytes: no hashing again
                 last = (xyz, cloud_digest(xyz))
                 self._last[field] = last
+                self._changed = True
             out[field] = last[1]
         return out
 
@@ -340,9 +346,9 @@ class ReplanningSession:
         kept for the next plan."""
         req = self._client.request(start, goal, obstacles, features, orientation=orientation,
                                    memory=self.memory, **self._fixed)
-        result = self._client.plan_request(req, by_digest=self.maps_by_digest,
-                                           digests=self._digests(req) if self.maps_by_digest
-                                           else None)
+        digests = self._digests(req) if self.maps_by_digest else None
+        result = self._client.plan_request(req, by_digest=self.maps_by_digest, digests=digests,
+                                           with_bytes=self.maps_by_digest and self._changed)
         self.memory = types.ObjectiveMemory()
         self.memory.CopyFrom(result.response.memory)
         self.plans += 1

@@ -100,9 +100,12 @@ class ServerCase(unittest.TestCase):
         self.assertEqual(e.exception.missing, ["obstacle_cloud"])
         self.assertEqual(e.exception.field, "scene.obstacle_cloud_digest")
         # The session sends by digest by default and hashes only a changed map.
+        # A new map goes with its bytes at once (no NOT_FOUND round trip), an unchanged one by
+        # digest alone.
         s = av.ReplanningSession(self.client, states=15)
-        s.plan([0, 0, 0], [12, 0, 0], obstacles=cloud)
-        self.assertEqual(s.plan([0, 0, 0], [12, 0, 0], obstacles=cloud).resent, "")
+        fresh = cloud + [0, 0, 0.002]
+        self.assertEqual(s.plan([0, 0, 0], [12, 0, 0], obstacles=fresh).resent, "")
+        self.assertEqual(s.plan([0, 0, 0], [12, 0, 0], obstacles=fresh).resent, "")
 
     def test_errors_are_typed_and_name_the_field(self):
         with self.assertRaises(av.InvalidArgumentError) as e:

@@ -75,6 +75,9 @@ class DigestedCloud {
 struct CloudsByDigest {
   std::shared_ptr<const DigestedCloud> obstacles;
   std::shared_ptr<const DigestedCloud> features;
+  /// Send the clouds' bytes with their digests on the first attempt: for clouds no server can
+  /// hold yet (a map that just changed), which would only cost a NOT_FOUND round trip by digest.
+  bool with_bytes = false;
 };
 
 /// What a call learnt besides its response: which server answered it.
