@@ -5,8 +5,9 @@
 //
 // series: a reef-like seabed of side x side points at 5 cm (--side 1000: 1M points, 12 MB),
 //         20 replans, the map growing by one lidar frame (a 20k-point patch ahead) each call,
-//         sent three ways side by side: by value, by digest (the client library's
-//         CloudsByDigest: the bytes only on NOT_FOUND) and by delta (the frame as added points).
+//         sent three ways side by side: by value, by digest (as ReplanningSession sends a changed
+//         map: the bytes with the digest, so the server keeps it) and by delta (the frame as
+//         added points to the last map; the bytes only on NOT_FOUND).
 //         Per call: bytes sent, the worker's time, the client's wall time.
 // stages: one plan over the whole map, its round trip cut into stages: the client's packing and
 //         serialization, the call by value against the worker's time, by digest against the
@@ -124,12 +125,16 @@ void Series(int side, int calls, int workers) {
           d->set_base_digest(base_digest);
           d->mutable_added()->set_xyz(v1::PackCloud(patch));
         }
-        const grpc::Status status = client->Plan(req, {cloud, nullptr}, &resp, 60.0, &info);
+        // By digest as ReplanningSession sends a map that changed: the bytes with the digest at
+        // once (by reference only, it would cost a NOT_FOUND round trip every call).
+        const grpc::Status status =
+            client->Plan(req, {cloud, nullptr, form == 1}, &resp, 60.0, &info);
         r.ok = status.ok();
         if (!r.ok) std::printf("(%d: %s)\n", form, status.error_message().c_str());
         v1::PlanRequest sent = req;
         sent.mutable_scene()->set_obstacle_cloud_digest(cloud->digest());
-        r.bytes = sent.ByteSizeLong() + (info.resent.empty() ? 0 : cloud->xyz().size());
+        r.bytes = sent.ByteSizeLong() +
+                  (form == 1 || !info.resent.empty() ? cloud->xyz().size() : 0);
         if (form == 2) base_digest = cloud->digest();
       }
       r.wall = Ms(t0);

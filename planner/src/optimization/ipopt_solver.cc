@@ -99,7 +99,8 @@ class Nlp : public Ipopt::TNLP {
     viol_.push_back(std::isfinite(viol) ? viol : 1e300);
     const int k = static_cast<int>(viol_.size());
     never_feasible_ = never_feasible_ && viol > o_.stall.feasibility;
-    if (o_.stall.infeasible_limit > 0 && k >= o_.stall.infeasible_limit && never_feasible_) {
+    if (o_.stall.infeasible_limit > 0 && k >= o_.stall.infeasible_limit && never_feasible_ &&
+        viol > o_.stall.infeasible_limit_violation) {
       stuck_ = true;  // never feasible in the limit (StallOptions::infeasible_limit)
       return true;
     }

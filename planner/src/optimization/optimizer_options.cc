@@ -45,6 +45,8 @@ Status StallOptions::Validate(const std::string& prefix) const {
       prefix + "infeasible_iterations", infeasible_iterations, 0, checks::kMaxIterationCap));
   AQUAVIS_RETURN_IF_ERROR(checks::CheckIntRange(prefix + "infeasible_limit", infeasible_limit, 0,
                                                 checks::kMaxIterationCap));
+  AQUAVIS_RETURN_IF_ERROR(
+      checks::CheckPositive(prefix + "infeasible_limit_violation", infeasible_limit_violation));
   AQUAVIS_RETURN_IF_ERROR(checks::CheckOpen(prefix + "improvement", improvement, 0, 1, "(0, 1)"));
   AQUAVIS_RETURN_IF_ERROR(checks::CheckPositive(prefix + "feasibility", feasibility));
   return checks::CheckOpen(prefix + "infeasible_ratio", infeasible_ratio, 0, 1, "(0, 1)");

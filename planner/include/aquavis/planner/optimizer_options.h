@@ -83,9 +83,11 @@ inline constexpr double kAcceptableToleranceFactor = 1000;
 /// `infeasible_iterations` iterations is not below `infeasible_ratio` times the best before them.
 /// Stuck starts otherwise spend the whole iteration limit at 5-20 cm of violation. The planner
 /// applies it to every attempt but the last. `infeasible_iterations` 0 disables it. Besides, a
-/// solve that has not been feasible once in `infeasible_limit` iterations gives up (0: never):
+/// solve that has not been feasible once in `infeasible_limit` iterations gives up (0: never;
+/// measured at 50 and 100 on 40 clutter fields, docs/benchmarks.md: 100 keeps the clouds' tail):
 /// a start that keeps halving its violation without reaching the clearance (measured: 170
-/// iterations, ~350 ms, on cluttered fields) costs more than the next start does.
+/// iterations, ~350 ms, on cluttered fields) costs more than the next start does. It gives up
+/// only a solve whose violation is still above `infeasible_limit_violation`.
 ///
 /// Safety never depends on either: the planner's continuous check judges every result.
 struct StallOptions {
@@ -94,7 +96,10 @@ struct StallOptions {
   double feasibility = 1e-3;       ///< metres, > 0
   int infeasible_iterations = 15;  ///< in [0, 100000]
   double infeasible_ratio = 0.5;   ///< in (0, 1)
-  int infeasible_limit = 50;       ///< in [0, 100000]
+  int infeasible_limit = 100;       ///< in [0, 100000]
+  /// metres: the limit gives up only a solve still this far from feasible (a start a couple of
+  /// centimetres short usually gets there); > 0
+  double infeasible_limit_violation = 0.03;
 
   /// Both rules disabled (a plain Ipopt solve).
   static StallOptions Off();
