@@ -78,6 +78,65 @@ struct Row {
   std::string resent;
 };
 
+const char* const kForms[] = {"by value", "by digest", "by delta"};
+
+// One call of the series in one form (0 by value, 1 by digest, 2 by delta on *base_digest).
+Row OneCall(aquavis::client::Client* client, int form, const v1::PlanRequest& base,
+            const std::vector<Eigen::Vector3f>& map, const std::vector<Eigen::Vector3f>& patch,
+            std::string* base_digest) {
+  v1::PlanRequest req = base;
+  v1::PlanResponse resp;
+  aquavis::client::CallInfo info;
+  Row r;
+  const auto t0 = Clock::now();
+  grpc::Status status;
+  if (form == 0) {
+    req.mutable_scene()->mutable_obstacle_cloud()->set_xyz(v1::PackCloud(map));
+    r.bytes = req.ByteSizeLong();
+    status = client->Plan(req, &resp, 60.0, &info);
+  } else {
+    // The client hashes a changed map once; that is part of its wall time.
+    const auto cloud = aquavis::client::DigestedCloud::FromPoints(map);
+    if (form == 2 && !base_digest->empty()) {
+      auto* d = req.mutable_scene()->mutable_obstacle_cloud_delta();
+      d->set_base_digest(*base_digest);
+      d->mutable_added()->set_xyz(v1::PackCloud(patch));
+    }
+    // By digest as ReplanningSession sends a map that changed: the bytes with the digest at
+    // once (by reference only, it would cost a NOT_FOUND round trip every call).
+    status = client->Plan(req, {cloud, nullptr, form == 1}, &resp, 60.0, &info);
+    v1::PlanRequest sent = req;
+    sent.mutable_scene()->set_obstacle_cloud_digest(cloud->digest());
+    r.bytes = sent.ByteSizeLong() + (form == 1 || !info.resent.empty() ? cloud->xyz().size() : 0);
+    if (form == 2) *base_digest = cloud->digest();
+  }
+  r.ok = status.ok();
+  if (!r.ok) std::printf("(%s: %s)\n", kForms[form], status.error_message().c_str());
+  r.wall = Ms(t0);
+  r.worker = resp.timings().total() * 1e3;
+  r.resent = info.resent;
+  return r;
+}
+
+void Summary(const std::vector<std::vector<Row>>& rows) {
+  std::printf(
+      "\n| form | calls ok | median bytes | median worker ms | median wall ms | "
+      "median overhead ms |\n|---|---:|---:|---:|---:|---:|\n");
+  for (int form = 0; form < 3; ++form) {
+    std::vector<double> b, w, c, d;
+    int ok = 0;
+    for (const Row& r : rows[form]) {
+      ok += r.ok;
+      b.push_back(r.bytes);
+      w.push_back(r.worker);
+      c.push_back(r.wall);
+      d.push_back(r.wall - r.worker);
+    }
+    std::printf("| %s | %d/%zu | %.0f | %.1f | %.1f | %.1f |\n", kForms[form], ok,
+                rows[form].size(), Median(b), Median(w), Median(c), Median(d));
+  }
+}
+
 void Series(int side, int calls, int workers) {
   const int frame = 100;  // a 100 x 200 point patch (5 m x 10 m) per lidar frame
   std::vector<Eigen::Vector3f> map = Seabed(side, side, 0);
@@ -102,69 +161,17 @@ void Series(int side, int calls, int workers) {
     for (const Eigen::Vector3f& p : Seabed(frame, 200, 0.05f * side + 5.0f * call)) {
       patch.emplace_back(p.x(), p.y() + 0.4f * width, p.z());
     }
-    const std::vector<Eigen::Vector3f> before = map;
     map.insert(map.end(), patch.begin(), patch.end());
     const v1::PlanRequest base = Base(0.05f * side, width);
     for (int form = 0; form < 3; ++form) {
-      v1::PlanRequest req = base;
-      v1::PlanResponse resp;
-      aquavis::client::CallInfo info;
-      Row r;
-      const auto t0 = Clock::now();
-      if (form == 0) {
-        req.mutable_scene()->mutable_obstacle_cloud()->set_xyz(v1::PackCloud(map));
-        r.bytes = req.ByteSizeLong();
-        const grpc::Status status = client->Plan(req, &resp, 60.0, &info);
-        r.ok = status.ok();
-        if (!r.ok) std::printf("(by value: %s)\n", status.error_message().c_str());
-      } else {
-        // The client hashes a changed map once; that is part of its wall time.
-        const auto cloud = aquavis::client::DigestedCloud::FromPoints(map);
-        if (form == 2 && !base_digest.empty()) {
-          auto* d = req.mutable_scene()->mutable_obstacle_cloud_delta();
-          d->set_base_digest(base_digest);
-          d->mutable_added()->set_xyz(v1::PackCloud(patch));
-        }
-        // By digest as ReplanningSession sends a map that changed: the bytes with the digest at
-        // once (by reference only, it would cost a NOT_FOUND round trip every call).
-        const grpc::Status status =
-            client->Plan(req, {cloud, nullptr, form == 1}, &resp, 60.0, &info);
-        r.ok = status.ok();
-        if (!r.ok) std::printf("(%d: %s)\n", form, status.error_message().c_str());
-        v1::PlanRequest sent = req;
-        sent.mutable_scene()->set_obstacle_cloud_digest(cloud->digest());
-        r.bytes = sent.ByteSizeLong() +
-                  (form == 1 || !info.resent.empty() ? cloud->xyz().size() : 0);
-        if (form == 2) base_digest = cloud->digest();
-      }
-      r.wall = Ms(t0);
-      r.worker = resp.timings().total() * 1e3;
-      r.resent = info.resent;
+      const Row r = OneCall(client.get(), form, base, map, patch, &base_digest);
       rows[form].push_back(r);
-      static const char* names[] = {"by value", "by digest", "by delta"};
-      std::printf("| %d | %s | %.0f | %.1f | %.1f | %s |\n", call + 1, names[form], r.bytes,
+      std::printf("| %d | %s | %.0f | %.1f | %.1f | %s |\n", call + 1, kForms[form], r.bytes,
                   r.worker, r.wall, r.resent.c_str());
       std::fflush(stdout);
     }
-    (void)before;
   }
-  std::printf(
-      "\n| form | calls ok | median bytes | median worker ms | median wall ms | "
-      "median overhead ms |\n|---|---:|---:|---:|---:|---:|\n");
-  static const char* names[] = {"by value", "by digest", "by delta"};
-  for (int form = 0; form < 3; ++form) {
-    std::vector<double> b, w, c, d;
-    int ok = 0;
-    for (const Row& r : rows[form]) {
-      ok += r.ok;
-      b.push_back(r.bytes);
-      w.push_back(r.worker);
-      c.push_back(r.wall);
-      d.push_back(r.wall - r.worker);
-    }
-    std::printf("| %s | %d/%zu | %.0f | %.1f | %.1f | %.1f |\n", names[form], ok, rows[form].size(),
-                Median(b), Median(w), Median(c), Median(d));
-  }
+  Summary(rows);
 }
 
 void Stages(int side, int calls, double z, bool aquanav) {

@@ -3,6 +3,7 @@
 #include <cstring>
 
 #if defined(__x86_64__) || defined(__i386__)
+#include <cpuid.h>
 #include <immintrin.h>
 #define AQUAVIS_SHA_X86 1
 #else
@@ -40,7 +41,7 @@ void PortableBlocks(std::array<std::uint32_t, 8>* state, const std::uint8_t* dat
                     std::size_t blocks) {
   std::array<std::uint32_t, 64> w{};
   for (std::size_t b = 0; b < blocks; ++b, data += 64) {
-    for (int t = 0; t < 16; ++t) w[t] = LoadBig(data + 4 * t);
+    for (std::size_t t = 0; t < 16; ++t) w[t] = LoadBig(data + 4 * t);
     for (int t = 16; t < 64; ++t) {
       const std::uint32_t s0 = Rotr(w[t - 15], 7) ^ Rotr(w[t - 15], 18) ^ (w[t - 15] >> 3);
       const std::uint32_t s1 = Rotr(w[t - 2], 17) ^ Rotr(w[t - 2], 19) ^ (w[t - 2] >> 10);
@@ -78,7 +79,8 @@ __attribute__((target("sha,sse4.1"))) void ShaExtBlocks(std::array<std::uint32_t
     __m128i w[16];  // w[i]: schedule words 4i .. 4i + 3 (a C array: __m128i carries attributes)
     for (int i = 0; i < 16; ++i) {
       if (i < 4) {
-        w[i] = _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(data + 16 * i)),
+        w[i] = _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(
+                                    data + 16 * static_cast<std::size_t>(i))),
                                 swap);
       } else {
         // W[t] = s1(W[t-2]) + W[t-7] + s0(W[t-15]) + W[t-16], four at a time.
@@ -86,8 +88,8 @@ __attribute__((target("sha,sse4.1"))) void ShaExtBlocks(std::array<std::uint32_t
                                         _mm_alignr_epi8(w[i - 1], w[i - 2], 4));
         w[i] = _mm_sha256msg2_epu32(t, w[i - 1]);
       }
-      __m128i msg =
-          _mm_add_epi32(w[i], _mm_loadu_si128(reinterpret_cast<const __m128i*>(kK.data() + 4 * i)));
+      __m128i msg = _mm_add_epi32(w[i], _mm_loadu_si128(reinterpret_cast<const __m128i*>(
+                                            kK.data() + 4 * static_cast<std::size_t>(i))));
       cdgh = _mm_sha256rnds2_epu32(cdgh, abef, msg);
       msg = _mm_shuffle_epi32(msg, 0x0E);
       abef = _mm_sha256rnds2_epu32(abef, cdgh, msg);
@@ -108,7 +110,13 @@ __attribute__((target("sha,sse4.1"))) void ShaExtBlocks(std::array<std::uint32_t
 
 bool Sha256::HasShaExtensions() {
 #if AQUAVIS_SHA_X86
-  static const bool has = __builtin_cpu_supports("sha") && __builtin_cpu_supports("sse4.1");
+  // CPUID: SSE4.1 is leaf 1 ECX bit 19, SHA leaf 7 (sub-leaf 0) EBX bit 29 (Intel SDM vol. 2A).
+  static const bool has = [] {
+    unsigned a = 0, b = 0, c = 0, d = 0;
+    if (__get_cpuid(1, &a, &b, &c, &d) == 0 || (c & (1u << 19)) == 0) return false;
+    if (__get_cpuid_count(7, 0, &a, &b, &c, &d) == 0) return false;
+    return (b & (1u << 29)) != 0;
+  }();
   return has;
 #else
   return false;

@@ -96,7 +96,7 @@ struct StallOptions {
   double feasibility = 1e-3;       ///< metres, > 0
   int infeasible_iterations = 15;  ///< in [0, 100000]
   double infeasible_ratio = 0.5;   ///< in (0, 1)
-  int infeasible_limit = 100;       ///< in [0, 100000]
+  int infeasible_limit = 100;      ///< in [0, 100000]
   /// metres: the limit gives up only a solve still this far from feasible (a start a couple of
   /// centimetres short usually gets there); > 0
   double infeasible_limit_violation = 0.03;
