@@ -72,6 +72,22 @@ StatusOr<Prepared> Applied(const v1::Scene& scene, const PreparedCloud& base,
   return made;
 }
 
+// A cloud that may come with a digest: null when it comes plainly (no digest) or is the empty
+// cloud; sent with its digest, checked and kept; by digest alone, held or missing.
+StatusOr<Prepared> Named(const std::string& field, const v1::PointCloud& cloud,
+                         const std::string& digest, MapCache* cache, CloudResolution* out) {
+  if (digest.empty()) return Prepared();
+  if (EmptyCloud(digest) && cloud.xyz().empty()) return Prepared();
+  if (!cloud.xyz().empty()) return Sent("scene." + field, cloud.xyz(), digest, cache);
+  Prepared held = cache->Find(digest);
+  if (held) {
+    ++out->hits;
+  } else {
+    out->missing.push_back(field);
+  }
+  return held;
+}
+
 // The obstacle cloud: null when it comes plainly (no digest), or missing.
 StatusOr<Prepared> Obstacles(const v1::Scene& scene, std::size_t max_points, MapCache* cache,
                              CloudResolution* out) {
@@ -85,35 +101,12 @@ StatusOr<Prepared> Obstacles(const v1::Scene& scene, std::size_t max_points, Map
     return Applied(scene, *base, max_points, cache, &out->obstacle_digest);
   }
   const std::string& digest = scene.obstacle_cloud_digest();
-  if (digest.empty()) return Prepared();
-  out->obstacle_digest = digest;
-  if (EmptyCloud(digest) && scene.obstacle_cloud().xyz().empty()) return Prepared();
-  if (!scene.obstacle_cloud().xyz().empty()) {
-    return Sent("scene.obstacle_cloud", scene.obstacle_cloud().xyz(), digest, cache);
-  }
-  Prepared held = cache->Find(digest);
-  if (held) {
-    ++out->hits;
-  } else {
-    out->missing.push_back("obstacle_cloud");
-  }
-  return held;
+  if (!digest.empty()) out->obstacle_digest = digest;
+  return Named("obstacle_cloud", scene.obstacle_cloud(), digest, cache, out);
 }
 
 StatusOr<Prepared> Features(const v1::Scene& scene, MapCache* cache, CloudResolution* out) {
-  const std::string& digest = scene.feature_cloud_digest();
-  if (digest.empty()) return Prepared();
-  if (EmptyCloud(digest) && scene.feature_cloud().xyz().empty()) return Prepared();
-  if (!scene.feature_cloud().xyz().empty()) {
-    return Sent("scene.feature_cloud", scene.feature_cloud().xyz(), digest, cache);
-  }
-  Prepared held = cache->Find(digest);
-  if (held) {
-    ++out->hits;
-  } else {
-    out->missing.push_back("feature_cloud");
-  }
-  return held;
+  return Named("feature_cloud", scene.feature_cloud(), scene.feature_cloud_digest(), cache, out);
 }
 
 }  // namespace
