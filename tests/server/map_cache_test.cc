@@ -313,7 +313,7 @@ TEST(MapCacheTest, HostileReferencesGetAClearErrorNamingTheField) {
   }
   // A cloud named by digest is held to --max-voxels at the voxel size of the call that names it
   // (the front end never saw its points): a finer voxel_size than the upload's is refused.
-  ServerProcess strict({"--workers", "1", "--max-voxels", "1000"});
+  ServerProcess strict({"--workers", "1", "--max-voxels", "1000", "--max-points", "6000"});
   auto strict_stub = strict.Stub();
   std::vector<Eigen::Vector3f> rock;
   for (int i = 0; i < 5000; ++i) {
@@ -331,6 +331,21 @@ TEST(MapCacheTest, HostileReferencesGetAClearErrorNamingTheField) {
   EXPECT_EQ(f.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED)
       << f.status.error_message();
   EXPECT_NE(f.status.error_message().find("--max-voxels"), std::string::npos);
+  // A delta whose request is within --max-points but whose result is not: refused, naming it.
+  v1::PlanRequest grow = upload;
+  grow.mutable_scene()->clear_obstacle_cloud();
+  grow.mutable_scene()->clear_obstacle_cloud_digest();
+  auto* d = grow.mutable_scene()->mutable_obstacle_cloud_delta();
+  d->set_base_digest(digest::Sha256Bytes(v1::PackCloud(rock)));
+  d->mutable_added()->set_xyz(v1::PackCloud(std::vector<Eigen::Vector3f>(2000, {6, 3, 2})));
+  const Call g = PlanCall(strict_stub.get(), grow);
+  EXPECT_EQ(g.status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED)
+      << g.status.error_message();
+  EXPECT_EQ(g.status.error_message().rfind("scene.obstacle_cloud_delta: the cloud it describes has "
+                                           "7000 points",
+                                           0),
+            0u)
+      << g.status.error_message();
   // The empty cloud's digest names no cloud to fetch: it plans with no cloud.
   v1::PlanRequest empty = PlanRequestFor(*MakeBuiltinScene("pillars"));
   empty.mutable_scene()->clear_obstacle_cloud();
