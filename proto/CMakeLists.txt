@@ -70,4 +70,4 @@ add_library(aquavis_proto_convert STATIC convert/src/convert.cc)
 add_library(aquavis::proto_convert ALIAS aquavis_proto_convert)
 target_include_directories(aquavis_proto_convert PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/convert/include)
 target_link_libraries(aquavis_proto_convert PUBLIC aquavis::planner aquavis::proto
-                      PRIVATE aquavis_warnings)
+                      PRIVATE aquavis::digest aquavis_warnings)

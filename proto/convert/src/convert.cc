@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "aquavis/digest/sha256.h"
 #include "aquavis/planner/field_checks.h"
 #include "aquavis/planner/robot_model.h"
 #include "aquavis/planner/scene_cost.h"
@@ -162,15 +163,7 @@ Status CheckObjectiveCount(const std::string& what, std::size_t n, const Limits&
 }  // namespace
 
 const std::string& EmptyCloudDigest() {
-  // SHA-256 of no bytes (FIPS 180-4; tests/support/sha256_test.cc checks the same value).
-  static const std::string digest = [] {
-    const char* hex = "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855";
-    std::string out;
-    for (int i = 0; i < 64; i += 2) {
-      out.push_back(static_cast<char>(std::stoi(std::string(hex + i, 2), nullptr, 16)));
-    }
-    return out;
-  }();
+  static const std::string digest = digest::Sha256Bytes("");
   return digest;
 }
 
