@@ -135,18 +135,6 @@ std::string JoinFields(const std::vector<std::string>& fields) {
   return out;
 }
 
-// NOT_FOUND for clouds no worker holds, answered by the front end (the worker's message when
-// its cache dropped one meanwhile reads the same: worker.cc, Missing).
-grpc::Status NotHeld(const std::vector<std::string>& fields, bool delta) {
-  const std::string& first = fields.front();
-  const std::string field = first == "feature_cloud" ? "scene.feature_cloud_digest"
-                            : delta                  ? "scene.obstacle_cloud_delta.base_digest"
-                                                     : "scene.obstacle_cloud_digest";
-  return {
-      grpc::StatusCode::NOT_FOUND,
-      field + ": this server does not hold the cloud; send scene." + first + " with its digest"};
-}
-
 }  // namespace
 
 grpc::Status PlannerServiceImpl::AtCapacity() const {
@@ -328,6 +316,7 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Meth
   job->request = std::move(bytes);
   job->time_budget = request_facts.budget;
   job->needs = request_facts.needs;
+  job->delta = request_facts.delta;
   job->cancelled = reactor->cancelled();
   job->stop_at = StopAt(context, t0);
   if (job->stop_at && *job->stop_at <= Clock::now()) {
@@ -351,7 +340,9 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Meth
     case WorkerPool::Admit::kMissing:
       metrics_->MapMisses(static_cast<int>(missing.size()));
       context->AddTrailingMetadata(v1::kMissingCloudsTrailer, JoinFields(missing));
-      return finish_now(NotHeld(missing, request_facts.delta), nullptr);
+      return finish_now(
+          CloudsNotHeld(missing, request_facts.delta, "this server does not hold the cloud"),
+          nullptr);
   }
   return reactor;  // the job may already be answered: neither it nor the context is touched here
 }

@@ -25,6 +25,16 @@ grpc::Status ToGrpc(const Status& status) {
   return {ToGrpcCode(status.code()), status.message()};
 }
 
+grpc::Status CloudsNotHeld(const std::vector<std::string>& missing, bool delta,
+                           const std::string& why) {
+  const std::string& first = missing.front();
+  const std::string field = first == "feature_cloud" ? "scene.feature_cloud_digest"
+                            : delta                  ? "scene.obstacle_cloud_delta.base_digest"
+                                                     : "scene.obstacle_cloud_digest";
+  return {grpc::StatusCode::NOT_FOUND,
+          field + ": " + why + "; send scene." + first + " with its digest"};
+}
+
 grpc::Status PlanCallStatus(const PlanResult& r, bool deadline_binding) {
   switch (r.outcome) {
     case PlanOutcome::kInvalidInput:  // invalid, or over a cost limit (RESOURCE_EXHAUSTED)

@@ -5,6 +5,7 @@
 #include <grpcpp/support/status.h>
 
 #include <string>
+#include <vector>
 
 #include "aquavis/planner/planner.h"
 #include "aquavis/status/status.h"
@@ -24,6 +25,13 @@ grpc::Status ToGrpc(const Status& status);
 ///   stopped: deadline, deadline_binding -> DEADLINE_EXCEEDED
 ///   anything else (safe or NO_SAFE_TRAJECTORY, the budget's TIME_LIMIT_SAFE) -> OK
 grpc::Status PlanCallStatus(const PlanResult& result, bool deadline_binding);
+
+/// NOT_FOUND for clouds named by digest that are not held (planner_service.proto): the message
+/// names the first missing cloud's digest field (the delta's base_digest when `delta`), says
+/// `why`, and asks for the cloud; `missing` (non-empty) are the fields to send, as the
+/// "aquavis-missing-clouds" trailer lists them.
+grpc::Status CloudsNotHeld(const std::vector<std::string>& missing, bool delta,
+                           const std::string& why);
 
 /// Upper-case code name ("OK", "INVALID_ARGUMENT", ...), for logs and metric labels.
 using v1::CodeName;

@@ -48,22 +48,13 @@ void SetStatus(const grpc::Status& s, worker::WorkerReply* r) {
 // first field, `missing` lists every field to send (the front end puts it in the trailers).
 void Missing(const v1::Scene& scene, const std::vector<std::string>& missing,
              worker::WorkerReply* reply) {
-  const std::string& first = missing.front();
-  std::string field, digest;
-  if (first == "feature_cloud") {
-    field = "scene.feature_cloud_digest";
-    digest = scene.feature_cloud_digest();
-  } else if (scene.has_obstacle_cloud_delta()) {
-    field = "scene.obstacle_cloud_delta.base_digest";
-    digest = scene.obstacle_cloud_delta().base_digest();
-  } else {
-    field = "scene.obstacle_cloud_digest";
-    digest = scene.obstacle_cloud_digest();
-  }
-  SetStatus({grpc::StatusCode::NOT_FOUND, field + ": this server does not hold the cloud " +
-                                              digest::Hex(digest) + "; send scene." + first +
-                                              " with its digest"},
-            reply);
+  const bool delta = scene.has_obstacle_cloud_delta();
+  const std::string& digest = missing.front() == "feature_cloud" ? scene.feature_cloud_digest()
+                              : delta ? scene.obstacle_cloud_delta().base_digest()
+                                      : scene.obstacle_cloud_digest();
+  SetStatus(
+      CloudsNotHeld(missing, delta, "this server does not hold the cloud " + digest::Hex(digest)),
+      reply);
   reply->set_map_misses(static_cast<int>(missing.size()));
   for (const std::string& m : missing) reply->add_missing(m);
 }

@@ -16,6 +16,7 @@
 
 #include "framing.h"
 #include "request_log.h"
+#include "status_mapping.h"
 
 extern char** environ;
 
@@ -241,11 +242,11 @@ void WorkerPool::AnswerOrphans(std::vector<std::unique_ptr<Job>> orphans) {
     }
     if (r.missing_size() == 0) r.add_missing(job->needs.front().first);
     r.set_id(job->id);
-    r.set_code(static_cast<int>(grpc::StatusCode::NOT_FOUND));
-    r.set_message("scene." + r.missing(0) +
-                  "_digest: the solver worker that held this cloud dropped it while the call "
-                  "waited; send scene." +
-                  r.missing(0) + " with its digest");
+    const grpc::Status st =
+        CloudsNotHeld({r.missing().begin(), r.missing().end()}, job->delta,
+                      "the solver worker that held this cloud dropped it while the call waited");
+    r.set_code(static_cast<int>(st.error_code()));
+    r.set_message(st.error_message());
     r.set_map_misses(r.missing_size());
     job->done(r, Since(job->enqueued));
   }

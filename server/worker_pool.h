@@ -78,6 +78,7 @@ struct Job {
   /// Clouds the job names by digest without their bytes: (the field, e.g. "obstacle_cloud", and
   /// its 32-byte digest). Only a worker holding every one of them takes the job.
   std::vector<std::pair<std::string, std::string>> needs;
+  bool delta = false;  ///< the obstacle cloud is named as a delta of its base (for messages)
   /// Called exactly once, from a pool thread, with the reply and the seconds spent queued.
   std::function<void(const worker::WorkerReply& reply, double queued_s)> done;
 };

@@ -76,3 +76,20 @@ TEST(StatusMappingTest, EveryAnswerIsOk) {
 
 }  // namespace
 }  // namespace aquavis::service
+
+namespace aquavis::service {
+namespace {
+
+TEST(StatusMappingTest, CloudsNotHeldNamesTheFirstMissingDigestFieldAndAsksForTheCloud) {
+  const grpc::Status obstacles = CloudsNotHeld({"obstacle_cloud", "feature_cloud"}, false, "why");
+  EXPECT_EQ(obstacles.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(obstacles.error_message(),
+            "scene.obstacle_cloud_digest: why; send scene.obstacle_cloud with its digest");
+  EXPECT_EQ(CloudsNotHeld({"obstacle_cloud"}, true, "w").error_message(),
+            "scene.obstacle_cloud_delta.base_digest: w; send scene.obstacle_cloud with its digest");
+  EXPECT_EQ(CloudsNotHeld({"feature_cloud"}, true, "w").error_message(),
+            "scene.feature_cloud_digest: w; send scene.feature_cloud with its digest");
+}
+
+}  // namespace
+}  // namespace aquavis::service
