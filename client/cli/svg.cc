@@ -18,6 +18,8 @@ namespace {
 
 constexpr double kTargetWidth = 900;  // pixels of the plot area along the longer axis
 constexpr std::size_t kMaxPoints = 4000;
+constexpr double kBand = 0.5;  // metres beyond the route's range along a view's depth axis
+constexpr double kNear = 3.0;  // metres around the route within which obstacles are fitted
 constexpr char kSeeing[] = "#2ca02c", kBlind[] = "#d62728", kObstacle[] = "#bbb", kPoint[] = "#888",
                kObjective[] = "gold";
 
@@ -50,65 +52,118 @@ class Canvas {
   View v_;
 };
 
-// Obstacles as the outline of their bounding boxes in the view (circles for spheres and for
-// cylinders seen along their axis).
-void DrawObstacle(const v1::Obstacle& o, const View& v, Canvas* c) {
+// An obstacle as the views need it: a solid's vertices and edges (a box; a cylinder as a
+// 24-sided prism; a mesh's vertices and its triangles' edges), or a sphere.
+struct Solid {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::pair<std::size_t, std::size_t>> edges;
+  bool sphere = false;
+  double radius = 0;  // a sphere's; its centre is vertices[0]
+};
+
+Solid BoxSolid(const Eigen::Isometry3d& t, const Eigen::Vector3d& half) {
+  Solid s;
+  for (int i = 0; i < 8; ++i) {
+    s.vertices.push_back(t * Eigen::Vector3d(i & 1 ? half.x() : -half.x(),
+                                             i & 2 ? half.y() : -half.y(),
+                                             i & 4 ? half.z() : -half.z()));
+  }
+  for (std::size_t i = 0; i < 8; ++i) {
+    for (std::size_t bit : {1U, 2U, 4U}) {
+      if ((i & bit) == 0) s.edges.emplace_back(i, i | bit);
+    }
+  }
+  return s;
+}
+
+Solid CylinderSolid(const Eigen::Isometry3d& t, double r, double length) {
+  constexpr std::size_t kSides = 24;
+  Solid s;
+  for (std::size_t i = 0; i < kSides; ++i) {
+    const double a = 2 * M_PI * static_cast<double>(i) / kSides;
+    for (double z : {-0.5 * length, 0.5 * length}) {
+      s.vertices.push_back(t * Eigen::Vector3d(r * std::cos(a), r * std::sin(a), z));
+    }
+    const std::size_t next = (i + 1) % kSides;
+    s.edges.insert(s.edges.end(),
+                   {{2 * i, 2 * i + 1}, {2 * i, 2 * next}, {2 * i + 1, 2 * next + 1}});
+  }
+  return s;
+}
+
+Solid ToSolid(const v1::Obstacle& o) {
   const Eigen::Isometry3d t = v1::ToIsometry(o.pose());
-  std::vector<Eigen::Vector3d> corners;
-  Eigen::Vector3d half;
   switch (o.type()) {
     case v1::Obstacle::BOX:
-      half = 0.5 * v1::ToEigen(o.size());
-      break;
+      return BoxSolid(t, 0.5 * v1::ToEigen(o.size()));
+    case v1::Obstacle::CYLINDER:
+      return CylinderSolid(t, o.radius(), o.length());
     case v1::Obstacle::SPHERE: {
-      const Eigen::Vector3d p = t.translation();
-      c->out() << "<circle class=\"obstacle\" cx=\"" << c->X(p) << "\" cy=\"" << c->Y(p)
-               << "\" r=\"" << o.radius() * c->Scale() << "\" fill=\"#bbb\" stroke=\"#555\"/>\n";
-      return;
-    }
-    case v1::Obstacle::CYLINDER: {
-      const Eigen::Vector3d axis = t.linear().col(2);
-      const int depth = 3 - v.right - v.up;
-      if (std::abs(axis[depth]) > 0.99) {  // seen end-on
-        const Eigen::Vector3d p = t.translation();
-        c->out() << "<circle class=\"obstacle\" cx=\"" << c->X(p) << "\" cy=\"" << c->Y(p)
-                 << "\" r=\"" << o.radius() * c->Scale() << "\" fill=\"#bbb\" stroke=\"#555\"/>\n";
-        return;
-      }
-      half = Eigen::Vector3d(o.radius(), o.radius(), 0.5 * o.length());
-      break;
+      Solid s;
+      s.sphere = true;
+      s.radius = o.radius();
+      s.vertices.push_back(t.translation());
+      return s;
     }
     case v1::Obstacle::MESH: {
-      Bounds m;
-      for (const v1::Vector3& p : o.vertices()) m.Add(t * v1::ToEigen(p));
-      const Eigen::Vector3d lo = m.lo, hi = m.hi;
-      c->out() << "<rect class=\"obstacle\" x=\"" << std::min(c->X(lo), c->X(hi)) << "\" y=\""
-               << std::min(c->Y(lo), c->Y(hi)) << "\" width=\"" << std::abs(c->X(hi) - c->X(lo))
-               << "\" height=\"" << std::abs(c->Y(hi) - c->Y(lo))
-               << "\" fill=\"#bbb\" stroke=\"#555\"/>\n";
-      return;
+      Solid s;
+      for (const v1::Vector3& p : o.vertices()) s.vertices.push_back(t * v1::ToEigen(p));
+      const auto n = static_cast<std::size_t>(o.vertices_size());
+      for (int k = 0; k + 2 < o.triangles_size(); k += 3) {
+        for (int e = 0; e < 3; ++e) {
+          const auto a = static_cast<std::size_t>(o.triangles(k + e)),
+                     b = static_cast<std::size_t>(o.triangles(k + (e + 1) % 3));
+          if (a < n && b < n) s.edges.emplace_back(a, b);
+        }
+      }
+      return s;
     }
     default:
-      return;
+      return {};
   }
-  std::ostringstream pts;
-  // The eight corners' outline: draw the convex polygon of their projection.
-  std::vector<std::pair<double, double>> p2;
-  for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3d corner(i & 1 ? half.x() : -half.x(), i & 2 ? half.y() : -half.y(),
-                                 i & 4 ? half.z() : -half.z());
-    const Eigen::Vector3d w = t * corner;
-    p2.emplace_back(c->X(w), c->Y(w));
+}
+
+Bounds SolidBounds(const Solid& s) {
+  Bounds b;
+  const Eigen::Vector3d r = Eigen::Vector3d::Constant(s.radius);
+  for (const Eigen::Vector3d& v : s.vertices) {
+    b.Add(v - r);
+    b.Add(v + r);
   }
+  return b;
+}
+
+// The points whose convex hull is the solid's section by the slab lo <= p[d] <= hi: its
+// vertices inside the slab and its edges' crossings of the slab's two planes.
+std::vector<Eigen::Vector3d> Section(const Solid& s, int d, double lo, double hi) {
+  std::vector<Eigen::Vector3d> out;
+  for (const Eigen::Vector3d& v : s.vertices) {
+    if (v[d] >= lo && v[d] <= hi) out.push_back(v);
+  }
+  for (const auto& [i, j] : s.edges) {
+    const Eigen::Vector3d &a = s.vertices[i], &b = s.vertices[j];
+    for (double plane : {lo, hi}) {
+      if ((a[d] - plane) * (b[d] - plane) < 0) {
+        out.push_back(a + (plane - a[d]) / (b[d] - a[d]) * (b - a));
+      }
+    }
+  }
+  return out;
+}
+
+using Point2 = std::pair<double, double>;
+
+// The convex hull of points in the picture's pixels (Andrew's monotone chain).
+std::vector<Point2> Hull(std::vector<Point2> p2) {
   std::sort(p2.begin(), p2.end());
-  auto cross = [](auto o, auto a, auto b) {
+  auto cross = [](const Point2& o, const Point2& a, const Point2& b) {
     return (a.first - o.first) * (b.second - o.second) -
            (a.second - o.second) * (b.first - o.first);
   };
-  std::vector<std::pair<double, double>> hull;
-  for (int pass = 0; pass < 2; ++pass) {  // monotone chain
+  std::vector<Point2> hull;
+  for (int pass = 0; pass < 2 && p2.size() > 1; ++pass) {
     const std::size_t start = hull.size();
-    for (const auto& q : p2) {
+    for (const Point2& q : p2) {
       while (hull.size() >= start + 2 && cross(hull[hull.size() - 2], hull.back(), q) <= 0) {
         hull.pop_back();
       }
@@ -117,9 +172,70 @@ void DrawObstacle(const v1::Obstacle& o, const View& v, Canvas* c) {
     hull.pop_back();
     std::reverse(p2.begin(), p2.end());
   }
-  for (const auto& q : hull) pts << q.first << "," << q.second << " ";
-  c->out() << "<polygon class=\"obstacle\" points=\"" << pts.str()
-           << "\" fill=\"#bbb\" stroke=\"#555\"/>\n";
+  return hull;
+}
+
+// The depth band of a view: what lies within kBand of the route's range along the axis the view
+// looks along is drawn filled, the rest as a dashed outline.
+struct Band {
+  int depth;
+  double lo, hi;
+};
+
+// What a view drew of the obstacles, for its legend.
+struct Drawn {
+  int filled = 0, outlined = 0, points = 0;
+};
+
+void Shape(const std::vector<Eigen::Vector3d>& pts, bool filled, Canvas* c) {
+  std::vector<Point2> p2;
+  for (const Eigen::Vector3d& p : pts) p2.emplace_back(c->X(p), c->Y(p));
+  std::ostringstream xy;
+  for (const Point2& q : Hull(p2)) xy << q.first << "," << q.second << " ";
+  c->out() << "<polygon class=\"obstacle" << (filled ? "" : " outside") << "\" points=\""
+           << xy.str() << "\""
+           << (filled ? " fill=\"#bbb\" stroke=\"#555\""
+                      : " fill=\"none\" stroke=\"#888\" stroke-dasharray=\"4 3\"")
+           << "/>\n";
+}
+
+void Circle(const Eigen::Vector3d& p, double r, bool filled, Canvas* c) {
+  c->out() << "<circle class=\"obstacle" << (filled ? "" : " outside") << "\" cx=\"" << c->X(p)
+           << "\" cy=\"" << c->Y(p) << "\" r=\"" << r * c->Scale() << "\""
+           << (filled ? " fill=\"#bbb\" stroke=\"#555\""
+                      : " fill=\"none\" stroke=\"#888\" stroke-dasharray=\"4 3\"")
+           << "/>\n";
+}
+
+// An obstacle in a view: its section by the band filled; where it reaches beyond the band, its
+// whole projection as a dashed outline too.
+void DrawObstacle(const Solid& s, const Band& band, Canvas* c, Drawn* drawn) {
+  if (s.vertices.empty()) return;
+  const Bounds b = SolidBounds(s);
+  const bool inside = b.lo[band.depth] >= band.lo && b.hi[band.depth] <= band.hi;
+  if (!inside) {
+    ++drawn->outlined;
+    if (s.sphere) {
+      Circle(s.vertices[0], s.radius, false, c);
+    } else {
+      Shape(s.vertices, false, c);
+    }
+  }
+  if (s.sphere) {
+    const double t =
+        std::max({0.0, band.lo - s.vertices[0][band.depth], s.vertices[0][band.depth] - band.hi});
+    if (t < s.radius) {
+      ++drawn->filled;
+      Circle(s.vertices[0], std::sqrt(s.radius * s.radius - t * t), true, c);
+    }
+    return;
+  }
+  const std::vector<Eigen::Vector3d> cut =
+      inside ? s.vertices : Section(s, band.depth, band.lo, band.hi);
+  if (cut.size() >= 2) {
+    ++drawn->filled;
+    Shape(cut, true, c);
+  }
 }
 
 bool Write(const std::string& path, const std::string& text, std::string* error) {
@@ -142,38 +258,41 @@ struct Picture {
   };
   std::vector<Run> runs;  // the plan, then the one it is compared with
   Eigen::Matrix3d camera = Eigen::Matrix3d::Identity();  // the first camera's axes in the body
-  Bounds bounds;
+  std::vector<Solid> solids;                             // the request's obstacles
+  Bounds route;   // every run's states, the start and the goal
+  Bounds bounds;  // what the views show
   std::string scene;
 };
 
 std::string Mode(bool aquanav) { return aquanav ? "AquaNav" : "AquaVis"; }
 
-// An obstacle's extent: the corners of its box (a cylinder's bounding box), a sphere's centre
-// plus or minus its radius, a mesh's vertices.
-void AddObstacle(const v1::Obstacle& o, Bounds* b) {
-  const Eigen::Isometry3d t = v1::ToIsometry(o.pose());
-  Eigen::Vector3d half;
-  switch (o.type()) {
-    case v1::Obstacle::BOX:
-      half = 0.5 * v1::ToEigen(o.size());
-      break;
-    case v1::Obstacle::CYLINDER:
-      half = Eigen::Vector3d(o.radius(), o.radius(), 0.5 * o.length());
-      break;
-    case v1::Obstacle::SPHERE:
-      b->Add(t.translation() + Eigen::Vector3d::Constant(o.radius()));
-      b->Add(t.translation() - Eigen::Vector3d::Constant(o.radius()));
-      return;
-    case v1::Obstacle::MESH:
-      for (const v1::Vector3& v : o.vertices()) b->Add(t * v1::ToEigen(v));
-      return;
-    default:
-      return;
+// The views' extent: the route and the objectives, and every obstacle and map point within kNear
+// of them (an obstacle reaching further is cut at kNear: a 1 km seabed does not shrink the route
+// to a few pixels), plus a metre all round.
+Bounds FitBounds(const Picture& pic, const v1::PlanResponse& resp) {
+  Bounds b = pic.route;
+  for (const v1::Vector3& o : resp.objectives()) b.Add(v1::ToEigen(o));
+  const Eigen::Vector3d near_lo = b.lo.array() - kNear, near_hi = b.hi.array() + kNear;
+  for (const Solid& s : pic.solids) {
+    const Bounds o = SolidBounds(s);
+    const Eigen::Vector3d lo = o.lo.cwiseMax(near_lo), hi = o.hi.cwiseMin(near_hi);
+    if ((lo.array() <= hi.array()).all()) {
+      b.Add(lo);
+      b.Add(hi);
+    }
   }
-  for (int i = 0; i < 8; ++i) {
-    b->Add(t * Eigen::Vector3d(i & 1 ? half.x() : -half.x(), i & 2 ? half.y() : -half.y(),
-                               i & 4 ? half.z() : -half.z()));
+  Bounds points;
+  for (const Eigen::Vector3f& q : pic.cloud) {
+    const Eigen::Vector3d p = q.cast<double>();
+    if ((p.array() >= near_lo.array()).all() && (p.array() <= near_hi.array()).all()) points.Add(p);
   }
+  if (!pic.cloud.empty() && (points.lo.array() <= points.hi.array()).all()) {
+    b.Add(points.lo);
+    b.Add(points.hi);
+  }
+  b.lo -= Eigen::Vector3d::Constant(1.0);
+  b.hi += Eigen::Vector3d::Constant(1.0);
+  return b;
 }
 
 Picture Gather(const v1::PlanRequest& req, const v1::PlanResponse& resp,
@@ -184,23 +303,22 @@ Picture Gather(const v1::PlanRequest& req, const v1::PlanResponse& resp,
   const bool aquanav = req.options().aquanav_mode();
   pic.runs.push_back({Mode(aquanav), &resp, {}});
   if (options.compare != nullptr) pic.runs.push_back({Mode(!aquanav), options.compare, {}});
-  Bounds& b = pic.bounds;
+  Bounds& route = pic.route;
   for (Picture::Run& run : pic.runs) {
     for (const v1::TimedPose& t : run.response->trajectory()) {
       run.poses.push_back(v1::ToIsometry(t.pose()));
-      b.Add(run.poses.back().translation());
+      route.Add(run.poses.back().translation());
     }
   }
   // The camera direction of each state: the first camera's optical axis (body x if none).
   if (resp.robot().cameras_size() > 0) {
     pic.camera = v1::ToIsometry(resp.robot().cameras(0).extrinsic()).linear();
   }
-  b.Add(v1::ToEigen(req.start().position()));
-  b.Add(v1::ToEigen(req.goal()));
-  for (const v1::Vector3& o : resp.objectives()) b.Add(v1::ToEigen(o));
-  for (const v1::Obstacle& o : req.scene().obstacles()) AddObstacle(o, &b);
-  b.lo -= Eigen::Vector3d::Constant(1.0);
-  b.hi += Eigen::Vector3d::Constant(1.0);
+  route.Add(v1::ToEigen(req.start().position()));
+  route.Add(v1::ToEigen(req.goal()));
+  for (const v1::Obstacle& o : req.scene().obstacles()) pic.solids.push_back(ToSolid(o));
+  pic.bounds = FitBounds(pic, resp);
+  return pic;
   return pic;
 }
 
@@ -259,16 +377,22 @@ void DrawRun(const Picture::Run& run, bool compare, Canvas* c) {
   }
 }
 
-void DrawScene(const View& v, const Picture& pic, const v1::PlanRequest& req,
-               const v1::PlanResponse& resp, Canvas* c) {
+// The obstacles and map points (those in the band, at most kMaxPoints), the objectives, start
+// and goal.
+Drawn DrawScene(const Band& band, const Picture& pic, const v1::PlanRequest& req,
+                const v1::PlanResponse& resp, Canvas* c) {
+  Drawn drawn;
   c->out() << "<g id=\"obstacles\">\n";
-  for (const v1::Obstacle& o : req.scene().obstacles()) DrawObstacle(o, v, c);
+  for (const Solid& s : pic.solids) DrawObstacle(s, band, c, &drawn);
   c->out() << "</g>\n<g id=\"cloud\">\n";
-  const std::size_t step = std::max<std::size_t>(1, pic.cloud.size() / kMaxPoints);
-  for (std::size_t i = 0; i < pic.cloud.size(); i += step) {
-    const Eigen::Vector3d p = pic.cloud[i].cast<double>();
-    c->out() << "<circle class=\"point\" cx=\"" << c->X(p) << "\" cy=\"" << c->Y(p)
-             << "\" r=\"1\" fill=\"" << kPoint << "\"/>\n";
+  std::vector<Eigen::Vector3d> in_band;
+  for (const Eigen::Vector3f& q : pic.cloud) {
+    if (q[band.depth] >= band.lo && q[band.depth] <= band.hi) in_band.push_back(q.cast<double>());
+  }
+  const std::size_t step = std::max<std::size_t>(1, in_band.size() / kMaxPoints);
+  for (std::size_t i = 0; i < in_band.size(); i += step, ++drawn.points) {
+    c->out() << "<circle class=\"point\" cx=\"" << c->X(in_band[i]) << "\" cy=\""
+             << c->Y(in_band[i]) << "\" r=\"1\" fill=\"" << kPoint << "\"/>\n";
   }
   c->out() << "</g>\n<g id=\"objectives\">\n";
   for (const v1::Vector3& o : resp.objectives()) {
@@ -283,6 +407,32 @@ void DrawScene(const View& v, const Picture& pic, const v1::PlanRequest& req,
              << "\" width=\"10\" height=\"10\" fill=\"none\" stroke=\"black\" "
                 "stroke-width=\"2\"/>\n";
   }
+  return drawn;
+}
+
+// The legend: only what the view drew.
+void Legend(const Picture& pic, const v1::PlanResponse& resp, const Band& band, const Drawn& drawn,
+            plot::Figure* f) {
+  using S = plot::Figure::Swatch;
+  const Picture::Run& run = pic.runs.front();
+  int seeing = 0, segments = 0;  // over every run drawn: the compared one has the colours too
+  for (const Picture::Run& r : pic.runs) {
+    for (std::size_t i = 0; i + 1 < r.poses.size(); ++i, ++segments) seeing += Sees(*r.response, i);
+  }
+  const std::string who = pic.runs.size() > 1 ? "" : run.mode + ": ";
+  if (seeing > 0) f->Legend(S::kLine, kSeeing, who + "state sees an objective");
+  if (seeing < segments) f->Legend(S::kLine, kBlind, who + "state sees none");
+  if (pic.runs.size() > 1 && !pic.runs[1].poses.empty()) {
+    f->Legend(S::kDashed, "#555", pic.runs[1].mode + " (dashed)");
+  }
+  if (!run.poses.empty()) f->Legend(S::kLine, "#999", "camera direction (0.6 m)");
+  if (resp.objectives_size() > 0) f->Legend(S::kDot, kObjective, "objective");
+  const std::string axis(1, "xyz"[band.depth]);
+  const std::string within = "within path's " + axis + " ± " + Number(kBand, 1) + " m";
+  if (drawn.filled > 0) f->Legend(S::kArea, kObstacle, "obstacle " + within);
+  if (drawn.outlined > 0) f->Legend(S::kOutline, "#888", "obstacle beyond (outline)");
+  if (drawn.points > 0) f->Legend(S::kDot, kPoint, "map points " + within);
+  f->Legend(S::kSquare, "#000", "start, goal (squares)");
 }
 
 // One view: the scene, each run's trajectory, the plan's camera directions; axes in metres.
@@ -296,7 +446,9 @@ std::string DrawView(const View& v, const Picture& pic, const v1::PlanRequest& r
       {pic.bounds.lo[v.right], pic.bounds.hi[v.right], std::string(1, names[v.right]) + " (m)"},
       {pic.bounds.lo[v.up], pic.bounds.hi[v.up], std::string(1, names[v.up]) + " (m)"}, scale);
   Canvas c(&f, v);
-  DrawScene(v, pic, req, resp, &c);
+  const int depth = 3 - v.right - v.up;
+  const Band band{depth, pic.route.lo[depth] - kBand, pic.route.hi[depth] + kBand};
+  const Drawn drawn = DrawScene(band, pic, req, resp, &c);
   for (std::size_t k = pic.runs.size(); k-- > 0;) DrawRun(pic.runs[k], k > 0, &c);
   c.out() << "<g id=\"cameras\">\n";
   const Picture::Run& run = pic.runs.front();
@@ -309,15 +461,7 @@ std::string DrawView(const View& v, const Picture& pic, const v1::PlanRequest& r
             << "\" stroke=\"" << (sees ? kSeeing : kBlind) << "\" stroke-width=\"1.2\"/>\n";
   }
   c.out() << "</g>\n";
-  using S = plot::Figure::Swatch;
-  f.Legend(S::kLine, kSeeing, run.mode + ": state sees an objective");
-  f.Legend(S::kLine, kBlind, run.mode + ": state sees none");
-  if (pic.runs.size() > 1) f.Legend(S::kDashed, "#555", pic.runs[1].mode + " (dashed)");
-  f.Legend(S::kLine, "#999", "camera direction (0.6 m)");
-  f.Legend(S::kDot, kObjective, "objective");
-  f.Legend(S::kArea, kObstacle, "obstacle");
-  f.Legend(S::kDot, kPoint, "obstacle points");
-  f.Legend(S::kSquare, "#000", "start, goal (squares)");
+  Legend(pic, resp, band, drawn, &f);
   const std::vector<double> ticks = plot::Ticks(0, std::max(span[v.right], span[v.up]), 6);
   f.ScaleBar(ticks.size() > 1 ? ticks[1] : 1.0);
   return f.Svg();

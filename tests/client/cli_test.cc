@@ -11,6 +11,7 @@
 
 #include "aquavis/convert/convert.h"
 #include "aquavis/planner/robot_model.h"
+#include "aquavis/scenes/builtin_scenes.h"
 #include "aquavis/v1/planner_service.pb.h"
 #include "server_process.h"
 
@@ -266,6 +267,99 @@ TEST_F(CliTest, PicturesHaveAxesInMetresALegendATitleAndTheComparedPlan) {
               0)
         << pic;
     EXPECT_EQ(Read(png).substr(1, 3), "PNG") << pic;
+  }
+}
+
+// A polygon's "points" attribute as pixels.
+std::vector<std::pair<double, double>> Points(const Element& e) {
+  std::vector<std::pair<double, double>> out;
+  std::istringstream pts(e.attr.at("points"));
+  for (std::string xy; pts >> xy;) {
+    out.emplace_back(std::stod(xy.substr(0, xy.find(','))), std::stod(xy.substr(xy.find(',') + 1)));
+  }
+  return out;
+}
+bool Inside(const std::vector<std::pair<double, double>>& poly, double x, double y) {
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const auto& [xi, yi] = poly[i];
+    const auto& [xj, yj] = poly[j];
+    if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) in = !in;
+  }
+  return in;
+}
+std::string Labels(const std::vector<Element>& els) {
+  std::string out;
+  for (const Element& e : els) {
+    if (e.tag == "g" && e.Has("legend-entry")) out += e.attr.at("data-label") + "\n";
+  }
+  return out;
+}
+// The centre of the first element of this tag and class, in pixels.
+std::pair<double, double> Centre(const std::vector<Element>& els, const std::string& cls) {
+  for (const Element& e : els) {
+    if (e.tag == "rect" && e.Has(cls)) {
+      return {std::stod(e.attr.at("x")) + 5, std::stod(e.attr.at("y")) + 5};
+    }
+  }
+  ADD_FAILURE() << "no ." << cls;
+  return {0, 0};
+}
+
+// wall_gap: a seabed 1 m under the route and a wall across it with one gap. In the top view the
+// seabed is a dashed outline (below the route's heights), the wall filled, and neither start nor
+// goal lies inside a filled obstacle; the side view fits the wall's top (4 m); the legend lists
+// only what is drawn (no map points: the scene has none). Its cloud form draws map points only
+// at the route's heights: none on the seabed under the start.
+TEST_F(CliTest, PicturesDrawObstaclesByDepthAndListOnlyWhatIsDrawn) {
+  for (const char* name : {"wall_gap", "wall_gap.cloud"}) {
+    SCOPED_TRACE(name);
+    const bool cloud = std::string(name) == "wall_gap.cloud";
+    std::string json;
+    google::protobuf::util::MessageToJsonString(convert::ToPlanRequest(*MakeBuiltinScene(name)),
+                                                &json);
+    std::ofstream(dir_ + "/scene.json") << json;
+    const std::string svg = dir_ + "/" + name;
+    const CliRun r = Cli("plan " + Conn() + " --request " + dir_ + "/scene.json --out " + dir_ +
+                         "/plan.json --svg " + svg);
+    ASSERT_EQ(r.code, 0) << r.out;
+    const auto top = ParseSvg(Read(svg + "/top.svg")), side = ParseSvg(Read(svg + "/side.svg"));
+    const std::string top_legend = Labels(top);
+    EXPECT_EQ(top_legend.find("map points") != std::string::npos, cloud) << top_legend;
+    if (!cloud) {
+      EXPECT_NE(top_legend.find("obstacle within path's z ± 0.5 m\nobstacle beyond (outline)"),
+                std::string::npos)
+          << top_legend;
+      EXPECT_GE(Count(top, "polygon", "outside"), 1);  // the seabed
+      EXPECT_GE(Count(top, "polygon", "obstacle") - Count(top, "polygon", "outside"), 2);
+      for (const char* end : {"start", "goal"}) {
+        const auto [x, y] = Centre(top, end);
+        for (const Element& e : top) {
+          if (e.tag == "polygon" && e.Has("obstacle") && !e.Has("outside")) {
+            EXPECT_FALSE(Inside(Points(e), x, y)) << end << " inside " << e.attr.at("points");
+          }
+        }
+      }
+      EXPECT_NE(Labels(side).find("obstacle within path's y ± 0.5 m"), std::string::npos);
+    } else {
+      const auto [x, y] = Centre(top, "start");
+      int near_start = 0, points = 0;
+      for (const Element& e : top) {
+        if (e.tag != "circle" || !e.Has("point")) continue;
+        ++points;
+        near_start +=
+            std::hypot(std::stod(e.attr.at("cx")) - x, std::stod(e.attr.at("cy")) - y) < 20;
+      }
+      EXPECT_GT(points, 100);
+      EXPECT_EQ(near_start, 0);
+    }
+    // The side view shows the wall up to its top, 4 m up.
+    double top_z = -1e9;
+    const AxisMap z = ReadAxis(side, "y");
+    for (const Element& e : side) {
+      if (e.tag == "rect" && e.Has("plot-area")) top_z = z(std::stod(e.attr.at("y")));
+    }
+    EXPECT_GE(top_z, 4.0);
   }
 }
 

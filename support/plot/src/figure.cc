@@ -151,6 +151,11 @@ std::string Figure::LegendSvg() const {
         o << "<rect x=\"" << x + 4 << "\" y=\"" << y - 7 << "\" width=\"14\" height=\"14\" fill=\""
           << e.colour << "\"" << (e.swatch == Swatch::kArea ? " stroke=\"#555\"" : "") << "/>";
         break;
+      case Swatch::kOutline:
+        o << "<rect x=\"" << x + 4 << "\" y=\"" << y - 7
+          << "\" width=\"14\" height=\"14\" fill=\"none\" stroke=\"" << e.colour
+          << "\" stroke-dasharray=\"3 2\"/>";
+        break;
     }
     o << "<text x=\"" << x + 30 << "\" y=\"" << y + 4 << "\" " << kFont << " font-size=\"12\">"
       << Escape(e.label) << "</text></g>\n";

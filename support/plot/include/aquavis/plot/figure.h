@@ -31,7 +31,14 @@ std::string Escape(const std::string& text);
 
 class Figure {
  public:
-  enum class Swatch { kLine, kDashed, kDot, kSquare, kArea };
+  enum class Swatch {
+    kLine,
+    kDashed,
+    kDot,
+    kSquare,
+    kArea,
+    kOutline
+  };  ///< kOutline: dashed, unfilled
 
   /// A map: one pixel scale for both axes (`pixels_per_unit`), so distances read true.
   static Figure Map(std::vector<std::string> title, Axis x, Axis y, double pixels_per_unit);
