@@ -250,7 +250,7 @@ bool WriteHtml(const v1::PlanRequest& req, const v1::PlanResponse& resp, const s
                                               {"cloud", "clouds (subsampled)", true},
                                               {"objectives", "objectives", true},
                                               {"bodies", "body boxes", true},
-                                              {"frusta", "camera frusta", true},
+                                              {"frusta", "every state's frusta", false},
                                               {"grid", "1 m grid", true},
                                               {"compare", "compared plan", true}}) {
     if (std::string(layer) == "compare" && options.compare == nullptr) continue;
@@ -262,7 +262,7 @@ bool WriteHtml(const v1::PlanRequest& req, const v1::PlanResponse& resp, const s
     << "<fieldset><legend>view</legend><button data-view=\"home\">home</button> "
        "<button data-view=\"top\">top</button> <button data-view=\"side\">side</button>"
        "<p>drag: orbit · shift- or right-drag: pan · wheel: zoom</p></fieldset>\n"
-    << "<fieldset><legend>state</legend><input id=\"state\" type=\"range\" min=\"0\" max=\"0\" "
+    << "<fieldset><legend>state (its body and frusta drawn bold)</legend><input id=\"state\" type=\"range\" min=\"0\" max=\"0\" "
        "value=\"0\" style=\"width:100%\"><pre id=\"state-info\"></pre></fieldset>\n"
     << "<fieldset><legend>legend</legend>"
        "<div><span class=\"swatch\" style=\"background:#2ca02c\"></span>state sees an "

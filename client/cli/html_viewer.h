@@ -3,10 +3,12 @@
 // depth-sorts on a 2D canvas itself. It shows the scene (obstacle primitives shaded, the obstacle
 // cloud and the feature cloud subsampled to at most kMaxViewerPoints each), the objectives, the
 // start and goal, a 1 m grid below the scene and an x-y-z triad, and the trajectory with each
-// state's body box and camera frusta, green where the state sees an objective and red where not;
+// state's body box, green where the state sees an objective and red where not; the camera frusta
+// of one state (the slider's, bold; it starts at the first state seeing the most objectives), of
+// every state on demand (a check box, or #frusta=all in the address; #state=N picks the state);
 // the compared plan (PictureOptions::compare) dashed. Orbit (drag), pan (shift- or right-drag),
-// zoom (wheel), home/top/side views, layer switches, a state slider that shows one state's pose,
-// visibility and clearance, and a side panel with each plan's metrics.
+// zoom (wheel), home/top/side views, layer switches, the slider's state's pose, visibility and
+// clearance, and a side panel with each plan's metrics.
 #pragma once
 
 #include <cstddef>

@@ -7,6 +7,7 @@ A real server on 127.0.0.1:0 plans the built-in Pillars scene with --compare; Ch
 uncaught errors in data-errors) and takes a screenshot, decoded here (zlib, no imaging library).
 """
 import argparse
+import json
 import os
 import re
 import shutil
@@ -68,6 +69,13 @@ def chromium(args, work):
                           capture_output=True, text=True, timeout=120, cwd=work)
 
 
+def body_attrs(dom):
+    """The data-* attributes of the page's <body> in a --dump-dom output."""
+    body = re.search(r"<body([^>]*)>", dom)
+    assert body, dom[:500]
+    return dict(re.findall(r'data-([a-z-]+)="([^"]*)"', body.group(1)))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--server", required=True)
@@ -110,14 +118,26 @@ def main():
 
     dom = chromium(["--dump-dom", "file://" + html], a.work)
     assert dom.returncode == 0, dom.stderr[-2000:]
-    body = re.search(r"<body([^>]*)>", dom.stdout)
-    assert body, dom.stdout[:500]
-    attrs = dict(re.findall(r'data-([a-z-]+)="([^"]*)"', body.group(1)))
+    attrs = body_attrs(dom.stdout)
     assert attrs.get("viewer") == "ready", attrs
     assert attrs.get("errors") == "0", (attrs, dom.stdout[-1000:])
     assert attrs.get("states") == "30", attrs
     console = [l for l in dom.stderr.splitlines() if "CONSOLE" in l or "Uncaught" in l]
     assert not console, console
+    # One state's frusta by default (the first state seeing the most objectives), every state's
+    # on demand; the address picks the state, and a state that is not one is said so.
+    plan = json.load(open(os.path.join(a.work, "plan.json")))
+    visible = [len(s.get("visibleObjectives", [])) for s in plan["metrics"]["states"]]
+    assert attrs.get("frusta") == "1", attrs
+    assert attrs.get("state") == str(visible.index(max(visible))), (attrs, visible)
+    for address, state, frusta in (("#frusta=all", attrs["state"], "30"), ("#state=5", "5", "1"),
+                                   ("#state=5&frusta=all", "5", "30")):
+        page = body_attrs(chromium(["--dump-dom", "file://" + html + address], a.work).stdout)
+        assert (page.get("state"), page.get("frusta"), page.get("errors")) == (state, frusta, "0"), \
+            (address, page)
+    bad = chromium(["--dump-dom", "file://" + html + "#state=99"], a.work).stdout
+    assert body_attrs(bad).get("state") == attrs["state"], body_attrs(bad)
+    assert "address: #state=99 is not a state (0 to 29)" in bad, bad[-800:]
 
     shot = chromium(["--screenshot=" + os.path.join(a.work, "viewer.png"), "file://" + html], a.work)
     assert shot.returncode == 0, shot.stderr[-2000:]
@@ -125,7 +145,7 @@ def main():
     view = [p for row in rows for p in row[:width - PANEL]]
     seeing = sum(near(p, SEEING) for p in view)
     blind = sum(near(p, BLIND) for p in view)
-    # The AquaVis trajectory (27 of 30 states see), its bodies and frusta in green; its 3 blind
+    # The AquaVis trajectory (27 of 30 states see), its bodies and one state's frusta in green; its 3 blind
     # states and the whole AquaNav plan (M 0) in red.
     assert seeing > 2000, ("trajectory green pixels", seeing, width, height)
     assert blind > 300, ("red pixels", blind)

@@ -2,8 +2,12 @@
 // other mode) drawn on a 2D canvas with its own perspective projection and depth sort — no
 // library, no network. The data comes from the page's <script id="plan-data"> (written by
 // `aquavis plan --html`, client/cli/html_viewer.cc). World frame: z up, metres.
+// Camera frusta: one state's by default (the slider's; it starts at the first state that sees the
+// most objectives), every state's when "every state's frusta" is ticked. The page's address can
+// choose both: #state=12 picks a state, #frusta=all ticks the box (e.g. plan.html#state=3&frusta=all).
 // For tests and tools: <body data-viewer="ready"> after the first frame, data-errors counts
-// uncaught errors, data-states the states drawn.
+// uncaught errors, data-states the states drawn, data-state the picked state, data-frusta how many
+// states' frusta the frame drew.
 (function () {
   'use strict';
   const body = document.body;
@@ -161,8 +165,10 @@
   }
 
   // Items sorted far to near: [depth, kind, ...].
+  let frustaDrawn = 0;
   function collect() {
     const items = [];
+    frustaDrawn = 0;
     const line = (a, b, colour, width, dash) => {
       const pa = project(a), pb = project(b);
       if (pa && pb) items.push([(pa[2] + pb[2]) / 2, 'line', pa, pb, colour, width, dash]);
@@ -216,6 +222,7 @@
           for (const [a, b] of boxEdges(s.p, s.q, D.body)) line(a, b, colour, mark ? 2.5 : 1);
         }
         if (on('frusta') || mark) {
+          ++frustaDrawn;
           for (const c of D.cameras) {
             for (const [a, b] of frustumEdges(s.p, s.q, c, frustumDepth())) {
               line(a, b, colour, mark ? 2 : 0.8);
@@ -274,6 +281,8 @@
     ctx.setLineDash([]);
     drawAxes();
     showState();
+    body.dataset.state = String(picked());
+    body.dataset.frusta = String(frustaDrawn);
     body.dataset.viewer = 'ready';
   }
 
@@ -304,6 +313,27 @@
       'roll ' + e[0].toFixed(1) + '°, pitch ' + e[1].toFixed(1) + '°, yaw ' + e[2].toFixed(1) + '°\n' +
       'sees ' + s.visible + ' objective' + (s.visible === 1 ? '' : 's') + '\n' +
       'clearance ' + (s.clearance === null ? 'none (no obstacle)' : s.clearance.toFixed(3) + ' m');
+  }
+
+  // The first state that sees the most objectives (0 if none sees any).
+  function firstBest(states) {
+    let best = 0;
+    states.forEach((s, i) => { if (s.visible > states[best].visible) best = i; });
+    return best;
+  }
+  // #state=N and #frusta=all in the page's address.
+  function fromAddress(slider) {
+    for (const part of window.location.hash.replace(/^#/, '').split('&')) {
+      const [key, value] = part.split('=');
+      if (key === 'state' && /^[0-9]+$/.test(value || '') && Number(value) <= Number(slider.max)) {
+        slider.value = value;
+      } else if (key === 'state') {
+        document.getElementById('errors').textContent += 'address: #state=' + value +
+          ' is not a state (0 to ' + slider.max + '); showing state ' + slider.value + '\n';
+      } else if (key === 'frusta' && value === 'all' && layers.frusta) {
+        layers.frusta.checked = true;
+      }
+    }
   }
 
   // ---- controls: drag to orbit, shift- or right-drag to pan, wheel to zoom ----
@@ -342,6 +372,8 @@
   }
   const slider = document.getElementById('state');
   slider.max = String(Math.max(0, D.runs[0].states.length - 1));
+  slider.value = String(firstBest(D.runs[0].states));
+  fromAddress(slider);
   slider.addEventListener('input', draw);
   document.getElementById('frustum-depth').addEventListener('input', draw);
   window.addEventListener('resize', draw);
