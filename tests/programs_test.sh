@@ -81,11 +81,33 @@ commands=$("$work/prefix/bin/aquavis" --help | sed -n '/^Commands:/,/^$/p' | awk
 [ "$(echo "$commands" | wc -w)" -ge 5 ] || fail "aquavis --help lists too few commands: $commands"
 for c in $commands; do check_program "aquavis $c" "$work/prefix/bin/aquavis" "$c"; done
 
-# Man pages render; aquavis's has every command's options.
+# Man pages render, each with EXIT STATUS, ENVIRONMENT (every variable its --help names, for
+# aquavis every command's) and SEE ALSO (every other page, none missing); examples one per line.
+pages=$(cd "$work/prefix/share/man/man1" && ls *.1)
 for page in "$work/prefix/share/man/man1/"*.1; do
+  name=$(basename "$page" .1)
   text=$(MANWIDTH=100 man -l "$page" 2>/dev/null) || fail "man -l $page: exit $?"
-  grep -q "^NAME" <<<"$text" || fail "$page: no NAME section"
+  for section in NAME ENVIRONMENT "SEE ALSO"; do
+    grep -q "^$section" <<<"$text" || fail "$page: no $section section"
+  done
+  [ "$name" = aquavis_ros_bridge ] || grep -q "^EXIT STATUS" <<<"$text" || fail "$page: no EXIT STATUS"
+  env_text=$(sed -n '/^ENVIRONMENT/,/^[A-Z]/p' <<<"$text")
+  exe="$work/prefix/bin/$name"
+  if [ -x "$exe" ]; then
+    help_text=$("$exe" --help; [ "$name" != aquavis ] || "$exe" --help-all)
+    for var in $(grep -oE "environment: AQUAVIS_[A-Z0-9_]+" <<<"$help_text" | sort -u | cut -d' ' -f2); do
+      grep -q "^       $var$" <<<"$env_text" || fail "man $name: ENVIRONMENT has no $var"
+    done
+  fi
+  see=$(sed -n '/^.SH "SEE ALSO"/,/^.SH/p' "$page" | sed 's/\\-/-/g')
+  for other in $pages; do
+    [ "$other" = "$name.1" ] && continue
+    grep -qF ".BR ${other%.1} (1)" <<<"$see" || fail "man $name: SEE ALSO has no ${other%.1}(1)"
+  done
 done
+examples=$(MANWIDTH=100 man -l "$work/prefix/share/man/man1/aquavis.1" 2>/dev/null | sed -n '/^EXAMPLES/,/^[A-Z]/p')
+grep -qx "       aquavis plan --request pillars.json --svg pics/" <<<"$examples" ||
+  fail "man aquavis: the first example is not a line of its own: $examples"
 aquavis_man=$(MANWIDTH=100 man -l "$work/prefix/share/man/man1/aquavis.1" 2>/dev/null)
 for c in $commands; do
   grep -q "aquavis $c options:" <<<"$aquavis_man" || fail "man aquavis: no 'aquavis $c options'"

@@ -579,12 +579,15 @@ int main(int argc, char** argv) {
               "aquavis plan --request pillars.json --svg pics/\n"
               "aquavis plan --start 0,0,0 --goal 12,0,0 --obstacles map.pcd --features f.ply\n"
               "aquavis health --server a:50051 --server b:50051");
+  // Every command's table in the man page and --help-all.
+  std::vector<std::unique_ptr<Command>> all;
+  std::vector<const FlagTable*> tables;
+  for (const auto& c : kCommands) tables.push_back(&all.emplace_back(MakeCommand(c.first))->table);
+  top.Nested(tables);
   g_table = &top;
   top.ParseOrExit(argc, argv);  // stops at the command: `rest` is the command's
   if (help_all) {
-    std::fputs(top.Help().c_str(), stdout);
-    for (const auto& c : kCommands)
-      std::printf("\n%s", MakeCommand(c.first)->table.Help(true).c_str());
+    std::fputs(top.HelpAll().c_str(), stdout);
     return 0;
   }
   if (name.empty()) top.Fail("a command is needed (plan, extract, evaluate, health, follow, ...)");

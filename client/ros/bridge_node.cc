@@ -46,9 +46,8 @@ namespace {
 using diagnostic_msgs::DiagnosticStatus;
 
 constexpr char kUsage[] =
-    "Usage: aquavis_ros_bridge [__name:=NAME] [_PARAM:=VALUE ...]   (or roslaunch "
-    "aquavis_ros_bridge\n"
-    "       aquavis_ros_bridge.launch server:=HOST:PORT ...)\n"
+    "Usage: aquavis_ros_bridge [__name:=NAME] [_PARAM:=VALUE ...]\n"
+    "  or:  roslaunch aquavis_ros_bridge aquavis_ros_bridge.launch server:=HOST:PORT ...\n"
     "The ROS 1 node between a vehicle's navigation stack and aquavis-server: subscribes to odom,\n"
     "map/obstacles, map/features, goal and map/free_space; replans at a new goal, every ~period\n"
     "seconds and after ~replan_distance metres; publishes ~plan, ~waypoints, ~markers and\n"
@@ -68,8 +67,10 @@ constexpr char kUsage[] =
     "  ~request             a PlanRequest as JSON for the fixed parts\n"
     "  ~robot ~aquanav_mode ~states ~time_budget ~objectives_ahead_only ~voxel_size\n"
     "  ~obstacles_are_scans ~ca_file ~cert_file ~key_file ~server_name\n"
-    "Invalid parameters end the node with '~PARAM: reason' and exit status 2.\n"
-    "  --help       this text      --version  the build (no ROS master needed for either)\n";
+    "Invalid parameters end the node with '~PARAM: reason' and exit status 2.\n\n"
+    "Options (answered without a ROS master):\n"
+    "  -h, --help   print this help and exit\n"
+    "  --version    print the version and the libraries built with, and exit\n";
 
 class BridgeNode {
  public:

@@ -29,6 +29,7 @@ add_custom_target(aquavis_revision
 
 add_library(aquavis_program STATIC
   src/flag_table.cc
+  src/man_include.cc
   src/version_text.cc
   ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc
   ${CMAKE_CURRENT_BINARY_DIR}/revision.cc)

@@ -193,6 +193,50 @@ TEST(FlagTableTest, NumbersReadBackExactly) {
   EXPECT_EQ(FormatNumber(0.1), "0.1");
 }
 
+// The man page's include: sections verbatim (roff no-fill, control characters guarded, hyphens
+// and backslashes escaped), every variable once with the flag and every program that reads it,
+// exit codes per program; --help-man and --man-include parse as actions, and --help-man's text
+// has no verbatim section.
+TEST(FlagTableTest, TheManIncludeFormatsSectionsEnvironmentAndExitCodes) {
+  std::string server, out;
+  FlagTable top("tool", "Top.");
+  top.Section("Examples", "tool run --server a:1\n.hidden -x\\y");
+  top.ExitCode(0, "fine");
+  FlagTable run("tool run", "Run.");
+  run.String("--server", &server, "ADDR", "a server").Env("TOOL_SERVER").Default("a:1");
+  run.ExitCode(3, "refused");
+  FlagTable stop("tool stop", "Stop.");
+  stop.String("--server", &out, "ADDR", "a server").Env("TOOL_SERVER");
+  stop.Section("Examples", "tool stop");
+  top.Nested({&run, &stop});
+  const std::string inc = top.ManInclude();
+  EXPECT_NE(inc.find("[EXAMPLES]\n.nf\ntool run \\-\\-server a:1\n\\&.hidden \\-x\\ey\n.fi\n"
+                     ".PP\n.B tool stop\n.nf\ntool stop\n.fi\n"),
+            std::string::npos)
+      << inc;
+  const std::size_t codes = inc.find("[EXIT STATUS]\n.TP\n.B 0\nfine\n");
+  ASSERT_NE(codes, std::string::npos) << inc;
+  EXPECT_LT(inc.find(".PP\n.B tool run\n.TP\n.B 2\n", codes),
+            inc.find(".TP\n.B 3\nrefused\n", codes))
+      << inc;
+  EXPECT_NE(inc.find(".TP\n.B 3\nrefused\n", codes), std::string::npos) << inc;
+  EXPECT_NE(inc.find(".TP\n.B TOOL_SERVER\na server (\\-\\-server of tool run and tool stop; "
+                     "default: a:1)\n"),
+            std::string::npos)
+      << inc;
+  EXPECT_EQ(inc.find("TOOL_SERVER", inc.find("TOOL_SERVER") + 1), std::string::npos) << inc;
+  EXPECT_EQ(top.Parse({"--man-include"}, MapEnvironment({})).action, Action::kManInclude);
+  EXPECT_EQ(top.Parse({"--help-man"}, MapEnvironment({})).action, Action::kHelpMan);
+  const std::string man_help = top.HelpAll(false);
+  EXPECT_EQ(man_help.find("Examples"), std::string::npos) << man_help;
+  EXPECT_EQ(man_help.find("Exit status"), std::string::npos) << man_help;
+  EXPECT_NE(man_help.find("tool run options:"), std::string::npos) << man_help;
+  EXPECT_NE(top.HelpAll().find("tool stop examples:"), std::string::npos);
+  FlagTable bare("bare", "Nothing.");
+  EXPECT_NE(bare.ManInclude().find("[ENVIRONMENT]\nbare reads no environment variable"),
+            std::string::npos);
+}
+
 TEST(BuildInfoTest, VersionTextNamesTheBuildAndTheLibraries) {
   const std::string v = VersionText("prog");
   EXPECT_EQ(v.rfind(std::string("prog ") + GetBuildInfo().version + "\n", 0), 0u) << v;

@@ -360,7 +360,7 @@ std::vector<std::string> SplitCommas(const std::string& s) {
 struct FlagTable::Scanned {
   std::vector<Given> given;
   std::vector<std::string> positional;
-  bool help = false, version = false, list = false;
+  bool help = false, version = false, list = false, help_man = false, man_include = false;
 };
 
 // Phase 1: names and arity only; nothing is stored yet. A subcommand's name ends the scan.
@@ -394,8 +394,10 @@ FlagTable::Result FlagTable::Scan(const std::vector<std::string>& args, Scanned*
     const std::size_t eq = a.find('=');
     const std::string name = a.substr(0, eq);
     const bool has_value = eq != std::string::npos;
-    if (name == "--list-flags") {
-      out->list = true;
+    if (name == "--list-flags" || name == "--help-man" || name == "--man-include") {
+      out->list = out->list || name == "--list-flags";
+      out->help_man = out->help_man || name == "--help-man";
+      out->man_include = out->man_include || name == "--man-include";
       continue;
     }
     bool negated = false;
@@ -461,13 +463,21 @@ FlagTable::Result FlagTable::Parse(const std::vector<std::string>& args,
   Scanned scanned;
   if (Result r = Scan(args, &scanned); r.action == Action::kError) return r;
   if (scanned.list) return {Action::kList, ""};
+  if (scanned.help_man) return {Action::kHelpMan, ""};
+  if (scanned.man_include) return {Action::kManInclude, ""};
   if (scanned.help) return {Action::kHelp, ""};
   if (scanned.version) return {Action::kVersion, ""};
   if (Result r = Store(scanned, env); r.action == Action::kError) return r;
   return StorePositionals(scanned.positional);
 }
 
-std::string FlagTable::Help(bool nested) const {
+std::string FlagTable::HelpAll(bool sections) const {
+  std::string text = Help(false, sections);
+  for (const FlagTable* t : nested_) text += "\n" + t->Help(true, sections);
+  return text;
+}
+
+std::string FlagTable::Help(bool nested, bool sections) const {
   // Nested (a subcommand inside its parent's --help-all): every heading names the program, so
   // that help2man makes each its own section of the parent's man page.
   const std::string prefix = nested ? program_ + " " : "";
@@ -515,11 +525,13 @@ std::string FlagTable::Help(bool nested) const {
     u += head + "\n" + Wrap(detail, 6);
   }
   for (const auto& [title, text] : sections_) {
+    if (!sections) break;
     u += heading(title);
     std::stringstream paragraphs(text);
     std::string line;
     while (std::getline(paragraphs, line)) u += "  " + line + "\n";  // as written: examples
   }
+  if (!sections) return u;  // the man page has them from ManInclude()
   u += heading("Exit status");
   for (const auto& [code, meaning] : exit_codes_)
     u += two_columns(std::to_string(code), meaning, 6);
@@ -553,6 +565,12 @@ void FlagTable::ParseOrExit(int argc, char** argv, int first) const {
       std::exit(0);
     case Action::kVersion:
       std::fputs(VersionText(program_).c_str(), stdout);
+      std::exit(0);
+    case Action::kHelpMan:
+      std::fputs(HelpAll(false).c_str(), stdout);
+      std::exit(0);
+    case Action::kManInclude:
+      std::fputs(ManInclude().c_str(), stdout);
       std::exit(0);
     case Action::kError:
       Fail(r.error);

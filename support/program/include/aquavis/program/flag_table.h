@@ -126,7 +126,11 @@ class FlagTable {
   /// Lines under their own heading ("Output", "Examples", ...), printed as written (not wrapped).
   void Section(const std::string& title, const std::string& text);
 
-  enum class Action { kRun, kHelp, kVersion, kList, kError };
+  /// Tables whose flags, sections and environment belong to this program's man page and
+  /// `--help-all` text (a subcommand program's commands). Not owned; they outlive this table.
+  void Nested(std::vector<const FlagTable*> tables) { nested_ = std::move(tables); }
+
+  enum class Action { kRun, kHelp, kVersion, kList, kHelpMan, kManInclude, kError };
   struct Result {
     Action action = Action::kRun;
     std::string error;  ///< kError: "<flag or variable>: <reason>"
@@ -138,8 +142,19 @@ class FlagTable {
   void ParseOrExit(int argc, char** argv, int first = 1) const;
 
   /// The text of --help. `nested`: as a section of a parent program's help (`aquavis --help-all`),
-  /// every heading prefixed with the program ("aquavis plan options:").
-  std::string Help(bool nested = false) const;
+  /// every heading prefixed with the program ("aquavis plan options:"). `sections`: with the
+  /// Section() blocks and the exit status (the man page takes them from ManInclude() instead).
+  std::string Help(bool nested = false, bool sections = true) const;
+  /// This table's help followed by every Nested() table's (`aquavis --help-all`).
+  std::string HelpAll(bool sections = true) const;
+  /// The man page's formatted parts, as a help2man --include file (man_include.cc): each
+  /// Section() as its own section, verbatim (EXAMPLES, OUTPUT, SIGNALS, ...), EXIT STATUS, and
+  /// ENVIRONMENT:
+  /// every flag's environment variable, with the flag it stands for, its type and default, and the
+  /// text of a Section("Environment"); Nested() tables' parts under their program's name. The
+  /// build runs help2man with `--help-option=--help-man` (HelpAll without sections) and
+  /// `--include` of this (`--man-include`); both flags, like --list-flags, are not in --help.
+  std::string ManInclude() const;
   /// Every flag the parser knows, in table order (for completion and tests). `--list-flags`
   /// prints them one per line ("NAME VALUE_NAME [CHOICE,CHOICE...]"), for scripts (the build's
   /// bash completion of each program, cmake/completion.sh); it is the one flag not in --help.
@@ -175,6 +190,7 @@ class FlagTable {
   std::vector<std::string>* command_rest_ = nullptr;
   std::vector<std::pair<int, std::string>> exit_codes_;
   std::vector<std::pair<std::string, std::string>> sections_;
+  std::vector<const FlagTable*> nested_;
 };
 
 /// Shortest text of x that reads back as x ("0.1", "30", "1e-06").
