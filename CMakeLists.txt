@@ -69,8 +69,10 @@ if(NOT AQUAVIS_BUILD_ROS STREQUAL "OFF")
     set(_ros_required REQUIRED)
   endif()
   pkg_check_modules(ROSCPP ${_ros_required} IMPORTED_TARGET roscpp)
+  # tf2_ros: inputs stamped in another frame are looked up in tf (client/ros/bridge_node.cc).
+  pkg_check_modules(TF2_ROS ${_ros_required} IMPORTED_TARGET tf2_ros)
   find_path(AQUAVIS_ROS_MSGS nav_msgs/Path.h visualization_msgs/MarkerArray.h)
-  if(ROSCPP_FOUND AND EXISTS ${AQUAVIS_ROS_MSGS}/nav_msgs/Path.h
+  if(ROSCPP_FOUND AND TF2_ROS_FOUND AND EXISTS ${AQUAVIS_ROS_MSGS}/nav_msgs/Path.h
      AND EXISTS ${AQUAVIS_ROS_MSGS}/visualization_msgs/MarkerArray.h
      AND EXISTS ${AQUAVIS_ROS_MSGS}/diagnostic_msgs/DiagnosticArray.h)
     set(AQUAVIS_ROS_FOUND ON)
@@ -79,7 +81,7 @@ if(NOT AQUAVIS_BUILD_ROS STREQUAL "OFF")
     message(FATAL_ERROR "AQUAVIS_BUILD_ROS=ON: the ROS message headers are missing "
                         "(deploy/install-deps.sh installs them)")
   else()
-    message(STATUS "AquaVis: no ROS 1 bridge (roscpp or message headers not found)")
+    message(STATUS "AquaVis: no ROS 1 bridge (roscpp, tf2_ros or message headers not found)")
   endif()
 endif()
 

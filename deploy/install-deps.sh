@@ -20,9 +20,9 @@ PACKAGES=(
   # Debian's python only, /usr/bin/python3), certificates
   python3-grpcio python3-protobuf python3-venv python3-pip python3-setuptools python3-wheel openssl
   # the ROS 1 bridge (client/ros, AQUAVIS_BUILD_ROS) and its test: roscpp, the messages it
-  # speaks, roslaunch (which starts a roscore)
+  # speaks, tf2_ros (frames other than ~frame_id), roslaunch (which starts a roscore)
   libroscpp-dev libnav-msgs-dev libsensor-msgs-dev libgeometry-msgs-dev
-  libvisualization-msgs-dev libdiagnostic-msgs-dev python3-roslaunch
+  libvisualization-msgs-dev libdiagnostic-msgs-dev libtf2-ros-dev python3-roslaunch
   # the ROS command-line tools a ROS user looks at the bridge with (README: rostopic, rosnode)
   python3-rostopic python3-rosnode
   # looking at the CLI's pictures as PNG (rsvg-convert); the 3D viewer's test and screenshots

@@ -16,7 +16,7 @@ target_link_libraries(aquavis_ros_messages PUBLIC aquavis::proto PkgConfig::ROSC
 
 add_executable(aquavis_ros_bridge bridge_node.cc)
 target_link_libraries(aquavis_ros_bridge PRIVATE aquavis_ros_messages aquavis::client aquavis::program
-                      aquavis_warnings)
+                      PkgConfig::TF2_ROS aquavis_warnings)
 set_target_properties(aquavis_ros_bridge PROPERTIES INSTALL_RPATH "$ORIGIN/..")
 install(TARGETS aquavis_ros_bridge RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/aquavis_ros_bridge)
 

@@ -1,6 +1,7 @@
 // aquavis_ros_bridge: the ROS 1 node between a vehicle's navigation stack and the planning
 // service. It subscribes to
-//   odom            nav_msgs/Odometry       the vehicle's pose (header.frame_id = ~frame_id)
+//   odom            nav_msgs/Odometry       the vehicle's pose (in ~frame_id, or in a frame tf
+//                                           relates to it)
 //   map/obstacles   sensor_msgs/PointCloud2 the obstacle map (each message replaces the last)
 //   map/features    sensor_msgs/PointCloud2 the feature map; never received: the obstacle map is
 //                                           used (the paper's setting, one stereo-VIO map)
@@ -20,15 +21,20 @@
 // arriving meanwhile wait (queues of one keep only the newest odometry, map and goal), and the
 // call is bounded by ~deadline. Parameters: bridge_options.h; the launch file:
 // launch/aquavis_ros_bridge.launch.
+// Inputs in another frame than ~frame_id are brought into it through tf2 (bridge_options.h).
 // Invalid parameters end the node at start with "~<param>: <reason>" and exit status 2.
 #include <diagnostic_msgs/DiagnosticStatus.h>
 #include <google/protobuf/util/json_util.h>
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
+#include <tf2/exceptions.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
 
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -63,6 +69,7 @@ constexpr char kUsage[] =
     "  ~max_age             seconds: older odometry or map is not planned from  (5)\n"
     "  ~min_map_points      a smaller obstacle map is not planned from  (10)\n"
     "  ~diagnostics_period  seconds between /diagnostics  (1)\n"
+    "  ~tf_timeout          seconds to wait for a transform of an input in another frame  (0.2)\n"
     "  ~frustum_range       metres of the drawn frusta  (1)\n"
     "  ~request             a PlanRequest as JSON for the fixed parts\n"
     "  ~robot ~aquanav_mode ~states ~time_budget ~objectives_ahead_only ~voxel_size\n"
@@ -113,18 +120,42 @@ class BridgeNode {
     diagnostics_pub_.publish(StateMsg(level, message, Header()));
   }
 
+  // A refused message: said at once, and it stays the input status (over any OK) until a later
+  // message on the same topic is taken; planning goes on from the last one taken.
+  void Refuse(const std::string& topic, const std::string& why) {
+    refusals_[topic] = topic + ": refused, " + why;
+    State(DiagnosticStatus::WARN, refusals_[topic]);
+  }
+  void Taken(const std::string& topic) { refusals_.erase(topic); }
+  // The periodic input status: an OK gives way to a pending refusal.
+  void Status(unsigned char level, const std::string& message) {
+    if (level == DiagnosticStatus::OK && !refusals_.empty()) {
+      return State(DiagnosticStatus::WARN, refusals_.begin()->second);
+    }
+    State(level, message);
+  }
+
   void OnDiagnostics(const ros::TimerEvent&) {
     diagnostic_msgs::DiagnosticArray a = StateMsg(input_level_, input_message_, Header());
     if (last_plan_) a.status.push_back(*last_plan_);
     diagnostics_pub_.publish(a);
   }
 
-  bool InFrame(const std_msgs::Header& h, const std::string& topic) {
-    if (SameFrame(h.frame_id, options_.frame_id)) return true;
-    State(DiagnosticStatus::WARN, topic + ": refused, header.frame_id '" + h.frame_id +
-                                      "' is not ~frame_id '" + options_.frame_id +
-                                      "' (the bridge does no tf lookups)");
-    return false;
+  // The transform from the message's frame into ~frame_id (identity when they are the same):
+  // tf2's at the message's stamp (0: the latest), waiting at most ~tf_timeout. Without one the
+  // input is refused, naming both frames and tf2's reason.
+  std::optional<Eigen::Isometry3d> ToWorld(const std_msgs::Header& h, const std::string& topic) {
+    if (SameFrame(h.frame_id, options_.frame_id)) return Eigen::Isometry3d::Identity();
+    try {
+      const geometry_msgs::TransformStamped t =
+          tf_.lookupTransform(BareFrame(options_.frame_id), BareFrame(h.frame_id), h.stamp,
+                              ros::Duration(options_.tf_timeout));
+      return IsometryOf(t.transform);
+    } catch (const tf2::TransformException& e) {
+      Refuse(topic, "no transform from header.frame_id '" + h.frame_id + "' to ~frame_id '" +
+                        options_.frame_id + "': " + e.what());
+      return std::nullopt;
+    }
   }
 
   // Why the inputs cannot be planned from now ("" when they can): stale odometry or map, or a
@@ -143,36 +174,40 @@ class BridgeNode {
   }
 
   void OnOdometry(const nav_msgs::Odometry::ConstPtr& m) {
-    if (!InFrame(m->header, "odom")) return;
+    const std::optional<Eigen::Isometry3d> world = ToWorld(m->header, "odom");
+    if (!world) return;
     const auto& p = m->pose.pose;
     Eigen::Quaterniond q(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z);
     // ROS quaternions often come through float32 stages: within 1e-3 of unit they are
     // normalized here; farther off they are refused (the service rejects non-unit quaternions).
     if (!(std::abs(q.norm() - 1) <= 1e-3)) {
-      State(DiagnosticStatus::WARN,
-            "odom: refused, pose.pose.orientation is not a unit quaternion (norm " +
-                std::to_string(q.norm()) + ")");
+      Refuse("odom", "pose.pose.orientation is not a unit quaternion (norm " +
+                         std::to_string(q.norm()) + ")");
       return;
     }
     const Eigen::Vector3d position(p.position.x, p.position.y, p.position.z);
     if (!position.allFinite()) {
-      State(DiagnosticStatus::WARN, "odom: refused, pose.pose.position is not finite");
+      Refuse("odom", "pose.pose.position is not finite");
       return;
     }
-    position_ = position;
-    orientation_ = q.normalized();
+    Taken("odom");
+    position_ = *world * position;
+    orientation_ = Eigen::Quaterniond(world->linear() * q.normalized().toRotationMatrix());
     odom_at_ = ros::Time::now().toSec();
   }
 
   bool ReadCloud(const sensor_msgs::PointCloud2& m, const std::string& topic,
                  std::optional<std::vector<Eigen::Vector3f>>* into, std::size_t* dropped) {
-    if (!InFrame(m.header, topic)) return false;
+    const std::optional<Eigen::Isometry3d> world = ToWorld(m.header, topic);
+    if (!world) return false;
     std::vector<Eigen::Vector3f> points;
     std::string why;
     if (!PointsFromCloud(m, &points, dropped, &why)) {
-      State(DiagnosticStatus::WARN, topic + ": refused, " + why);
+      Refuse(topic, why);
       return false;
     }
+    TransformPoints(*world, &points);
+    Taken(topic);
     *into = std::move(points);
     return true;
   }
@@ -206,23 +241,26 @@ class BridgeNode {
   }
 
   void OnGoal(const geometry_msgs::PoseStamped::ConstPtr& m) {
-    if (!InFrame(m->header, "goal")) return;
-    const Eigen::Vector3d g(m->pose.position.x, m->pose.position.y, m->pose.position.z);
+    const std::optional<Eigen::Isometry3d> world = ToWorld(m->header, "goal");
+    if (!world) return;
+    const Eigen::Vector3d g =
+        *world * Eigen::Vector3d(m->pose.position.x, m->pose.position.y, m->pose.position.z);
     if (!g.allFinite()) {
-      State(DiagnosticStatus::WARN, "goal: refused, pose.position is not finite");
+      Refuse("goal", "pose.position is not finite");
       return;
     }
+    Taken("goal");
     clock_.NewGoal(g);
   }
 
   void OnTick(const ros::TimerEvent&) {
-    if (!position_) return State(DiagnosticStatus::OK, "waiting for odometry on odom");
-    if (!obstacles_) return State(DiagnosticStatus::OK, "waiting for a map on map/obstacles");
-    if (!clock_.has_goal()) return State(DiagnosticStatus::OK, "waiting for a goal on goal");
-    if (clock_.Reached(*position_)) return State(DiagnosticStatus::OK, "goal reached");
+    if (!position_) return Status(DiagnosticStatus::OK, "waiting for odometry on odom");
+    if (!obstacles_) return Status(DiagnosticStatus::OK, "waiting for a map on map/obstacles");
+    if (!clock_.has_goal()) return Status(DiagnosticStatus::OK, "waiting for a goal on goal");
+    if (clock_.Reached(*position_)) return Status(DiagnosticStatus::OK, "goal reached");
     const std::string problem = InputProblem();
     if (!problem.empty()) return State(DiagnosticStatus::WARN, problem);
-    State(DiagnosticStatus::OK, "inputs current");
+    Status(DiagnosticStatus::OK, "inputs current");
     const std::string trigger = clock_.Due(ros::Time::now().toSec(), *position_);
     if (!trigger.empty()) Replan(trigger);
   }
@@ -280,6 +318,8 @@ class BridgeNode {
   const BridgeOptions options_;
   ReplanClock clock_;
   client::ReplanningSession session_;
+  tf2_ros::Buffer tf_;
+  tf2_ros::TransformListener tf_listener_{tf_};  // its own thread fills tf_ while callbacks wait
   ros::Publisher plan_pub_, waypoints_pub_, markers_pub_, diagnostics_pub_;
   std::vector<ros::Subscriber> subs_;
   ros::Timer timer_, diagnostics_timer_;
@@ -288,7 +328,8 @@ class BridgeNode {
   std::optional<std::vector<Eigen::Vector3f>> obstacles_, features_, free_space_;
   std::optional<Eigen::Vector3d> scan_origin_;
   std::size_t obstacles_dropped_ = 0, features_dropped_ = 0, free_dropped_ = 0;
-  double odom_at_ = 0, map_at_ = 0;  // ROS seconds of the last accepted message of each
+  std::map<std::string, std::string> refusals_;  // topic -> its last refusal, until one is taken
+  double odom_at_ = 0, map_at_ = 0;              // ROS seconds of the last accepted message of each
   int plans_ = 0, failures_ = 0;
   unsigned char input_level_ = DiagnosticStatus::OK;
   std::string input_message_ = "starting";
@@ -344,6 +385,7 @@ bool ReadOptions(const ros::NodeHandle& pnh, BridgeOptions* o, std::string* erro
       Param(pnh, "max_age", "a number", &o->max_age, error) &&
       Param(pnh, "min_map_points", "an integer", &o->min_map_points, error) &&
       Param(pnh, "diagnostics_period", "a number", &o->diagnostics_period, error) &&
+      Param(pnh, "tf_timeout", "a number", &o->tf_timeout, error) &&
       Param(pnh, "request", "a string", &o->request_file, error) &&
       Optional(pnh, "robot", "a string", &o->robot, error) &&
       Optional(pnh, "aquanav_mode", "a bool", &o->aquanav_mode, error) &&

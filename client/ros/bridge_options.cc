@@ -39,6 +39,9 @@ std::string BridgeOptions::Validate() const {
   if (!(diagnostics_period > 0) || !std::isfinite(diagnostics_period)) {
     return "~diagnostics_period: must be > 0" + Got(diagnostics_period);
   }
+  if (!(tf_timeout >= 0) || !std::isfinite(tf_timeout)) {
+    return "~tf_timeout: must be >= 0" + Got(tf_timeout);
+  }
   if (time_budget && !(*time_budget < deadline)) {
     return "~time_budget: must be below ~deadline (" + std::to_string(deadline) +
            " s) so that a plan stopped by its budget still answers" + Got(*time_budget);
@@ -46,10 +49,11 @@ std::string BridgeOptions::Validate() const {
   return "";
 }
 
-bool SameFrame(const std::string& a, const std::string& b) {
-  auto bare = [](const std::string& f) { return f.empty() || f[0] != '/' ? f : f.substr(1); };
-  return bare(a) == bare(b);
+std::string BareFrame(const std::string& frame) {
+  return frame.empty() || frame[0] != '/' ? frame : frame.substr(1);
 }
+
+bool SameFrame(const std::string& a, const std::string& b) { return BareFrame(a) == BareFrame(b); }
 
 std::string Staleness(const std::string& topic, double now, double arrived, double max_age) {
   if (now - arrived <= max_age) return "";

@@ -2,10 +2,14 @@
 // ~name), with the documented defaults as named constants, validated once in Validate(); and
 // ReplanClock, the node's decision of when to replan.
 //
-// Frames: every message the bridge takes or gives is in one world frame, `frame_id` (default
-// "map"; right-handed, z up, as the service's world frame), compared without a leading '/'
-// ("/map" is "map", as tf2 has it). The bridge does no tf lookups: a message stamped in another
-// frame is refused, naming both frames (a warning and a diagnostics line say so).
+// Frames: the bridge plans and publishes in one world frame, `frame_id` (default "map";
+// right-handed, z up, as the service's world frame); frame names compare without a leading '/'
+// ("/map" is "map", as tf2 has it). An input stamped in another frame (odometry, clouds, goal)
+// is brought into frame_id through tf2 at its header.stamp (stamp 0: the latest transform),
+// waiting at most `tf_timeout` seconds; with no transform it is refused, naming both frames and
+// tf2's reason (a WARN on the input status). A refused message of any kind stays the input
+// status until a later message on the same topic is taken; planning goes on from the last one
+// taken.
 //
 // Inputs it will not plan from (each a WARN on the "aquavis_ros_bridge: input" status): odometry
 // or an obstacle map whose last message arrived more than `max_age` seconds ago (its publisher
@@ -32,6 +36,7 @@ inline constexpr double kDefaultTick = 0.1;               ///< seconds between t
 inline constexpr double kDefaultMaxAge = 5.0;             ///< seconds: older inputs are stale
 inline constexpr int kDefaultMinMapPoints = 10;           ///< fewer: the map is not planned from
 inline constexpr double kDefaultDiagnosticsPeriod = 1.0;  ///< seconds between /diagnostics
+inline constexpr double kDefaultTfTimeout = 0.2;          ///< seconds to wait for a transform
 
 struct BridgeOptions {
   std::vector<std::string> servers = {kDefaultServer};    ///< ~server: "host:port[,host:port]"
@@ -45,6 +50,7 @@ struct BridgeOptions {
   double max_age = kDefaultMaxAge;                        ///< ~max_age, seconds, > 0
   int min_map_points = kDefaultMinMapPoints;              ///< ~min_map_points, >= 0
   double diagnostics_period = kDefaultDiagnosticsPeriod;  ///< ~diagnostics_period, s, > 0
+  double tf_timeout = kDefaultTfTimeout;                  ///< ~tf_timeout, seconds, >= 0
   /// ~request: a PlanRequest in protobuf JSON for the fixed parts (robot, weights, extraction,
   /// options, scene primitives); "" none. The parameters below, when set, override it.
   std::string request_file;
@@ -64,6 +70,8 @@ struct BridgeOptions {
   std::string Validate() const;
 };
 
+/// The frame's name as tf2 has it: without a leading '/'.
+std::string BareFrame(const std::string& frame);
 /// `a` and `b` name the same frame: equal once a leading '/' is dropped from each.
 bool SameFrame(const std::string& a, const std::string& b);
 

@@ -167,6 +167,19 @@ geometry_msgs::Pose PoseMsg(const Eigen::Vector3d& position, const Eigen::Quater
   return m;
 }
 
+Eigen::Isometry3d IsometryOf(const geometry_msgs::Transform& t) {
+  Eigen::Isometry3d iso = Eigen::Isometry3d::Identity();
+  iso.linear() = Eigen::Quaterniond(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z)
+                     .normalized()
+                     .toRotationMatrix();
+  iso.translation() = Eigen::Vector3d(t.translation.x, t.translation.y, t.translation.z);
+  return iso;
+}
+
+void TransformPoints(const Eigen::Isometry3d& t, std::vector<Eigen::Vector3f>* points) {
+  for (Eigen::Vector3f& p : *points) p = (t * p.cast<double>()).cast<float>();
+}
+
 double RollOf(const geometry_msgs::Quaternion& q) {
   return std::atan2(2 * (q.w * q.x + q.y * q.z), 1 - 2 * (q.x * q.x + q.y * q.y));
 }

@@ -20,6 +20,7 @@
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseArray.h>
+#include <geometry_msgs/Transform.h>
 #include <nav_msgs/Path.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -41,6 +42,12 @@ bool PointsFromCloud(const sensor_msgs::PointCloud2& cloud, std::vector<Eigen::V
                      std::size_t* dropped, std::string* why);
 
 geometry_msgs::Pose PoseMsg(const Eigen::Vector3d& position, const Eigen::Quaterniond& q);
+
+/// A tf transform (translation, rotation quaternion normalized) as an isometry: the pose of the
+/// child frame in the parent frame, mapping child coordinates to parent coordinates.
+Eigen::Isometry3d IsometryOf(const geometry_msgs::Transform& t);
+/// Every point p replaced by t * p (in double, stored back as float).
+void TransformPoints(const Eigen::Isometry3d& t, std::vector<Eigen::Vector3f>* points);
 
 /// Z-Y-X Euler roll of a quaternion (radians).
 double RollOf(const geometry_msgs::Quaternion& q);

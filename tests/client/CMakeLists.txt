@@ -27,7 +27,7 @@ set_tests_properties(client.python_package PROPERTIES LABELS client TIMEOUT 300 
 if(AQUAVIS_ROS_FOUND)
   add_executable(ros_bridge_tests ros_bridge_test.cc)
   target_link_libraries(ros_bridge_tests PRIVATE aquavis_ros_messages aquavis::client GTest::gtest
-                        aquavis_warnings)
+                        PkgConfig::TF2_ROS aquavis_warnings)
   add_dependencies(ros_bridge_tests aquavis_ros_bridge aquavis-server)
   add_test(NAME client.ros_bridge
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros_bridge_test.sh $<TARGET_FILE:ros_bridge_tests>

@@ -13,6 +13,9 @@
 #include <cstring>
 #include <functional>
 
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
+
 #include "aquavis/client/client.h"
 #include "aquavis/v1/eigen_conversions.h"
 #include "bridge_options.h"
@@ -226,6 +229,28 @@ TEST(ReplanClockTest, ReplansAtANewGoalAfterThePeriodAndAfterProgressOnly) {
   EXPECT_TRUE(clock.Reached({4.8, 0, 0}));
   clock.NewGoal({5, 0, 0});
   EXPECT_EQ(clock.Due(3.0, {1.5, 0, 0}), "new goal");
+}
+
+// A tf transform maps child-frame coordinates into the parent: a quarter turn about z and a shift.
+TEST(RosMessagesTest, ATransformMapsChildCoordinatesIntoTheParent) {
+  geometry_msgs::Transform t;
+  t.translation.x = 2;
+  t.translation.y = -1;
+  t.translation.z = 0.5;
+  t.rotation.w = 2 * std::cos(M_PI / 4);  // not unit: normalized
+  t.rotation.z = 2 * std::sin(M_PI / 4);
+  const Eigen::Isometry3d iso = IsometryOf(t);
+  EXPECT_TRUE((iso * Eigen::Vector3d(1, 0, 0)).isApprox(Eigen::Vector3d(2, 0, 0.5), 1e-12));
+  EXPECT_TRUE((iso * Eigen::Vector3d(0, 1, 1)).isApprox(Eigen::Vector3d(1, -1, 1.5), 1e-12));
+  std::vector<Eigen::Vector3f> pts = {{1, 0, 0}, {0, 0, 0}};
+  TransformPoints(iso, &pts);
+  EXPECT_TRUE(pts[0].isApprox(Eigen::Vector3f(2, 0, 0.5), 1e-6f));
+  EXPECT_TRUE(pts[1].isApprox(Eigen::Vector3f(2, -1, 0.5), 1e-6f));
+  EXPECT_EQ(BareFrame("/odom"), "odom");
+  EXPECT_EQ(BareFrame("odom"), "odom");
+  BridgeOptions o;
+  o.tf_timeout = -1;
+  EXPECT_EQ(o.Validate().rfind("~tf_timeout: must be >= 0", 0), 0U) << o.Validate();
 }
 
 TEST(BridgeOptionsTest, FramesCompareWithoutALeadingSlash) {
@@ -484,12 +509,24 @@ TEST_F(RosLoopback, AFailedPlanPublishesNothingButItsDiagnostics) {
   SpinUntil([] { return false; }, 0.5);
   EXPECT_EQ(seen_.paths, latched) << before;
 
-  Goal({6, 0, 1}, "odom");  // not the bridge's frame
+  Odometry({0, 0, 1}, Eigen::Quaterniond::Identity());  // current for the seconds below
+  Goal({6, 0, 1}, "nowhere");                           // a frame tf does not know
   ASSERT_TRUE(SpinUntil(
-      [&] { return seen_.input.message.find("goal: refused, header.frame_id 'odom'") == 0; }, 10))
+      [&] {
+        return seen_.input.message.find(
+                   "goal: refused, no transform from header.frame_id 'nowhere' to ~frame_id "
+                   "'map': ") == 0;
+      },
+      10))
       << seen_.input.message;
   EXPECT_EQ(seen_.input.level, diagnostic_msgs::DiagnosticStatus::WARN);
   EXPECT_EQ(seen_.paths, latched);
+  // The refusal stays the input status through the ticks and the diagnostics period that follow
+  // (until a goal is taken: the next test's).
+  const int inputs = seen_.inputs;
+  SpinUntil([] { return false; }, 1.5);
+  EXPECT_GT(seen_.inputs, inputs);
+  EXPECT_EQ(seen_.input.message.rfind("goal: refused, no transform", 0), 0U) << seen_.input.message;
 }
 
 // A map too small to trust is not planned from: a WARN on the input status, repeated at the
@@ -521,6 +558,64 @@ TEST_F(RosLoopback, ANearEmptyMapIsRefusedOnTheInputStatusAtASteadyRate) {
   SpinUntil([] { return false; }, 0.3);
   Goal({6, 0.2, 1}, "/map");
   ASSERT_TRUE(SpinUntil([&] { return seen_.paths > paths; }, 90)) << seen_.input.message;
+}
+
+// Odometry, map and goal in another frame, "vehicle_odom", that a static transform relates to
+// "map" (a quarter turn and a shift): the bridge plans in "map" from the transformed inputs, the
+// start, goal and pillar where the transform puts them.
+TEST_F(RosLoopback, InputsInAnotherFrameAreTransformedThroughTf) {
+  tf2_ros::StaticTransformBroadcaster broadcaster;
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = ros::Time::now();
+  t.header.frame_id = "map";
+  t.child_frame_id = "vehicle_odom";
+  t.transform.translation.x = 1.5;
+  t.transform.translation.y = -0.5;
+  t.transform.translation.z = 0.25;
+  t.transform.rotation.w = std::cos(M_PI / 4);
+  t.transform.rotation.z = std::sin(M_PI / 4);
+  broadcaster.sendTransform(t);
+  tf2_ros::Buffer buffer;
+  tf2_ros::TransformListener listener(buffer);
+  ASSERT_TRUE(buffer.canTransform("map", "vehicle_odom", ros::Time(0), ros::Duration(10)));
+  const Eigen::Isometry3d to_map =
+      IsometryOf(buffer.lookupTransform("map", "vehicle_odom", ros::Time(0)).transform);
+  // In "map": start (0, 0, 1) facing +x, the pillar, goal (6, -0.4, 1); sent in "vehicle_odom".
+  const Eigen::Isometry3d to_local = to_map.inverse();
+  std::vector<Eigen::Vector3f> local = Pillar();
+  TransformPoints(to_local, &local);
+  const Eigen::Vector3d start_local = to_local * Eigen::Vector3d(0, 0, 1);
+  const Eigen::Quaterniond q_local(to_local.linear());
+  const Eigen::Vector3d goal_local = to_local * Eigen::Vector3d(6, -0.4, 1);
+  nav_msgs::Odometry odom;
+  odom.header.frame_id = "vehicle_odom";
+  odom.header.stamp = ros::Time::now();
+  odom.pose.pose = PoseMsg(start_local, q_local);
+  odom_.publish(odom);
+  sensor_msgs::PointCloud2 c = Cloud(local);
+  c.header.frame_id = "/vehicle_odom";
+  map_.publish(c);
+  SpinUntil([] { return false; }, 0.3);
+  const int paths = seen_.paths;
+  Goal(goal_local, "vehicle_odom");
+  ASSERT_TRUE(SpinUntil([&] { return seen_.paths > paths; }, 90)) << seen_.input.message;
+  // The plan starts at the start and ends at the goal as "map" has them, and keeps clear of
+  // the pillar where "map" has it (radius 0.3 m, the body's half-size and more beyond).
+  ASSERT_FALSE(seen_.path.poses.empty());
+  EXPECT_EQ(seen_.path.header.frame_id, "map");
+  const auto& first = seen_.path.poses.front().pose;
+  const auto& last = seen_.path.poses.back().pose.position;
+  EXPECT_NEAR(first.position.x, 0, 1e-6);
+  EXPECT_NEAR(first.position.y, 0, 1e-6);
+  EXPECT_NEAR(first.position.z, 1, 1e-6);
+  EXPECT_NEAR(std::abs(first.orientation.w), 1, 1e-6);
+  EXPECT_NEAR(last.x, 6, 1e-6);
+  EXPECT_NEAR(last.y, -0.4, 1e-6);
+  EXPECT_NEAR(last.z, 1, 1e-6);
+  for (const auto& p : seen_.path.poses) {
+    EXPECT_GT(std::hypot(p.pose.position.x - 3, p.pose.position.y - 0.9), 0.3 + 0.3)
+        << p.pose.position.x << ", " << p.pose.position.y;
+  }
 }
 
 // Odometry and a map whose publisher went quiet are not planned from: the goal that comes more

@@ -25,6 +25,8 @@
   <!-- an obstacle map of fewer points is not planned from (an empty map plans through all) -->
   <arg name="min_map_points" default="10"/>
   <arg name="diagnostics_period" default="1.0"/>
+  <!-- seconds to wait for tf: inputs in another frame are transformed into frame_id -->
+  <arg name="tf_timeout" default="0.2"/>
   <!-- a PlanRequest in protobuf JSON for weights, extraction, options, primitives ("": none) -->
   <arg name="request" default=""/>
   <arg name="odom_topic" default="odom"/>
@@ -52,6 +54,7 @@
     <param name="max_age" value="$(arg max_age)"/>
     <param name="min_map_points" value="$(arg min_map_points)"/>
     <param name="diagnostics_period" value="$(arg diagnostics_period)"/>
+    <param name="tf_timeout" value="$(arg tf_timeout)"/>
     <param name="request" value="$(arg request)"/>
     <param name="obstacles_are_scans" value="$(arg obstacles_are_scans)"/>
     <remap from="odom" to="$(arg odom_topic)"/>
