@@ -2,7 +2,8 @@
 # The pictures in docs/pictures/, one command: installs and builds what is missing, starts
 # aquavis-server on loopback, plans built-in scenes with `aquavis plan --compare --svg --html`,
 # renders the SVGs to PNG (rsvg-convert) and screenshots the 3D viewer (headless chromium).
-# Usage: deploy/pictures.sh [OUT_DIR]   (OUT_DIR: docs/pictures; scenes: pillars, shipwreck, ledge)
+# Usage: deploy/pictures.sh [OUT_DIR]   (OUT_DIR: docs/pictures; scenes: pillars, shipwreck, ledge,
+#        seabed_pillars, wall_gap)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=${1:-$root/docs/pictures}
@@ -15,7 +16,7 @@ work="$build/pictures"
 rm -rf "$work" && mkdir -p "$work" "$out"
 . "$root/deploy/server-lib.sh"
 start_server "$build/server/aquavis-server" "$work" --workers 1
-for scene in pillars shipwreck ledge; do
+for scene in pillars shipwreck ledge seabed_pillars wall_gap; do
   "$build/sim/aquavis-scene" "$scene" --out "$work/$scene.json"
   "$build/client/aquavis" plan --server "127.0.0.1:$port" --deadline 120 \
     --request "$work/$scene.json" --out "$work/$scene.plan.json" --compare \
