@@ -18,7 +18,10 @@ Every RPC is wrapped: `plan` (any robot preset or Robot message, weights, extrac
 every PlanOptions field), `extract`, `evaluate` (arrays per state and segment) and `health`; each
 takes a per-call `timeout` (the client's `deadline` by default), and calls that fail with
 UNAVAILABLE are retried with backoff like the C++ client's (`max_attempts`, `initial_backoff`,
-`max_backoff`). `AsyncClient` is the same on grpc.aio.
+`max_backoff`). `AsyncClient` is the same on grpc.aio. Over several servers, calls go round
+robin (gRPC's policy) or, with `balancing="power_of_two"`, each to the less loaded of two servers
+drawn at random, a refused or unreachable call once more to the other (as the C++ client's
+`--balancing power_of_two`).
 
 Orientations are unit quaternions w, x, y, z, within 1e-6 of norm 1 (the proto's rule); an
 all-zero one is refused here like any other non-unit one, although the wire reads an all-zero
@@ -32,6 +35,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import time
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 import grpc
@@ -42,6 +46,7 @@ from numpy.typing import ArrayLike, NDArray
 from ._proto.aquavis.v1 import planner_service_pb2 as pb
 from ._proto.aquavis.v1 import planner_service_pb2_grpc as rpc
 from ._proto.aquavis.v1 import types_pb2 as types
+from ._balancer import Balancer, falls_back
 
 __version__ = "0.1.0"
 
@@ -49,7 +54,7 @@ __all__ = [
     "AquavisError", "InvalidArgumentError", "FailedPreconditionError", "ResourceExhaustedError",
     "DeadlineExceededError", "UnavailableError", "NotFoundError", "Client", "AsyncClient", "Plan",
     "Evaluation", "Extraction", "ReplanningSession", "pack_cloud", "unpack_cloud", "cloud_digest",
-    "build_request", "pb", "types", "__version__",
+    "build_request", "BALANCING", "pb", "types", "__version__",
 ]
 
 Array = NDArray[np.float64]
@@ -473,6 +478,34 @@ def _open(target: Union[str, Sequence[str]], deadline: float,
     return channel, rpc.PlannerServiceStub(channel), health
 
 
+BALANCING = ("round_robin", "power_of_two")
+
+
+def _connect(target: Union[str, Sequence[str]], deadline: float,
+             credentials: Optional[grpc.ChannelCredentials], max_attempts: int,
+             initial_backoff: float, max_backoff: float, balancing: str,
+             aio: bool) -> Tuple[List[Tuple[Any, Any, Any]], Optional[Balancer]]:
+    """The connections, (channel, stub, health) each, and the balancer over them: one channel
+    (one server, or round robin in gRPC) or, for power_of_two over several, one per server."""
+    if balancing not in BALANCING:
+        raise ValueError("balancing must be one of %s, got %r" % (", ".join(BALANCING), balancing))
+    targets = _targets(target)
+    if balancing == "round_robin" or len(targets) < 2:
+        return [_open(targets, deadline, credentials, max_attempts, initial_backoff, max_backoff,
+                      aio)], None
+    conns = [_open(t, deadline, credentials, max_attempts, initial_backoff, max_backoff, aio)
+             for t in targets]
+    return conns, Balancer(len(conns))
+
+
+def _method(conn: Tuple[Any, Any, Any], name: str) -> Any:
+    return conn[2] if name == "health" else getattr(conn[1], name)
+
+
+def _remaining(until: float) -> float:
+    return max(until - time.monotonic(), 1e-3)
+
+
 def _resend(light: pb.PlanRequest, sent: Mapping[str, bytes], e: NotFoundError) -> List[str]:
     """After a by-digest call's NOT_FOUND: puts the bytes of the clouds the server asked for
     back into `light` and returns their fields; re-raises `e` when it asked for none or for one
@@ -487,7 +520,9 @@ def _resend(light: pb.PlanRequest, sent: Mapping[str, bytes], e: NotFoundError) 
 # ---------------------------------------------------------------------------------- client
 
 class Client:
-    """A connection to one server, or several (a list of "ip:port": round robin over them).
+    """A connection to one server, or several (a list of "ip:port"): round robin over them, or
+    with `balancing="power_of_two"` each call to the less loaded of two drawn at random (a call
+    refused or unreachable there once more to the other; `balancer` counts the calls in flight).
     `deadline`: seconds per call unless the call says otherwise (`timeout=`). `credentials`:
     grpc channel credentials for TLS (None: plaintext, for loopback). Calls that fail with
     UNAVAILABLE are tried `max_attempts` times in all, with exponential backoff from
@@ -495,15 +530,17 @@ class Client:
 
     def __init__(self, target: Union[str, Sequence[str]], deadline: float = 30.0,
                  credentials: Optional[grpc.ChannelCredentials] = None, max_attempts: int = 3,
-                 initial_backoff: float = 0.1, max_backoff: float = 1.0) -> None:
-        self._channel, self._stub, self._health = _open(
-            target, deadline, credentials, max_attempts, initial_backoff, max_backoff, aio=False)
+                 initial_backoff: float = 0.1, max_backoff: float = 1.0,
+                 balancing: str = "round_robin") -> None:
+        self._conns, self.balancer = _connect(target, deadline, credentials, max_attempts,
+                                              initial_backoff, max_backoff, balancing, aio=False)
         self.deadline = deadline
         self.max_attempts = max_attempts
 
     def close(self) -> None:
-        """Closes the channel; calls after it fail."""
-        self._channel.close()
+        """Closes the channels; calls after it fail."""
+        for conn in self._conns:
+            conn[0].close()
 
     def __enter__(self) -> "Client":
         return self
@@ -511,11 +548,29 @@ class Client:
     def __exit__(self, *exc: Any) -> None:
         self.close()
 
-    def _call(self, method: Any, req: Any, timeout: Optional[float]) -> Any:
+    def _call(self, name: str, req: Any, timeout: Optional[float]) -> Any:
+        until = time.monotonic() + (self.deadline if timeout is None else timeout)
+        if self.balancer is None:
+            return self._attempt(0, name, req, until)
+        server, fallback = self.balancer.pick()
         try:
-            return method(req, timeout=self.deadline if timeout is None else timeout)
+            return self._attempt(server, name, req, until)
+        except AquavisError as e:
+            if not falls_back(e.code) or fallback == server or time.monotonic() >= until:
+                raise
+        self.balancer.begin(fallback)
+        return self._attempt(fallback, name, req, until)
+
+    def _attempt(self, server: int, name: str, req: Any, until: float) -> Any:
+        code = None
+        try:
+            return _method(self._conns[server], name)(req, timeout=_remaining(until))
         except grpc.RpcError as e:
+            code = e.code()
             raise _error(e) from None
+        finally:
+            if self.balancer is not None:
+                self.balancer.done(server, code)
 
     def request(self, start: ArrayLike, goal: ArrayLike, obstacles: Optional[ArrayLike] = None,
                 features: Optional[ArrayLike] = None, **kwargs: Any) -> pb.PlanRequest:
@@ -540,13 +595,13 @@ class Client:
         if the server asks (NOT_FOUND), once; `with_bytes`: with their bytes at once (a map that
         just changed, which no server holds yet). The answer is the one `req` itself gets."""
         if not by_digest:
-            return _plan(self._call(self._stub.Plan, req, timeout))
+            return _plan(self._call("Plan", req, timeout))
         light, sent = _by_digest(req, digests, with_bytes)
         try:
-            return _plan(self._call(self._stub.Plan, light, timeout))
+            return _plan(self._call("Plan", light, timeout))
         except NotFoundError as e:
             missing = _resend(light, sent, e)
-        result = _plan(self._call(self._stub.Plan, light, timeout))
+        result = _plan(self._call("Plan", light, timeout))
         result.resent = ",".join(missing)
         return result
 
@@ -558,19 +613,19 @@ class Client:
         cloud and objectives: M, clearance per state and per segment, d_obj, d_align, and which
         objectives each state sees, as arrays."""
         req = _evaluate_request(positions, orientations, obstacles, objectives, clearance, robot)
-        return _evaluation(self._call(self._stub.EvaluateTrajectory, req, timeout))
+        return _evaluation(self._call("EvaluateTrajectory", req, timeout))
 
     def extract(self, features: ArrayLike, memory: Optional[types.ObjectiveMemory] = None,
                 timeout: Optional[float] = None, **extraction: Any) -> Extraction:
         """DBSCAN on an N x 3 feature cloud and the objective memory's update (ExtractObjectives);
         keywords are ExtractionOptions fields (eps, min_points, memory_capacity, ...)."""
         req = _extract_request(features, memory, extraction)
-        return _extraction(self._call(self._stub.ExtractObjectives, req, timeout))
+        return _extraction(self._call("ExtractObjectives", req, timeout))
 
     def health(self, timeout: Optional[float] = None) -> str:
         """The server's gRPC health: "SERVING", "NOT_SERVING" (draining), or "UNKNOWN"; raises
         UnavailableError when no server answers."""
-        return _health_status(self._call(self._health, b"", timeout))
+        return _health_status(self._call("health", b"", timeout))
 
 
 class AsyncClient:
@@ -580,14 +635,16 @@ class AsyncClient:
 
     def __init__(self, target: Union[str, Sequence[str]], deadline: float = 30.0,
                  credentials: Optional[grpc.ChannelCredentials] = None, max_attempts: int = 3,
-                 initial_backoff: float = 0.1, max_backoff: float = 1.0) -> None:
-        self._channel, self._stub, self._health = _open(
-            target, deadline, credentials, max_attempts, initial_backoff, max_backoff, aio=True)
+                 initial_backoff: float = 0.1, max_backoff: float = 1.0,
+                 balancing: str = "round_robin") -> None:
+        self._conns, self.balancer = _connect(target, deadline, credentials, max_attempts,
+                                              initial_backoff, max_backoff, balancing, aio=True)
         self.deadline = deadline
 
     async def close(self) -> None:
-        """Closes the channel."""
-        await self._channel.close()
+        """Closes the channels."""
+        for conn in self._conns:
+            await conn[0].close()
 
     async def __aenter__(self) -> "AsyncClient":
         return self
@@ -595,11 +652,29 @@ class AsyncClient:
     async def __aexit__(self, *exc: Any) -> None:
         await self.close()
 
-    async def _call(self, method: Any, req: Any, timeout: Optional[float]) -> Any:
+    async def _call(self, name: str, req: Any, timeout: Optional[float]) -> Any:
+        until = time.monotonic() + (self.deadline if timeout is None else timeout)
+        if self.balancer is None:
+            return await self._attempt(0, name, req, until)
+        server, fallback = self.balancer.pick()
         try:
-            return await method(req, timeout=self.deadline if timeout is None else timeout)
+            return await self._attempt(server, name, req, until)
+        except AquavisError as e:
+            if not falls_back(e.code) or fallback == server or time.monotonic() >= until:
+                raise
+        self.balancer.begin(fallback)
+        return await self._attempt(fallback, name, req, until)
+
+    async def _attempt(self, server: int, name: str, req: Any, until: float) -> Any:
+        code = None
+        try:
+            return await _method(self._conns[server], name)(req, timeout=_remaining(until))
         except grpc.RpcError as e:
+            code = e.code()
             raise _error(e) from None
+        finally:
+            if self.balancer is not None:
+                self.balancer.done(server, code)
 
     async def plan(self, start: ArrayLike, goal: ArrayLike, obstacles: Optional[ArrayLike] = None,
                    features: Optional[ArrayLike] = None, timeout: Optional[float] = None,
@@ -613,13 +688,13 @@ class AsyncClient:
                            with_bytes: bool = False, timeout: Optional[float] = None) -> Plan:
         """As Client.plan_request, awaited."""
         if not by_digest:
-            return _plan(await self._call(self._stub.Plan, req, timeout))
+            return _plan(await self._call("Plan", req, timeout))
         light, sent = _by_digest(req, digests, with_bytes)
         try:
-            return _plan(await self._call(self._stub.Plan, light, timeout))
+            return _plan(await self._call("Plan", light, timeout))
         except NotFoundError as e:
             missing = _resend(light, sent, e)
-        result = _plan(await self._call(self._stub.Plan, light, timeout))
+        result = _plan(await self._call("Plan", light, timeout))
         result.resent = ",".join(missing)
         return result
 
@@ -630,17 +705,17 @@ class AsyncClient:
                        timeout: Optional[float] = None) -> Evaluation:
         """As Client.evaluate, awaited."""
         req = _evaluate_request(positions, orientations, obstacles, objectives, clearance, robot)
-        return _evaluation(await self._call(self._stub.EvaluateTrajectory, req, timeout))
+        return _evaluation(await self._call("EvaluateTrajectory", req, timeout))
 
     async def extract(self, features: ArrayLike, memory: Optional[types.ObjectiveMemory] = None,
                       timeout: Optional[float] = None, **extraction: Any) -> Extraction:
         """As Client.extract, awaited."""
         req = _extract_request(features, memory, extraction)
-        return _extraction(await self._call(self._stub.ExtractObjectives, req, timeout))
+        return _extraction(await self._call("ExtractObjectives", req, timeout))
 
     async def health(self, timeout: Optional[float] = None) -> str:
         """As Client.health, awaited."""
-        return _health_status(await self._call(self._health, b"", timeout))
+        return _health_status(await self._call("health", b"", timeout))
 
 
 class ReplanningSession:

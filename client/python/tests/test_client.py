@@ -27,22 +27,26 @@ def pillar(x, y, radius=0.4, height=3.0, step=0.08):
     return np.stack([x + radius * np.cos(aa).ravel(), y + radius * np.sin(aa).ravel(), zz.ravel()], 1)
 
 
+def start_server(*flags):
+    """An aquavis-server on 127.0.0.1:0 with one worker and `flags`: (process, "ip:port")."""
+    tmp = tempfile.mkdtemp()
+    port_file, log = os.path.join(tmp, "ports"), os.path.join(tmp, "log")
+    server = subprocess.Popen(
+        [os.environ["AQUAVIS_SERVER_BINARY"], "--listen", "127.0.0.1:0", "--metrics-address",
+         "off", "--workers", "1", "--port-file", port_file] + list(flags), stderr=open(log, "w"))
+    deadline = time.time() + 120
+    while time.time() < deadline and not (os.path.exists(port_file) and
+                                          "serving:" in open(log).read()):
+        time.sleep(0.05)
+    return server, "127.0.0.1:" + open(port_file).read().split()[1]
+
+
 class ServerFixture(unittest.TestCase):
     """A server with one worker on 127.0.0.1:0 for the class's tests, and a client of it."""
 
     @classmethod
     def setUpClass(cls):
-        cls.tmp = tempfile.mkdtemp()
-        port_file = os.path.join(cls.tmp, "ports")
-        cls.log = os.path.join(cls.tmp, "log")
-        cls.server = subprocess.Popen(
-            [os.environ["AQUAVIS_SERVER_BINARY"], "--listen", "127.0.0.1:0", "--metrics-address",
-             "off", "--workers", "1", "--port-file", port_file], stderr=open(cls.log, "w"))
-        deadline = time.time() + 120
-        while time.time() < deadline and not (os.path.exists(port_file) and
-                                              "serving:" in open(cls.log).read()):
-            time.sleep(0.05)
-        cls.address = "127.0.0.1:" + open(port_file).read().split()[1]
+        cls.server, cls.address = start_server()
         cls.client = av.Client(cls.address, deadline=120)
 
     @classmethod
@@ -278,6 +282,88 @@ class MoreRpcCase(ServerFixture):
         self.assertIn(plan.phase, ("aquanav", "aquavis"))
         np.testing.assert_array_equal(ex.centroids, self.client.extract(cloud).centroids)
         self.assertEqual(ev.segment_clearance.shape, (1,))
+
+
+class BalancerCase(unittest.TestCase):
+    """The power of two choices alone (aquavis_client._balancer), as LoadBalancerTest in C++."""
+
+    def test_the_less_loaded_of_two_is_picked_and_a_refusal_counts_for_a_while(self):
+        from aquavis_client._balancer import Balancer, REFUSAL_PENALTY
+        b = Balancer(2, seed=7, refusal_memory=0.2)
+        s, f = b.pick()
+        self.assertEqual({s, f}, {0, 1})
+        self.assertEqual((b.in_flight(s), b.in_flight(f)), (1, 0))
+        for _ in range(20):  # the busy one is never picked while the other is idle
+            s2, _f = b.pick()
+            self.assertEqual(s2, f)
+            b.done(s2, None)
+        b.done(s, grpc_code("RESOURCE_EXHAUSTED"))
+        self.assertEqual(b.in_flight(s), 0)
+        self.assertEqual(b.load(s), REFUSAL_PENALTY)
+        for _ in range(20):  # a recent refusal weighs more than calls in flight elsewhere
+            b.begin(f)
+        self.assertEqual(b.pick()[0], f)
+        time.sleep(0.25)
+        self.assertEqual(b.load(s), 0)  # forgotten after refusal_memory
+        one = Balancer(1)
+        self.assertEqual(one.pick(), (0, 0))
+        with self.assertRaises(ValueError):
+            Balancer(0)
+
+    def test_a_bad_policy_is_refused_by_name(self):
+        with self.assertRaises(ValueError) as e:
+            av.Client(["127.0.0.1:1", "127.0.0.1:2"], balancing="least_request")
+        self.assertIn("balancing must be one of round_robin, power_of_two", str(e.exception))
+
+
+def grpc_code(name):
+    import grpc
+    return getattr(grpc.StatusCode, name)
+
+
+class BalancingCase(unittest.TestCase):
+    """Two servers of unequal capacity (one admits 1 call, the other 7) under 8 calls in flight:
+    round robin sends half the calls to the small one, which refuses what it cannot hold; the
+    power of two choices sends each to the less loaded server and a refused one once more to the
+    other, so (nearly) none is refused. The same test as the C++ client's."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.small, small = start_server("--queue", "0")
+        cls.big, big = start_server("--queue", "6")
+        cls.targets = [small, big]
+
+    @classmethod
+    def tearDownClass(cls):
+        for p in (cls.small, cls.big):
+            p.terminate()
+            p.wait(timeout=60)
+
+    def refused(self, balancing):
+        import concurrent.futures
+        cloud = np.vstack([pillar(4, 1.6), pillar(8, -1.6)])
+        with av.Client(self.targets, deadline=60, balancing=balancing) as c:
+            req = c.request([0, 0, 0], [12, 0, 0], obstacles=cloud, features=cloud, states=20)
+            for _ in range(4):  # warm: both servers have planned this
+                c.plan_request(req)
+
+            def loop(_):
+                refused = 0
+                for _ in range(6):
+                    try:
+                        c.plan_request(req)
+                    except av.ResourceExhaustedError:
+                        refused += 1
+                return refused
+
+            with concurrent.futures.ThreadPoolExecutor(8) as pool:
+                return sum(pool.map(loop, range(8)))
+
+    def test_power_of_two_choices_refuses_fewer_than_round_robin(self):
+        rr, p2c = self.refused("round_robin"), self.refused("power_of_two")
+        print("refused of 48: round robin %d, power of two choices %d" % (rr, p2c))
+        self.assertGreaterEqual(rr, 3)
+        self.assertLess(2 * p2c, rr)
 
 
 if __name__ == "__main__":
