@@ -23,6 +23,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -144,10 +145,13 @@ namespace {
 // The same binary as a solver worker: `--worker FRONT_END_PID MEMORY_LIMIT CACHE_BYTES`. The front
 // end has closed our pipe: exit at once (frames are written unbuffered), so that a draining server
 // is not kept waiting by static destructors or a sanitizer's exit checks.
-[[noreturn]] void RunAsWorker(const std::vector<std::string>& args) {
+// Once read, the arguments are blanked in place, so that the process table shows argv[0] alone:
+// "aquavis-server: worker 0" (the pool names it, worker_pool.cc) in ps, top -c and htop.
+[[noreturn]] void RunAsWorker(const std::vector<std::string>& args, int argc, char** argv) {
   const long front_end = args.size() > 1 ? std::strtol(args[1].c_str(), nullptr, 10) : 0;
   const long memory = args.size() > 2 ? std::strtol(args[2].c_str(), nullptr, 10) : 0;
   const long cache = args.size() > 3 ? std::strtol(args[3].c_str(), nullptr, 10) : 0;
+  for (int i = 1; i < argc; ++i) std::memset(argv[i], 0, std::strlen(argv[i]));
   std::_Exit(aquavis::service::RunWorker(0, 1, front_end, memory,
                                          static_cast<std::size_t>(std::max(0L, cache))));
 }
@@ -252,7 +256,7 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
   const std::vector<std::string> args(argv + 1, argv + argc);
-  if (!args.empty() && args[0] == "--worker") RunAsWorker(args);
+  if (!args.empty() && args[0] == "--worker") RunAsWorker(args, argc, argv);
   aquavis::service::ServerOptions opt;
   const aquavis::program::FlagTable flags = aquavis::service::ServerOptions::Flags(&opt);
   flags.ParseOrExit(argc, argv);  // --help, --version and bad flags exit here

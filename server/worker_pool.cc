@@ -69,8 +69,13 @@ bool WorkerPool::Launch(Slot* slot, std::string* error) {
   posix_spawnattr_setsigmask(&attr, &none);
   posix_spawnattr_setsigdefault(&attr, &defaults);
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  // argv[0] names the worker and its slot ("aquavis-server: worker 0"), what ps shows once the
+  // worker has blanked its other arguments (main.cc).
+  std::vector<std::string> args = options_.args;
+  if (!args.empty()) args[0] += ": worker " + std::to_string(slot->index);
   std::vector<char*> argv;
-  for (const std::string& a : options_.args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.reserve(args.size() + 1);
+  for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = -1;
   const int rc = ::posix_spawn(&pid, options_.executable.c_str(), &fa, &attr, argv.data(), environ);

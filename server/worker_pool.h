@@ -46,11 +46,12 @@
 namespace aquavis::service {
 
 struct PoolOptions {
-  int workers = 1;                ///< >= 1
-  int queue = 2;                  ///< >= 0
-  std::string executable;         ///< the worker binary (this server's own, via /proc/self/exe)
-  std::vector<std::string> args;  ///< argv of a worker, argv[0] included
-  double ready_timeout = 120.0;   ///< seconds a new worker gets for its warm-up
+  int workers = 1;         ///< >= 1
+  int queue = 2;           ///< >= 0
+  std::string executable;  ///< the worker binary (this server's own, via /proc/self/exe)
+  /// argv of a worker, argv[0] included (suffixed ": worker N", N the worker's slot from 0)
+  std::vector<std::string> args;
+  double ready_timeout = 120.0;  ///< seconds a new worker gets for its warm-up
   /// Seconds a job may run past its budget (or deadline) before its worker is deemed hung and
   /// killed, > 0. Covers the steps that do not poll the stop condition and the reply's transfer.
   double hang_margin = 10.0;

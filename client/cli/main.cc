@@ -582,6 +582,7 @@ int main(int argc, char** argv) {
   // Every command's table in the man page and --help-all.
   std::vector<std::unique_ptr<Command>> all;
   std::vector<const FlagTable*> tables;
+  tables.reserve(kCommands.size());
   for (const auto& c : kCommands) tables.push_back(&all.emplace_back(MakeCommand(c.first))->table);
   top.Nested(tables);
   g_table = &top;

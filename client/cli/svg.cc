@@ -189,6 +189,7 @@ struct Drawn {
 
 void Shape(const std::vector<Eigen::Vector3d>& pts, bool filled, Canvas* c) {
   std::vector<Point2> p2;
+  p2.reserve(pts.size());
   for (const Eigen::Vector3d& p : pts) p2.emplace_back(c->X(p), c->Y(p));
   std::ostringstream xy;
   for (const Point2& q : Hull(p2)) xy << q.first << "," << q.second << " ";

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <thread>
 
 #include "aquavis/convert/convert.h"
@@ -61,12 +62,21 @@ TEST(ServerTest, WorkersAreNamedInTheProcessTable) {
   ServerProcess server({"--workers", "2"});
   const std::vector<pid_t> workers = server.Workers();
   ASSERT_EQ(workers.size(), 2u);
+  std::set<std::string> titles;
   for (pid_t w : workers) {
     std::ifstream comm("/proc/" + std::to_string(w) + "/comm");
     std::string name;
     std::getline(comm, name);
     EXPECT_EQ(name, "aquavis-worker") << w;
+    // The command line ps and top -c show: argv[0] alone, its other arguments blanked.
+    std::ifstream cmdline("/proc/" + std::to_string(w) + "/cmdline");
+    std::string args((std::istreambuf_iterator<char>(cmdline)), std::istreambuf_iterator<char>());
+    const std::string title = args.substr(0, args.find('\0'));
+    EXPECT_EQ(args.find_first_not_of('\0', title.size()), std::string::npos) << w;
+    titles.insert(title);
   }
+  EXPECT_EQ(titles,
+            (std::set<std::string>{"aquavis-server: worker 0", "aquavis-server: worker 1"}));
   std::ifstream front("/proc/" + std::to_string(server.pid()) + "/comm");
   std::string name;
   std::getline(front, name);
