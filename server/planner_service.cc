@@ -191,10 +191,18 @@ std::optional<Clock::time_point> StopAt(const grpc::CallbackServerContext* conte
              std::chrono::duration<double>(PlannerServiceImpl::kDeadlineMargin));
 }
 
+// The server's load as it answers (v1::kLoadTrailer), for clients that balance over servers.
+void AddLoadTrailer(const WorkerPool& pool, grpc::CallbackServerContext* context) {
+  context->AddTrailingMetadata(v1::kLoadTrailer, std::to_string(pool.admitted()) + "/" +
+                                                     std::to_string(pool.capacity()) + "/" +
+                                                     std::to_string(pool.workers()));
+}
+
 // The worker's reply as the call's answer: logged, counted, and for Plan the queue time added.
 void Deliver(const worker::WorkerReply& reply, double queued_s, const std::string& name,
-             Clock::time_point t0, RequestLog entry, Metrics* metrics, CallReactor* reactor,
-             grpc::CallbackServerContext* context, grpc::ByteBuffer* response) {
+             Clock::time_point t0, RequestLog entry, Metrics* metrics, const WorkerPool& pool,
+             CallReactor* reactor, grpc::CallbackServerContext* context,
+             grpc::ByteBuffer* response) {
   const auto code = static_cast<grpc::StatusCode>(reply.code());
   entry.code = CodeName(code);
   entry.message = code == grpc::StatusCode::OK ? "" : reply.message();
@@ -210,6 +218,7 @@ void Deliver(const worker::WorkerReply& reply, double queued_s, const std::strin
   metrics->Worked(name, reply, queued_s);
   metrics->Answered(name, entry.code.c_str(), entry.total_s);
   LogRequest(entry);
+  AddLoadTrailer(pool, context);
   if (code != grpc::StatusCode::OK) {
     if (reply.missing_size() > 0) {
       context->AddTrailingMetadata(v1::kMissingCloudsTrailer,
@@ -293,6 +302,7 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Meth
     if (reason != nullptr) metrics_->Rejected(reason);
     metrics_->Answered(name, entry.code.c_str(), entry.total_s);
     LogRequest(entry);
+    if (ready_ && !draining_) AddLoadTrailer(*pool_, context);
     reactor->Finish(status);
     return reactor;
   };
@@ -324,9 +334,9 @@ grpc::ServerUnaryReactor* PlannerServiceImpl::Handle(worker::WorkerRequest::Meth
                        "the call's deadline leaves no time to work (margin 20 ms)"},
                       nullptr);
   }
-  job->done = [reactor, context, response, entry, name, t0, metrics = metrics_](
+  job->done = [reactor, context, response, entry, name, t0, metrics = metrics_, pool = pool_](
                   const worker::WorkerReply& reply, double queued_s) {
-    Deliver(reply, queued_s, name, t0, entry, metrics, reactor, context, response);
+    Deliver(reply, queued_s, name, t0, entry, metrics, *pool, reactor, context, response);
   };
   std::vector<std::string> missing;
   switch (pool_->Submit(std::move(job), &missing)) {

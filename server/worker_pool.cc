@@ -510,6 +510,11 @@ bool WorkerPool::Full() const {
   return running_ + static_cast<int>(queue_.size()) >= capacity();
 }
 
+int WorkerPool::admitted() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return running_ + static_cast<int>(queue_.size());
+}
+
 int WorkerPool::queued() const {
   std::lock_guard<std::mutex> lock(mu_);
   return static_cast<int>(queue_.size());

@@ -107,10 +107,13 @@ class WorkerPool {
 
   int running() const;
   int queued() const;
+  /// running() + queued(), read together: the calls the pool holds now.
+  int admitted() const;
   /// Every worker busy and the queue full now: a Submit would answer kFull. (A hint for shedding
   /// load before the request is parsed; Submit stays the decision.)
   bool Full() const;
   int capacity() const { return options_.workers + options_.queue; }
+  int workers() const { return options_.workers; }
   std::vector<pid_t> worker_pids() const;
 
  private:

@@ -45,6 +45,7 @@ struct Connection {
   std::vector<std::string> servers = aquavis::client::ClientOptions().servers;
   double deadline = aquavis::client::ClientOptions().deadline;
   aquavis::client::Balancing balancing = aquavis::client::ClientOptions().balancing;
+  bool load_hints = aquavis::client::ClientOptions().load_hints;
   std::string ca, cert, key, server_name;
 };
 
@@ -52,7 +53,7 @@ void AddConnectionFlags(FlagTable* t, Connection* c) {
   t->Strings("--server", &c->servers, "HOST:PORT",
              "a server; several: balanced by --balancing, UNAVAILABLE retried on the next")
       .Env("AQUAVIS_SERVER");
-  aquavis::client::AddBalancingFlag(t, &c->balancing);
+  aquavis::client::AddBalancingFlag(t, &c->balancing, &c->load_hints);
   t->Number("--deadline", &c->deadline, 0, 3600, true, "SECONDS", "deadline of each call")
       .Env("AQUAVIS_DEADLINE");
   t->String("--tls-ca", &c->ca, "FILE", "PEM CA of the servers' certificates: connect with TLS");
@@ -197,6 +198,7 @@ std::unique_ptr<aquavis::client::Client> Connect(const Connection& c) {
   o.servers = c.servers;
   o.deadline = c.deadline;
   o.balancing = c.balancing;
+  o.load_hints = c.load_hints;
   o.ca_file = c.ca;
   o.cert_file = c.cert;
   o.key_file = c.key;

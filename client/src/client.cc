@@ -41,6 +41,17 @@ std::string Target(const std::vector<std::string>& servers) {
   return t;
 }
 
+// The server's load hint, if its answer carried one (v1::kLoadTrailer), to the balancer.
+void Hint(const grpc::ClientContext& ctx, std::size_t server, LoadBalancer* balancer) {
+  const auto& trailers = ctx.GetServerTrailingMetadata();
+  const auto it = trailers.find(v1::kLoadTrailer);
+  if (it == trailers.end()) return;
+  if (const auto hint =
+          LoadBalancer::ParseHint(std::string(it->second.data(), it->second.size()))) {
+    balancer->Report(server, *hint);
+  }
+}
+
 void Fill(const grpc::ClientContext& ctx, CallInfo* info) {
   if (info == nullptr) return;
   const auto& headers = ctx.GetServerInitialMetadata();
@@ -156,7 +167,11 @@ Client::Client(ClientOptions options, std::vector<std::shared_ptr<grpc::Channel>
     b.channel = std::move(c);
     backends_.push_back(std::move(b));
   }
-  if (backends_.size() > 1) balancer_ = std::make_unique<LoadBalancer>(backends_.size());
+  if (backends_.size() > 1) {
+    LoadBalancerOptions lb;
+    if (!options_.load_hints) lb.hint_memory = 0;
+    balancer_ = std::make_unique<LoadBalancer>(backends_.size(), lb);
+  }
 }
 
 std::vector<std::shared_ptr<grpc::Channel>> Client::channels() const {
@@ -187,6 +202,7 @@ grpc::Status Client::Invoke(std::chrono::system_clock::time_point until, CallInf
     ctx.set_deadline(until);
     st = attempt(backends_[c.server], &ctx);
     Fill(ctx, info);
+    Hint(ctx, c.server, balancer_.get());
   }
   balancer_->Done(c.server, st.error_code());
   if (!LoadBalancer::FallsBack(st.error_code()) || c.fallback == c.server ||
@@ -198,6 +214,7 @@ grpc::Status Client::Invoke(std::chrono::system_clock::time_point until, CallInf
     ctx.set_deadline(until);
     st = attempt(backends_[c.fallback], &ctx);
     Fill(ctx, info);
+    Hint(ctx, c.fallback, balancer_.get());
   }
   balancer_->Done(c.fallback, st.error_code());
   return st;

@@ -1,5 +1,6 @@
 #include "aquavis/client/load_balancer.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace aquavis::client {
@@ -32,11 +33,63 @@ int LoadBalancer::in_flight(std::size_t server) const {
   return slots_[server].in_flight.load(std::memory_order_relaxed);
 }
 
+bool LoadBalancer::Recent(std::int64_t at, double memory) const {
+  return at != 0 && double(NowNs() - at) < memory * 1e9;
+}
+
 int LoadBalancer::Load(std::size_t server) const {
   const Slot& s = slots_[server];
-  const std::int64_t at = s.refused_at.load(std::memory_order_relaxed);
-  const bool recent = at != 0 && double(NowNs() - at) < options_.refusal_memory * 1e9;
-  return s.in_flight.load(std::memory_order_relaxed) + (recent ? options_.refusal_penalty : 0);
+  const bool refused =
+      Recent(s.refused_at.load(std::memory_order_relaxed), options_.refusal_memory);
+  return s.in_flight.load(std::memory_order_relaxed) + (refused ? options_.refusal_penalty : 0);
+}
+
+std::optional<double> LoadBalancer::Wait(std::size_t server) const {
+  const Slot& s = slots_[server];
+  if (!Recent(s.hint_at.load(std::memory_order_relaxed), options_.hint_memory)) return std::nullopt;
+  const std::uint64_t hint = s.hint.load(std::memory_order_relaxed);
+  const int admitted = int(hint >> 40), capacity = int((hint >> 20) & 0xfffffU),
+            workers = int(hint & 0xfffffU);
+  const int busy = std::max(s.in_flight.load(std::memory_order_relaxed), admitted);
+  const bool refuses = busy >= capacity || Recent(s.refused_at.load(std::memory_order_relaxed),
+                                                  options_.refusal_memory);
+  return double(busy + 1) / workers + (refuses ? options_.refusal_penalty : 0);
+}
+
+bool LoadBalancer::Prefers(std::size_t b, std::size_t a) const {
+  const std::optional<double> wb = Wait(b), wa = Wait(a);
+  if (wb && wa) return *wb < *wa;
+  return Load(b) < Load(a);
+}
+
+void LoadBalancer::Report(std::size_t server, const Hint& h) {
+  constexpr int kMax = 1000000;  // < 2^20
+  if (server >= n_ || h.workers < 1 || h.capacity < h.workers || h.admitted < 0 ||
+      h.capacity > kMax || h.admitted > kMax) {
+    return;
+  }
+  slots_[server].hint.store(
+      std::uint64_t(h.admitted) << 40 | std::uint64_t(h.capacity) << 20 | std::uint64_t(h.workers),
+      std::memory_order_relaxed);
+  slots_[server].hint_at.store(NowNs(), std::memory_order_relaxed);
+}
+
+std::optional<LoadBalancer::Hint> LoadBalancer::ParseHint(const std::string& value) {
+  int fields[3];
+  std::size_t at = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t end = k < 2 ? value.find('/', at) : value.size();
+    if (end == std::string::npos || end <= at || end - at > 7 ||
+        value.find_first_not_of("0123456789", at) < end) {
+      return std::nullopt;
+    }
+    fields[k] = std::stoi(value.substr(at, end - at));
+    if (fields[k] > 1000000) return std::nullopt;
+    at = end + 1;
+  }
+  const Hint h{fields[0], fields[1], fields[2]};
+  if (h.workers < 1 || h.capacity < h.workers) return std::nullopt;
+  return h;
 }
 
 LoadBalancer::Choice LoadBalancer::Pick() {
@@ -46,7 +99,7 @@ LoadBalancer::Choice LoadBalancer::Pick() {
     const std::size_t a = std::size_t(r % n_);
     // The second draw among the other n - 1 servers: two distinct, each pair equally likely.
     const std::size_t b = (a + 1 + std::size_t((r >> 32) % (n_ - 1))) % n_;
-    const bool second = Load(b) < Load(a);
+    const bool second = Prefers(b, a);
     c.server = second ? b : a;
     c.fallback = second ? a : b;
   }

@@ -56,6 +56,59 @@ TEST(LoadBalancerTest, EqualLoadsSpreadOverEveryServer) {
   }
 }
 
+// Fresh hints from both draws: the call goes where it would wait least, so an idle server that
+// admits one call (wait 1) wins over one whose only worker has 3 calls (wait 4), and a full one
+// (or one that just refused) is left alone; with one hint missing, or once they are older than
+// hint_memory, the calls in flight decide.
+TEST(LoadBalancerTest, LoadHintsSendTheCallWhereItWaitsLeast) {
+  LoadBalancerOptions o;
+  o.hint_memory = 0.2;
+  LoadBalancer lb(2, o);
+  lb.Report(0, {0, 1, 1});
+  EXPECT_FALSE(lb.Wait(1));  // no hint from server 1 yet
+  lb.Report(1, {3, 7, 1});
+  ASSERT_TRUE(lb.Wait(0) && lb.Wait(1));
+  EXPECT_DOUBLE_EQ(*lb.Wait(0), 1.0);
+  EXPECT_DOUBLE_EQ(*lb.Wait(1), 4.0);
+  for (int i = 0; i < 20; ++i) {
+    EXPECT_EQ(lb.Pick().server, 0u);
+    lb.Done(0, grpc::StatusCode::OK);
+  }
+  lb.Report(0, {1, 1, 1});  // full: it would refuse
+  EXPECT_GT(*lb.Wait(0), 1000);
+  EXPECT_EQ(lb.Pick().server, 1u);
+  lb.Done(1, grpc::StatusCode::OK);
+  lb.Report(1, {3, 8, 2});  // two workers: (3 + 1) / 2
+  EXPECT_DOUBLE_EQ(*lb.Wait(1), 2.0);
+  for (int i = 0; i < 5; ++i) lb.Begin(1);  // more in flight than its hint: the count counts
+  EXPECT_DOUBLE_EQ(*lb.Wait(1), 3.0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_FALSE(lb.Wait(0));
+  EXPECT_EQ(lb.Pick().server, 0u);  // stale hints: 0 in flight against 5
+  LoadBalancerOptions off;
+  off.hint_memory = 0;
+  LoadBalancer ignoring(2, off);
+  ignoring.Report(0, {5, 6, 1});
+  EXPECT_FALSE(ignoring.Wait(0));
+  LoadBalancer strict(2, o);  // nonsense is not stored
+  strict.Report(0, {2, 1, 3});
+  strict.Report(1, {0, 0, 0});
+  EXPECT_FALSE(strict.Wait(0));
+  EXPECT_FALSE(strict.Wait(1));
+}
+
+TEST(LoadBalancerTest, OnlyAWellFormedHintIsRead) {
+  const auto h = LoadBalancer::ParseHint("3/8/2");
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->admitted, 3);
+  EXPECT_EQ(h->capacity, 8);
+  EXPECT_EQ(h->workers, 2);
+  for (const char* bad : {"", "3", "3/8", "/8/2", "3//2", "3/8/", "3/8/0", "3/1/2", "-1/8/2",
+                          "3/8/2/1", "a/8/2", "3 /8/2", "99999999999999/8/2", "2000000/8/2"}) {
+    EXPECT_FALSE(LoadBalancer::ParseHint(bad)) << bad;
+  }
+}
+
 TEST(LoadBalancerTest, OneServerIsItsOwnFallback) {
   LoadBalancer lb(1);
   const LoadBalancer::Choice c = lb.Pick();

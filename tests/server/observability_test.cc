@@ -144,6 +144,45 @@ TEST(ServerTest, TheServerSaysWhichBuildItIs) {
   }
 }
 
+std::string LoadTrailer(const grpc::ClientContext& ctx) {
+  const auto& trailers = ctx.GetServerTrailingMetadata();
+  const auto it = trailers.find(v1::kLoadTrailer);
+  return it == trailers.end() ? "none" : std::string(it->second.data(), it->second.size());
+}
+
+// Every answer says the server's load as it answered (v1::kLoadTrailer): ADMITTED (not counting
+// the call itself) / CAPACITY (workers + queue) / WORKERS, answers and refusals alike.
+TEST(ServerTest, EveryAnswerCarriesTheServersLoad) {
+  ServerProcess server({"--workers", "1", "--queue", "2"});
+  auto stub = server.Stub();
+  v1::PlanRequest req = PlanRequestFor(PillarsScene());
+  for (int states : {20, 1}) {  // an answer, then INVALID_ARGUMENT, alone
+    req.mutable_options()->set_states(states);
+    grpc::ClientContext ctx;
+    v1::PlanResponse r;
+    EXPECT_EQ(stub->Plan(&ctx, req, &r).ok(), states == 20);
+    EXPECT_EQ(LoadTrailer(ctx), "0/3/1") << "states " << states;
+  }
+  // A slow plan holds the worker: the next call's answer counts it.
+  std::thread slow([&] {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(3));
+    v1::PlanResponse r;
+    (void)stub->Plan(&ctx, SlowPlanRequest(), &r);
+    EXPECT_EQ(LoadTrailer(ctx), "0/3/1");  // answered after it left
+  });
+  std::string during = "none";
+  for (int i = 0; i < 100 && during != "1/3/1"; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    grpc::ClientContext ctx;
+    v1::PlanResponse r;
+    (void)stub->Plan(&ctx, req, &r);  // states 1: refused at once, never queued
+    during = LoadTrailer(ctx);
+  }
+  slow.join();
+  EXPECT_EQ(during, "1/3/1");
+}
+
 // promtool (Prometheus's own linter) finds nothing to say about a scrape taken after plans, an
 // evaluation and an error, so every family has samples.
 TEST(ServerTest, MetricsLintCleanWithPromtool) {

@@ -29,6 +29,7 @@ struct Args {
   bool quiet = false, list = false, json_calls = false;
   double connect_timeout = 10;
   aquavis::client::Balancing balancing = aquavis::client::Balancing::kRoundRobin;
+  bool load_hints = aquavis::client::ClientOptions().load_hints;
   load::LoadOptions o;
 };
 
@@ -40,7 +41,7 @@ void Flags(aquavis::program::FlagTable* t, Args* a) {
              "a server to load; several: balanced by --balancing across them (or give a "
              "balancer's address)")
       .Env("AQUAVIS_SERVER");
-  aquavis::client::AddBalancingFlag(t, &a->balancing);
+  aquavis::client::AddBalancingFlag(t, &a->balancing, &a->load_hints);
   t->String("--request", &a->request, "FILE",
             "the request to send, in protobuf JSON: a PlanRequest, ExtractObjectivesRequest or "
             "EvaluateTrajectoryRequest (as the aquavis CLI reads them)");
@@ -154,6 +155,7 @@ std::unique_ptr<aquavis::client::Client> Connect(const Args& a,
   aquavis::client::ClientOptions co;
   co.servers = a.servers;
   co.balancing = a.balancing;
+  co.load_hints = a.load_hints;
   co.deadline = a.o.deadline;
   co.max_attempts = 1;
   co.ca_file = a.ca;

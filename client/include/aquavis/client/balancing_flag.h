@@ -10,9 +10,14 @@
 
 namespace aquavis::client {
 
-/// Adds `--balancing round_robin|power_of_two` (AQUAVIS_BALANCING) setting *out.
+/// Adds `--balancing round_robin|power_of_two` (AQUAVIS_BALANCING) setting *out, and
+/// `--load-hints` (AQUAVIS_LOAD_HINTS) setting *load_hints.
 template <typename FlagTable>
-void AddBalancingFlag(FlagTable* t, Balancing* out) {
+void AddBalancingFlag(FlagTable* t, Balancing* out, bool* load_hints) {
+  t->Bool("--load-hints", load_hints,
+          "with --balancing power_of_two: also weigh each server's own report of its load "
+          "(its answers' aquavis-load trailer, other clients' calls included)")
+      .Env("AQUAVIS_LOAD_HINTS");
   t->Custom("--balancing", "POLICY", "round_robin or power_of_two",
             "with several --server: gRPC's round robin, or each call to the less loaded of two "
             "servers drawn at random, a refused call once more on the other "

@@ -42,6 +42,10 @@ struct ClientOptions {
   /// host:port of each server; more than one: balanced by `balancing`. IP literals or names.
   std::vector<std::string> servers = {"127.0.0.1:50051"};
   Balancing balancing = Balancing::kRoundRobin;
+  /// kPowerOfTwo: also use the servers' load hints (v1::kLoadTrailer) beside this client's own
+  /// counts (load_balancer.h). Off by default: with two clients sharing two servers they did not
+  /// lower the refusals the servers counted (docs/benchmarks.md, "Load hints").
+  bool load_hints = false;
   double deadline = 30.0;        ///< seconds per call unless a call says otherwise, > 0
   int max_attempts = 3;          ///< attempts per call for UNAVAILABLE, in [1, 5] (1: no retry)
   double initial_backoff = 0.1;  ///< seconds before the first retry, > 0

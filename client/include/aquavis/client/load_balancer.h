@@ -13,6 +13,16 @@
 // policy; its round_robin ignores load, so two servers that admit 3 calls each refuse calls with 4
 // in flight whenever round robin puts 3 on one of them.
 //
+// Load hints (ClientOptions::load_hints): a server's answers carry its load ("aquavis-load:
+// ADMITTED/CAPACITY/WORKERS", v1/metadata.h), which counts other clients' calls too. When both
+// draws have a hint younger than hint_memory, the call goes where it would wait least:
+//     wait(s) = (busy(s) + 1) / WORKERS of s,   busy(s) = max(in flight to s, ADMITTED of s),
+//               + refusal_penalty when busy(s) >= CAPACITY of s (it would refuse) or s refused
+//               within refusal_memory,
+// so an idle server that admits one call is preferred to one that queues three behind its only
+// worker, and a full one is left alone; without hints (an older server, none yet, or
+// hint_memory 0) the calls in flight decide.
+//
 // Thread-safe and lock-free: atomic counters per server, a shared splitmix64 stream.
 #pragma once
 
@@ -22,12 +32,16 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 
 namespace aquavis::client {
 
 struct LoadBalancerOptions {
   double refusal_memory = 0.1;  ///< seconds a refusal counts against its server, >= 0
   int refusal_penalty = 1000;   ///< calls in flight a recent refusal counts as, >= 0
+  double hint_memory = 0.2;     ///< seconds a server's load hint is used; 0: hints ignored
+                                ///< (the Client sets 0 unless ClientOptions::load_hints)
   std::uint64_t seed = 1;       ///< the draws' random stream
 };
 
@@ -54,17 +68,37 @@ class LoadBalancer {
     return code == grpc::StatusCode::RESOURCE_EXHAUSTED || code == grpc::StatusCode::UNAVAILABLE;
   }
 
+  /// A server's report of its load (a load trailer's three numbers).
+  struct Hint {
+    int admitted = 0, capacity = 1, workers = 1;
+  };
+  /// The server's answer said so (1 <= workers <= capacity <= 1e6, 0 <= admitted <= 1e6; other
+  /// reports are ignored).
+  void Report(std::size_t server, const Hint& hint);
+  /// Reads a load trailer's value, "ADMITTED/CAPACITY/WORKERS" (decimal digits, each <= 1e6,
+  /// 1 <= WORKERS <= CAPACITY): nullopt on anything else.
+  static std::optional<Hint> ParseHint(const std::string& value);
+
   int in_flight(std::size_t server) const;
   /// load(s) as above, now.
   int Load(std::size_t server) const;
+  /// wait(s) as above when the server's hint is fresh, else nullopt.
+  std::optional<double> Wait(std::size_t server) const;
   std::size_t size() const { return n_; }
 
  private:
   struct Slot {
     std::atomic<int> in_flight{0};
     std::atomic<std::int64_t> refused_at{0};  ///< steady-clock nanoseconds; 0: never
+    /// The last hint, ADMITTED << 40 | CAPACITY << 20 | WORKERS in one word (read together),
+    /// and its time.
+    std::atomic<std::uint64_t> hint{0};
+    std::atomic<std::int64_t> hint_at{0};  ///< steady-clock nanoseconds; 0: none
   };
   std::uint64_t Next();
+  bool Recent(std::int64_t at, double memory) const;
+  /// The call goes to b rather than a.
+  bool Prefers(std::size_t b, std::size_t a) const;
 
   std::size_t n_;
   LoadBalancerOptions options_;

@@ -13,4 +13,12 @@ inline constexpr char kServerVersionHeader[] = "aquavis-server-version";
 /// comma-separated: "obstacle_cloud", "feature_cloud" (types.proto, Scene).
 inline constexpr char kMissingCloudsTrailer[] = "aquavis-missing-clouds";
 
+/// Trailing-metadata key on every PlannerService answer of a ready server, refusals included:
+/// its load as it answered, "ADMITTED/CAPACITY/WORKERS" in decimal, e.g. "3/8/2": ADMITTED the
+/// calls it holds (solving or waiting for a worker; not this one), CAPACITY how many it admits at
+/// once (workers + queue), WORKERS how many it solves at once. A client balancing over servers
+/// may prefer the one where a call would wait least (client/include/aquavis/client/
+/// load_balancer.h); a hint, not a promise.
+inline constexpr char kLoadTrailer[] = "aquavis-load";
+
 }  // namespace aquavis::v1
