@@ -591,7 +591,15 @@ TEST_F(RosLoopback, InputsInAnotherFrameAreTransformedThroughTf) {
   odom.header.frame_id = "vehicle_odom";
   odom.header.stamp = ros::Time::now();
   odom.pose.pose = PoseMsg(start_local, q_local);
-  odom_.publish(odom);
+  // The node's own tf listener may hear the static transform after this test's did (a loaded
+  // machine): odometry it refuses for want of a transform is sent again, a few times.
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    odom.header.stamp = ros::Time::now();
+    odom_.publish(odom);
+    SpinUntil([] { return false; }, 0.4);
+    if (seen_.input.message.rfind("odom: refused, no transform", 0) != 0) break;
+  }
+  EXPECT_NE(seen_.input.message.rfind("odom: refused", 0), 0U) << seen_.input.message;
   sensor_msgs::PointCloud2 c = Cloud(local);
   c.header.frame_id = "/vehicle_odom";
   map_.publish(c);
