@@ -32,8 +32,10 @@ function(aquavis_man_page target description)
   set(page ${CMAKE_BINARY_DIR}/man/${target}.1)
   set(see_also ${CMAKE_BINARY_DIR}/man/${target}.see-also.h2m)
   _aquavis_see_also(${target} ${see_also})
+  set(include_depends "")
   if(ARGC GREATER 2)
     set(include ${ARGV2})
+    set(include_depends ${ARGV2})
     set(help_option --help)
     set(make_include ${CMAKE_COMMAND} -E true)
   else()
@@ -51,7 +53,7 @@ function(aquavis_man_page target description)
             "--name=${description}" --help-option=${help_option}
             --version-string=${PROJECT_VERSION} --include=${include} --include=${see_also}
             --output=${page} $<TARGET_FILE:${target}>
-    DEPENDS ${target} ${include_dependency}
+    DEPENDS ${target} ${include_depends}
     COMMENT "help2man ${target}"
     VERBATIM)
   set(_aquavis_man_pages ${_aquavis_man_pages} ${page} PARENT_SCOPE)
@@ -72,10 +74,8 @@ if(AQUAVIS_BUILD_MAN)
   aquavis_man_page(aquavis-load "load an aquavis-server with one request and report latency")
   if(TARGET aquavis_ros_bridge)
     # The node has no flag table (ROS parameters); its examples and environment are written out.
-    set(include_dependency ${CMAKE_SOURCE_DIR}/client/ros/aquavis_ros_bridge.h2m)
     aquavis_man_page(aquavis_ros_bridge "ROS 1 node that replans through an AquaVis server"
                      ${CMAKE_SOURCE_DIR}/client/ros/aquavis_ros_bridge.h2m)
-    unset(include_dependency)
   endif()
   add_custom_target(aquavis_man ALL DEPENDS ${_aquavis_man_pages})
   install(FILES ${_aquavis_man_pages} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)

@@ -187,25 +187,25 @@ struct Drawn {
   int filled = 0, outlined = 0, points = 0;
 };
 
+// A filled obstacle, or the dashed outline of one reaching beyond the band (.outside).
+const char* Style(bool filled) {
+  return filled ? "class=\"obstacle\" fill=\"#bbb\" stroke=\"#555\""
+                : "class=\"obstacle outside\" fill=\"none\" stroke=\"#888\" "
+                  "stroke-dasharray=\"4 3\"";
+}
+
 void Shape(const std::vector<Eigen::Vector3d>& pts, bool filled, Canvas* c) {
   std::vector<Point2> p2;
   p2.reserve(pts.size());
   for (const Eigen::Vector3d& p : pts) p2.emplace_back(c->X(p), c->Y(p));
   std::ostringstream xy;
   for (const Point2& q : Hull(p2)) xy << q.first << "," << q.second << " ";
-  c->out() << "<polygon class=\"obstacle" << (filled ? "" : " outside") << "\" points=\""
-           << xy.str() << "\""
-           << (filled ? " fill=\"#bbb\" stroke=\"#555\""
-                      : " fill=\"none\" stroke=\"#888\" stroke-dasharray=\"4 3\"")
-           << "/>\n";
+  c->out() << "<polygon " << Style(filled) << " points=\"" << xy.str() << "\"/>\n";
 }
 
 void Circle(const Eigen::Vector3d& p, double r, bool filled, Canvas* c) {
-  c->out() << "<circle class=\"obstacle" << (filled ? "" : " outside") << "\" cx=\"" << c->X(p)
-           << "\" cy=\"" << c->Y(p) << "\" r=\"" << r * c->Scale() << "\""
-           << (filled ? " fill=\"#bbb\" stroke=\"#555\""
-                      : " fill=\"none\" stroke=\"#888\" stroke-dasharray=\"4 3\"")
-           << "/>\n";
+  c->out() << "<circle " << Style(filled) << " cx=\"" << c->X(p) << "\" cy=\"" << c->Y(p)
+           << "\" r=\"" << r * c->Scale() << "\"/>\n";
 }
 
 // An obstacle in a view: its section by the band filled; where it reaches beyond the band, its
@@ -319,7 +319,6 @@ Picture Gather(const v1::PlanRequest& req, const v1::PlanResponse& resp,
   route.Add(v1::ToEigen(req.goal()));
   for (const v1::Obstacle& o : req.scene().obstacles()) pic.solids.push_back(ToSolid(o));
   pic.bounds = FitBounds(pic, resp);
-  return pic;
   return pic;
 }
 

@@ -195,29 +195,23 @@ grpc::Status Client::Invoke(std::chrono::system_clock::time_point until, CallInf
     Fill(ctx, info);
     return st;
   }
-  const LoadBalancer::Choice c = balancer_->Pick();
-  grpc::Status st;
-  {
+  // One attempt on `server`, counted in flight by the caller: its status, info and load hint.
+  auto once = [&](std::size_t server) {
     grpc::ClientContext ctx;
     ctx.set_deadline(until);
-    st = attempt(backends_[c.server], &ctx);
+    grpc::Status st = attempt(backends_[server], &ctx);
     Fill(ctx, info);
-    Hint(ctx, c.server, balancer_.get());
-  }
-  balancer_->Done(c.server, st.error_code());
+    Hint(ctx, server, balancer_.get());
+    balancer_->Done(server, st.error_code());
+    return st;
+  };
+  const LoadBalancer::Choice c = balancer_->Pick();
+  grpc::Status st = once(c.server);
   if (!LoadBalancer::FallsBack(st.error_code()) || c.fallback == c.server ||
       std::chrono::system_clock::now() >= until)
     return st;
   balancer_->Begin(c.fallback);
-  {
-    grpc::ClientContext ctx;
-    ctx.set_deadline(until);
-    st = attempt(backends_[c.fallback], &ctx);
-    Fill(ctx, info);
-    Hint(ctx, c.fallback, balancer_.get());
-  }
-  balancer_->Done(c.fallback, st.error_code());
-  return st;
+  return once(c.fallback);
 }
 
 grpc::Status Client::Plan(const v1::PlanRequest& request, v1::PlanResponse* response,

@@ -506,6 +506,12 @@ def _remaining(until: float) -> float:
     return max(until - time.monotonic(), 1e-3)
 
 
+def _falls_back(e: AquavisError, server: int, fallback: int, until: float) -> bool:
+    """A balanced call that failed with `e` goes once more to its other server: refused or
+    unreachable, another server to try, and time left."""
+    return falls_back(e.code) and fallback != server and time.monotonic() < until
+
+
 def _resend(light: pb.PlanRequest, sent: Mapping[str, bytes], e: NotFoundError) -> List[str]:
     """After a by-digest call's NOT_FOUND: puts the bytes of the clouds the server asked for
     back into `light` and returns their fields; re-raises `e` when it asked for none or for one
@@ -556,7 +562,7 @@ class Client:
         try:
             return self._attempt(server, name, req, until)
         except AquavisError as e:
-            if not falls_back(e.code) or fallback == server or time.monotonic() >= until:
+            if not _falls_back(e, server, fallback, until):
                 raise
         self.balancer.begin(fallback)
         return self._attempt(fallback, name, req, until)
@@ -660,7 +666,7 @@ class AsyncClient:
         try:
             return await self._attempt(server, name, req, until)
         except AquavisError as e:
-            if not falls_back(e.code) or fallback == server or time.monotonic() >= until:
+            if not _falls_back(e, server, fallback, until):
                 raise
         self.balancer.begin(fallback)
         return await self._attempt(fallback, name, req, until)
