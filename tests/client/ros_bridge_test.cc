@@ -561,8 +561,8 @@ TEST_F(RosLoopback, ANearEmptyMapIsRefusedOnTheInputStatusAtASteadyRate) {
 }
 
 // Odometry, map and goal in another frame, "vehicle_odom", that a static transform relates to
-// "map" (a quarter turn and a shift): the bridge plans in "map" from the transformed inputs, the
-// start, goal and pillar where the transform puts them.
+// "map" (a 143-degree turn about a skewed axis and a shift): the bridge plans in "map" from the
+// transformed inputs, the start, goal and pillar where the transform puts them.
 TEST_F(RosLoopback, InputsInAnotherFrameAreTransformedThroughTf) {
   tf2_ros::StaticTransformBroadcaster broadcaster;
   geometry_msgs::TransformStamped t;
@@ -572,8 +572,12 @@ TEST_F(RosLoopback, InputsInAnotherFrameAreTransformedThroughTf) {
   t.transform.translation.x = 1.5;
   t.transform.translation.y = -0.5;
   t.transform.translation.z = 0.25;
-  t.transform.rotation.w = std::cos(M_PI / 4);
-  t.transform.rotation.z = std::sin(M_PI / 4);
+  // A large rotation about a skewed axis (roll, pitch and yaw all far from 0), not a quarter turn.
+  const Eigen::Quaterniond r(Eigen::AngleAxisd(2.5, Eigen::Vector3d(1, 2, -1).normalized()));
+  t.transform.rotation.w = r.w();
+  t.transform.rotation.x = r.x();
+  t.transform.rotation.y = r.y();
+  t.transform.rotation.z = r.z();
   broadcaster.sendTransform(t);
   tf2_ros::Buffer buffer;
   tf2_ros::TransformListener listener(buffer);
