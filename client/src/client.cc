@@ -205,6 +205,10 @@ grpc::Status Client::Invoke(std::chrono::system_clock::time_point until, CallInf
     balancer_->Done(server, st.error_code());
     return st;
   };
+  for (std::size_t i = 0; i < backends_.size(); ++i) {  // as round_robin, around dead servers
+    balancer_->SetReachable(i,
+                            backends_[i].channel->GetState(true) != GRPC_CHANNEL_TRANSIENT_FAILURE);
+  }
   const LoadBalancer::Choice c = balancer_->Pick();
   grpc::Status st = once(c.server);
   if (!LoadBalancer::FallsBack(st.error_code()) || c.fallback == c.server ||

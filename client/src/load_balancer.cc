@@ -37,11 +37,19 @@ bool LoadBalancer::Recent(std::int64_t at, double memory) const {
   return at != 0 && double(NowNs() - at) < memory * 1e9;
 }
 
+bool LoadBalancer::Penalized(const Slot& s) const {
+  return s.unreachable.load(std::memory_order_relaxed) ||
+         Recent(s.refused_at.load(std::memory_order_relaxed), options_.refusal_memory);
+}
+
 int LoadBalancer::Load(std::size_t server) const {
   const Slot& s = slots_[server];
-  const bool refused =
-      Recent(s.refused_at.load(std::memory_order_relaxed), options_.refusal_memory);
-  return s.in_flight.load(std::memory_order_relaxed) + (refused ? options_.refusal_penalty : 0);
+  return s.in_flight.load(std::memory_order_relaxed) +
+         (Penalized(s) ? options_.refusal_penalty : 0);
+}
+
+void LoadBalancer::SetReachable(std::size_t server, bool reachable) {
+  if (server < n_) slots_[server].unreachable.store(!reachable, std::memory_order_relaxed);
 }
 
 std::optional<double> LoadBalancer::Wait(std::size_t server) const {
@@ -51,8 +59,7 @@ std::optional<double> LoadBalancer::Wait(std::size_t server) const {
   const int admitted = int(hint >> 40), capacity = int((hint >> 20) & 0xfffffU),
             workers = int(hint & 0xfffffU);
   const int busy = std::max(s.in_flight.load(std::memory_order_relaxed), admitted);
-  const bool refuses = busy >= capacity || Recent(s.refused_at.load(std::memory_order_relaxed),
-                                                  options_.refusal_memory);
+  const bool refuses = busy >= capacity || Penalized(s);
   return double(busy + 1) / workers + (refuses ? options_.refusal_penalty : 0);
 }
 

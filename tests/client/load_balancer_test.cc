@@ -109,6 +109,27 @@ TEST(LoadBalancerTest, OnlyAWellFormedHintIsRead) {
   }
 }
 
+// A server the client cannot reach carries the penalty: never drawn while another is reachable,
+// the calls in flight decide again when both are unreachable, and it is back once reachable.
+TEST(LoadBalancerTest, AnUnreachableServerIsLeftAloneWhileAnotherIsReachable) {
+  LoadBalancer lb(2);
+  lb.SetReachable(0, false);
+  for (int i = 0; i < 3; ++i) lb.Begin(1);  // even with calls in flight on the other
+  for (int i = 0; i < 30; ++i) {
+    const LoadBalancer::Choice c = lb.Pick();
+    EXPECT_EQ(c.server, 1u);
+    EXPECT_EQ(c.fallback, 0u);
+    lb.Done(1, grpc::StatusCode::OK);
+  }
+  lb.SetReachable(1, false);
+  EXPECT_EQ(lb.Pick().server, 0u);  // both down: 0 in flight against 3
+  lb.Done(0, grpc::StatusCode::UNAVAILABLE);
+  lb.SetReachable(0, true);
+  lb.SetReachable(1, true);
+  EXPECT_EQ(lb.Load(0), 0);
+  EXPECT_EQ(lb.Pick().server, 0u);
+}
+
 TEST(LoadBalancerTest, OneServerIsItsOwnFallback) {
   LoadBalancer lb(1);
   const LoadBalancer::Choice c = lb.Pick();

@@ -33,6 +33,7 @@ The stubs are generated from the checkout's proto/ when the package is built (se
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import json
 import time
@@ -506,6 +507,11 @@ def _remaining(until: float) -> float:
     return max(until - time.monotonic(), 1e-3)
 
 
+def _track(balancer: Balancer, server: int, state: grpc.ChannelConnectivity) -> None:
+    """A channel's state to the balancer: a server in TRANSIENT_FAILURE is unreachable."""
+    balancer.set_reachable(server, state != grpc.ChannelConnectivity.TRANSIENT_FAILURE)
+
+
 def _falls_back(e: AquavisError, server: int, fallback: int, until: float) -> bool:
     """A balanced call that failed with `e` goes once more to its other server: refused or
     unreachable, another server to try, and time left."""
@@ -542,6 +548,9 @@ class Client:
                                               initial_backoff, max_backoff, balancing, aio=False)
         self.deadline = deadline
         self.max_attempts = max_attempts
+        if self.balancer is not None:  # each channel's state, as gRPC reports it
+            for i, conn in enumerate(self._conns):
+                conn[0].subscribe(functools.partial(_track, self.balancer, i), try_to_connect=True)
 
     def close(self) -> None:
         """Closes the channels; calls after it fail."""
@@ -662,6 +671,8 @@ class AsyncClient:
         until = time.monotonic() + (self.deadline if timeout is None else timeout)
         if self.balancer is None:
             return await self._attempt(0, name, req, until)
+        for i, conn in enumerate(self._conns):
+            _track(self.balancer, i, conn[0].get_state(try_to_connect=True))
         server, fallback = self.balancer.pick()
         try:
             return await self._attempt(server, name, req, until)

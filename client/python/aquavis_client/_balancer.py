@@ -9,7 +9,9 @@ a refusal being RESOURCE_EXHAUSTED (the server's workers and queue were full); t
 first draw. The other server of the pair is the call's fallback: a call refused there or that
 finds it unreachable (UNAVAILABLE) goes once more to the fallback, within the same deadline.
 The penalty is large for the reason the C++ header gives (a small one draws every call into a
-full server that refuses at once). Thread-safe; an asyncio client uses it from one thread.
+full server that refuses at once). A server the client cannot reach (its channel in
+TRANSIENT_FAILURE, `set_reachable`) carries the penalty too, as gRPC's round robin skips it.
+Thread-safe; an asyncio client uses it from one thread.
 """
 from __future__ import annotations
 
@@ -40,6 +42,7 @@ class Balancer:
         self._lock = threading.Lock()
         self._in_flight: List[int] = [0] * servers
         self._refused_at: List[Optional[float]] = [None] * servers
+        self._unreachable: List[bool] = [False] * servers
         self._rng = random.Random(seed)
         self._memory = refusal_memory
         self._penalty = refusal_penalty
@@ -54,8 +57,13 @@ class Balancer:
 
     def _load(self, server: int, now: float) -> int:
         at = self._refused_at[server]
-        recent = at is not None and now - at < self._memory
-        return self._in_flight[server] + (self._penalty if recent else 0)
+        penalized = self._unreachable[server] or (at is not None and now - at < self._memory)
+        return self._in_flight[server] + (self._penalty if penalized else 0)
+
+    def set_reachable(self, server: int, reachable: bool) -> None:
+        """Whether the client can reach `server` now (its channel's state)."""
+        with self._lock:
+            self._unreachable[server] = not reachable
 
     def in_flight(self, server: int) -> int:
         """Calls to `server` begun and not yet done."""

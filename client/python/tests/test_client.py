@@ -359,6 +359,46 @@ class BalancingCase(unittest.TestCase):
             with concurrent.futures.ThreadPoolExecutor(8) as pool:
                 return sum(pool.map(loop, range(8)))
 
+    def test_a_dead_server_is_not_tried_once_its_channel_says_so(self):
+        """One of the two servers is down (nothing listens): once its channel is in
+        TRANSIENT_FAILURE, no call is tried there (each would wait out its connection attempts
+        and retries before the fallback), in the blocking and the asyncio client."""
+        import grpc
+        targets = ["127.0.0.1:1", self.targets[1]]
+        failed = grpc.ChannelConnectivity.TRANSIENT_FAILURE
+
+        def recording(balancer):
+            tried, done = [], balancer.done
+            balancer.done = lambda server, code: (tried.append(server), done(server, code))
+            return tried
+
+        with av.Client(targets, deadline=20, balancing="power_of_two") as c:
+            c.health()
+            states = []
+            c._conns[0][0].subscribe(states.append, try_to_connect=True)
+            for _ in range(100):
+                if failed in states:
+                    break
+                time.sleep(0.05)
+            tried = recording(c.balancer)
+            for _ in range(20):
+                self.assertEqual(c.health(), "SERVING")
+        self.assertEqual(tried, [1] * 20)
+
+        async def run():
+            async with av.AsyncClient(targets, deadline=20, balancing="power_of_two") as c:
+                await c.health()
+                for _ in range(100):
+                    if c._conns[0][0].get_state(try_to_connect=True) == failed:
+                        break
+                    await asyncio.sleep(0.05)
+                tried = recording(c.balancer)
+                for _ in range(20):
+                    self.assertEqual(await c.health(), "SERVING")
+                return tried
+
+        self.assertEqual(asyncio.run(run()), [1] * 20)
+
     def test_power_of_two_choices_refuses_fewer_than_round_robin(self):
         rr, p2c = self.refused("round_robin"), self.refused("power_of_two")
         print("refused of 48: round robin %d, power of two choices %d" % (rr, p2c))

@@ -23,6 +23,10 @@
 // worker, and a full one is left alone; without hints (an older server, none yet, or
 // hint_memory 0) the calls in flight decide.
 //
+// A server the client cannot reach (its channel in TRANSIENT_FAILURE, SetReachable) counts the
+// refusal penalty too, as gRPC's round_robin skips such subchannels: while another server is
+// reachable no call waits out a dead one's connection attempts and retries first.
+//
 // Thread-safe and lock-free: atomic counters per server, a shared splitmix64 stream.
 #pragma once
 
@@ -79,8 +83,11 @@ class LoadBalancer {
   /// 1 <= WORKERS <= CAPACITY): nullopt on anything else.
   static std::optional<Hint> ParseHint(const std::string& value);
 
+  /// Whether the client can reach `server` now (its channel's state; reachable until told).
+  void SetReachable(std::size_t server, bool reachable);
+
   int in_flight(std::size_t server) const;
-  /// load(s) as above, now.
+  /// load(s) as above, now (the penalty also while unreachable).
   int Load(std::size_t server) const;
   /// wait(s) as above when the server's hint is fresh, else nullopt.
   std::optional<double> Wait(std::size_t server) const;
@@ -94,7 +101,10 @@ class LoadBalancer {
     /// and its time.
     std::atomic<std::uint64_t> hint{0};
     std::atomic<std::int64_t> hint_at{0};  ///< steady-clock nanoseconds; 0: none
+    std::atomic<bool> unreachable{false};
   };
+  /// The penalty a server carries now: a recent refusal, or unreachable.
+  bool Penalized(const Slot& s) const;
   std::uint64_t Next();
   bool Recent(std::int64_t at, double memory) const;
   /// The call goes to b rather than a.
